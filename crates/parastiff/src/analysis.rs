@@ -1,0 +1,120 @@
+//! Stiffness, deflection and worst-case deflection at one pose.
+
+use nalgebra::{Matrix3, Matrix6, Point3, SymmetricEigen, Vector3, Vector6};
+
+use crate::error::{Error, Result, finite, positive};
+use crate::kinematics::Mechanism;
+use crate::leg::PosedLeg;
+use crate::msa::{self, MsaSolver, SymbolicCache};
+use crate::vjm::{self, Jacobians};
+
+/// Which stiffness model to evaluate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
+pub enum Method {
+    /// Virtual Joint Modelling with analytic Jacobians (the fast default).
+    #[default]
+    Vjm,
+    /// VJM with finite-difference Jacobians of eq. 9 (the paper's way; for verification).
+    VjmFiniteDifference,
+    /// Matrix Structural Analysis with the given solver.
+    Msa(MsaSolver),
+}
+
+impl Method {
+    /// A short stable name: `"vjm"`, `"vjm-fd"`, `"msa-dense"`, `"msa-sparse"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Vjm => "vjm",
+            Method::VjmFiniteDifference => "vjm-fd",
+            Method::Msa(MsaSolver::Dense) => "msa-dense",
+            Method::Msa(MsaSolver::Sparse) => "msa-sparse",
+        }
+    }
+}
+
+/// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs.
+pub fn stiffness_of_legs(
+    legs: &[PosedLeg],
+    method: Method,
+    cache: &SymbolicCache,
+) -> Result<Matrix6<f64>> {
+    match method {
+        Method::Vjm => vjm::stiffness(legs, Jacobians::Analytic),
+        Method::VjmFiniteDifference => vjm::stiffness(legs, Jacobians::FiniteDifference),
+        Method::Msa(solver) => msa::stiffness(legs, solver, cache),
+    }
+}
+
+/// The Cartesian stiffness (6×6) of `mechanism` at platform point `p` (m).
+pub fn stiffness<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    p: &Point3<f64>,
+    method: Method,
+) -> Result<Matrix6<f64>> {
+    let legs = mechanism.pose_legs(p)?;
+    stiffness_of_legs(&legs, method, mechanism.symbolic_cache())
+}
+
+fn not_positive_definite() -> Error {
+    Error::SingularSystem {
+        method: "deflection",
+        detail: "stiffness matrix is not positive definite",
+    }
+}
+
+/// The twist `t` (6) solving `K t = w` by Cholesky (no explicit inverse).
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix6, Vector6};
+/// let k = Matrix6::from_diagonal_element(2.0);
+/// let t = parastiff::analysis::deflection(&k, &Vector6::repeat(1.0)).unwrap();
+/// assert_eq!(t, Vector6::repeat(0.5));
+/// ```
+pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+    for v in wrench.iter() {
+        finite("wrench", *v)?;
+    }
+    let chol = k.cholesky().ok_or_else(not_positive_definite)?;
+    Ok(chol.solve(wrench))
+}
+
+/// The translational compliance block `C_tt` (3×3, m/N) of `C = K⁻¹`, by a Cholesky solve of
+/// `K X = [I₃; 0]`.
+pub fn translational_compliance(k: &Matrix6<f64>) -> Result<Matrix3<f64>> {
+    let chol = k.cholesky().ok_or_else(not_positive_definite)?;
+    let mut rhs = nalgebra::Matrix6x3::zeros();
+    rhs.fixed_view_mut::<3, 3>(0, 0).fill_with_identity();
+    Ok(chol.solve(&rhs).fixed_view::<3, 3>(0, 0).into_owned())
+}
+
+/// The worst case over force directions (SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorstCase {
+    /// The largest translational deflection `F · λ_max(C_tt)`, m.
+    pub deflection: f64,
+    /// The unit force direction that attains it (sign arbitrary), global frame.
+    pub direction: Vector3<f64>,
+}
+
+/// The worst translational deflection under a pure force of magnitude `force` (N) in any
+/// direction: `force · λ_max(C_tt)`, with its direction (the top eigenvector of `C_tt`).
+pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> {
+    positive("force", force)?;
+    let c = translational_compliance(k)?;
+    let eig = SymmetricEigen::new(0.5 * (c + c.transpose()));
+    let i = eig.eigenvalues.imax();
+    Ok(WorstCase {
+        deflection: force * eig.eigenvalues[i],
+        direction: eig.eigenvectors.column(i).into_owned(),
+    })
+}
+
+/// The 2-norm condition number `λ_max / λ_min` of a symmetric `K` (∞ if not positive
+/// definite): a measure of how close a pose is to a singularity.
+pub fn condition_number(k: &Matrix6<f64>) -> f64 {
+    let eig = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
+    let (lo, hi) = (eig.min(), eig.max());
+    if lo > 0.0 { hi / lo } else { f64::INFINITY }
+}

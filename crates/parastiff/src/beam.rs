@@ -1,0 +1,191 @@
+//! The Euler–Bernoulli space-frame beam element (SPEC §3.2) and its cantilever compliance.
+//!
+//! Local frame: `x` along the beam from node 1 to node 2, `y` and `z` the section's principal
+//! axes. Nodal displacement order at each node: `[u, v, w, θx, θy, θz]`; the element maps
+//! `[Δt₁; Δt₂]` (12) to the wrenches `[w₁; w₂]` (12) applied *on* the element at its nodes.
+
+use nalgebra::{Matrix6, Point3, Rotation3, SMatrix};
+
+use crate::error::{Result, positive};
+use crate::material::Material;
+use crate::section::Section;
+use crate::spatial::rotate6;
+
+/// The 12×12 element stiffness matrix type.
+pub type Matrix12 = SMatrix<f64, 12, 12>;
+
+/// The four rigidities of a beam: `EA` (N), `EI_y`, `EI_z`, `GJ` (N·m²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rigidity {
+    /// Axial rigidity `EA`, N.
+    pub ea: f64,
+    /// Bending rigidity about local `y`, `E I_y`, N·m².
+    pub ei_y: f64,
+    /// Bending rigidity about local `z`, `E I_z`, N·m².
+    pub ei_z: f64,
+    /// Torsional rigidity `G J`, N·m².
+    pub gj: f64,
+}
+
+impl Rigidity {
+    /// The rigidities of `section` made of `material`.
+    pub fn new(section: &Section, material: &Material) -> Self {
+        let p = section.properties();
+        Rigidity {
+            ea: material.young_modulus * p.area,
+            ei_y: material.young_modulus * p.i_y,
+            ei_z: material.young_modulus * p.i_z,
+            gj: material.shear_modulus * p.j,
+        }
+    }
+}
+
+/// A straight prismatic beam of length `length` (m) with the given rigidities.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Beam {
+    /// Length `L`, m.
+    pub length: f64,
+    /// `EA, EI_y, EI_z, GJ`.
+    pub rigidity: Rigidity,
+}
+
+impl Beam {
+    /// A beam of `length` m with `section` and `material`; errors on non-positive inputs.
+    pub fn new(length: f64, section: &Section, material: &Material) -> Result<Self> {
+        positive("length", length)?;
+        section.validate()?;
+        material.validate()?;
+        Ok(Beam {
+            length,
+            rigidity: Rigidity::new(section, material),
+        })
+    }
+
+    /// The same beam cut to a new length (for splitting a link into sub-elements).
+    pub fn with_length(&self, length: f64) -> Self {
+        Beam { length, ..*self }
+    }
+
+    /// The blocks `[[K₁₁, K₁₂], [K₂₁, K₂₂]]` of the local 12×12 stiffness (`K₂₁ = K₁₂ᵀ`).
+    ///
+    /// ```text
+    /// K₁₁ = [EA/L; 12EI_z/L³ ⋯ 6EI_z/L²; 12EI_y/L³ ⋯ −6EI_y/L²; GJ/L; 4EI_y/L; 4EI_z/L]
+    /// K₁₂ = [−EA/L; −12EI_z/L³ ⋯ 6EI_z/L²; −12EI_y/L³ ⋯ −6EI_y/L²; −GJ/L;
+    ///        6EI_y/L² ⋯ 2EI_y/L; −6EI_z/L² ⋯ 2EI_z/L]
+    /// K₂₂ = K₁₁ with the signs of the 6EI/L² terms flipped
+    /// ```
+    /// (The paper's printed `K₁₂` carries the `K₂₁` signs; SPEC §3.2.)
+    pub fn local_blocks(&self) -> [[Matrix6<f64>; 2]; 2] {
+        let Rigidity { ea, ei_y, ei_z, gj } = self.rigidity;
+        let l = self.length;
+        let (l2, l3) = (l * l, l * l * l);
+        let mut k11 = Matrix6::zeros();
+        let mut k12 = Matrix6::zeros();
+        let mut k22 = Matrix6::zeros();
+        for (k, s) in [(&mut k11, 1.0), (&mut k22, -1.0)] {
+            k[(0, 0)] = ea / l;
+            k[(1, 1)] = 12.0 * ei_z / l3;
+            k[(2, 2)] = 12.0 * ei_y / l3;
+            k[(3, 3)] = gj / l;
+            k[(4, 4)] = 4.0 * ei_y / l;
+            k[(5, 5)] = 4.0 * ei_z / l;
+            k[(1, 5)] = s * 6.0 * ei_z / l2;
+            k[(5, 1)] = s * 6.0 * ei_z / l2;
+            k[(2, 4)] = -s * 6.0 * ei_y / l2;
+            k[(4, 2)] = -s * 6.0 * ei_y / l2;
+        }
+        k12[(0, 0)] = -ea / l;
+        k12[(1, 1)] = -12.0 * ei_z / l3;
+        k12[(2, 2)] = -12.0 * ei_y / l3;
+        k12[(3, 3)] = -gj / l;
+        k12[(4, 4)] = 2.0 * ei_y / l;
+        k12[(5, 5)] = 2.0 * ei_z / l;
+        k12[(1, 5)] = 6.0 * ei_z / l2;
+        k12[(5, 1)] = -6.0 * ei_z / l2;
+        k12[(2, 4)] = -6.0 * ei_y / l2;
+        k12[(4, 2)] = 6.0 * ei_y / l2;
+        [[k11, k12], [k12.transpose(), k22]]
+    }
+
+    /// The local 12×12 element stiffness matrix (symmetric, rank 6).
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Beam, Material, Section};
+    /// let beam = Beam::new(0.75, &Section::default(), &Material::ALUMINIUM).unwrap();
+    /// let k = beam.local_stiffness();
+    /// assert!((k - k.transpose()).norm() == 0.0);
+    /// ```
+    pub fn local_stiffness(&self) -> Matrix12 {
+        let blocks = self.local_blocks();
+        let mut k = Matrix12::zeros();
+        for (i, row) in blocks.iter().enumerate() {
+            for (j, b) in row.iter().enumerate() {
+                k.fixed_view_mut::<6, 6>(6 * i, 6 * j).copy_from(b);
+            }
+        }
+        k
+    }
+
+    /// The cantilever tip compliance `K₂₂⁻¹` (6×6, local frame, at node 2, node 1 clamped),
+    /// in closed form:
+    ///
+    /// ```text
+    /// u/f_x = L/EA,  θx/m_x = L/GJ,  v/f_y = L³/3EI_z,  w/f_z = L³/3EI_y,
+    /// v/m_z = θz/f_y = L²/2EI_z,  w/m_y = θy/f_z = −L²/2EI_y,  θy/m_y = L/EI_y,  θz/m_z = L/EI_z
+    /// ```
+    ///
+    /// This is the 6-DOF virtual spring of VJM (paper §IV).
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Beam, Material, Section};
+    /// let beam = Beam::new(0.75, &Section::default(), &Material::ALUMINIUM).unwrap();
+    /// let c = beam.tip_compliance();
+    /// let k22 = beam.local_blocks()[1][1];
+    /// assert!((c * k22 - nalgebra::Matrix6::identity()).norm() < 1e-9);
+    /// ```
+    pub fn tip_compliance(&self) -> Matrix6<f64> {
+        let Rigidity { ea, ei_y, ei_z, gj } = self.rigidity;
+        let l = self.length;
+        let mut c = Matrix6::zeros();
+        c[(0, 0)] = l / ea;
+        c[(1, 1)] = l * l * l / (3.0 * ei_z);
+        c[(2, 2)] = l * l * l / (3.0 * ei_y);
+        c[(3, 3)] = l / gj;
+        c[(4, 4)] = l / ei_y;
+        c[(5, 5)] = l / ei_z;
+        c[(1, 5)] = l * l / (2.0 * ei_z);
+        c[(5, 1)] = c[(1, 5)];
+        c[(2, 4)] = -l * l / (2.0 * ei_y);
+        c[(4, 2)] = c[(2, 4)];
+        c
+    }
+}
+
+/// A beam placed in the global frame: from `start` to `end`, with `rotation` taking local
+/// coordinates to global (its first column is the unit vector from `start` to `end`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PosedBeam {
+    /// Node 1 (proximal end), global frame, m.
+    pub start: Point3<f64>,
+    /// Node 2 (distal end), global frame, m.
+    pub end: Point3<f64>,
+    /// Local → global rotation; column 0 = `(end − start)/L`.
+    pub rotation: Rotation3<f64>,
+    /// Length and rigidities (`beam.length = |end − start|`).
+    pub beam: Beam,
+    /// Number of equal beam elements MSA splits this link into (`≥ 1`).
+    pub elements: usize,
+}
+
+impl PosedBeam {
+    /// The blocks of the element stiffness in the global frame,
+    /// `K_ab,global = R₆ K_ab R₆ᵀ` with `R₆ = blockdiag(R, R)`.
+    pub fn global_blocks(&self) -> [[Matrix6<f64>; 2]; 2] {
+        let r6 = rotate6(&self.rotation);
+        self.beam
+            .local_blocks()
+            .map(|row| row.map(|k| r6 * k * r6.transpose()))
+    }
+}

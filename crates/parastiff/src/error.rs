@@ -1,0 +1,88 @@
+//! The crate's error type.
+
+/// Everything that can go wrong in parastiff.
+///
+/// Every variant carries the numbers that explain it, so a caller (or the Python layer) can
+/// report the leg, the distance and the limit without parsing the message.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The platform point is outside the annulus a leg can reach:
+    /// `distance ∉ [inner_reach, reach]`, with `reach = l₁ + l₂` and `inner_reach = |l₁ − l₂|`.
+    #[error(
+        "pose unreachable by leg {leg}: distance {distance:.6} m from its actuator line is outside [{inner_reach:.6}, {reach:.6}] m"
+    )]
+    Unreachable {
+        /// Name of the leg (`"X"`, `"Y"`, `"Z"` for the Tripteron).
+        leg: &'static str,
+        /// Distance of the platform point from the leg's actuator line, m.
+        distance: f64,
+        /// Smallest reachable distance `|l₁ − l₂|`, m.
+        inner_reach: f64,
+        /// Largest reachable distance `l₁ + l₂`, m.
+        reach: f64,
+    },
+    /// A leg is folded or fully stretched (`|sin q₂| ≤ tolerance`): its passive joints lose
+    /// rank and the pose alone does not determine its configuration.
+    #[error(
+        "singular pose for leg {leg}: |sin q2| = {sin_q2:.3e} <= tolerance {tolerance:.3e} (distance {distance:.6} m from its actuator line)"
+    )]
+    Singular {
+        /// Name of the leg.
+        leg: &'static str,
+        /// Distance of the platform point from the leg's actuator line, m.
+        distance: f64,
+        /// The elbow sine `sin q₂` found by the inverse kinematics.
+        sin_q2: f64,
+        /// The tolerance on `|sin q₂|` that declared the leg singular.
+        tolerance: f64,
+    },
+    /// A parameter or input is NaN, infinite, non-positive or otherwise out of its domain.
+    #[error("invalid parameter {name} = {value}: {reason}")]
+    InvalidParameter {
+        /// The parameter's name (as in the API).
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What the value must satisfy.
+        reason: &'static str,
+    },
+    /// A linear solve failed: the assembled structure is singular (e.g. a leg without elastic
+    /// elements, or a mechanism with a non-rigid platform).
+    #[error("{method}: singular system ({detail})")]
+    SingularSystem {
+        /// The method that failed (`"vjm"`, `"msa-dense"`, …).
+        method: &'static str,
+        /// What was singular.
+        detail: &'static str,
+    },
+}
+
+/// `Result` with parastiff's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite and > 0",
+        })
+    }
+}
+
+/// Checks that `value` is finite.
+pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite",
+        })
+    }
+}

@@ -1,0 +1,376 @@
+//! The Tripteron of the paper: three orthogonal P-R-R-R legs (SPEC §2, paper eqs. 1–7, 9–10).
+
+use std::f64::consts::FRAC_PI_2;
+
+use nalgebra::{
+    Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3, Vector6,
+};
+
+use super::Mechanism;
+use super::planar::{Elbow, TwoLinkReach, solve_two_link};
+use crate::analysis::{self, Method, WorstCase};
+use crate::beam::{Beam, PosedBeam};
+use crate::error::{Error, Result, finite, positive};
+use crate::leg::{Element, Joint, JointKind, PosedLeg};
+use crate::material::Material;
+use crate::msa::SymbolicCache;
+use crate::section::Section;
+
+/// One of the Tripteron's legs, named after its actuator axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TripteronLeg {
+    /// Actuator along +X on the line `y = 1, z = 0`.
+    X,
+    /// Actuator along +Y on the line `x = 0, z = 1`.
+    Y,
+    /// Actuator along +Z on the line `x = y = 0` (its base frame is the global frame).
+    Z,
+}
+
+impl TripteronLeg {
+    /// The legs in the order the mechanism lists them.
+    pub const ALL: [TripteronLeg; 3] = [TripteronLeg::X, TripteronLeg::Y, TripteronLeg::Z];
+
+    /// `"X"`, `"Y"` or `"Z"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TripteronLeg::X => "X",
+            TripteronLeg::Y => "Y",
+            TripteronLeg::Z => "Z",
+        }
+    }
+
+    /// `T_base`: from the global frame to the leg's local frame (its `z` is the actuator axis).
+    ///
+    /// `Z`: identity; `Y`: `T_z(1) R_x(−π/2)`; `X`: `T_y(1) R_y(π/2) R_z(π)`.
+    pub fn base(self) -> Isometry3<f64> {
+        match self {
+            TripteronLeg::Z => Isometry3::identity(),
+            TripteronLeg::Y => Isometry3::from_parts(
+                Translation3::new(0.0, 0.0, 1.0),
+                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -FRAC_PI_2),
+            ),
+            TripteronLeg::X => Isometry3::from_parts(
+                Translation3::new(0.0, 1.0, 0.0),
+                UnitQuaternion::from_axis_angle(&Vector3::y_axis(), FRAC_PI_2)
+                    * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
+            ),
+        }
+    }
+
+    /// The actuator axis in the global frame (unit).
+    pub fn axis(self) -> Unit<Vector3<f64>> {
+        Unit::new_normalize(self.base().rotation * Vector3::z())
+    }
+}
+
+/// The joint coordinates of one leg: actuator displacement `d` (m) and passive angles
+/// `q = [q₁, q₂, q₃]` (rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegJoints {
+    /// Actuator displacement `d`, m.
+    pub d: f64,
+    /// Passive joint angles `[q₁, q₂, q₃]`, rad, with `q₃ = −q₁ − q₂`.
+    pub q: [f64; 3],
+}
+
+/// Every parameter of a Tripteron. [`Default`] gives the paper's robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TripteronParams {
+    /// Link lengths `[l₁, l₂]`, m (paper: 0.75, 0.75).
+    pub link_lengths: [f64; 2],
+    /// Link cross-section (paper: solid circle, 0.15 m).
+    pub section: Section,
+    /// Link material (paper: aluminium, `E = 7e10`, `G = 2.55e10` Pa).
+    pub material: Material,
+    /// Actuator stiffness `k_a`, N/m (paper: 1e6).
+    pub actuator_stiffness: f64,
+    /// Elbow branch of every leg (paper: `sin q₂ > 0`).
+    pub elbow: Elbow,
+    /// Beam elements per flexible link in MSA (`≥ 1`; does not change the result).
+    pub elements_per_link: usize,
+    /// A leg is declared singular when `|sin q₂| ≤ singularity_tolerance` (default 1e-6).
+    pub singularity_tolerance: f64,
+}
+
+impl Default for TripteronParams {
+    fn default() -> Self {
+        TripteronParams {
+            link_lengths: [0.75, 0.75],
+            section: Section::default(),
+            material: Material::ALUMINIUM,
+            actuator_stiffness: 1e6,
+            elbow: Elbow::Positive,
+            elements_per_link: 1,
+            singularity_tolerance: 1e-6,
+        }
+    }
+}
+
+impl TripteronParams {
+    /// Checks every parameter: finite and positive lengths, section, moduli and stiffness;
+    /// `elements_per_link ≥ 1`; `0 ≤ singularity_tolerance < 1`.
+    pub fn validate(&self) -> Result<()> {
+        positive("link_length_1", self.link_lengths[0])?;
+        positive("link_length_2", self.link_lengths[1])?;
+        self.section.validate()?;
+        self.material.validate()?;
+        positive("actuator_stiffness", self.actuator_stiffness)?;
+        if self.elements_per_link == 0 {
+            return Err(Error::InvalidParameter {
+                name: "elements_per_link",
+                value: 0.0,
+                reason: "must be >= 1",
+            });
+        }
+        let tol = finite("singularity_tolerance", self.singularity_tolerance)?;
+        if !(0.0..1.0).contains(&tol) {
+            return Err(Error::InvalidParameter {
+                name: "singularity_tolerance",
+                value: tol,
+                reason: "must be in [0, 1)",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The Tripteron parallel manipulator (SPEC §2): legs X, Y, Z, workspace the cube `[0, 1]³` m.
+///
+/// # Example
+/// ```
+/// use parastiff::{Method, MsaSolver, Tripteron};
+/// let robot = Tripteron::default();
+/// let k_vjm = robot.stiffness([0.5, 0.5, 0.5], Method::Vjm)?;
+/// let k_msa = robot.stiffness([0.5, 0.5, 0.5], Method::Msa(MsaSolver::Sparse))?;
+/// assert!((k_vjm - k_msa).amax() <= 1e-11 * k_vjm.amax());
+/// // At the cube centre the three translational compliances are equal (≈ 1.203e-6 m/N).
+/// let c = k_vjm.cholesky().unwrap().inverse();
+/// assert!((c[(0, 0)] - 1.203e-6).abs() < 1e-9 && (c[(0, 0)] - c[(2, 2)]).abs() < 1e-18);
+/// # Ok::<(), parastiff::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Tripteron {
+    params: TripteronParams,
+    cache: SymbolicCache,
+}
+
+impl Default for Tripteron {
+    /// The paper's robot.
+    fn default() -> Self {
+        Tripteron {
+            params: TripteronParams::default(),
+            cache: SymbolicCache::new(),
+        }
+    }
+}
+
+impl PartialEq for Tripteron {
+    fn eq(&self, other: &Self) -> bool {
+        self.params == other.params
+    }
+}
+
+impl Tripteron {
+    /// A Tripteron with the given parameters, validated.
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Error, Tripteron, TripteronParams};
+    /// let bad = TripteronParams { actuator_stiffness: -1.0, ..Default::default() };
+    /// assert!(matches!(Tripteron::new(bad), Err(Error::InvalidParameter { .. })));
+    /// ```
+    pub fn new(params: TripteronParams) -> Result<Self> {
+        params.validate()?;
+        Ok(Tripteron {
+            params,
+            cache: SymbolicCache::new(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &TripteronParams {
+        &self.params
+    }
+
+    /// Robot inverse kinematics (eq. 2) plus each leg's (eqs. 3–7), legs in order X, Y, Z.
+    pub fn inverse_kinematics(&self, p: impl Into<Point3<f64>>) -> Result<[LegJoints; 3]> {
+        let p = checked_point(p.into())?;
+        let mut out = [LegJoints { d: 0.0, q: [0.0; 3] }; 3];
+        for (o, leg) in out.iter_mut().zip(TripteronLeg::ALL) {
+            *o = self.leg_inverse_kinematics(leg, &p)?;
+        }
+        Ok(out)
+    }
+
+    /// One leg's inverse kinematics: `d` is the platform coordinate along the actuator
+    /// (eq. 2), the passive angles solve the planar 2R problem in the leg frame (eqs. 3–7).
+    pub fn leg_inverse_kinematics(&self, leg: TripteronLeg, p: &Point3<f64>) -> Result<LegJoints> {
+        let local = leg.base().inverse_transform_point(p);
+        let [l1, l2] = self.params.link_lengths;
+        let distance = local.x.hypot(local.y);
+        let solution = match solve_two_link(local.x, local.y, l1, l2, self.params.elbow) {
+            TwoLinkReach::Reached(s) => s,
+            TwoLinkReach::OutOfReach => {
+                return Err(Error::Unreachable {
+                    leg: leg.name(),
+                    distance,
+                    inner_reach: (l1 - l2).abs(),
+                    reach: l1 + l2,
+                });
+            }
+        };
+        let tolerance = self.params.singularity_tolerance;
+        if solution.sin_q2.abs() <= tolerance {
+            return Err(Error::Singular {
+                leg: leg.name(),
+                distance,
+                sin_q2: solution.sin_q2,
+                tolerance,
+            });
+        }
+        Ok(LegJoints {
+            d: local.z,
+            q: [solution.q1, solution.q2, -solution.q1 - solution.q2],
+        })
+    }
+
+    /// Leg forward kinematics (eq. 1):
+    /// `T = T_base T_z(d) R_z(q₁) T_x(l₁) R_z(q₂) T_x(l₂) R_z(q₃) T_tool`, global frame.
+    pub fn leg_forward(&self, leg: TripteronLeg, joints: &LegJoints) -> Isometry3<f64> {
+        self.leg_forward_virtual(leg, joints, &[0.0; 13])
+    }
+
+    /// Leg forward kinematics with the 13 virtual joints of VJM (eqs. 9–10):
+    /// `T = T_base T_z(d) T_z(θ₁) R_z(q₁) T_x(l₁) T₃D(θ₂…₇) R_z(q₂) T_x(l₂) T₃D(θ₈…₁₃) R_z(q₃) T_tool`
+    /// with `T₃D(θ) = T_x T_y T_z R_x R_y R_z`.
+    pub fn leg_forward_virtual(
+        &self,
+        leg: TripteronLeg,
+        joints: &LegJoints,
+        theta: &[f64; 13],
+    ) -> Isometry3<f64> {
+        let [l1, l2] = self.params.link_lengths;
+        let tz = |v: f64| Isometry3::translation(0.0, 0.0, v);
+        let tx = |v: f64| Isometry3::translation(v, 0.0, 0.0);
+        let rz = |v: f64| rotation(Vector3::z_axis(), v);
+        let t3d = |t: &[f64]| {
+            Isometry3::translation(t[0], t[1], t[2])
+                * rotation(Vector3::x_axis(), t[3])
+                * rotation(Vector3::y_axis(), t[4])
+                * rotation(Vector3::z_axis(), t[5])
+        };
+        let base = leg.base();
+        let tool = Isometry3::from_parts(Translation3::identity(), base.rotation.inverse());
+        base * tz(joints.d)
+            * tz(theta[0])
+            * rz(joints.q[0])
+            * tx(l1)
+            * t3d(&theta[1..7])
+            * rz(joints.q[1])
+            * tx(l2)
+            * t3d(&theta[7..13])
+            * rz(joints.q[2])
+            * tool
+    }
+
+    /// The three legs placed in the global frame at platform point `p` (order X, Y, Z).
+    pub fn posed_legs(&self, p: impl Into<Point3<f64>>) -> Result<Vec<PosedLeg>> {
+        self.pose_legs(&p.into())
+    }
+
+    fn pose_leg(&self, leg: TripteronLeg, p: &Point3<f64>, out: &mut PosedLeg) -> Result<()> {
+        let joints = self.leg_inverse_kinematics(leg, p)?;
+        let base = leg.base();
+        let axis = leg.axis();
+        let [l1, l2] = self.params.link_lengths;
+        let carriage = base * Point3::new(0.0, 0.0, joints.d);
+        let elbow = carriage + base.rotation * Vector3::new(l1 * joints.q[0].cos(), l1 * joints.q[0].sin(), 0.0);
+        let joint = |point: Point3<f64>, stiffness: Option<f64>| {
+            Element::Joint(Joint {
+                kind: if stiffness.is_some() { JointKind::Prismatic } else { JointKind::Revolute },
+                axis,
+                point,
+                stiffness,
+            })
+        };
+        let link = |start: Point3<f64>, end: Point3<f64>, length: f64| -> Result<Element> {
+            let x = (end - start) / length;
+            let y = axis.cross(&x);
+            Ok(Element::Beam(PosedBeam {
+                start,
+                end,
+                rotation: Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, axis.into_inner()])),
+                beam: Beam::new(length, &self.params.section, &self.params.material)?,
+                elements: self.params.elements_per_link,
+            }))
+        };
+        out.name = leg.name();
+        out.elements.clear();
+        out.elements.extend([
+            joint(carriage, Some(self.params.actuator_stiffness)),
+            Element::Rigid { from: carriage, to: carriage },
+            joint(carriage, None),
+            link(carriage, elbow, l1)?,
+            joint(elbow, None),
+            link(elbow, *p, l2)?,
+            joint(*p, None),
+            Element::Rigid { from: *p, to: *p },
+        ]);
+        Ok(())
+    }
+
+    /// The Cartesian stiffness `K` (6×6, N/m, N/rad, N·m/rad; global frame at the platform
+    /// point) at platform point `p` (m), by `method`.
+    pub fn stiffness(&self, p: impl Into<Point3<f64>>, method: Method) -> Result<nalgebra::Matrix6<f64>> {
+        analysis::stiffness(self, &p.into(), method)
+    }
+
+    /// The platform twist `t = K⁻¹ w` (m, rad) under the wrench `w` (N, N·m) at `p`, by a
+    /// Cholesky solve.
+    pub fn deflection(
+        &self,
+        p: impl Into<Point3<f64>>,
+        wrench: Vector6<f64>,
+        method: Method,
+    ) -> Result<Vector6<f64>> {
+        analysis::deflection(&self.stiffness(p, method)?, &wrench)
+    }
+
+    /// The worst translational deflection (m) over all force directions of magnitude `force`
+    /// (N) at `p`: `force · λ_max(C_tt)` (SPEC §2), with the direction that attains it.
+    pub fn max_deflection(
+        &self,
+        p: impl Into<Point3<f64>>,
+        force: f64,
+        method: Method,
+    ) -> Result<WorstCase> {
+        analysis::worst_case_deflection(&self.stiffness(p, method)?, force)
+    }
+}
+
+impl Mechanism for Tripteron {
+    fn pose_legs_into(&self, p: &Point3<f64>, legs: &mut Vec<PosedLeg>) -> Result<()> {
+        let p = checked_point(*p)?;
+        legs.resize_with(3, || PosedLeg { name: "", elements: Vec::with_capacity(8) });
+        for (out, leg) in legs.iter_mut().zip(TripteronLeg::ALL) {
+            self.pose_leg(leg, &p, out)?;
+        }
+        Ok(())
+    }
+
+    fn symbolic_cache(&self) -> &SymbolicCache {
+        &self.cache
+    }
+}
+
+fn rotation(axis: Unit<Vector3<f64>>, angle: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&axis, angle))
+}
+
+fn checked_point(p: Point3<f64>) -> Result<Point3<f64>> {
+    for (name, v) in ["x", "y", "z"].into_iter().zip(p.iter()) {
+        finite(name, *v)?;
+    }
+    Ok(p)
+}

@@ -1,0 +1,202 @@
+//! Posed legs: the boundary between a mechanism's kinematics and the stiffness methods.
+//!
+//! A [`PosedLeg`] is one serial chain from the ground to the platform point, every element
+//! already placed in the global frame at the pose under study. [`crate::vjm`] and
+//! [`crate::msa`] only ever see posed legs, never the mechanism that produced them.
+
+use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Unit, Vector3};
+
+use crate::beam::PosedBeam;
+
+/// The kind of a one-degree-of-freedom joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum JointKind {
+    /// Rotation about `axis` through `point`.
+    Revolute,
+    /// Translation along `axis`.
+    Prismatic,
+}
+
+/// A one-DOF joint placed in the global frame. Its two nodes coincide at `point`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Joint {
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Unit axis, global frame.
+    pub axis: Unit<Vector3<f64>>,
+    /// A point on the axis (the joint's node), global frame, m.
+    pub point: Point3<f64>,
+    /// `Some(k)` for an elastic joint (actuator): N/m for prismatic, N·m/rad for revolute.
+    /// `None` for a passive (free) joint.
+    pub stiffness: Option<f64>,
+}
+
+impl Joint {
+    /// The unit relative twist the joint allows, at its own point: `[axis; 0]` (prismatic)
+    /// or `[0; axis]` (revolute).
+    pub fn free_twist(&self) -> nalgebra::Vector6<f64> {
+        let a = self.axis.into_inner();
+        match self.kind {
+            JointKind::Prismatic => crate::spatial::prismatic_twist(&a),
+            JointKind::Revolute => nalgebra::Vector6::new(0.0, 0.0, 0.0, a.x, a.y, a.z),
+        }
+    }
+
+    /// The platform twist of a unit motion of this joint, measured at `platform`.
+    pub fn twist_at(&self, platform: &Point3<f64>) -> nalgebra::Vector6<f64> {
+        let a = self.axis.into_inner();
+        match self.kind {
+            JointKind::Prismatic => crate::spatial::prismatic_twist(&a),
+            JointKind::Revolute => {
+                crate::spatial::revolute_twist(&a, &self.point.coords, &platform.coords)
+            }
+        }
+    }
+
+    /// The rigid motion of a joint displacement `value` (m or rad), as a global isometry.
+    fn motion(&self, value: f64) -> Isometry3<f64> {
+        match self.kind {
+            JointKind::Prismatic => {
+                Isometry3::from_parts(Translation3::from(self.axis.into_inner() * value), UnitQuaternion::identity())
+            }
+            JointKind::Revolute => about_point(
+                &self.point,
+                UnitQuaternion::from_axis_angle(&self.axis, value),
+            ),
+        }
+    }
+}
+
+/// One element of a posed leg, in chain order from the ground to the platform.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Element {
+    /// A one-DOF joint (elastic or passive); zero length.
+    Joint(Joint),
+    /// A rigid body from `from` to `to` (an offset; may have zero length).
+    Rigid {
+        /// Proximal node, m.
+        from: Point3<f64>,
+        /// Distal node, m.
+        to: Point3<f64>,
+    },
+    /// A flexible link.
+    Beam(PosedBeam),
+}
+
+impl Element {
+    /// The proximal node of the element, m.
+    pub fn start(&self) -> Point3<f64> {
+        match self {
+            Element::Joint(j) => j.point,
+            Element::Rigid { from, .. } => *from,
+            Element::Beam(b) => b.start,
+        }
+    }
+
+    /// The distal node of the element, m.
+    pub fn end(&self) -> Point3<f64> {
+        match self {
+            Element::Joint(j) => j.point,
+            Element::Rigid { to, .. } => *to,
+            Element::Beam(b) => b.end,
+        }
+    }
+}
+
+/// One serial chain from the ground (the first element's start node, fixed) to the platform
+/// point (the last element's end node, where the load acts), placed in the global frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PosedLeg {
+    /// The leg's name, used in errors.
+    pub name: &'static str,
+    /// The elements in chain order.
+    pub elements: Vec<Element>,
+}
+
+impl PosedLeg {
+    /// The platform point: the end node of the last element.
+    ///
+    /// # Panics
+    /// If the leg has no element (mechanisms never produce such legs).
+    pub fn platform(&self) -> Point3<f64> {
+        self.elements.last().expect("a posed leg has elements").end()
+    }
+
+    /// Number of virtual-joint coordinates `θ` of VJM: one per elastic joint, six per beam.
+    pub fn virtual_dof(&self) -> usize {
+        self.elements
+            .iter()
+            .map(|e| match e {
+                Element::Joint(j) if j.stiffness.is_some() => 1,
+                Element::Beam(_) => 6,
+                _ => 0,
+            })
+            .sum()
+    }
+
+    /// Number of passive-joint coordinates `q`.
+    pub fn passive_dof(&self) -> usize {
+        self.passive_joints().count()
+    }
+
+    /// The passive joints, in chain order.
+    pub fn passive_joints(&self) -> impl Iterator<Item = &Joint> {
+        self.elements.iter().filter_map(|e| match e {
+            Element::Joint(j) if j.stiffness.is_none() => Some(j),
+            _ => None,
+        })
+    }
+
+    /// The platform frame (global; identity rotation at the nominal pose) after small or large
+    /// virtual-joint displacements `theta` (length [`virtual_dof`](Self::virtual_dof)) and
+    /// passive-joint displacements `q` (length [`passive_dof`](Self::passive_dof)).
+    ///
+    /// This is the leg's forward kinematics with virtual springs (paper eq. 9) in
+    /// product-of-exponentials form: every joint moves about its nominal placement, and each
+    /// beam's 6-DOF spring at its end applies `T_x T_y T_z R_x R_y R_z` (eq. 10) in the beam's
+    /// local frame. Used for finite-difference Jacobians.
+    ///
+    /// # Panics
+    /// If `theta` or `q` has the wrong length.
+    pub fn displaced_platform(&self, theta: &[f64], q: &[f64]) -> Isometry3<f64> {
+        assert_eq!(theta.len(), self.virtual_dof(), "theta length");
+        assert_eq!(q.len(), self.passive_dof(), "q length");
+        let (mut it, mut iq) = (0, 0);
+        let mut pose = Isometry3::identity();
+        for e in &self.elements {
+            match e {
+                Element::Joint(j) if j.stiffness.is_some() => {
+                    pose *= j.motion(theta[it]);
+                    it += 1;
+                }
+                Element::Joint(j) => {
+                    pose *= j.motion(q[iq]);
+                    iq += 1;
+                }
+                Element::Beam(b) => {
+                    pose *= spring_motion(&b.end, &b.rotation, &theta[it..it + 6]);
+                    it += 6;
+                }
+                Element::Rigid { .. } => {}
+            }
+        }
+        pose * Isometry3::translation(self.platform().x, self.platform().y, self.platform().z)
+    }
+}
+
+/// A rotation `r` about point `p`: `T(p) r T(−p)`.
+fn about_point(p: &Point3<f64>, r: UnitQuaternion<f64>) -> Isometry3<f64> {
+    Isometry3::translation(p.x, p.y, p.z) * r * Isometry3::translation(-p.x, -p.y, -p.z)
+}
+
+/// The 6-DOF virtual spring of eq. 10 at point `p` in the local frame `r`:
+/// `T(p) R T_x T_y T_z R_x R_y R_z Rᵀ T(−p)`.
+fn spring_motion(p: &Point3<f64>, r: &Rotation3<f64>, th: &[f64]) -> Isometry3<f64> {
+    let rq = UnitQuaternion::from_rotation_matrix(r);
+    let local = Isometry3::translation(th[0], th[1], th[2])
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), th[3])
+        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), th[4])
+        * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), th[5]);
+    Isometry3::translation(p.x, p.y, p.z) * rq * local * rq.inverse()
+        * Isometry3::translation(-p.x, -p.y, -p.z)
+}

@@ -1,0 +1,241 @@
+//! Virtual Joint Modelling (paper §IV, with the corrected eq. 13 of SPEC §3.1).
+//!
+//! Each leg is a rigid chain with virtual springs: a 1-DOF spring in every elastic joint and a
+//! 6-DOF spring at the distal end of every beam, whose stiffness is the cantilever `K₂₂` in the
+//! beam's local frame. With `J_θ` (6×n_θ) and `J_q` (6×n_q) the platform twists of unit virtual
+//! and passive motions, at the platform point, global frame:
+//!
+//! ```text
+//! K⁰  = (J_θ K_θ⁻¹ J_θᵀ)⁻¹                                  (eq. 11)
+//! K_c = K⁰ − K⁰ J_q (J_qᵀ K⁰ J_q)⁻¹ J_qᵀ K⁰                  (eq. 12–13, corrected)
+//! K   = Σ_legs K_c                                          (eq. 14)
+//! ```
+//!
+//! The passive elimination is computed as `K_c = Yᵀ Y`, `Y = (I − U Uᵀ) R⁻¹`, where
+//! `J_θ K_θ⁻¹ J_θᵀ = R Rᵀ` (Cholesky) and `U` is an orthonormal basis of the range of
+//! `R⁻¹ J_q` found by column-pivoted Gram–Schmidt: rank-revealing, so it stays finite and
+//! correct when `J_q` loses rank near a folded leg. Only posed legs are seen here.
+
+use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
+
+use crate::error::{Error, Result};
+use crate::leg::{Element, PosedLeg};
+use crate::spatial::{rotate6, twist_transport};
+
+/// How VJM obtains its Jacobians.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Jacobians {
+    /// Closed-form twists from the posed geometry (the default; exact).
+    #[default]
+    Analytic,
+    /// Central finite differences of the leg's forward kinematics with virtual joints
+    /// (paper eq. 9), the paper's own way; step `h = 1e-6`. For verification.
+    FiniteDifference,
+}
+
+/// Relative threshold below which a passive direction counts as lost (rank deficiency).
+const RANK_TOLERANCE: f64 = 1e-10;
+/// Step of the central finite differences, m or rad.
+const FD_STEP: f64 = 1e-6;
+
+/// The matrices of one leg's VJM model, sized from the posed leg (13, 6×13, 6×3 for a
+/// Tripteron leg).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VjmLeg {
+    /// `K_θ` (n_θ×n_θ): block-diagonal virtual-spring stiffness (`k_a`, then `K₂₂` per beam).
+    pub k_theta: DMatrix<f64>,
+    /// `J_θ` (6×n_θ): platform twists of unit virtual-joint motions.
+    pub j_theta: Matrix6xX<f64>,
+    /// `J_q` (6×n_q): platform twists of unit passive-joint motions.
+    pub j_q: Matrix6xX<f64>,
+}
+
+impl VjmLeg {
+    /// Builds the leg's `K_θ`, `J_θ` and `J_q` with the chosen Jacobians.
+    pub fn new(leg: &PosedLeg, jacobians: Jacobians) -> Self {
+        let (j_theta, j_q) = match jacobians {
+            Jacobians::Analytic => analytic_jacobians(leg),
+            Jacobians::FiniteDifference => finite_difference_jacobians(leg),
+        };
+        VjmLeg {
+            k_theta: spring_stiffness(leg),
+            j_theta,
+            j_q,
+        }
+    }
+
+    /// `J_θ K_θ⁻¹ J_θᵀ` (6×6), with `K_θ⁻¹` taken block by block in closed form.
+    pub fn compliance(&self, leg: &PosedLeg) -> Matrix6<f64> {
+        let mut c = Matrix6::zeros();
+        let mut col = 0;
+        for e in &leg.elements {
+            match e {
+                Element::Joint(j) => {
+                    if let Some(k) = j.stiffness {
+                        let s = self.j_theta.column(col);
+                        c += s * s.transpose() / k;
+                        col += 1;
+                    }
+                }
+                Element::Beam(b) => {
+                    let jb = self.j_theta.fixed_columns::<6>(col);
+                    c += jb * b.beam.tip_compliance() * jb.transpose();
+                    col += 6;
+                }
+                Element::Rigid { .. } => {}
+            }
+        }
+        c
+    }
+
+    /// The leg's Cartesian stiffness `K_c` (6×6, rank `6 − rank J_q`).
+    pub fn stiffness(&self, leg: &PosedLeg) -> Result<Matrix6<f64>> {
+        eliminate_passive(&self.compliance(leg), &self.j_q)
+    }
+}
+
+/// `K_θ`: block-diagonal spring stiffness, in the order of the virtual coordinates.
+fn spring_stiffness(leg: &PosedLeg) -> DMatrix<f64> {
+    let n = leg.virtual_dof();
+    let mut k = DMatrix::zeros(n, n);
+    let mut i = 0;
+    for e in &leg.elements {
+        match e {
+            Element::Joint(j) => {
+                if let Some(s) = j.stiffness {
+                    k[(i, i)] = s;
+                    i += 1;
+                }
+            }
+            Element::Beam(b) => {
+                k.view_mut((i, i), (6, 6))
+                    .copy_from(&b.beam.local_blocks()[1][1]);
+                i += 6;
+            }
+            Element::Rigid { .. } => {}
+        }
+    }
+    k
+}
+
+/// Closed-form `J_θ`, `J_q`: joint twists at the platform point; for a beam's end spring,
+/// `D(P − E) blockdiag(R, R)` (local unit twists at the beam end `E`, moved to `P`).
+fn analytic_jacobians(leg: &PosedLeg) -> (Matrix6xX<f64>, Matrix6xX<f64>) {
+    let p = leg.platform();
+    let mut j_theta = Matrix6xX::zeros(leg.virtual_dof());
+    let mut j_q = Matrix6xX::zeros(leg.passive_dof());
+    let (mut it, mut iq) = (0, 0);
+    for e in &leg.elements {
+        match e {
+            Element::Joint(j) if j.stiffness.is_some() => {
+                j_theta.set_column(it, &j.twist_at(&p));
+                it += 1;
+            }
+            Element::Joint(j) => {
+                j_q.set_column(iq, &j.twist_at(&p));
+                iq += 1;
+            }
+            Element::Beam(b) => {
+                let block = twist_transport(&(p - b.end)) * rotate6(&b.rotation);
+                j_theta.fixed_columns_mut::<6>(it).copy_from(&block);
+                it += 6;
+            }
+            Element::Rigid { .. } => {}
+        }
+    }
+    (j_theta, j_q)
+}
+
+/// Central finite differences of [`PosedLeg::displaced_platform`] (eq. 9) for each coordinate.
+fn finite_difference_jacobians(leg: &PosedLeg) -> (Matrix6xX<f64>, Matrix6xX<f64>) {
+    let (nt, nq) = (leg.virtual_dof(), leg.passive_dof());
+    let column = |theta_index: Option<usize>, q_index: Option<usize>| {
+        let shifted = |h: f64| {
+            let mut theta = vec![0.0; nt];
+            let mut q = vec![0.0; nq];
+            if let Some(i) = theta_index {
+                theta[i] = h;
+            }
+            if let Some(i) = q_index {
+                q[i] = h;
+            }
+            leg.displaced_platform(&theta, &q)
+        };
+        let (plus, minus) = (shifted(FD_STEP), shifted(-FD_STEP));
+        let dp = (plus.translation.vector - minus.translation.vector) / (2.0 * FD_STEP);
+        let rel = plus.rotation.to_rotation_matrix() * minus.rotation.to_rotation_matrix().inverse();
+        let dr = crate::spatial::small_rotation(rel.matrix()) / (2.0 * FD_STEP);
+        Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+    };
+    let j_theta = Matrix6xX::from_fn(nt, |r, c| column(Some(c), None)[r]);
+    let j_q = Matrix6xX::from_fn(nq, |r, c| column(None, Some(c))[r]);
+    (j_theta, j_q)
+}
+
+/// `K_c = K⁰ − K⁰ J_q (J_qᵀ K⁰ J_q)⁺ J_qᵀ K⁰` with `K⁰ = compliance⁻¹`, rank-revealing.
+///
+/// `compliance` is `J_θ K_θ⁻¹ J_θᵀ` (6×6, SPD). Returns an error if it is not positive
+/// definite (a leg that is rigid in some direction has no finite stiffness).
+pub fn eliminate_passive(compliance: &Matrix6<f64>, j_q: &Matrix6xX<f64>) -> Result<Matrix6<f64>> {
+    let chol = compliance
+        .cholesky()
+        .ok_or(Error::SingularSystem {
+            method: "vjm",
+            detail: "leg compliance J_θ K_θ⁻¹ J_θᵀ is not positive definite",
+        })?;
+    // X = R⁻¹, so K⁰ = Xᵀ X.
+    let x = chol
+        .l()
+        .solve_lower_triangular(&Matrix6::identity())
+        .ok_or(Error::SingularSystem {
+            method: "vjm",
+            detail: "leg compliance factor is singular",
+        })?;
+    let m = &x * j_q;
+    let basis = orthonormal_range(&m);
+    let mut y = x;
+    for u in &basis {
+        let proj = u.transpose() * &y;
+        y -= u * proj;
+    }
+    Ok(y.transpose() * y)
+}
+
+/// An orthonormal basis of the column range of `m`, by Gram–Schmidt with column pivoting and
+/// re-orthogonalisation; columns whose remainder falls below `RANK_TOLERANCE` × the largest
+/// column norm are dropped as rank-deficient.
+fn orthonormal_range(m: &Matrix6xX<f64>) -> Vec<Vector6<f64>> {
+    let mut rest: Vec<Vector6<f64>> = m.column_iter().map(|c| c.into_owned()).collect();
+    let scale = rest.iter().map(|c| c.norm()).fold(0.0, f64::max);
+    let mut basis = Vec::with_capacity(rest.len().min(6));
+    while !rest.is_empty() && basis.len() < 6 {
+        let (i, norm) = rest
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (i, c.norm()))
+            .fold((0, -1.0), |best, cur| if cur.1 > best.1 { cur } else { best });
+        if !(norm > RANK_TOLERANCE * scale) {
+            break;
+        }
+        let u = rest.swap_remove(i) / norm;
+        for c in &mut rest {
+            for _ in 0..2 {
+                let d = u.dot(c);
+                *c -= u * d;
+            }
+        }
+        basis.push(u);
+    }
+    basis
+}
+
+/// A leg's VJM Cartesian stiffness `K_c` (6×6).
+pub fn leg_stiffness(leg: &PosedLeg, jacobians: Jacobians) -> Result<Matrix6<f64>> {
+    VjmLeg::new(leg, jacobians).stiffness(leg)
+}
+
+/// The mechanism's VJM Cartesian stiffness `K = Σ K_c` (6×6) from its posed legs.
+pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>> {
+    legs.iter()
+        .try_fold(Matrix6::zeros(), |k, leg| Ok(k + leg_stiffness(leg, jacobians)?))
+}

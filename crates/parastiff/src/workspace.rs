@@ -1,0 +1,92 @@
+//! Workspace maps: many poses at once, in parallel (rayon), failures reported per pose.
+//!
+//! Every map returns one `Result` per input point, in input order; a singular or unreachable
+//! pose yields its error in place and never aborts the batch. Each worker reuses its own leg
+//! buffers, so the per-pose loop does not reallocate them.
+
+use nalgebra::{Matrix6, Point3, Vector6};
+use rayon::prelude::*;
+
+use crate::analysis::{self, Method, WorstCase, stiffness_of_legs};
+use crate::error::Result;
+use crate::kinematics::Mechanism;
+use crate::leg::PosedLeg;
+
+/// Evaluates `f(K)` at every point, in parallel; `K` is the stiffness by `method`.
+pub fn map_stiffness<M, T, F>(mechanism: &M, points: &[Point3<f64>], method: Method, f: F) -> Vec<Result<T>>
+where
+    M: Mechanism + ?Sized,
+    T: Send,
+    F: Fn(&Matrix6<f64>) -> Result<T> + Sync,
+{
+    points
+        .par_iter()
+        .map_init(Vec::<PosedLeg>::new, |legs, p| {
+            mechanism.pose_legs_into(p, legs)?;
+            f(&stiffness_of_legs(legs, method, mechanism.symbolic_cache())?)
+        })
+        .collect()
+}
+
+/// Stiffness matrices (6×6) at every point.
+///
+/// # Example
+/// ```
+/// use parastiff::{workspace, Error, Method, Tripteron};
+/// let robot = Tripteron::default();
+/// let points = [[0.5, 0.5, 0.5].into(), [0.0, 0.0, 0.3].into()];
+/// let ks = workspace::stiffness_map(&robot, &points, Method::Vjm);
+/// assert!(ks[0].is_ok());
+/// assert!(matches!(ks[1], Err(Error::Singular { leg: "Z", .. })));
+/// ```
+pub fn stiffness_map<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[Point3<f64>],
+    method: Method,
+) -> Vec<Result<Matrix6<f64>>> {
+    map_stiffness(mechanism, points, method, |k| Ok(*k))
+}
+
+/// Deflection twists (6) under one wrench `w` (N, N·m) at every point.
+pub fn deflection_map<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[Point3<f64>],
+    wrench: &Vector6<f64>,
+    method: Method,
+) -> Vec<Result<Vector6<f64>>> {
+    map_stiffness(mechanism, points, method, |k| analysis::deflection(k, wrench))
+}
+
+/// Worst-case translational deflection over force directions of magnitude `force` (N).
+pub fn worst_case_map<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[Point3<f64>],
+    force: f64,
+    method: Method,
+) -> Vec<Result<WorstCase>> {
+    map_stiffness(mechanism, points, method, |k| analysis::worst_case_deflection(k, force))
+}
+
+/// The `n × n × n` grid over the box `[lo, hi]` (inclusive of both faces), `x` slowest,
+/// `z` fastest.
+///
+/// # Example
+/// ```
+/// let g = parastiff::workspace::grid([0.0; 3], [1.0; 3], 3);
+/// assert_eq!(g.len(), 27);
+/// assert_eq!(g[1], nalgebra::Point3::new(0.0, 0.0, 0.5));
+/// ```
+pub fn grid(lo: [f64; 3], hi: [f64; 3], n: usize) -> Vec<Point3<f64>> {
+    let axis = |k: usize, i: usize| {
+        if n == 1 { lo[k] } else { lo[k] + (hi[k] - lo[k]) * i as f64 / (n - 1) as f64 }
+    };
+    let mut pts = Vec::with_capacity(n * n * n);
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                pts.push(Point3::new(axis(0, i), axis(1, j), axis(2, k)));
+            }
+        }
+    }
+    pts
+}
