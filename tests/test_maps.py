@@ -1,0 +1,310 @@
+"""Deflection maps (parastiff.maps) against the batched API and the paper's claims."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import parastiff as ps
+from parastiff.maps import CSV_HEADER, FLAGS, leg_distances, paper_claims, pose_flags
+
+FX = np.array([1000.0, 0, 0, 0, 0, 0])
+FZ = np.array([0, 0, 1000.0, 0, 0, 0])
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return ps.Tripteron()
+
+
+# ---------------------------------------------------------------- grids
+def test_grid_order_shape_and_boundary():
+    g = ps.grid(3)
+    assert g.shape == (3, 3, 3)
+    assert g.size == 27
+    p = g.points
+    assert p.shape == (27, 3)
+    np.testing.assert_array_equal(p[0], [0, 0, 0])
+    np.testing.assert_array_equal(p[1], [0, 0, 0.5])  # z fastest, like the core's workspace::grid
+    np.testing.assert_array_equal(p[3], [0, 0.5, 0])
+    np.testing.assert_array_equal(p[-1], [1, 1, 1])  # the boundary is included
+    assert ps.grid(21).size == 9261
+
+
+def test_paper_grid_is_the_interior_grid():
+    g = ps.paper_grid()
+    assert g.shape == (9, 9, 9)
+    np.testing.assert_allclose(g.x, np.linspace(0.1, 0.9, 9))
+    assert ps.Grid.paper().size == 729
+
+
+def test_grid_ranges_and_errors():
+    g = ps.Grid.cube((2, 3, 1), lo=(0.1, 0.2, 0.5), hi=(0.3, 0.4, 0.5))
+    assert g.shape == (2, 3, 1)
+    np.testing.assert_allclose(g.y, [0.2, 0.3, 0.4])
+    for bad in (dict(n=0), dict(lo=1.0, hi=0.0), dict(lo=(0, 0), hi=1.0), dict(lo=float("nan"))):
+        with pytest.raises(ValueError, match=r"grid|lo"):
+            ps.Grid.cube(**bad)
+
+
+# ---------------------------------------------------------------- geometry and flags
+def test_leg_distances():
+    d = leg_distances([[1.0, 0.0, 0.0], [0.0, 0.0, 0.3], [0.5, 0.5, 0.5]])
+    np.testing.assert_allclose(d[0], [1.0, np.sqrt(2), 1.0])
+    np.testing.assert_allclose(d[1], [np.hypot(1, 0.3), 0.7, 0.0])
+    np.testing.assert_allclose(d[2], [np.sqrt(0.5)] * 3)
+
+
+def test_flags_mark_the_folding_edges(robot):
+    g = ps.grid(5)
+    codes = pose_flags(robot, g.points)
+    p = g.points
+    on_edge = (
+        ((p[:, 0] == 0) & (p[:, 1] == 0))
+        | ((p[:, 0] == 0) & (p[:, 2] == 1))
+        | ((p[:, 1] == 1) & (p[:, 2] == 0))
+    )
+    np.testing.assert_array_equal(codes != 0, on_edge)
+    assert set(np.unique(codes)) == {0, 1}
+
+
+@pytest.mark.parametrize(
+    "params",
+    [
+        dict(),
+        dict(link_lengths=(0.4, 0.4)),
+        dict(link_lengths=(0.75, 0.5)),
+        dict(link_lengths=(0.5, 0.7)),
+    ],
+)
+def test_flags_agree_with_the_core(params):
+    """The Python pre-check classifies exactly the poses the core rejects, with the same error."""
+    robot = ps.Tripteron(**params)
+    pts = ps.grid(7).points
+    codes = pose_flags(robot, pts)
+    _, ok = robot.stiffness(pts, method="vjm", on_error="nan")
+    np.testing.assert_array_equal(np.asarray(ok, dtype=bool), codes == 0)
+    for code, exc in ((1, ps.SingularPoseError), (2, ps.UnreachablePoseError)):
+        for i in np.flatnonzero(codes == code)[:5]:
+            with pytest.raises(exc):
+                robot.stiffness(pts[i], method="vjm")
+
+
+# ---------------------------------------------------------------- maps vs the API
+def test_deflection_map_matches_the_api(robot):
+    g = ps.grid(6)
+    m = ps.deflection_map(robot, g, FX, method="vjm")
+    assert m.points.shape == (216, 3)
+    assert m.twists.shape == (216, 6)
+    assert m.deflection.shape == (216,)
+    v = m.valid
+    assert v.sum() == 216 - 17  # 3 edges of 6 points; (0, 0, 1) is on two of them
+    assert np.all(np.isnan(m.twists[~v]))
+    assert np.all(np.isnan(m.deflection[~v]))
+    t = robot.deflection(g.points[v], FX, method="vjm")
+    np.testing.assert_allclose(m.twists[v], t, rtol=1e-13, atol=0)
+    np.testing.assert_allclose(m.deflection[v], np.linalg.norm(t[:, :3], axis=1), rtol=1e-13)
+    assert set(m.flags.tolist()) == {"ok", "singular"}
+    assert m.load == "F = 1000 N along +X"
+
+
+def test_worst_case_map_matches_the_api(robot):
+    g = ps.grid(5)
+    for method in ("vjm", "msa"):
+        m = ps.worst_case_map(robot, g, 1000.0, method=method)
+        v = m.valid
+        ref = robot.max_deflection(g.points[v], force=1000.0, method=method)
+        np.testing.assert_allclose(m.deflection[v], ref, rtol=1e-12)
+        np.testing.assert_allclose(np.linalg.norm(m.directions[v], axis=1), 1.0, rtol=1e-12)
+        # the twist is the one under the worst-direction force, and its size is the deflection
+        t = robot.deflection(
+            g.points[v],
+            np.hstack([1000.0 * m.directions[v], np.zeros((v.sum(), 3))]),
+            method=method,
+        )
+        np.testing.assert_allclose(m.twists[v], t, rtol=1e-9, atol=1e-15)
+        np.testing.assert_allclose(
+            np.linalg.norm(m.twists[v, :3], axis=1), m.deflection[v], rtol=1e-12
+        )
+
+
+def test_vjm_equals_msa_on_maps(robot):
+    g = ps.grid(5)
+    for wrench in (FX, FZ, [100.0, -200.0, 300.0, 10.0, -20.0, 5.0]):
+        a = ps.deflection_map(robot, g, wrench, method="vjm")
+        for solver in ("dense", "sparse", "chain"):
+            b = ps.deflection_map(robot, g, wrench, method="msa", solver=solver)
+            d = a.difference(b)
+            assert np.nanmax(d.deflection) <= 1e-11 * np.nanmax(a.deflection)
+    w = ps.worst_case_map(robot, g, method="vjm").difference(
+        ps.worst_case_map(robot, g, method="msa")
+    )
+    assert np.nanmax(w.deflection) <= 1e-11 * 2e-3
+
+
+def test_chunks_and_progress_give_the_same_map(robot):
+    g = ps.grid(6)
+    seen = []
+    a = ps.deflection_map(robot, g, FZ)
+    b = ps.deflection_map(robot, g, FZ, chunk_size=37, progress=seen.append)
+    np.testing.assert_array_equal(a.twists, b.twists)
+    np.testing.assert_array_equal(a.flags, b.flags)
+    assert sum(seen) == g.size
+    assert len(seen) == -(-g.size // 37)
+
+
+def test_cube_centre_and_parameters(robot):
+    m = ps.deflection_map(robot, ps.grid(3), FX)
+    centre = np.flatnonzero(np.all(m.points == 0.5, axis=1))[0]
+    assert m.deflection[centre] == pytest.approx(1000 * 1.203e-6, rel=1e-3)  # SPEC §5
+    stiff = ps.deflection_map(ps.Tripteron(actuator_stiffness=1e7), ps.grid(3), FX)
+    assert stiff.deflection[centre] < 0.5 * m.deflection[centre]
+
+
+def test_points_array_and_single_point(robot):
+    m = ps.deflection_map(robot, [0.5, 0.5, 0.5], FZ)
+    assert m.points.shape == (1, 3)
+    assert m.grid is None
+    assert m.valid.all()
+    with pytest.raises(ValueError, match="Grid"):
+        m.plot_slices()
+
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda r: ps.deflection_map(r, ps.grid(2), [1.0, 2.0, 3.0]), "wrench"),
+        (lambda r: ps.deflection_map(r, ps.grid(2), [np.nan, 0, 0, 0, 0, 0]), "wrench"),
+        (lambda r: ps.deflection_map(r, ps.grid(2), FX, method="fem"), "method"),
+        (lambda r: ps.deflection_map(r, ps.grid(2), FX, method="msa", solver="magic"), "solver"),
+        (lambda r: ps.deflection_map(r, [[0.5, np.inf, 0.5]], FX), "finite"),
+        (lambda r: ps.deflection_map(r, np.zeros((4, 2)), FX), "shape"),
+        (lambda r: ps.worst_case_map(r, ps.grid(2), force=-1.0), "force"),
+    ],
+)
+def test_bad_input_raises_value_error(robot, call, match):
+    with pytest.raises(ValueError, match=match):
+        call(robot)
+
+
+# ---------------------------------------------------------------- output
+def test_csv_and_npz(robot, tmp_path):
+    m = ps.deflection_map(robot, ps.grid(4), FZ, name="fz")
+    path = m.to_csv(tmp_path / "m.csv")
+    lines = path.read_text().splitlines()
+    assert lines[0] == CSV_HEADER == "x,y,z,dx,dy,dz,deflection,flag"
+    assert len(lines) == 1 + 64
+    rows = [line.split(",") for line in lines[1:]]
+    assert {r[-1] for r in rows} <= set(FLAGS)
+    data = np.array([[float(c) for c in r[:-1]] for r in rows])
+    np.testing.assert_array_equal(data[:, :3], m.points)
+    np.testing.assert_array_equal(data[:, 3:6], m.twists[:, :3])  # full precision round trip
+    np.testing.assert_array_equal(data[:, 6], m.deflection)
+    z = np.load(m.to_npz(tmp_path / "m.npz"), allow_pickle=False)
+    np.testing.assert_array_equal(z["twists"], m.twists)
+    np.testing.assert_array_equal(z["flags"], m.flags)
+    np.testing.assert_array_equal(z["grid_z"], m.grid.z)
+
+
+def test_describe_min_max(robot):
+    m = ps.worst_case_map(robot, ps.paper_grid())
+    d = m.describe()
+    assert d["flags"] == {"ok": 729, "singular": 0, "unreachable": 0}
+    assert d["max"]["value_m"] == pytest.approx(np.max(m.deflection))
+    i = int(np.argmax(m.deflection))
+    assert d["max"]["at"] == pytest.approx(m.points[i].tolist())
+    assert "DeflectionMap('worst'" in repr(m)
+
+
+def test_plots_are_figures(robot, tmp_path):
+    from matplotlib.figure import Figure
+
+    m = ps.worst_case_map(robot, ps.grid(4))
+    fig = m.plot(tmp_path / "a.png")
+    assert isinstance(fig, Figure)
+    assert (tmp_path / "a.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    fig2 = m.plot_slices(tmp_path / "b.png")
+    assert isinstance(fig2, Figure)
+    assert len([a for a in fig2.axes if a.get_visible()]) >= 4
+    assert (tmp_path / "b.png").stat().st_size > 1000
+
+
+# ---------------------------------------------------------------- the paper's claims (§VI)
+@pytest.fixture(scope="module")
+def paper_maps(robot):
+    g = ps.grid(11)
+    maps = {
+        "fx": ps.deflection_map(robot, g, FX, name="fx"),
+        "fy": ps.deflection_map(robot, g, [0, 1000.0, 0, 0, 0, 0], name="fy"),
+        "fz": ps.deflection_map(robot, g, FZ, name="fz"),
+        "worst": ps.worst_case_map(robot, g, 1000.0),
+    }
+    return maps, paper_claims(robot, maps)
+
+
+def test_claim1_deflection_follows_the_distance_from_leg_j(paper_maps):
+    _maps, claims = paper_maps
+    c1 = claims["claim1"]
+    assert c1["holds"]
+    for key, r in c1["per_axis"].items():
+        assert r["variance_explained_by_distance"] >= 0.95, key
+        assert r["spearman_rho"] >= 0.95, key  # grows with the distance
+        # the maximum lies on the edge opposite leg j's actuator line (largest distance, √2 m)
+        assert r["distance_at_max_m"] == pytest.approx(np.sqrt(2), abs=1e-12)
+    # Fig. 4b: force along Y, maximum on the edge x = 1, z = 0
+    assert c1["per_axis"]["fy"]["max_at"][0] == 1.0
+    assert c1["per_axis"]["fy"]["max_at"][2] == 0.0
+
+
+def test_claim2_worst_point_is_farthest_from_the_y_and_z_lines(paper_maps):
+    maps, claims = paper_maps
+    c2 = claims["claim2"]
+    assert c2["holds"]
+    assert c2["points_farther_than_worst_point"] == 0
+    d = c2["worst_point_distances_m"]
+    assert d["Y"] ** 2 + d["Z"] ** 2 == pytest.approx(
+        max(map(sum, (leg_distances(maps["worst"].points[maps["worst"].valid])[:, 1:] ** 2)))
+    )
+
+
+def test_claim2_on_the_paper_grid(robot):
+    g = ps.paper_grid()
+    maps = {
+        k: ps.deflection_map(robot, g, w, name=k)
+        for k, w in (("fx", FX), ("fy", [0, 1000.0, 0, 0, 0, 0]), ("fz", FZ))
+    }
+    maps["worst"] = ps.worst_case_map(robot, g)
+    c = paper_claims(robot, maps)
+    assert c["claim1"]["holds"]
+    assert c["claim2"]["holds"]
+    assert c["claim2"]["worst_point"] == pytest.approx([0.9, 0.9, 0.1])
+
+
+def test_equal_points_remark_is_approximate(paper_maps):
+    """(1,0,0), (1,0,1), (1,1,1) are regular; their worst cases agree only to a few per cent."""
+    _, claims = paper_maps
+    e = claims["equal_points"]
+    assert e["flags"] == ["ok", "ok", "ok"]
+    assert (
+        sorted(np.round(np.sort(np.array(e["distances_m"]), axis=1), 12).tolist())
+        == [[1, 1, np.round(np.sqrt(2), 12)]] * 3
+    )
+    assert 0 < e["relative_spread"] < 0.05
+
+
+def test_claim2_on_the_default_grid_is_one_step_off(robot):
+    """On the 21³ boundary grid the farthest point (1, 1, 0) is singular (leg X folds): the
+    maximum sits one grid step from the farthest regular points, 0.01 % above them."""
+    g = ps.grid(21)
+    maps = {
+        k: ps.deflection_map(robot, g, w, name=k)
+        for k, w in (("fx", FX), ("fy", [0, 1000.0, 0, 0, 0, 0]), ("fz", FZ))
+    }
+    maps["worst"] = ps.worst_case_map(robot, g)
+    c = paper_claims(robot, maps)
+    assert c["claim1"]["holds"]
+    c2 = c["claim2"]
+    assert c2["holds"]
+    assert 0 <= c2["relative_gap"] < 1e-3
+    assert c2["distance_worst_to_farthest_m"] <= 0.05 * np.sqrt(2) + 1e-12
+    assert pose_flags(robot, [[1.0, 1.0, 0.0]]).tolist() == [1]
