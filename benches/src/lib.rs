@@ -1,1 +1,87 @@
-//! Helpers shared by the parastiff benchmarks.
+//! Helpers shared by the parastiff benchmarks and the report's helper binaries:
+//! deterministic inputs (a seeded LCG), the fixed poses, the load, the robot variants and the
+//! list of stiffness methods under test, so every bench measures exactly the same thing.
+
+use nalgebra::{Point3, Vector6};
+use parastiff::{Method, MsaSolver, Tripteron, TripteronParams};
+
+/// The seed of every random point set in the benches.
+pub const SEED: u64 = 0x5EED_7219_7E20_2020;
+
+/// A 64-bit linear congruential generator (Knuth's MMIX constants): tiny, fast and
+/// bit-for-bit reproducible on every platform.
+#[derive(Debug, Clone)]
+pub struct Lcg(u64);
+
+impl Lcg {
+    /// A generator started at `seed`.
+    pub fn new(seed: u64) -> Self {
+        Lcg(seed)
+    }
+
+    /// The next uniform number in `[0, 1)` (the top 53 bits of the state).
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// `n` uniform random platform points in `[0.05, 0.95]³` (all regular and reachable for the
+/// paper's robot), deterministic for a given `seed`.
+pub fn random_points(n: usize, seed: u64) -> Vec<Point3<f64>> {
+    let mut rng = Lcg::new(seed);
+    (0..n)
+        .map(|_| {
+            let mut c = || 0.05 + 0.9 * rng.next_f64();
+            Point3::new(c(), c(), c())
+        })
+        .collect()
+}
+
+/// The fixed poses of `stiffness_per_pose`: a name and a platform point (m).
+pub const FIXED_POSES: [(&str, [f64; 3]); 3] = [
+    ("centre", [0.5, 0.5, 0.5]),
+    ("off-centre", [0.3, 0.7, 0.2]),
+    ("near-corner", [0.9, 0.1, 0.9]),
+];
+
+/// The load of every deflection map: 1000 N along +X (the paper's first load case).
+pub fn wrench() -> Vector6<f64> {
+    Vector6::new(1000.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+}
+
+/// The paper's robot with each flexible link split into `n` MSA beam elements.
+pub fn robot_with_elements(n: usize) -> Tripteron {
+    Tripteron::new(TripteronParams { elements_per_link: n, ..Default::default() })
+        .expect("valid parameters")
+}
+
+/// Every MSA solver under test, with its bench name (the LU paths first, then the
+/// serial-chain condensation).
+pub fn msa_solvers() -> Vec<(&'static str, MsaSolver)> {
+    vec![
+        ("msa-dense", MsaSolver::Dense),
+        ("msa-sparse", MsaSolver::Sparse),
+        ("msa-chain", MsaSolver::Chain),
+    ]
+}
+
+/// The fastest MSA solver (the one used for the workspace maps).
+pub fn fastest_msa() -> (&'static str, Method) {
+    ("msa-chain", Method::Msa(MsaSolver::Chain))
+}
+
+/// Every stiffness method under test, with its bench name (VJM first).
+pub fn all_methods() -> Vec<(&'static str, Method)> {
+    let mut m = vec![("vjm", Method::Vjm), ("vjm-fd", Method::VjmFiniteDifference)];
+    m.extend(msa_solvers().into_iter().map(|(name, s)| (name, Method::Msa(s))));
+    m
+}
+
+/// Looks a method up by its bench name (`"vjm"`, `"vjm-fd"`, `"msa-dense"`, …).
+pub fn method_by_name(name: &str) -> Option<Method> {
+    all_methods().into_iter().find(|(n, _)| *n == name).map(|(_, m)| m)
+}

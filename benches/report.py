@@ -1,0 +1,666 @@
+#!/usr/bin/env python3
+"""Regenerate ``BENCHMARKS.md`` (and ``benches/msa_scaling.png``) from scratch.
+
+One command, from the repository root::
+
+    .venv/bin/python benches/report.py            # runs every bench (~6-10 min on 2 cores)
+    .venv/bin/python benches/report.py --reuse    # reuse target/criterion, rerun the rest
+
+Steps: machine description; ``cargo bench -p parastiff-benches`` (criterion groups
+``stiffness_per_pose``, ``workspace_map``, ``paper_grid``, ``msa_scaling``; their old results
+are deleted first unless ``--reuse``) and the medians read back from
+``target/criterion/**/new/estimates.json`` (``median.point_estimate``, ns); the helper
+binaries ``big_map`` (1e6-pose map wall time, 1e7-pose chunked map under ``/usr/bin/time -v``
+for the peak RSS) and ``op_count`` (instructions per pose under
+``valgrind --tool=callgrind``); the NumPy VJM baseline ``benches/python/vjm_numpy.py`` and
+the Python-binding figures ``benches/python/py_bindings.py`` (skipped with a note when
+``parastiff`` is not importable); a log-log fit and plot of ``msa_scaling``. Nothing is
+copied from a previous report.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import math
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+CRITERION = Path(os.environ.get("CRITERION_HOME", TARGET / "criterion"))
+GROUPS = ["stiffness_per_pose", "workspace_map", "paper_grid", "msa_scaling"]
+PNG = ROOT / "benches" / "msa_scaling.png"
+OUT = ROOT / "BENCHMARKS.md"
+PY = sys.executable
+
+POSES = ["centre", "off-centre", "near-corner"]
+METHODS = ["vjm", "vjm-fd", "msa-dense", "msa-sparse", "msa-chain"]
+MSA = ["msa-dense", "msa-sparse", "msa-chain"]
+FASTEST_MSA = "msa-chain"
+PAPER_VJM_S, PAPER_MSA_S, PAPER_POINTS = 97.0, 4.5, 729
+
+
+def log(msg: str) -> None:
+    print(f"[report] {msg}", file=sys.stderr, flush=True)
+
+
+def run(cmd: list[str], env: dict | None = None, check: bool = True, **kw) -> subprocess.CompletedProcess:
+    log("$ " + " ".join(cmd))
+    full_env = {**os.environ, **(env or {})}
+    return subprocess.run(cmd, cwd=ROOT, env=full_env, check=check, text=True, **kw)
+
+
+def capture(cmd: list[str]) -> str:
+    try:
+        return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unavailable"
+
+
+# ---------------------------------------------------------------------------------------------
+# Machine
+
+
+def machine() -> dict:
+    lscpu = capture(["lscpu"])
+    fields = {}
+    for line in lscpu.splitlines():
+        if ":" in line:
+            k, v = line.split(":", 1)
+            fields[k.strip()] = v.strip()
+    mem = "unknown"
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemTotal:"):
+                mem = f"{int(line.split()[1]) / 2**20:.1f} GiB"
+    except OSError:
+        pass
+    try:
+        import numpy
+
+        numpy_version = numpy.__version__
+    except ImportError:
+        numpy_version = "not installed"
+    status = capture(["git", "status", "--porcelain", "--untracked-files=no"])
+    return {
+        "cpu": fields.get("Model name", platform.processor() or "unknown"),
+        "cpus": fields.get("CPU(s)", str(os.cpu_count())),
+        "threads_per_core": fields.get("Thread(s) per core", "?"),
+        "hypervisor": fields.get("Hypervisor vendor", "none"),
+        "l2": fields.get("L2 cache", "?"),
+        "mem": mem,
+        "os": f"{platform.system()} {platform.release()}",
+        "rustc": capture(["rustc", "--version"]),
+        "python": platform.python_version(),
+        "numpy": numpy_version,
+        "commit": capture(["git", "rev-parse", "--short", "HEAD"])
+        + (" (+ uncommitted changes)" if status not in ("", "unavailable") else ""),
+        "date": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+    }
+
+
+# ---------------------------------------------------------------------------------------------
+# Criterion
+
+
+def run_benches(reuse: bool) -> None:
+    if not reuse:
+        for g in GROUPS:
+            shutil.rmtree(CRITERION / g, ignore_errors=True)
+        run(["cargo", "bench", "-p", "parastiff-benches", "--benches"])
+    run(["cargo", "build", "--release", "-p", "parastiff-benches", "--bins"])
+
+
+def criterion_results() -> dict[str, dict]:
+    """full_id -> {median, lo, hi} (ns), from every ``new/`` directory under CRITERION."""
+    out = {}
+    for bench in CRITERION.glob("**/new/benchmark.json"):
+        meta = json.loads(bench.read_text())
+        est = json.loads((bench.parent / "estimates.json").read_text())["median"]
+        out[meta["full_id"]] = {
+            "median": est["point_estimate"],
+            "lo": est["confidence_interval"]["lower_bound"],
+            "hi": est["confidence_interval"]["upper_bound"],
+        }
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Helpers run by the report
+
+
+def bin_path(name: str) -> str:
+    return str(TARGET / "release" / name)
+
+
+def big_map(poses: float, chunk: float, threads: int | None = None, timed: bool = False) -> dict:
+    cmd = [bin_path("big_map"), "--poses", str(int(poses)), "--chunk", str(int(chunk)), "--method", "vjm"]
+    env = {"RAYON_NUM_THREADS": str(threads)} if threads else None
+    if timed and Path("/usr/bin/time").exists():
+        with tempfile.NamedTemporaryFile("r", suffix=".time") as tf:
+            p = run(["/usr/bin/time", "-v", "-o", tf.name, *cmd], env=env, capture_output=True)
+            res = json.loads(p.stdout.strip().splitlines()[-1])
+            m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", Path(tf.name).read_text())
+            res["max_rss_kib"] = int(m.group(1)) if m else None
+            res["rss_source"] = "/usr/bin/time -v"
+    else:
+        p = run(cmd, env=env, capture_output=True)
+        res = json.loads(p.stdout.strip().splitlines()[-1])
+        res["max_rss_kib"] = res.get("vm_hwm_kib")
+        res["rss_source"] = "VmHWM of /proc/self/status"
+    return res
+
+
+def callgrind_instructions(method: str, n1: int, n2: int, n_max: int) -> float | None:
+    """Instructions per pose of ``op_count`` between n1 and n2 poses, or None."""
+    if not shutil.which("valgrind"):
+        return None
+    totals = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in (n1, n2):
+            outf = Path(tmp) / f"cg.{method}.{n}"
+            p = run(
+                ["valgrind", "--tool=callgrind", f"--callgrind-out-file={outf}",
+                 bin_path("op_count"), method, str(n), str(n_max)],
+                capture_output=True, check=False,
+            )
+            if p.returncode != 0 or not outf.exists():
+                log(f"callgrind failed for {method}: {p.stderr[-500:]}")
+                return None
+            m = re.search(r"^(?:summary|totals): (\d+)", outf.read_text(), re.M)
+            if not m:
+                return None
+            totals.append(int(m.group(1)))
+    return (totals[1] - totals[0]) / (n2 - n1)
+
+
+def _short_name(fn: str) -> str:
+    fn = fn.split(" [", 1)[0]
+    fn = fn.split(":", 1)[1] if fn.startswith(("???:", "./")) or ".c:" in fn or ".S:" in fn else fn
+    if "ops::arith::Mul<" in fn and fn.endswith("::mul"):
+        return "nalgebra dense matrix product (`Mul::mul`)"
+    prev = None
+    while prev != fn:  # drop generic arguments (a `<...>` right after a name), innermost first
+        prev, fn = fn, re.sub(r"(?<=\w)<[^<>]*>", "", fn)
+    fn = re.sub(r"<impl [^<>]* for ([^<>]*)>", r"\1", fn)
+    fn = re.sub(r"<impl ([^<>]*)>", r"\1", fn)
+    fn = re.sub(r"<([^<>]*) as [^<>]*>", r"\1", fn)
+    return f"`{fn}`"
+
+
+def callgrind_profile(method: str, n: int = 2000, top: int = 8) -> list[tuple[float, str]] | None:
+    """The `top` functions by self instructions of `op_count METHOD n` (share %, name)."""
+    if not (shutil.which("valgrind") and shutil.which("callgrind_annotate")):
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        outf = Path(tmp) / "cg.out"
+        p = run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={outf}",
+                 bin_path("op_count"), method, str(n), str(n)], capture_output=True, check=False)
+        if p.returncode != 0:
+            return None
+        ann = subprocess.run(["callgrind_annotate", "--inclusive=no", str(outf)],
+                             capture_output=True, text=True).stdout
+    rows = []
+    for line in ann.splitlines():
+        m = re.match(r"\s*([\d,]+) \(\s*([\d.]+)%\)\s+(.*)$", line)
+        if m and "PROGRAM TOTALS" not in line:
+            rows.append((float(m.group(2)), _short_name(m.group(3))))
+    return rows[:top]
+
+
+def run_json(cmd: list[str], env: dict | None = None) -> dict | None:
+    p = run(cmd, env=env, capture_output=True, check=False)
+    if p.returncode != 0:
+        log(f"failed: {p.stderr[-800:]}")
+        return None
+    try:
+        return json.loads(p.stdout.strip().splitlines()[-1])
+    except (json.JSONDecodeError, IndexError):
+        return None
+
+
+# ---------------------------------------------------------------------------------------------
+# Analytic operation counts (flops of the formulation, dense 6x6 kernels; see the report text)
+
+MAT6 = 2 * 6**3  # one dense 6x6 product
+
+
+def flops_vjm() -> int:
+    per_leg = (
+        108  # actuator spring s s^T / k
+        + 4 * 15  # unit twists of the actuator and the 3 passive joints at P
+        + 2 * (45 + 2 * MAT6 + 36)  # 2 beams: G = D(P-E) diag(R,R), G c G^T, accumulate
+        + 90  # Cholesky of the 6x6 compliance
+        + 216  # X = L^-1 (6 right-hand sides)
+        + 3 * 72  # X J_q (3 passive columns)
+        + 260  # pivoted Gram-Schmidt with re-orthogonalisation (3 columns)
+        + 3 * 144  # Y -= u (u^T Y), 3 basis vectors
+        + MAT6  # K_c = Y^T Y
+    )
+    return 3 * per_leg + 2 * 36  # three legs, summed
+
+
+def flops_chain(n: int) -> int:
+    elim = 90 + 216 + 3 * 72 + 260 + 3 * 144 + MAT6
+    per_beam = 90 + 2 * 216 + 2 * MAT6 + n * (2 * MAT6 + 36)  # K22 chol+inverse, rotate, n nodes
+    per_leg = 108 + 4 * 15 + 2 * per_beam + elim
+    return 3 * per_leg + 2 * 36
+
+
+def system_size(n: int) -> int:
+    """Per-leg MSA system size m = 12 N - 6 (N = 9 nodes at n = 1, two more per extra split)."""
+    return 12 * (9 + 2 * (n - 1)) - 6
+
+
+def flops_dense(n: int) -> int:
+    m = system_size(n)
+    assembly = (2 * n) * 2 * 2 * 12**3 + 4 * 500  # 12x12 element rotations, joints/links
+    return 3 * int(2 * m**3 / 3 + 2 * 6 * m**2 + 2 * 6 * 6 * m + assembly) + 2 * 36
+
+
+def flops_sparse(n: int, half_band: int = 24) -> int:
+    """Model: banded LU without extra fill, half bandwidth ~2 nodes (24 unknowns)."""
+    m = system_size(n)
+    b = half_band
+    assembly = (2 * n) * 2 * 2 * 12**3 + 4 * 500
+    return 3 * int(2 * m * b * b + 4 * 6 * m * b + 2 * 6 * 6 * m + assembly) + 2 * 36
+
+
+def flops_vjm_fd() -> int:
+    # 16 Jacobian columns (13 virtual + 3 passive) x 2 displaced forward kinematics of a chain of
+    # ~12 rigid transforms (~60 flops each, plus a rotation-matrix difference), then as VJM.
+    per_leg = 16 * 2 * (12 * 60 + 100)
+    return 3 * per_leg + flops_vjm()
+
+
+# ---------------------------------------------------------------------------------------------
+# Formatting
+
+
+def fmt_time(ns: float | None) -> str:
+    if ns is None or not math.isfinite(ns):
+        return "–"
+    for unit, scale in (("s", 1e9), ("ms", 1e6), ("µs", 1e3)):
+        if ns >= scale:
+            return f"{ns / scale:.3g} {unit}"
+    return f"{ns:.3g} ns"
+
+
+def fmt_rate(x: float | None) -> str:
+    if x is None or not math.isfinite(x):
+        return "–"
+    if x >= 1e6:
+        return f"{x / 1e6:.3g} M/s"
+    if x >= 1e3:
+        return f"{x / 1e3:.3g} k/s"
+    return f"{x:.3g} /s"
+
+
+def geomean(xs: list[float]) -> float:
+    xs = [x for x in xs if x is not None]
+    return math.exp(sum(math.log(x) for x in xs) / len(xs)) if xs else float("nan")
+
+
+def verdict(ok: bool | None) -> str:
+    return "–" if ok is None else ("**met**" if ok else "**not met**")
+
+
+# ---------------------------------------------------------------------------------------------
+# Main
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reuse", action="store_true", help="reuse criterion results in target/criterion")
+    ap.add_argument("--no-callgrind", action="store_true", help="skip the instruction counts")
+    args = ap.parse_args()
+
+    mach = machine()
+    load_before = os.getloadavg()
+    run_benches(args.reuse)
+    res = criterion_results()
+
+    def med(fid: str) -> float | None:
+        r = res.get(fid)
+        return r["median"] if r else None
+
+    # --- per pose -----------------------------------------------------------------------------
+    per_pose = {m: {p: med(f"stiffness_per_pose/{m}/{p}") for p in POSES} for m in METHODS}
+    kin = {p: med(f"stiffness_per_pose/kinematics/{p}") for p in POSES}
+    def median3(vals: list[float | None]) -> float | None:
+        vals = sorted(v for v in vals if v)
+        return vals[len(vals) // 2] if vals else None
+
+    per_pose_med = {m: median3(list(per_pose[m].values())) for m in METHODS}
+
+    # --- maps ---------------------------------------------------------------------------------
+    sizes = [1000, 10000, 100000]
+    maps = {
+        (m, mode, n): med(f"workspace_map/{m}/{mode}/{n}")
+        for m in ("vjm", FASTEST_MSA) for mode in ("sequential", "parallel") for n in sizes
+    }
+    grid = {m: med(f"paper_grid/{m}/sequential/729") for m in METHODS}
+
+    # --- scaling ------------------------------------------------------------------------------
+    ns = [1, 2, 4, 8, 16, 32, 64, 128, 256]
+    scaling = {s: {n: med(f"msa_scaling/{s}/{n}") for n in ns} for s in MSA}
+    cap_file = CRITERION / "msa_scaling" / "dense_cap.json"
+    dense_cap = json.loads(cap_file.read_text()) if cap_file.exists() else None
+
+    import numpy as np
+
+    fits = {}
+    for s in MSA:
+        pts = [(n, t) for n, t in scaling[s].items() if t]
+        for label, lo in (("all", 1), ("n>=8", 8)):
+            sel = [(n, t) for n, t in pts if n >= lo]
+            if len(sel) >= 2:
+                x = np.log([n for n, _ in sel])
+                y = np.log([t for _, t in sel])
+                fits[(s, label)] = float(np.polyfit(x, y, 1)[0])
+
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(7, 4.8), dpi=120)
+        for s, mk in zip(MSA, "osd"):
+            pts = [(n, t) for n, t in scaling[s].items() if t]
+            if pts:
+                k = fits.get((s, "n>=8"))
+                ax.loglog([n for n, _ in pts], [t / 1e3 for _, t in pts], marker=mk,
+                          label=f"{s} (slope n≥8: {k:.2f})" if k is not None else s)
+        vjm_ns = per_pose_med.get("vjm")
+        if vjm_ns:
+            ax.axhline(vjm_ns / 1e3, color="grey", ls="--", lw=1, label="VJM (independent of n)")
+        ax.set_xlabel("beam elements per flexible link, n")
+        ax.set_ylabel("one Tripteron stiffness, µs (median)")
+        ax.set_title("MSA cost vs model size (cube centre)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(PNG)
+        png_note = f"![MSA scaling]({PNG.relative_to(ROOT).as_posix()})"
+    except Exception as exc:  # noqa: BLE001
+        png_note = f"(plot not written: {exc})"
+
+    # --- big maps -----------------------------------------------------------------------------
+    m6 = big_map(1e6, 1e6)
+    m6_1 = big_map(1e6, 1e6, threads=1)
+    m7 = big_map(1e7, 1e5, timed=True)
+
+    # --- instruction counts -------------------------------------------------------------------
+    instr = {}
+    if not args.no_callgrind:
+        plan = {"vjm": (100, 600), "vjm-fd": (5, 25), "msa-dense": (5, 25), "msa-sparse": (5, 25), "msa-chain": (100, 600)}
+        for m, (a, b) in plan.items():
+            instr[m] = callgrind_instructions(m, a, b, 2000)
+
+    profiles = {}
+    if not args.no_callgrind:
+        for m in ("vjm", FASTEST_MSA):
+            profiles[m] = callgrind_profile(m)
+
+    # --- Python -------------------------------------------------------------------------------
+    numpy_1e5 = run_json([PY, "benches/python/vjm_numpy.py", "--n", "100000", "--repeats", "3"])
+    numpy_grid = run_json([PY, "benches/python/vjm_numpy.py", "--n", "729", "--repeats", "7"])
+    py_default = run_json([PY, "benches/python/py_bindings.py", "--n", "100000"])
+    py_one = None
+    if py_default and py_default.get("available"):
+        py_one = run_json([PY, "benches/python/py_bindings.py", "--n", "100000"], env={"RAYON_NUM_THREADS": "1"})
+
+    load_after = os.getloadavg()
+    # =========================================================================================
+    L: list[str] = []
+    w = L.append
+    w("# parastiff benchmarks")
+    w("")
+    w("Generated by `.venv/bin/python benches/report.py` — do not edit by hand; rerun it. "
+      "All times are criterion medians (ns → shown in µs/ms/s) unless stated otherwise; "
+      "inputs are deterministic (fixed poses, or a seeded LCG over [0.05, 0.95]³).")
+    w("")
+    w("## Machine")
+    w("")
+    w(f"- CPU: {mach['cpu']}, {mach['cpus']} logical CPUs ({mach['threads_per_core']} thread/core), "
+      f"hypervisor: {mach['hypervisor']}; RAM {mach['mem']}")
+    w(f"- {mach['os']}; {mach['rustc']}; Python {mach['python']}, NumPy {mach['numpy']}")
+    w(f"- parastiff commit {mach['commit']}; generated {mach['date']}")
+    w(f"- Load average (1/5/15 min) at the start of the run: "
+      f"{' / '.join(f'{x:.2f}' for x in load_before)}; at the end: {' / '.join(f'{x:.2f}' for x in load_after)} "
+      f"(2 cores: anything above ~0 means other processes competed with the benches).")
+    w("- Build: `cargo bench` profile (= release, codegen-units 4), no `target-cpu=native`. "
+      "Other processes (compilers) may have shared the 2 cores; medians are robust to that, "
+      "but treat ±10 % as noise.")
+    w("")
+
+    # ---- targets
+    vjm_pose = per_pose_med["vjm"]
+    chain_pose = per_pose_med[FASTEST_MSA]
+    seq_vjm_1e5 = maps.get(("vjm", "sequential", 100000))
+    ratio_fast = chain_pose / vjm_pose if chain_pose and vjm_pose else None
+    k_sparse = fits.get(("msa-sparse", "n>=8"))
+    rss_mib = m7["max_rss_kib"] / 1024 if m7.get("max_rss_kib") else None
+    w("## Targets (issue 5)")
+    w("")
+    w("| target | measured | verdict |")
+    w("|---|---|---|")
+    w(f"| VJM ≤ 1 µs per pose, one core | {fmt_time(vjm_pose)} per stiffness (median of the 3 fixed poses); "
+      f"{fmt_time(seq_vjm_1e5 / 1e5 if seq_vjm_1e5 else None)} per pose in the sequential 10⁵ deflection map | "
+      f"{verdict(vjm_pose <= 1000 if vjm_pose else None)} |")
+    w(f"| fastest MSA ({FASTEST_MSA}) within 3× of VJM | {fmt_time(chain_pose)} = "
+      f"{ratio_fast:.2f}× VJM | {verdict(ratio_fast <= 3 if ratio_fast else None)} |")
+    w(f"| 10⁶-pose VJM deflection map ≤ 1 s wall, 2 cores | {m6['map_s']:.3f} s ({m6['threads']} threads; "
+      f"{m6_1['map_s']:.3f} s on 1 thread) | {verdict(m6['map_s'] <= 1.0)} |")
+    w(f"| 10⁷-pose map, peak memory < 1 GiB | {rss_mib:.1f} MiB max RSS ({m7['rss_source']}), chunks of "
+      f"{m7['chunk']:,} poses, {m7['map_s']:.2f} s | {verdict(rss_mib < 1024 if rss_mib else None)} |"
+      if rss_mib else "| 10⁷-pose map, peak memory < 1 GiB | not measured | – |")
+    if k_sparse is not None:
+        w(f"| sparse MSA cost ~ linear in n | fitted exponent {k_sparse:.2f} (n ≥ 8; "
+          f"{fits.get(('msa-sparse', 'all'), float('nan')):.2f} over all n) | "
+          f"{verdict(0.75 <= k_sparse <= 1.3)} |")
+    else:
+        w("| sparse MSA cost ~ linear in n | not measured | – |")
+    w("")
+
+    # ---- per pose
+    w("## One stiffness per pose (`stiffness_per_pose`)")
+    w("")
+    w("The public call `Tripteron::stiffness(p, method)`: inverse kinematics, posing the legs and "
+      "the 6×6 stiffness. `kinematics` is posing the three legs alone (into reused buffers).")
+    w("")
+    w("| method | " + " | ".join(POSES) + " | median | ÷ VJM |")
+    w("|---|" + "---|" * (len(POSES) + 2))
+    for m in METHODS:
+        cells = [fmt_time(per_pose[m][p]) for p in POSES]
+        r = per_pose_med[m] / vjm_pose if per_pose_med[m] and vjm_pose else None
+        w(f"| {m} | " + " | ".join(cells) + f" | {fmt_time(per_pose_med[m])} | {r:.2f}× |" if r else
+          f"| {m} | " + " | ".join(cells) + " | – | – |")
+    w("| kinematics | " + " | ".join(fmt_time(kin[p]) for p in POSES) + " | | |")
+    w("")
+    w("VJM/MSA speed ratios (how many times faster VJM is; < 1 means MSA is faster): "
+      + "; ".join(f"VJM/{m} = {per_pose_med[m] / vjm_pose:.2f}" if per_pose_med[m] else f"{m}: –" for m in MSA)
+      + f"; analytic VJM vs FD VJM (the paper's way): {per_pose_med['vjm-fd'] / vjm_pose:.0f}× faster.")
+    w("")
+
+    # ---- maps
+    w("## Workspace maps (`workspace_map`)")
+    w("")
+    w("Deflection under 1000 N along +X at N random poses. *sequential*: a plain iterator calling "
+      "`Tripteron::deflection` per point (one core); *parallel*: `workspace::deflection_map` "
+      f"(rayon, {m6['threads']} threads). Throughput in poses per second (median).")
+    w("")
+    w("| method | mode | " + " | ".join(f"N = {n:,}" for n in sizes) + " |")
+    w("|---|---|" + "---|" * len(sizes))
+    for m in ("vjm", FASTEST_MSA):
+        for mode in ("sequential", "parallel"):
+            cells = []
+            for n in sizes:
+                t = maps[(m, mode, n)]
+                cells.append(f"{fmt_rate(n / t * 1e9)} ({fmt_time(t)})" if t else "–")
+            w(f"| {m} | {mode} | " + " | ".join(cells) + " |")
+    sp = [maps[(m, "sequential", 100000)] / maps[(m, "parallel", 100000)]
+          for m in ("vjm", FASTEST_MSA) if maps[(m, "sequential", 100000)] and maps[(m, "parallel", 100000)]]
+    if sp:
+        w("")
+        w(f"Parallel speed-up at 10⁵ poses: VJM {sp[0]:.2f}×" + (f", {FASTEST_MSA} {sp[1]:.2f}×" if len(sp) > 1 else "")
+          + f" on {m6['threads']} threads.")
+    w("")
+    w(f"Large maps (`benches/src/bin/big_map.rs`, VJM, wall time of the `deflection_map` calls): "
+      f"10⁶ poses in one call: **{m6['map_s']:.3f} s** ({fmt_rate(m6['poses_per_s'])}) on {m6['threads']} threads, "
+      f"{m6_1['map_s']:.3f} s on 1; 10⁷ poses in chunks of {m7['chunk']:,}: {m7['map_s']:.2f} s "
+      f"({fmt_rate(m7['poses_per_s'])}), peak RSS **{rss_mib:.1f} MiB**, {m7['errors']} failed poses, "
+      f"largest deflection {float(m7['max_deflection_m']) * 1e3:.4f} mm." if rss_mib else "")
+    w("")
+
+    # ---- scaling
+    w("## MSA cost vs model size (`msa_scaling`)")
+    w("")
+    w("Each flexible link split into n beam elements (per-leg system size m = 12·N − 6 with "
+      "N = 7 + 2n nodes: 102 at n = 1); one stiffness at the cube centre. Dense LU is benched "
+      "only while one call takes ≤ 1 s"
+      + (f": it was stopped at n = {dense_cap['stopped_at_n']} (one probe call took "
+         f"{dense_cap['probe_s']:.2f} s), so its largest point is n = "
+         f"{max((n for n, t in scaling['msa-dense'].items() if t), default='–')}."
+         if dense_cap and dense_cap.get("stopped_at_n") else " (it never exceeded that here)."))
+    w("")
+    w("| n | m | " + " | ".join(MSA) + " |")
+    w("|---|---|" + "---|" * len(MSA))
+    for n in ns:
+        w(f"| {n} | {system_size(n)} | " + " | ".join(fmt_time(scaling[s][n]) for s in MSA) + " |")
+    w("")
+    w("Fitted log-log exponents k (time ∝ nᵏ): " + "; ".join(
+        f"{s}: {fits[(s, 'n>=8')]:.2f} for n ≥ 8 ({fits[(s, 'all')]:.2f} over all n)"
+        for s in MSA if (s, "n>=8") in fits and (s, "all") in fits) + ". "
+      "Dense LU is O(m³) asymptotically; at small n its cost is dominated by assembly and the "
+      "O(m²) parts, so its fitted exponent is below 3.")
+    w("")
+    w(png_note)
+    w("")
+
+    # ---- operation counts
+    w("## Operation count and achieved rate")
+    w("")
+    w("*flops*: an **analytic estimate** of the floating-point operations of each formulation as "
+      "implemented, counting every 6×6 product as dense (2·6³ = 432 flops) and LU as 2m³/3; "
+      "kinematics and transcendental functions not counted (see `flops_*` in `benches/report.py` "
+      "for the itemisation). Sparse LU fill is not known to the report: its count is a model "
+      "(banded LU, half bandwidth 24). *instructions*: **measured** x86-64 instructions per pose "
+      "of `Tripteron::stiffness` under `valgrind --tool=callgrind` (difference of two runs of "
+      "`op_count` with different pose counts, so start-up cancels). Hardware counters "
+      "(`perf stat`) are not available in this VM.")
+    w("")
+    w("| method | flops / pose (estimate) | instructions / pose (callgrind) | median time | GFLOP/s | G instr/s |")
+    w("|---|---|---|---|---|---|")
+    fl = {"vjm": flops_vjm(), "vjm-fd": flops_vjm_fd(), "msa-dense": flops_dense(1),
+          "msa-sparse": flops_sparse(1), "msa-chain": flops_chain(1)}
+    for m in METHODS:
+        t = per_pose_med[m]
+        ins = instr.get(m)
+        w(f"| {m} | {fl[m]:,} | " + (f"{ins:,.0f}" if ins else "–") + f" | {fmt_time(t)} | "
+          + (f"{fl[m] / t:.2f}" if t else "–") + " | " + (f"{ins / t:.2f}" if ins and t else "–") + " |")
+    w("")
+    w("Caveat: valgrind emulates a CPU without AVX-512, so code that dispatches on CPU features "
+      "at run time (faer's dense and sparse LU) executes a narrower SIMD path under callgrind than "
+      "in the timed run; its instruction counts (and the G instr/s derived from them) overstate "
+      "the native instruction count. nalgebra's fixed-size code is compiled for baseline x86-64 "
+      "and is counted as it runs.")
+    w("")
+    w("For scale: one core of this CPU peaks at a few tens of GFLOP/s (AVX-512 FMA); fixed 6×6 "
+      "kernels with dependent Cholesky/Gram–Schmidt steps reach a small fraction of it, so "
+      "these rates are latency-bound rather than throughput-bound.")
+    w("")
+
+    if any(profiles.values()):
+        w("### Where the instructions go (callgrind, self cost, 2000 poses of `Tripteron::stiffness`)")
+        w("")
+        for m, rows in profiles.items():
+            if not rows:
+                continue
+            w(f"**{m}**: " + "; ".join(f"{share:.1f} % {name}" for share, name in rows) + ".")
+            w("")
+
+    # ---- paper & numpy
+    w("## Against the paper and a NumPy baseline")
+    w("")
+    w(f"The paper (Python) reports **97 s (VJM)** and **4.5 s (MSA)** for one deflection map; its "
+      f"grid is not stated. **Assumption:** its interior grid 0.1, 0.2, …, 0.9 on each axis, "
+      f"9³ = {PAPER_POINTS} points (bench group `paper_grid`, sequential, one core, the same grid).")
+    w("")
+    w("| method | this map | paper | speed-up vs paper |")
+    w("|---|---|---|---|")
+    for m in METHODS:
+        t = grid[m]
+        paper = PAPER_VJM_S if m.startswith("vjm") else PAPER_MSA_S
+        w(f"| {m} | {fmt_time(t)} | {paper:g} s | " + (f"{paper / (t / 1e9):,.0f}×" if t else "–") + " |")
+    if numpy_grid:
+        w(f"| NumPy VJM baseline (stiffness only, vectorised) | {numpy_grid['median_s'] * 1e3:.3g} ms | 97 s | "
+          f"{PAPER_VJM_S / numpy_grid['median_s']:,.0f}× |")
+    w("")
+    if grid["vjm"] and grid[FASTEST_MSA]:
+        w(f"The paper found MSA {PAPER_VJM_S / PAPER_MSA_S:.1f}× faster than VJM; here "
+          f"{FASTEST_MSA} takes {grid[FASTEST_MSA] / grid['vjm']:.2f}× the time of analytic VJM, and "
+          f"the paper-style pair (vjm-fd vs msa-dense) is {grid['msa-dense'] / grid['vjm-fd']:.2f}× "
+          "(MSA÷VJM time): the paper's "
+          "gap came from its implementations, not from the methods, which are algebraically the "
+          "same condensation (see `crates/parastiff/src/msa/chain.rs`).")
+        w("")
+    if numpy_1e5:
+        rust_seq = 1e9 / vjm_pose if vjm_pose else None
+        rust_par = 1e5 / maps[("vjm", "parallel", 100000)] * 1e9 if maps[("vjm", "parallel", 100000)] else None
+        w(f"NumPy baseline `benches/python/vjm_numpy.py` (same model, vectorised over poses, "
+          f"stiffness only), timed in this run at 10⁵ poses: **{fmt_rate(numpy_1e5['poses_per_s'])}** "
+          f"({numpy_1e5['median_s']:.3f} s). Rust VJM: {fmt_rate(rust_seq)} per core (stiffness), "
+          + (f"{fmt_rate(rust_par)} for the parallel deflection map — "
+             f"{rust_par / numpy_1e5['poses_per_s']:.1f}× NumPy." if rust_par else "."))
+        w("")
+
+    # ---- python
+    w("## From Python (`robot.stiffness(points)`, 10⁵ poses)")
+    w("")
+    if not py_default or not py_default.get("available"):
+        reason = (py_default or {}).get("reason", "the script failed")
+        w(f"*Skipped:* the `parastiff` Python package is not importable from this interpreter "
+          f"({reason}). Install it with `.venv/bin/maturin develop --profile wheel` and rerun.")
+    else:
+        w("`benches/python/py_bindings.py`: median of repeated calls on a (10⁵, 3) float64 array; "
+          "*2 threads*: two Python threads each making the same call at once (the binding releases "
+          "the GIL), speed-up = 2 × one-call time ÷ two-thread time. With the default rayon pool "
+          "one call already uses both cores, so ~1× is expected; with `RAYON_NUM_THREADS=1` each "
+          "call is single-threaded and ~2× shows the GIL is released.")
+        w("")
+        w("| method | poses/s (one call) | 2-thread speed-up | poses/s, RAYON_NUM_THREADS=1 | 2-thread speed-up, 1 rayon thread |")
+        w("|---|---|---|---|---|")
+        for m, r in py_default["methods"].items():
+            r1 = (py_one or {}).get("methods", {}).get(m, {})
+            if "error" in r:
+                w(f"| {m} | error: {r['error']} | | | |")
+                continue
+            w(f"| {m} | {fmt_rate(r['poses_per_s'])} | {r['two_thread_speedup']:.2f}× | "
+              f"{fmt_rate(r1.get('poses_per_s'))} | "
+              + (f"{r1['two_thread_speedup']:.2f}×" if "two_thread_speedup" in r1 else "–") + " |")
+    w("")
+
+    w("## Reproduce")
+    w("")
+    w("```sh")
+    w(".venv/bin/python benches/report.py          # everything, from scratch (~10 min)")
+    w("cargo bench -p parastiff-benches            # the criterion groups only")
+    w("cargo bench -p parastiff-benches --bench msa_scaling   # one group")
+    w("```")
+    w("")
+    OUT.write_text("\n".join(L))
+    log(f"wrote {OUT} and {PNG}")
+
+
+if __name__ == "__main__":
+    main()

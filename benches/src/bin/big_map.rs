@@ -1,0 +1,74 @@
+//! A large VJM (or MSA) deflection map computed in chunks, for the report's wall-time and
+//! bounded-memory figures.
+//!
+//! ```text
+//! big_map [--poses N] [--chunk C] [--method vjm|vjm-fd|msa-dense|msa-sparse|msa-chain]
+//! ```
+//!
+//! Points are drawn chunk by chunk from the bench LCG in `[0.05, 0.95]³`; each chunk goes
+//! through `workspace::deflection_map` (rayon, all cores) and is reduced to the largest
+//! translational deflection and an error count, then dropped, so memory is bounded by one
+//! chunk. Prints one JSON line: poses, chunk, method, threads, map seconds (the
+//! `deflection_map` calls only), total seconds, poses/s, max deflection, errors, VmHWM (KiB).
+
+use std::time::Instant;
+
+use parastiff::workspace;
+use parastiff_benches::{Lcg, SEED, method_by_name, wrench};
+
+fn arg(args: &[String], name: &str) -> Option<String> {
+    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1).cloned())
+}
+
+fn parse_count(s: &str) -> usize {
+    s.parse::<f64>().map(|v| v as usize).unwrap_or_else(|_| panic!("bad count {s:?}"))
+}
+
+fn vm_hwm_kib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let poses = arg(&args, "--poses").map_or(10_000_000, |s| parse_count(&s));
+    let chunk = arg(&args, "--chunk").map_or(100_000, |s| parse_count(&s)).max(1);
+    let name = arg(&args, "--method").unwrap_or_else(|| "vjm".into());
+    let method = method_by_name(&name).unwrap_or_else(|| panic!("unknown method {name:?}"));
+    let robot = parastiff::Tripteron::default();
+    let w = wrench();
+
+    let mut rng = Lcg::new(SEED);
+    let mut points = Vec::with_capacity(chunk);
+    let (mut map_s, mut max_deflection, mut errors) = (0.0f64, 0.0f64, 0usize);
+    let start = Instant::now();
+    let mut done = 0;
+    while done < poses {
+        let m = chunk.min(poses - done);
+        points.clear();
+        points.extend((0..m).map(|_| {
+            let mut c = || 0.05 + 0.9 * rng.next_f64();
+            nalgebra::Point3::new(c(), c(), c())
+        }));
+        let t0 = Instant::now();
+        let twists = workspace::deflection_map(&robot, &points, &w, method);
+        map_s += t0.elapsed().as_secs_f64();
+        for t in &twists {
+            match t {
+                Ok(t) => max_deflection = max_deflection.max(t.fixed_rows::<3>(0).norm()),
+                Err(_) => errors += 1,
+            }
+        }
+        done += m;
+    }
+    let total_s = start.elapsed().as_secs_f64();
+    println!(
+        "{{\"poses\": {poses}, \"chunk\": {chunk}, \"method\": \"{name}\", \"threads\": {}, \
+         \"map_s\": {map_s}, \"total_s\": {total_s}, \"poses_per_s\": {}, \
+         \"max_deflection_m\": {max_deflection:e}, \"errors\": {errors}, \"vm_hwm_kib\": {}}}",
+        rayon::current_num_threads(),
+        poses as f64 / map_s,
+        vm_hwm_kib().map_or("null".to_string(), |v| v.to_string()),
+    );
+}
