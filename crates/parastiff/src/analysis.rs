@@ -22,13 +22,14 @@ pub enum Method {
 }
 
 impl Method {
-    /// A short stable name: `"vjm"`, `"vjm-fd"`, `"msa-dense"`, `"msa-sparse"`.
+    /// A short stable name: `"vjm"`, `"vjm-fd"`, `"msa-dense"`, `"msa-sparse"`, `"msa-chain"`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Vjm => "vjm",
             Method::VjmFiniteDifference => "vjm-fd",
             Method::Msa(MsaSolver::Dense) => "msa-dense",
             Method::Msa(MsaSolver::Sparse) => "msa-sparse",
+            Method::Msa(MsaSolver::Chain) => "msa-chain",
         }
     }
 }
@@ -70,7 +71,7 @@ fn not_positive_definite() -> Error {
 /// use nalgebra::{Matrix6, Vector6};
 /// let k = Matrix6::from_diagonal_element(2.0);
 /// let t = parastiff::analysis::deflection(&k, &Vector6::repeat(1.0)).unwrap();
-/// assert_eq!(t, Vector6::repeat(0.5));
+/// assert!((t - Vector6::repeat(0.5)).amax() < 1e-15);
 /// ```
 pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
     for v in wrench.iter() {

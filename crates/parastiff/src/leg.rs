@@ -4,7 +4,7 @@
 //! already placed in the global frame at the pose under study. [`crate::vjm`] and
 //! [`crate::msa`] only ever see posed legs, never the mechanism that produced them.
 
-use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Unit, Vector3};
+use nalgebra::{Isometry3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::beam::PosedBeam;
 
@@ -56,9 +56,10 @@ impl Joint {
     /// The rigid motion of a joint displacement `value` (m or rad), as a global isometry.
     fn motion(&self, value: f64) -> Isometry3<f64> {
         match self.kind {
-            JointKind::Prismatic => {
-                Isometry3::from_parts(Translation3::from(self.axis.into_inner() * value), UnitQuaternion::identity())
-            }
+            JointKind::Prismatic => Isometry3::from_parts(
+                Translation3::from(self.axis.into_inner() * value),
+                UnitQuaternion::identity(),
+            ),
             JointKind::Revolute => about_point(
                 &self.point,
                 UnitQuaternion::from_axis_angle(&self.axis, value),
@@ -119,7 +120,10 @@ impl PosedLeg {
     /// # Panics
     /// If the leg has no element (mechanisms never produce such legs).
     pub fn platform(&self) -> Point3<f64> {
-        self.elements.last().expect("a posed leg has elements").end()
+        self.elements
+            .last()
+            .expect("a posed leg has elements")
+            .end()
     }
 
     /// Number of virtual-joint coordinates `θ` of VJM: one per elastic joint, six per beam.
@@ -197,6 +201,9 @@ fn spring_motion(p: &Point3<f64>, r: &Rotation3<f64>, th: &[f64]) -> Isometry3<f
         * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), th[3])
         * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), th[4])
         * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), th[5]);
-    Isometry3::translation(p.x, p.y, p.z) * rq * local * rq.inverse()
+    Isometry3::translation(p.x, p.y, p.z)
+        * rq
+        * local
+        * rq.inverse()
         * Isometry3::translation(-p.x, -p.y, -p.z)
 }

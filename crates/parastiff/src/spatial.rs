@@ -21,7 +21,8 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 /// `D(r)` (6×6): transports a twist from a point `a` to the point `a + r` (paper eq. 19).
 pub fn twist_transport(r: &Vector3<f64>) -> Matrix6<f64> {
     let mut d = Matrix6::identity();
-    d.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(r).transpose());
+    d.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&skew(r).transpose());
     d
 }
 
@@ -49,7 +50,11 @@ pub fn prismatic_twist(axis: &Vector3<f64>) -> Vector6<f64> {
 /// The small-rotation vector of a rotation matrix that is close to the identity,
 /// `vee((R − Rᵀ) / 2)`. Exact to first order, which is all finite differences need.
 pub fn small_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
-    Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) * 0.5
+    Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) * 0.5
 }
 
 #[cfg(test)]

@@ -90,7 +90,8 @@ impl VjmLeg {
 
     /// The leg's Cartesian stiffness `K_c` (6×6, rank `6 − rank J_q`).
     pub fn stiffness(&self, leg: &PosedLeg) -> Result<Matrix6<f64>> {
-        eliminate_passive(&self.compliance(leg), &self.j_q)
+        let passive: Vec<Vector6<f64>> = self.j_q.column_iter().map(|c| c.into_owned()).collect();
+        eliminate_passive(&self.compliance(leg), &passive)
     }
 }
 
@@ -163,7 +164,8 @@ fn finite_difference_jacobians(leg: &PosedLeg) -> (Matrix6xX<f64>, Matrix6xX<f64
         };
         let (plus, minus) = (shifted(FD_STEP), shifted(-FD_STEP));
         let dp = (plus.translation.vector - minus.translation.vector) / (2.0 * FD_STEP);
-        let rel = plus.rotation.to_rotation_matrix() * minus.rotation.to_rotation_matrix().inverse();
+        let rel =
+            plus.rotation.to_rotation_matrix() * minus.rotation.to_rotation_matrix().inverse();
         let dr = crate::spatial::small_rotation(rel.matrix()) / (2.0 * FD_STEP);
         Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
     };
@@ -174,68 +176,126 @@ fn finite_difference_jacobians(leg: &PosedLeg) -> (Matrix6xX<f64>, Matrix6xX<f64
 
 /// `K_c = K⁰ − K⁰ J_q (J_qᵀ K⁰ J_q)⁺ J_qᵀ K⁰` with `K⁰ = compliance⁻¹`, rank-revealing.
 ///
-/// `compliance` is `J_θ K_θ⁻¹ J_θᵀ` (6×6, SPD). Returns an error if it is not positive
-/// definite (a leg that is rigid in some direction has no finite stiffness).
-pub fn eliminate_passive(compliance: &Matrix6<f64>, j_q: &Matrix6xX<f64>) -> Result<Matrix6<f64>> {
-    let chol = compliance
-        .cholesky()
-        .ok_or(Error::SingularSystem {
-            method: "vjm",
-            detail: "leg compliance J_θ K_θ⁻¹ J_θᵀ is not positive definite",
-        })?;
-    // X = R⁻¹, so K⁰ = Xᵀ X.
-    let x = chol
+/// `compliance` is `J_θ K_θ⁻¹ J_θᵀ` (6×6, SPD) and `passive` the columns of `J_q` (at most 6
+/// are used: a 6-vector space has no more independent directions). Returns an error if the
+/// compliance is not positive definite (a leg rigid in some direction has no finite
+/// stiffness). Allocation-free.
+pub fn eliminate_passive(
+    compliance: &Matrix6<f64>,
+    passive: &[Vector6<f64>],
+) -> Result<Matrix6<f64>> {
+    let singular = |detail| Error::SingularSystem {
+        method: "vjm",
+        detail,
+    };
+    let chol = compliance.cholesky().ok_or(singular(
+        "leg compliance J_θ K_θ⁻¹ J_θᵀ is not positive definite",
+    ))?;
+    // X = R⁻¹ with compliance = R Rᵀ, so K⁰ = Xᵀ X.
+    let mut y = chol
         .l()
         .solve_lower_triangular(&Matrix6::identity())
-        .ok_or(Error::SingularSystem {
-            method: "vjm",
-            detail: "leg compliance factor is singular",
-        })?;
-    let m = &x * j_q;
-    let basis = orthonormal_range(&m);
-    let mut y = x;
-    for u in &basis {
-        let proj = u.transpose() * &y;
+        .ok_or(singular("leg compliance factor is singular"))?;
+    let mut m = [Vector6::zeros(); 6];
+    let count = passive.len().min(6);
+    for (mi, j) in m.iter_mut().zip(passive) {
+        *mi = y * j;
+    }
+    let (basis, rank) = orthonormal_range(&mut m[..count]);
+    for u in &basis[..rank] {
+        let proj = u.transpose() * y;
         y -= u * proj;
     }
     Ok(y.transpose() * y)
 }
 
-/// An orthonormal basis of the column range of `m`, by Gram–Schmidt with column pivoting and
-/// re-orthogonalisation; columns whose remainder falls below `RANK_TOLERANCE` × the largest
-/// column norm are dropped as rank-deficient.
-fn orthonormal_range(m: &Matrix6xX<f64>) -> Vec<Vector6<f64>> {
-    let mut rest: Vec<Vector6<f64>> = m.column_iter().map(|c| c.into_owned()).collect();
-    let scale = rest.iter().map(|c| c.norm()).fold(0.0, f64::max);
-    let mut basis = Vec::with_capacity(rest.len().min(6));
-    while !rest.is_empty() && basis.len() < 6 {
+/// An orthonormal basis of the span of `cols` (overwritten), by Gram–Schmidt with column
+/// pivoting and re-orthogonalisation; a column whose remainder falls below
+/// `RANK_TOLERANCE` × the largest column norm counts as dependent. Returns the basis and
+/// its size (the numerical rank).
+fn orthonormal_range(cols: &mut [Vector6<f64>]) -> ([Vector6<f64>; 6], usize) {
+    let scale = cols.iter().map(|c| c.norm()).fold(0.0, f64::max);
+    let mut basis = [Vector6::zeros(); 6];
+    let mut rank = 0;
+    let mut rest = cols;
+    while !rest.is_empty() {
         let (i, norm) = rest
             .iter()
+            .map(|c| c.norm())
             .enumerate()
-            .map(|(i, c)| (i, c.norm()))
-            .fold((0, -1.0), |best, cur| if cur.1 > best.1 { cur } else { best });
-        if !(norm > RANK_TOLERANCE * scale) {
+            .fold(
+                (0, -1.0),
+                |best, cur| if cur.1 > best.1 { cur } else { best },
+            );
+        if norm <= RANK_TOLERANCE * scale || norm == 0.0 {
             break;
         }
-        let u = rest.swap_remove(i) / norm;
-        for c in &mut rest {
+        rest.swap(0, i);
+        let (head, tail) = rest.split_at_mut(1);
+        let u = head[0] / norm;
+        for c in tail.iter_mut() {
             for _ in 0..2 {
                 let d = u.dot(c);
                 *c -= u * d;
             }
         }
-        basis.push(u);
+        basis[rank] = u;
+        rank += 1;
+        rest = tail;
     }
-    basis
+    (basis, rank)
 }
 
 /// A leg's VJM Cartesian stiffness `K_c` (6×6).
+///
+/// With [`Jacobians::Analytic`] this never forms `J_θ` or `K_θ`: it sums the transported
+/// spring compliances `Σ J_k K_k⁻¹ J_kᵀ` directly, on the stack.
 pub fn leg_stiffness(leg: &PosedLeg, jacobians: Jacobians) -> Result<Matrix6<f64>> {
-    VjmLeg::new(leg, jacobians).stiffness(leg)
+    match jacobians {
+        Jacobians::Analytic => {
+            let p = leg.platform();
+            let mut c = Matrix6::zeros();
+            let mut passive = [Vector6::zeros(); 6];
+            let mut nq = 0;
+            for e in &leg.elements {
+                match e {
+                    Element::Joint(j) => match j.stiffness {
+                        Some(k) => {
+                            let s = j.twist_at(&p);
+                            c += s * s.transpose() / k;
+                        }
+                        None if nq < 6 => {
+                            passive[nq] = j.twist_at(&p);
+                            nq += 1;
+                        }
+                        None => {}
+                    },
+                    Element::Beam(b) => {
+                        c += transported_compliance(&b.beam.tip_compliance(), b, &p);
+                    }
+                    Element::Rigid { .. } => {}
+                }
+            }
+            eliminate_passive(&c, &passive[..nq])
+        }
+        Jacobians::FiniteDifference => VjmLeg::new(leg, jacobians).stiffness(leg),
+    }
+}
+
+/// A local compliance `c` (6×6) at the end of beam `b`, rotated to the global frame and moved
+/// to the point `p`: `G c Gᵀ` with `G = D(p − end) blockdiag(R, R)`.
+pub fn transported_compliance(
+    c: &Matrix6<f64>,
+    b: &crate::beam::PosedBeam,
+    p: &nalgebra::Point3<f64>,
+) -> Matrix6<f64> {
+    let g = twist_transport(&(p - b.end)) * rotate6(&b.rotation);
+    g * c * g.transpose()
 }
 
 /// The mechanism's VJM Cartesian stiffness `K = Σ K_c` (6×6) from its posed legs.
 pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>> {
-    legs.iter()
-        .try_fold(Matrix6::zeros(), |k, leg| Ok(k + leg_stiffness(leg, jacobians)?))
+    legs.iter().try_fold(Matrix6::zeros(), |k, leg| {
+        Ok(k + leg_stiffness(leg, jacobians)?)
+    })
 }

@@ -13,7 +13,12 @@ use crate::kinematics::Mechanism;
 use crate::leg::PosedLeg;
 
 /// Evaluates `f(K)` at every point, in parallel; `K` is the stiffness by `method`.
-pub fn map_stiffness<M, T, F>(mechanism: &M, points: &[Point3<f64>], method: Method, f: F) -> Vec<Result<T>>
+pub fn map_stiffness<M, T, F>(
+    mechanism: &M,
+    points: &[Point3<f64>],
+    method: Method,
+    f: F,
+) -> Vec<Result<T>>
 where
     M: Mechanism + ?Sized,
     T: Send,
@@ -23,7 +28,11 @@ where
         .par_iter()
         .map_init(Vec::<PosedLeg>::new, |legs, p| {
             mechanism.pose_legs_into(p, legs)?;
-            f(&stiffness_of_legs(legs, method, mechanism.symbolic_cache())?)
+            f(&stiffness_of_legs(
+                legs,
+                method,
+                mechanism.symbolic_cache(),
+            )?)
         })
         .collect()
 }
@@ -54,7 +63,9 @@ pub fn deflection_map<M: Mechanism + ?Sized>(
     wrench: &Vector6<f64>,
     method: Method,
 ) -> Vec<Result<Vector6<f64>>> {
-    map_stiffness(mechanism, points, method, |k| analysis::deflection(k, wrench))
+    map_stiffness(mechanism, points, method, |k| {
+        analysis::deflection(k, wrench)
+    })
 }
 
 /// Worst-case translational deflection over force directions of magnitude `force` (N).
@@ -64,7 +75,9 @@ pub fn worst_case_map<M: Mechanism + ?Sized>(
     force: f64,
     method: Method,
 ) -> Vec<Result<WorstCase>> {
-    map_stiffness(mechanism, points, method, |k| analysis::worst_case_deflection(k, force))
+    map_stiffness(mechanism, points, method, |k| {
+        analysis::worst_case_deflection(k, force)
+    })
 }
 
 /// The `n × n × n` grid over the box `[lo, hi]` (inclusive of both faces), `x` slowest,
@@ -78,7 +91,11 @@ pub fn worst_case_map<M: Mechanism + ?Sized>(
 /// ```
 pub fn grid(lo: [f64; 3], hi: [f64; 3], n: usize) -> Vec<Point3<f64>> {
     let axis = |k: usize, i: usize| {
-        if n == 1 { lo[k] } else { lo[k] + (hi[k] - lo[k]) * i as f64 / (n - 1) as f64 }
+        if n == 1 {
+            lo[k]
+        } else {
+            lo[k] + (hi[k] - lo[k]) * i as f64 / (n - 1) as f64
+        }
     };
     let mut pts = Vec::with_capacity(n * n * n);
     for i in 0..n {

@@ -152,16 +152,15 @@ impl TripteronParams {
 #[derive(Debug, Clone)]
 pub struct Tripteron {
     params: TripteronParams,
+    /// Links 1 and 2 (lengths and rigidities), computed once from the parameters.
+    links: [Beam; 2],
     cache: SymbolicCache,
 }
 
 impl Default for Tripteron {
     /// The paper's robot.
     fn default() -> Self {
-        Tripteron {
-            params: TripteronParams::default(),
-            cache: SymbolicCache::new(),
-        }
+        Tripteron::new(TripteronParams::default()).expect("the default parameters are valid")
     }
 }
 
@@ -182,7 +181,9 @@ impl Tripteron {
     /// ```
     pub fn new(params: TripteronParams) -> Result<Self> {
         params.validate()?;
+        let link = |l| Beam::new(l, &params.section, &params.material);
         Ok(Tripteron {
+            links: [link(params.link_lengths[0])?, link(params.link_lengths[1])?],
             params,
             cache: SymbolicCache::new(),
         })
@@ -196,7 +197,10 @@ impl Tripteron {
     /// Robot inverse kinematics (eq. 2) plus each leg's (eqs. 3–7), legs in order X, Y, Z.
     pub fn inverse_kinematics(&self, p: impl Into<Point3<f64>>) -> Result<[LegJoints; 3]> {
         let p = checked_point(p.into())?;
-        let mut out = [LegJoints { d: 0.0, q: [0.0; 3] }; 3];
+        let mut out = [LegJoints {
+            d: 0.0,
+            q: [0.0; 3],
+        }; 3];
         for (o, leg) in out.iter_mut().zip(TripteronLeg::ALL) {
             *o = self.leg_inverse_kinematics(leg, &p)?;
         }
@@ -283,37 +287,49 @@ impl Tripteron {
         let joints = self.leg_inverse_kinematics(leg, p)?;
         let base = leg.base();
         let axis = leg.axis();
-        let [l1, l2] = self.params.link_lengths;
+        let l1 = self.params.link_lengths[0];
         let carriage = base * Point3::new(0.0, 0.0, joints.d);
-        let elbow = carriage + base.rotation * Vector3::new(l1 * joints.q[0].cos(), l1 * joints.q[0].sin(), 0.0);
+        let elbow = carriage
+            + base.rotation * Vector3::new(l1 * joints.q[0].cos(), l1 * joints.q[0].sin(), 0.0);
         let joint = |point: Point3<f64>, stiffness: Option<f64>| {
             Element::Joint(Joint {
-                kind: if stiffness.is_some() { JointKind::Prismatic } else { JointKind::Revolute },
+                kind: if stiffness.is_some() {
+                    JointKind::Prismatic
+                } else {
+                    JointKind::Revolute
+                },
                 axis,
                 point,
                 stiffness,
             })
         };
-        let link = |start: Point3<f64>, end: Point3<f64>, length: f64| -> Result<Element> {
-            let x = (end - start) / length;
+        let link = |start: Point3<f64>, end: Point3<f64>, beam: Beam| {
+            let x = (end - start) / beam.length;
             let y = axis.cross(&x);
-            Ok(Element::Beam(PosedBeam {
+            Element::Beam(PosedBeam {
                 start,
                 end,
-                rotation: Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, axis.into_inner()])),
-                beam: Beam::new(length, &self.params.section, &self.params.material)?,
+                rotation: Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+                    x,
+                    y,
+                    axis.into_inner(),
+                ])),
+                beam,
                 elements: self.params.elements_per_link,
-            }))
+            })
         };
         out.name = leg.name();
         out.elements.clear();
         out.elements.extend([
             joint(carriage, Some(self.params.actuator_stiffness)),
-            Element::Rigid { from: carriage, to: carriage },
+            Element::Rigid {
+                from: carriage,
+                to: carriage,
+            },
             joint(carriage, None),
-            link(carriage, elbow, l1)?,
+            link(carriage, elbow, self.links[0]),
             joint(elbow, None),
-            link(elbow, *p, l2)?,
+            link(elbow, *p, self.links[1]),
             joint(*p, None),
             Element::Rigid { from: *p, to: *p },
         ]);
@@ -322,7 +338,11 @@ impl Tripteron {
 
     /// The Cartesian stiffness `K` (6×6, N/m, N/rad, N·m/rad; global frame at the platform
     /// point) at platform point `p` (m), by `method`.
-    pub fn stiffness(&self, p: impl Into<Point3<f64>>, method: Method) -> Result<nalgebra::Matrix6<f64>> {
+    pub fn stiffness(
+        &self,
+        p: impl Into<Point3<f64>>,
+        method: Method,
+    ) -> Result<nalgebra::Matrix6<f64>> {
         analysis::stiffness(self, &p.into(), method)
     }
 
@@ -352,7 +372,10 @@ impl Tripteron {
 impl Mechanism for Tripteron {
     fn pose_legs_into(&self, p: &Point3<f64>, legs: &mut Vec<PosedLeg>) -> Result<()> {
         let p = checked_point(*p)?;
-        legs.resize_with(3, || PosedLeg { name: "", elements: Vec::with_capacity(8) });
+        legs.resize_with(3, || PosedLeg {
+            name: "",
+            elements: Vec::with_capacity(8),
+        });
         for (out, leg) in legs.iter_mut().zip(TripteronLeg::ALL) {
             self.pose_leg(leg, &p, out)?;
         }
@@ -365,7 +388,10 @@ impl Mechanism for Tripteron {
 }
 
 fn rotation(axis: Unit<Vector3<f64>>, angle: f64) -> Isometry3<f64> {
-    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&axis, angle))
+    Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&axis, angle),
+    )
 }
 
 fn checked_point(p: Point3<f64>) -> Result<Point3<f64>> {

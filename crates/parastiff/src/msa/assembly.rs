@@ -12,7 +12,9 @@
 //!
 //! Element rows for an element from node `i` to node `j` (`f_i = W_i`, `f_j = −W_j` are the
 //! wrenches applied on the element):
-//! - beam (eq. 17): `−W_i + K₁₁Δt_i + K₁₂Δt_j = 0`, `W_j + K₂₁Δt_i + K₂₂Δt_j = 0`;
+//! - beam (eq. 17): `−W_i + K₁₁Δt_i + K₁₂Δt_j = 0`, `W_j + K₂₁Δt_i + K₂₂Δt_j = 0` with the
+//!   global blocks `K_ab = R₆ K_ab,local R₆ᵀ`; the rows are stored premultiplied by `R₆ᵀ`
+//!   (`−R₆ᵀW_i + K₁₁,local R₆ᵀΔt_i + …`), an equivalent form that rounds better;
 //! - rigid link `r = p_j − p_i` (eqs. 18–22): `D(r)Δt_i − Δt_j = 0`, `W_i − D(r)ᵀW_j = 0`;
 //! - passive joint with free twist `s` (eq. 30): `λʳ(Δt_i − Δt_j) = 0`, `λʳ(W_i − W_j) = 0`,
 //!   `sᵀW_i = 0`, `sᵀW_j = 0`;
@@ -27,7 +29,7 @@ use nalgebra::{Matrix6, Point3, RowVector6, Vector3, Vector6};
 
 use crate::beam::PosedBeam;
 use crate::leg::{Element, Joint, PosedLeg};
-use crate::spatial::twist_transport;
+use crate::spatial::{rotate6, twist_transport};
 
 /// The structure of a leg as MSA sees it: element kinds and beam subdivisions. Two legs with
 /// the same signature give systems with the same sparsity pattern.
@@ -75,9 +77,19 @@ pub fn system_size(leg: &PosedLeg) -> usize {
 }
 
 /// Writes the full system `[[A, B], [C, D]]` (`12N × 12N`) of `leg` into `sink`.
-pub(crate) fn assemble(leg: &PosedLeg, sink: &mut impl Sink) {
+///
+/// `wrench_unit` (N) rescales the wrench unknowns, `W = wrench_unit · W̃`: it multiplies every
+/// wrench column, which leaves `K = D − C A⁻¹ B` unchanged exactly (the load row is a wrench
+/// column too) but balances `A`, whose rows otherwise mix entries of 1 and of 10⁶–10⁹; the LU
+/// then keeps the result at round-off level. `1.0` gives the paper's system as printed.
+pub(crate) fn assemble(leg: &PosedLeg, sink: &mut impl Sink, wrench_unit: f64) {
     let n = node_count(leg);
-    let mut w = Writer { sink, nodes: n, row: 0 };
+    let mut w = Writer {
+        sink,
+        nodes: n,
+        row: 0,
+        wrench_unit,
+    };
     w.identity(w.twist(0), 1.0); // base, eq. 16
     w.row += 6;
     let mut node = 0;
@@ -115,9 +127,18 @@ struct Writer<'a, S: Sink> {
     sink: &'a mut S,
     nodes: usize,
     row: usize,
+    wrench_unit: f64,
 }
 
 impl<S: Sink> Writer<'_, S> {
+    fn put(&mut self, row: usize, col: usize, value: f64) {
+        let scale = if col < 6 * self.nodes {
+            self.wrench_unit
+        } else {
+            1.0
+        };
+        self.sink.add(row, col, scale * value);
+    }
     fn wrench(&self, node: usize) -> usize {
         6 * node
     }
@@ -127,32 +148,35 @@ impl<S: Sink> Writer<'_, S> {
     fn block(&mut self, row: usize, col: usize, m: &Matrix6<f64>) {
         for c in 0..6 {
             for r in 0..6 {
-                self.sink.add(row + r, col + c, m[(r, c)]);
+                self.put(row + r, col + c, m[(r, c)]);
             }
         }
     }
     fn identity(&mut self, col: usize, scale: f64) {
         for k in 0..6 {
-            self.sink.add(self.row + k, col + k, scale);
+            self.put(self.row + k, col + k, scale);
         }
     }
     fn row_vector(&mut self, row: usize, col: usize, v: &RowVector6<f64>, scale: f64) {
         for k in 0..6 {
-            self.sink.add(row, col + k, scale * v[k]);
+            self.put(row, col + k, scale * v[k]);
         }
     }
 
+    /// Eq. 17 premultiplied by `R₆ᵀ` (each beam's rows in its local frame): the same
+    /// equations, but every row keeps the magnitude of its own local stiffness, so the
+    /// rounding of a large axial `EA/L` never pollutes the small bending terms.
     fn beam(&mut self, i: usize, b: &PosedBeam) {
-        let [[k11, k12], [k21, k22]] = b.global_blocks();
+        let rt = rotate6(&b.rotation).transpose();
+        let [[k11, k12], [k21, k22]] = b.beam.local_blocks();
         let (r, j) = (self.row, i + 1);
-        self.identity(self.wrench(i), -1.0);
-        self.block(r, self.twist(i), &k11);
-        self.block(r, self.twist(j), &k12);
-        self.row += 6;
-        self.identity(self.wrench(j), 1.0);
-        self.block(r + 6, self.twist(i), &k21);
-        self.block(r + 6, self.twist(j), &k22);
-        self.row += 6;
+        self.block(r, self.wrench(i), &(-rt));
+        self.block(r, self.twist(i), &(k11 * rt));
+        self.block(r, self.twist(j), &(k12 * rt));
+        self.block(r + 6, self.wrench(j), &rt);
+        self.block(r + 6, self.twist(i), &(k21 * rt));
+        self.block(r + 6, self.twist(j), &(k22 * rt));
+        self.row += 12;
     }
 
     fn rigid(&mut self, i: usize, offset: Vector3<f64>) {
@@ -231,6 +255,35 @@ fn complete_basis(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let u = (helper - a * a.dot(&helper)).normalize();
     let v = a.cross(&u);
     (u, v)
+}
+
+/// A wrench unit that balances the system of `leg`: the geometric mean of the diagonal
+/// stiffnesses of its elastic elements (beam `K₂₂` diagonals and joint stiffnesses).
+pub(crate) fn balancing_wrench_unit(leg: &PosedLeg) -> f64 {
+    let (mut log_sum, mut count) = (0.0, 0usize);
+    for e in &leg.elements {
+        match e {
+            Element::Joint(Joint {
+                stiffness: Some(k), ..
+            }) => {
+                log_sum += k.ln();
+                count += 1;
+            }
+            Element::Beam(b) => {
+                let piece = sub_beam(b, 0).beam;
+                for d in piece.local_blocks()[1][1].diagonal().iter() {
+                    log_sum += d.ln();
+                    count += 1;
+                }
+            }
+            _ => {}
+        }
+    }
+    if count == 0 {
+        1.0
+    } else {
+        (log_sum / count as f64).exp()
+    }
 }
 
 /// The node points of the split leg (ground to platform), m; mostly for inspection.

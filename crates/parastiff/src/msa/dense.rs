@@ -5,7 +5,7 @@ use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, Par};
 use nalgebra::Matrix6;
 
-use super::assembly::{Sink, assemble, node_count};
+use super::assembly::{Sink, assemble, balancing_wrench_unit, node_count};
 use crate::error::{Error, Result};
 use crate::interop::to_matrix6;
 use crate::leg::PosedLeg;
@@ -24,9 +24,11 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
     let n = 12 * node_count(leg);
     let m = n - 6;
     let mut full = Mat::<f64>::zeros(n, n);
-    assemble(leg, &mut DenseSink(&mut full));
-    let mut a = full.as_ref().submatrix(0, 0, m, m).to_owned();
-    let mut x = full.as_ref().submatrix(0, m, m, 6).to_owned();
+    assemble(leg, &mut DenseSink(&mut full), balancing_wrench_unit(leg));
+    let a0 = full.as_ref().submatrix(0, 0, m, m);
+    let b = full.as_ref().submatrix(0, m, m, 6);
+    let mut a = a0.to_owned();
+    let mut x = b.to_owned();
     let (mut fwd, mut bwd) = (vec![0usize; m], vec![0usize; m]);
     let req = factor::lu_in_place_scratch::<usize, f64>(m, m, Par::Seq, Default::default())
         .or(solve::solve_in_place_scratch::<usize, f64>(m, 6, Par::Seq));
@@ -40,13 +42,19 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
         stack,
         Default::default(),
     );
-    if (0..m).any(|i| !(a[(i, i)].abs() > 0.0) || !a[(i, i)].is_finite()) {
+    if (0..m).any(|i| a[(i, i)] == 0.0 || !a[(i, i)].is_finite()) {
         return Err(Error::SingularSystem {
             method: "msa-dense",
             detail: "zero pivot in the LU of A",
         });
     }
     solve::solve_in_place(a.as_ref(), a.as_ref(), perm, x.as_mut(), Par::Seq, stack);
+    let entries = (0..m)
+        .flat_map(|col| (0..m).map(move |row| (row, col, a0[(row, col)])))
+        .filter(|e| e.2 != 0.0);
+    let mut r = super::refine::residual(entries, x.as_ref(), b);
+    solve::solve_in_place(a.as_ref(), a.as_ref(), perm, r.as_mut(), Par::Seq, stack);
+    x += r;
     let c = full.as_ref().submatrix(m, 0, 6, m);
     let d = full.as_ref().submatrix(m, m, 6, 6);
     let k = d - c * &x;

@@ -10,11 +10,14 @@
 //! generated element by element ([`assembly`]), and is condensed to the leg's Cartesian
 //! stiffness `K_leg = D − C A⁻¹ B` (eq. 39); the mechanism's stiffness is the sum over legs.
 //! Two interchangeable solvers factor `A`: a dense LU ([`MsaSolver::Dense`]) and a sparse LU
-//! whose symbolic analysis is cached per leg structure ([`MsaSolver::Sparse`]).
+//! whose symbolic analysis is cached per leg structure ([`MsaSolver::Sparse`]); a third,
+//! equivalent path condenses the serial leg node by node on the stack ([`MsaSolver::Chain`]).
 //! Only posed legs are seen here.
 
 pub mod assembly;
+mod chain;
 mod dense;
+mod refine;
 mod sparse;
 
 use nalgebra::{DMatrix, Matrix6};
@@ -34,6 +37,9 @@ pub enum MsaSolver {
     Dense,
     /// Sparse LU (faer), symbolic analysis reused across poses with the same leg structure.
     Sparse,
+    /// Serial-chain condensation (node-by-node block elimination, module `chain`):
+    /// the fastest path, `O(N)` on the stack; tested equal to the LU paths.
+    Chain,
 }
 
 /// One leg's MSA Cartesian stiffness `K_leg` (6×6).
@@ -47,6 +53,7 @@ pub fn leg_stiffness(
     match solver {
         MsaSolver::Dense => dense::leg_stiffness(leg),
         MsaSolver::Sparse => sparse::leg_stiffness(leg, cache),
+        MsaSolver::Chain => chain::leg_stiffness(leg),
     }
 }
 
@@ -75,7 +82,7 @@ pub fn aggregated_system(
     let n = 12 * node_count(leg);
     let m = n - 6;
     let mut full = Full(DMatrix::zeros(n, n));
-    assembly::assemble(leg, &mut full);
+    assembly::assemble(leg, &mut full, 1.0);
     let f = full.0;
     (
         f.view((0, 0), (m, m)).into_owned(),

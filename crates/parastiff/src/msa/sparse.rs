@@ -9,7 +9,7 @@ use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
 use faer::{Conj, Mat, Par};
 use nalgebra::Matrix6;
 
-use super::assembly::{Signature, Sink, assemble, node_count};
+use super::assembly::{Signature, Sink, assemble, balancing_wrench_unit, node_count};
 use crate::error::{Error, Result};
 use crate::interop::to_matrix6;
 use crate::leg::PosedLeg;
@@ -108,7 +108,7 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Mat
         b: Mat::zeros(m, 6),
         cd: Mat::zeros(6, m + 6),
     };
-    assemble(leg, &mut sink);
+    assemble(leg, &mut sink, balancing_wrench_unit(leg));
     let signature = Signature::of(leg);
     let structure = match cache.get(&signature) {
         Some(s) => s,
@@ -125,8 +125,9 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Mat
             })
         }
     };
-    let a = SparseColMat::new_from_argsort(structure.pattern.clone(), &structure.argsort, &sink.values)
-        .map_err(|_| singular("could not fill the sparse matrix"))?;
+    let a =
+        SparseColMat::new_from_argsort(structure.pattern.clone(), &structure.argsort, &sink.values)
+            .map_err(|_| singular("could not fill the sparse matrix"))?;
     let req = structure
         .lu
         .factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default())
@@ -136,10 +137,24 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Mat
     let mut numeric = NumericLu::new();
     let lu = structure
         .lu
-        .factorize_numeric_lu(&mut numeric, a.as_ref(), Par::Seq, stack, Default::default())
+        .factorize_numeric_lu(
+            &mut numeric,
+            a.as_ref(),
+            Par::Seq,
+            stack,
+            Default::default(),
+        )
         .map_err(|_| singular("zero pivot in the sparse LU of A"))?;
-    let mut x = sink.b;
+    let mut x = sink.b.clone();
     lu.solve_in_place_with_conj(Conj::No, x.as_mut(), Par::Seq, stack);
+    let entries = sink
+        .pairs
+        .iter()
+        .zip(&sink.values)
+        .map(|(p, v)| (p.row, p.col, *v));
+    let mut r = super::refine::residual(entries, x.as_ref(), sink.b.as_ref());
+    lu.solve_in_place_with_conj(Conj::No, r.as_mut(), Par::Seq, stack);
+    x += r;
     let c = sink.cd.as_ref().submatrix(0, 0, 6, m);
     let d = sink.cd.as_ref().submatrix(0, m, 6, 6);
     let k = d - c * &x;

@@ -1,0 +1,71 @@
+//! MSA by serial-chain condensation: the aggregated system of a leg eliminated node by node.
+//!
+//! In a serial leg every internal node joins exactly two elements. Eliminating a node's
+//! unknowns (`W_n`, `Δt_n`) from the aggregated system replaces the two elements by one
+//! equivalent element; repeating this from the ground to the platform reduces the whole leg
+//! to
+//!
+//! - a compliance at the platform point, `C = Σ_e D_e C_e D_eᵀ` over the elastic elements,
+//!   where `C_e` is the element's own compliance with its proximal node held — `K₂₂⁻¹` of each
+//!   (sub-)beam element, `s sᵀ/k` of an elastic joint — and `D_e = D(P − node_e)` moves it to
+//!   the platform point (eq. 19); rigid links only move points, so they add nothing;
+//! - the unit twists of the passive joints at the platform point, along which the
+//!   constraint rows `sᵀ W = 0` (eq. 30) let the leg move freely; their elimination is the
+//!   projection `K = K⁰ − K⁰ J_q (J_qᵀ K⁰ J_q)⁺ J_qᵀ K⁰`, `K⁰ = C⁻¹`.
+//!
+//! This gives the same `K = D − C A⁻¹ B` as the dense and sparse paths (tested equal, also
+//! with links split into many beam elements), in `O(N)` fixed-size 6×6 work, on the stack.
+//! It coincides algebraically with VJM, which is why the two models agree.
+
+use nalgebra::{Matrix6, Vector6};
+
+use crate::error::{Error, Result};
+use crate::leg::{Element, PosedLeg};
+use crate::spatial::{rotate6, twist_transport};
+use crate::vjm::eliminate_passive;
+
+/// One leg's stiffness by node-by-node condensation.
+pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
+    let p = leg.platform();
+    let mut c = Matrix6::zeros();
+    let mut passive = [Vector6::zeros(); 6];
+    let mut nq = 0;
+    for e in &leg.elements {
+        match e {
+            Element::Joint(j) => match j.stiffness {
+                Some(k) => {
+                    let s = j.twist_at(&p);
+                    c += s * s.transpose() / k;
+                }
+                None if nq < 6 => {
+                    passive[nq] = j.twist_at(&p);
+                    nq += 1;
+                }
+                None => {}
+            },
+            Element::Beam(b) => {
+                let parts = b.elements.max(1);
+                let piece = b.beam.with_length(b.beam.length / parts as f64);
+                // K₂₂⁻¹ of one element, from the element matrix itself.
+                let k22 = piece.local_blocks()[1][1];
+                let local = k22.cholesky().ok_or(Error::SingularSystem {
+                    method: "msa-chain",
+                    detail: "beam element block K22 is not positive definite",
+                })?;
+                let global =
+                    rotate6(&b.rotation) * local.inverse() * rotate6(&b.rotation).transpose();
+                let step = (b.end - b.start) / parts as f64;
+                for k in 1..=parts {
+                    let node = b.start + step * k as f64;
+                    let d = twist_transport(&(p - node));
+                    c += d * global * d.transpose();
+                }
+            }
+            Element::Rigid { .. } => {}
+        }
+    }
+    eliminate_passive(&c, &passive[..nq]).map_err(|_| Error::SingularSystem {
+        method: "msa-chain",
+        detail: "condensed leg compliance is not positive definite",
+    })
+}

@@ -1,0 +1,53 @@
+//! One step of iterative refinement with a compensated (double-double) residual.
+//!
+//! Near a folded leg the aggregated system `A` is ill-conditioned (its passive-joint rows
+//! become nearly dependent), and a plain LU solve loses a few digits. Refinement with the
+//! residual `R = B − A X` accumulated in twice the working precision (error-free `TwoSum`
+//! and `fma`-based `TwoProduct`) recovers them: after one correction `X + A⁻¹R` the result is
+//! accurate to round-off whenever `cond(A) · ε ≪ 1`.
+
+use faer::{Mat, MatRef};
+
+/// `R = B − A X` (m×k) in double-double, with `A` given by its entries `(row, col, value)`.
+pub(crate) fn residual(
+    entries: impl Iterator<Item = (usize, usize, f64)> + Clone,
+    x: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+) -> Mat<f64> {
+    let (m, k) = (b.nrows(), b.ncols());
+    let mut hi = b.to_owned();
+    let mut lo = Mat::<f64>::zeros(m, k);
+    for j in 0..k {
+        for (row, col, value) in entries.clone() {
+            let xv = x[(col, j)];
+            let p = -value * xv;
+            let p_err = (-value).mul_add(xv, -p);
+            let (s, s_err) = two_sum(hi[(row, j)], p);
+            hi[(row, j)] = s;
+            lo[(row, j)] += s_err + p_err;
+        }
+    }
+    Mat::from_fn(m, k, |i, j| hi[(i, j)] + lo[(i, j)])
+}
+
+/// Knuth's error-free sum: `a + b = s + e` exactly.
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compensated_residual_sees_below_round_off() {
+        // A = [1, 1e-17], x = [1, 1]: b − A x = −1e-17 exactly, lost by plain arithmetic.
+        let entries = [(0usize, 0usize, 1.0), (0, 1, 1e-17)];
+        let x = Mat::from_fn(2, 1, |_, _| 1.0);
+        let b = Mat::from_fn(1, 1, |_, _| 1.0);
+        let r = residual(entries.iter().copied(), x.as_ref(), b.as_ref());
+        assert!((r[(0, 0)] + 1e-17).abs() < 1e-30);
+    }
+}
