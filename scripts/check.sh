@@ -10,3 +10,24 @@ echo "== cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 echo "== cargo test"
 cargo test --workspace
+echo "== cargo bench --no-run"
+cargo bench --workspace --no-run
+
+# ---- Python package: its own virtual environment, the wheel built by `pip install .` ----
+PYTHON=${PYTHON:-python3}
+VENV=${PARASTIFF_VENV:-.venv}
+echo "== python: virtual environment $VENV"
+if [ ! -x "$VENV/bin/python" ]; then
+    "$PYTHON" -m venv "$VENV"
+fi
+VPY="$VENV/bin/python"
+echo "== pip install .[test] (builds the abi3 wheel with maturin)"
+"$VPY" -m pip install --quiet --upgrade pip
+"$VPY" -m pip install ".[test]"
+echo "== pytest"
+"$VPY" -m pytest -q
+echo "== stubtest"
+"$VPY" -m mypy.stubtest parastiff._parastiff
+echo "== ruff"
+"$VPY" -m ruff check python tests
+echo "== all checks passed"
