@@ -360,7 +360,7 @@ def main() -> None:
     fits = {}
     for s in MSA:
         pts = [(n, t) for n, t in scaling[s].items() if t]
-        for label, lo in (("all", 1), ("n>=8", 8)):
+        for label, lo in (("all", 1), ("n>=8", 8), ("n>=64", 64)):
             sel = [(n, t) for n, t in pts if n >= lo]
             if len(sel) >= 2:
                 x = np.log([n for n, _ in sel])
@@ -464,10 +464,17 @@ def main() -> None:
     w(f"| 10⁷-pose map, peak memory < 1 GiB | {rss_mib:.1f} MiB max RSS ({m7['rss_source']}), chunks of "
       f"{m7['chunk']:,} poses, {m7['map_s']:.2f} s | {verdict(rss_mib < 1024 if rss_mib else None)} |"
       if rss_mib else "| 10⁷-pose map, peak memory < 1 GiB | not measured | – |")
+    def linear(k: float | None) -> bool:
+        return k is not None and 0.75 <= k <= 1.3
+
+    k_big = fits.get(("msa-sparse", "n>=64"))
     if k_sparse is not None:
+        v = verdict(linear(k_sparse))
+        if not linear(k_sparse) and linear(k_big):
+            v = f"**met only for n ≥ 64** (k = {k_big:.2f}); not met below (see the scaling section)"
         w(f"| sparse MSA cost ~ linear in n | fitted exponent {k_sparse:.2f} (n ≥ 8; "
-          f"{fits.get(('msa-sparse', 'all'), float('nan')):.2f} over all n) | "
-          f"{verdict(0.75 <= k_sparse <= 1.3)} |")
+          f"{fits.get(('msa-sparse', 'all'), float('nan')):.2f} over all n; "
+          + (f"{k_big:.2f} for n ≥ 64" if k_big is not None else "–") + f") | {v} |")
     else:
         w("| sparse MSA cost ~ linear in n | not measured | – |")
     w("")
@@ -539,11 +546,23 @@ def main() -> None:
         w(f"| {n} | {system_size(n)} | " + " | ".join(fmt_time(scaling[s][n]) for s in MSA) + " |")
     w("")
     w("Fitted log-log exponents k (time ∝ nᵏ): " + "; ".join(
-        f"{s}: {fits[(s, 'n>=8')]:.2f} for n ≥ 8 ({fits[(s, 'all')]:.2f} over all n)"
+        f"{s}: {fits[(s, 'n>=8')]:.2f} for n ≥ 8 ({fits[(s, 'all')]:.2f} over all n"
+        + (f", {fits[(s, 'n>=64')]:.2f} for n ≥ 64)" if (s, "n>=64") in fits else ")")
         for s in MSA if (s, "n>=8") in fits and (s, "all") in fits) + ". "
       "Dense LU is O(m³) asymptotically; at small n its cost is dominated by assembly and the "
       "O(m²) parts, so its fitted exponent is below 3.")
     w("")
+    for s_ in MSA:
+        seq = [(n, t) for n, t in scaling[s_].items() if t]
+        drops = [(a, b) for (a, ta), (b, tb) in zip(seq, seq[1:]) if tb < 0.7 * ta]
+        if drops:
+            w(f"**{s_} is not monotone in n**: its time falls from n = {drops[0][0]} to n = "
+              f"{drops[0][1]} although the system grows. The likely cause (not verified by "
+              "forcing one path): faer's symbolic sparse LU, called with default parameters "
+              "(`SupernodalThreshold::AUTO`), picks a simplicial or a supernodal numeric "
+              "factorisation from the structure, and the two differ by an order of magnitude on "
+              "these block-banded systems; the fit for n ≥ 64 shows the cost above the switch.")
+            w("")
     w(png_note)
     w("")
 
