@@ -1,0 +1,84 @@
+"""parastiff: stiffness analysis of the Tripteron parallel manipulator.
+
+The 6×6 Cartesian stiffness matrix ``K``, platform deflections and worst-case deflections
+by Virtual Joint Modelling (``method="vjm"``) and Matrix Structural Analysis
+(``method="msa"``), at one pose or vectorised over many, computed by a Rust core in parallel
+with the GIL released.
+
+Conventions (SI units throughout): platform points ``(x, y, z)`` in m, global frame (origin
+at the foot of leg Z, workspace the cube ``[0, 1]³``); twists ``[dx, dy, dz, rx, ry, rz]``
+(m, rad) and wrenches ``[fx, fy, fz, mx, my, mz]`` (N, N·m) in the global frame at the
+platform point; ``w = K t``.
+
+Examples
+--------
+>>> import numpy as np
+>>> import parastiff as ps
+>>> robot = ps.Tripteron()                        # the paper's robot
+>>> K = robot.stiffness([0.5, 0.5, 0.5], method="vjm")
+>>> K.shape
+(6, 6)
+>>> points = np.array([[0.5, 0.5, 0.5], [0.2, 0.7, 0.4]])
+>>> robot.stiffness(points, method="msa", solver="sparse").shape
+(2, 6, 6)
+>>> robot.max_deflection(points, force=1000.0).shape
+(2,)
+>>> m, ok = robot.max_deflection([[0.5, 0.5, 0.5], [0.0, 0.0, 0.3]], on_error="nan")
+>>> ok.tolist()
+[True, False]
+
+Errors derive from :class:`ParastiffError` (a :class:`ValueError`):
+:class:`UnreachablePoseError`, :class:`SingularPoseError`, :class:`InvalidParameterError`
+and :class:`SingularSystemError`.
+"""
+
+from __future__ import annotations
+
+from ._errors import (
+    InvalidParameterError,
+    ParastiffError,
+    SingularPoseError,
+    SingularSystemError,
+    UnreachablePoseError,
+)
+from ._parastiff import Tripteron, __version__
+from .maps import (
+    DeflectionMap,
+    Grid,
+    deflection_map,
+    grid,
+    leg_distances,
+    paper_claims,
+    paper_grid,
+    pose_flags,
+    worst_case_map,
+)
+
+#: The legs of the Tripteron, in the order of ``inverse_kinematics`` rows.
+LEGS: tuple[str, str, str] = ("X", "Y", "Z")
+#: Accepted ``method=`` names.
+METHODS: tuple[str, ...] = ("vjm", "msa", "vjm-fd", "msa-dense", "msa-sparse", "msa-chain")
+#: Accepted ``solver=`` names (with ``method="msa"``).
+SOLVERS: tuple[str, ...] = ("dense", "sparse", "chain")
+
+__all__ = [
+    "LEGS",
+    "METHODS",
+    "SOLVERS",
+    "DeflectionMap",
+    "Grid",
+    "InvalidParameterError",
+    "ParastiffError",
+    "SingularPoseError",
+    "SingularSystemError",
+    "Tripteron",
+    "UnreachablePoseError",
+    "__version__",
+    "deflection_map",
+    "grid",
+    "leg_distances",
+    "paper_claims",
+    "paper_grid",
+    "pose_flags",
+    "worst_case_map",
+]

@@ -1,0 +1,184 @@
+"""The exceptions raised by parastiff.
+
+Every exception parastiff raises on bad input or an impossible pose derives from
+:class:`ParastiffError`, itself a :class:`ValueError`, so ``except ValueError`` keeps working.
+The numbers that explain an error are attributes as well as part of the message; for a batch
+call, ``index`` is the row of the first failing pose (``None`` for a single pose).
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "InvalidParameterError",
+    "ParastiffError",
+    "SingularPoseError",
+    "SingularSystemError",
+    "UnreachablePoseError",
+]
+
+
+class ParastiffError(ValueError):
+    """Base class of every parastiff error.
+
+    Parameters
+    ----------
+    message : str
+        The human-readable message (also ``str(error)``).
+    index : int, optional
+        Row of the first failing pose of a batch call; ``None`` for a single pose or an
+        error that is not about a pose.
+    failed : int, optional
+        Number of failing rows of the batch (``None`` for a single pose).
+    """
+
+    index: int | None
+    failed: int | None
+
+    def __init__(
+        self, message: str, *, index: int | None = None, failed: int | None = None
+    ) -> None:
+        super().__init__(message)
+        self.index = index
+        self.failed = failed
+
+
+class UnreachablePoseError(ParastiffError):
+    """The platform point is out of reach of a leg.
+
+    A leg reaches the distances ``[inner_reach, reach]`` (m) from its actuator line, with
+    ``reach = l1 + l2`` and ``inner_reach = |l1 - l2|``.
+
+    Attributes
+    ----------
+    leg : str
+        ``"X"``, ``"Y"`` or ``"Z"``.
+    distance : float
+        Distance of the platform point from the leg's actuator line, m.
+    inner_reach, reach : float
+        The reachable interval, m.
+    """
+
+    leg: str | None
+    distance: float | None
+    inner_reach: float | None
+    reach: float | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        leg: str | None = None,
+        distance: float | None = None,
+        inner_reach: float | None = None,
+        reach: float | None = None,
+        index: int | None = None,
+        failed: int | None = None,
+    ) -> None:
+        super().__init__(message, index=index, failed=failed)
+        self.leg = leg
+        self.distance = distance
+        self.inner_reach = inner_reach
+        self.reach = reach
+
+
+class SingularPoseError(ParastiffError):
+    """A leg is folded or stretched (``|sin q2| <= tolerance``) at the requested pose.
+
+    A leg folds exactly when the platform point lies on its actuator line (the cube edges
+    ``x = y = 0``, ``x = 0 and z = 1``, ``y = 1 and z = 0``); there its configuration, hence the
+    stiffness, is not determined by the pose.
+
+    Attributes
+    ----------
+    leg : str
+        ``"X"``, ``"Y"`` or ``"Z"``.
+    distance : float
+        Distance of the platform point from the leg's actuator line, m.
+    sin_q2 : float
+        The elbow sine found by the inverse kinematics.
+    tolerance : float
+        The robot's ``singularity_tolerance``.
+    """
+
+    leg: str | None
+    distance: float | None
+    sin_q2: float | None
+    tolerance: float | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        leg: str | None = None,
+        distance: float | None = None,
+        sin_q2: float | None = None,
+        tolerance: float | None = None,
+        index: int | None = None,
+        failed: int | None = None,
+    ) -> None:
+        super().__init__(message, index=index, failed=failed)
+        self.leg = leg
+        self.distance = distance
+        self.sin_q2 = sin_q2
+        self.tolerance = tolerance
+
+
+class InvalidParameterError(ParastiffError):
+    """A parameter or input is NaN, infinite, non-positive, of the wrong shape or unknown.
+
+    Attributes
+    ----------
+    name : str
+        The parameter's name (``"diameter"``, ``"points"``, ``"method"``, ``"x"`` …).
+    value : object
+        The offending value (a float for numbers, a string for names, a shape tuple …).
+    reason : str
+        What the value must satisfy.
+    """
+
+    name: str | None
+    value: object
+    reason: str | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        name: str | None = None,
+        value: object = None,
+        reason: str | None = None,
+        index: int | None = None,
+        failed: int | None = None,
+    ) -> None:
+        super().__init__(message, index=index, failed=failed)
+        self.name = name
+        self.value = value
+        self.reason = reason
+
+
+class SingularSystemError(ParastiffError):
+    """A linear solve failed: the assembled structure (or ``K`` itself) is singular.
+
+    Attributes
+    ----------
+    method : str
+        The computation that failed (``"vjm"``, ``"msa-dense"``, ``"deflection"`` …).
+    detail : str
+        What was singular.
+    """
+
+    method: str | None
+    detail: str | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        method: str | None = None,
+        detail: str | None = None,
+        index: int | None = None,
+        failed: int | None = None,
+    ) -> None:
+        super().__init__(message, index=index, failed=failed)
+        self.method = method
+        self.detail = detail

@@ -1,0 +1,172 @@
+"""Type stubs of the native module ``parastiff._parastiff`` (see the runtime docstrings)."""
+
+from typing import Any, Literal, final, overload
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+_Method = Literal["vjm", "msa", "vjm-fd", "msa-dense", "msa-sparse", "msa-chain"]
+_Solver = Literal["dense", "sparse", "chain"]
+_Section = Literal["solid", "hollow", "rectangle"]
+_Floats = NDArray[np.float64]
+_Mask = NDArray[np.bool_]
+
+__all__ = ["Tripteron", "__version__"]
+
+__version__: str
+
+@final
+class Tripteron:
+    """The Tripteron parallel manipulator (the paper's robot by default)."""
+
+    def __new__(
+        cls,
+        *,
+        link_lengths: tuple[float, float] | list[float] = ...,
+        section: _Section | None = None,
+        diameter: float | None = None,
+        inner_diameter: float | None = None,
+        width: float | None = None,
+        height: float | None = None,
+        young_modulus: float = 7.0e10,
+        shear_modulus: float = 2.55e10,
+        actuator_stiffness: float = 1e6,
+        elbow: Literal[1, -1] = 1,
+        elements_per_link: int = 1,
+        singularity_tolerance: float = 1e-6,
+    ) -> Tripteron: ...
+    @property
+    def link_lengths(self) -> tuple[float, float]: ...
+    @property
+    def section(self) -> _Section: ...
+    @property
+    def diameter(self) -> float | None: ...
+    @property
+    def inner_diameter(self) -> float | None: ...
+    @property
+    def width(self) -> float | None: ...
+    @property
+    def height(self) -> float | None: ...
+    @property
+    def young_modulus(self) -> float: ...
+    @property
+    def shear_modulus(self) -> float: ...
+    @property
+    def actuator_stiffness(self) -> float: ...
+    @property
+    def elbow(self) -> Literal[1, -1]: ...
+    @property
+    def elements_per_link(self) -> int: ...
+    @property
+    def singularity_tolerance(self) -> float: ...
+    @property
+    def params(self) -> dict[str, Any]: ...
+    @property
+    def section_properties(self) -> dict[str, float]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, Any]]: ...
+    @overload
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats | float: ...
+    @overload
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Mask | bool]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> tuple[_Floats | float, _Floats]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Floats, _Mask | bool]: ...
+    @overload
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats | float: ...
+    @overload
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Mask | bool]: ...
+    @overload
+    def inverse_kinematics(
+        self, points: ArrayLike, *, on_error: Literal["raise"] = "raise"
+    ) -> _Floats: ...
+    @overload
+    def inverse_kinematics(
+        self, points: ArrayLike, *, on_error: Literal["nan"]
+    ) -> tuple[_Floats, _Mask | bool]: ...
