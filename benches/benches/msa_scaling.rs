@@ -19,7 +19,9 @@ fn criterion_dir() -> std::path::PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(std::path::PathBuf::from)
         .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target"));
-    std::env::var_os("CRITERION_HOME").map(Into::into).unwrap_or(target.join("criterion"))
+    std::env::var_os("CRITERION_HOME")
+        .map(Into::into)
+        .unwrap_or(target.join("criterion"))
 }
 
 fn msa_scaling(c: &mut Criterion) {
@@ -41,7 +43,9 @@ fn msa_scaling(c: &mut Criterion) {
                     continue;
                 }
                 if probe > DENSE_CAP {
-                    eprintln!("msa_scaling: dense stopped at n = {n} (one call {probe:?} > {DENSE_CAP:?})");
+                    eprintln!(
+                        "msa_scaling: dense stopped at n = {n} (one call {probe:?} > {DENSE_CAP:?})"
+                    );
                     dense_stopped = Some((n, probe.as_secs_f64()));
                     continue;
                 }
@@ -50,9 +54,17 @@ fn msa_scaling(c: &mut Criterion) {
             let slow = probe > Duration::from_millis(5);
             group
                 .sample_size(10)
-                .sampling_mode(if slow { SamplingMode::Flat } else { SamplingMode::Auto })
+                .sampling_mode(if slow {
+                    SamplingMode::Flat
+                } else {
+                    SamplingMode::Auto
+                })
                 .warm_up_time(Duration::from_millis(if slow { 1 } else { 200 }))
-                .measurement_time(if slow { probe.mul_f64(11.0) } else { Duration::from_millis(700) });
+                .measurement_time(if slow {
+                    probe.mul_f64(11.0)
+                } else {
+                    Duration::from_millis(700)
+                });
             group.bench_function(format!("{name}/{n}"), |b| {
                 b.iter(|| robot.stiffness(black_box(p), black_box(method)).unwrap())
             });
@@ -66,7 +78,10 @@ fn msa_scaling(c: &mut Criterion) {
             "{{\"cap_s\": {}, \"stopped_at_n\": {n}, \"probe_s\": {s}}}\n",
             DENSE_CAP.as_secs_f64()
         ),
-        None => format!("{{\"cap_s\": {}, \"stopped_at_n\": null, \"probe_s\": null}}\n", DENSE_CAP.as_secs_f64()),
+        None => format!(
+            "{{\"cap_s\": {}, \"stopped_at_n\": null, \"probe_s\": null}}\n",
+            DENSE_CAP.as_secs_f64()
+        ),
     };
     let _ = std::fs::write(dir.join("dense_cap.json"), json);
 }

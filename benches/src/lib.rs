@@ -55,8 +55,11 @@ pub fn wrench() -> Vector6<f64> {
 
 /// The paper's robot with each flexible link split into `n` MSA beam elements.
 pub fn robot_with_elements(n: usize) -> Tripteron {
-    Tripteron::new(TripteronParams { elements_per_link: n, ..Default::default() })
-        .expect("valid parameters")
+    Tripteron::new(TripteronParams {
+        elements_per_link: n,
+        ..Default::default()
+    })
+    .expect("valid parameters")
 }
 
 /// Every MSA solver under test, with its bench name (the LU paths first, then the
@@ -76,12 +79,22 @@ pub fn fastest_msa() -> (&'static str, Method) {
 
 /// Every stiffness method under test, with its bench name (VJM first).
 pub fn all_methods() -> Vec<(&'static str, Method)> {
-    let mut m = vec![("vjm", Method::Vjm), ("vjm-fd", Method::VjmFiniteDifference)];
-    m.extend(msa_solvers().into_iter().map(|(name, s)| (name, Method::Msa(s))));
+    let mut m = vec![
+        ("vjm", Method::Vjm),
+        ("vjm-fd", Method::VjmFiniteDifference),
+    ];
+    m.extend(
+        msa_solvers()
+            .into_iter()
+            .map(|(name, s)| (name, Method::Msa(s))),
+    );
     m
 }
 
 /// Looks a method up by its bench name (`"vjm"`, `"vjm-fd"`, `"msa-dense"`, …).
 pub fn method_by_name(name: &str) -> Option<Method> {
-    all_methods().into_iter().find(|(n, _)| *n == name).map(|(_, m)| m)
+    all_methods()
+        .into_iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, m)| m)
 }

@@ -17,11 +17,15 @@ use parastiff::workspace;
 use parastiff_benches::{Lcg, SEED, method_by_name, wrench};
 
 fn arg(args: &[String], name: &str) -> Option<String> {
-    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1).cloned())
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1).cloned())
 }
 
 fn parse_count(s: &str) -> usize {
-    s.parse::<f64>().map(|v| v as usize).unwrap_or_else(|_| panic!("bad count {s:?}"))
+    s.parse::<f64>()
+        .map(|v| v as usize)
+        .unwrap_or_else(|_| panic!("bad count {s:?}"))
 }
 
 fn vm_hwm_kib() -> Option<u64> {
@@ -33,7 +37,9 @@ fn vm_hwm_kib() -> Option<u64> {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let poses = arg(&args, "--poses").map_or(10_000_000, |s| parse_count(&s));
-    let chunk = arg(&args, "--chunk").map_or(100_000, |s| parse_count(&s)).max(1);
+    let chunk = arg(&args, "--chunk")
+        .map_or(100_000, |s| parse_count(&s))
+        .max(1);
     let name = arg(&args, "--method").unwrap_or_else(|| "vjm".into());
     let method = method_by_name(&name).unwrap_or_else(|| panic!("unknown method {name:?}"));
     let robot = parastiff::Tripteron::default();

@@ -17,7 +17,10 @@ fn main() {
     let method = method_by_name(name).unwrap_or_else(|| panic!("unknown method {name:?}"));
     let n: usize = args.get(2).map_or(Ok(100), |s| s.parse()).expect("N");
     let n_max: usize = args.get(3).map_or(Ok(2000), |s| s.parse()).expect("N_MAX");
-    let elements: usize = args.get(4).map_or(Ok(1), |s| s.parse()).expect("ELEMENTS_PER_LINK");
+    let elements: usize = args
+        .get(4)
+        .map_or(Ok(1), |s| s.parse())
+        .expect("ELEMENTS_PER_LINK");
     let robot = robot_with_elements(elements);
     let points = random_points(n_max.max(n), SEED);
     let mut acc = 0.0;
