@@ -252,34 +252,43 @@ fn orthonormal_range(cols: &mut [Vector6<f64>]) -> ([Vector6<f64>; 6], usize) {
 /// spring compliances `Σ J_k K_k⁻¹ J_kᵀ` directly, on the stack.
 pub fn leg_stiffness(leg: &PosedLeg, jacobians: Jacobians) -> Result<Matrix6<f64>> {
     match jacobians {
-        Jacobians::Analytic => {
-            let p = leg.platform();
-            let mut c = Matrix6::zeros();
-            let mut passive = [Vector6::zeros(); 6];
-            let mut nq = 0;
-            for e in &leg.elements {
-                match e {
-                    Element::Joint(j) => match j.stiffness {
-                        Some(k) => {
-                            let s = j.twist_at(&p);
-                            c += s * s.transpose() / k;
-                        }
-                        None if nq < 6 => {
-                            passive[nq] = j.twist_at(&p);
-                            nq += 1;
-                        }
-                        None => {}
-                    },
-                    Element::Beam(b) => {
-                        c += transported_compliance(&b.beam.tip_compliance(), b, &p);
-                    }
-                    Element::Rigid { .. } => {}
-                }
-            }
-            eliminate_passive(&c, &passive[..nq])
-        }
+        Jacobians::Analytic => condense_serial(leg, |b, p| {
+            Ok(transported_compliance(&b.beam.tip_compliance(), b, p))
+        }),
         Jacobians::FiniteDifference => VjmLeg::new(leg, jacobians).stiffness(leg),
     }
+}
+
+/// The stiffness of a serial leg from its compliances at the platform point `P`:
+/// `C = Σ s sᵀ/k` over elastic joints plus `beam_compliance(b, P)` over beams, then the
+/// passive joints' twists at `P` projected out by [`eliminate_passive`]. Shared by analytic
+/// VJM and MSA's chain condensation, which differ only in how a beam's compliance is formed.
+pub(crate) fn condense_serial(
+    leg: &PosedLeg,
+    beam_compliance: impl Fn(&crate::beam::PosedBeam, &nalgebra::Point3<f64>) -> Result<Matrix6<f64>>,
+) -> Result<Matrix6<f64>> {
+    let p = leg.platform();
+    let mut c = Matrix6::zeros();
+    let mut passive = [Vector6::zeros(); 6];
+    let mut nq = 0;
+    for e in &leg.elements {
+        match e {
+            Element::Joint(j) => match j.stiffness {
+                Some(k) => {
+                    let s = j.twist_at(&p);
+                    c += s * s.transpose() / k;
+                }
+                None if nq < 6 => {
+                    passive[nq] = j.twist_at(&p);
+                    nq += 1;
+                }
+                None => {}
+            },
+            Element::Beam(b) => c += beam_compliance(b, &p)?,
+            Element::Rigid { .. } => {}
+        }
+    }
+    eliminate_passive(&c, &passive[..nq])
 }
 
 /// A local compliance `c` (6×6) at the end of beam `b`, rotated to the global frame and moved

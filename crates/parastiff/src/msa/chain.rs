@@ -17,55 +17,37 @@
 //! with links split into many beam elements), in `O(N)` fixed-size 6×6 work, on the stack.
 //! It coincides algebraically with VJM, which is why the two models agree.
 
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix6, Point3};
 
+use crate::beam::PosedBeam;
 use crate::error::{Error, Result};
-use crate::leg::{Element, PosedLeg};
+use crate::leg::PosedLeg;
 use crate::spatial::{rotate6, twist_transport};
-use crate::vjm::eliminate_passive;
+use crate::vjm::condense_serial;
 
 /// One leg's stiffness by node-by-node condensation.
 pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
-    let p = leg.platform();
-    let mut c = Matrix6::zeros();
-    let mut passive = [Vector6::zeros(); 6];
-    let mut nq = 0;
-    for e in &leg.elements {
-        match e {
-            Element::Joint(j) => match j.stiffness {
-                Some(k) => {
-                    let s = j.twist_at(&p);
-                    c += s * s.transpose() / k;
-                }
-                None if nq < 6 => {
-                    passive[nq] = j.twist_at(&p);
-                    nq += 1;
-                }
-                None => {}
-            },
-            Element::Beam(b) => {
-                let parts = b.elements.max(1);
-                let piece = b.beam.with_length(b.beam.length / parts as f64);
-                // K₂₂⁻¹ of one element, from the element matrix itself.
-                let k22 = piece.local_blocks()[1][1];
-                let local = k22.cholesky().ok_or(Error::SingularSystem {
-                    method: "msa-chain",
-                    detail: "beam element block K22 is not positive definite",
-                })?;
-                let global =
-                    rotate6(&b.rotation) * local.inverse() * rotate6(&b.rotation).transpose();
-                let step = (b.end - b.start) / parts as f64;
-                for k in 1..=parts {
-                    let node = b.start + step * k as f64;
-                    let d = twist_transport(&(p - node));
-                    c += d * global * d.transpose();
-                }
-            }
-            Element::Rigid { .. } => {}
-        }
-    }
-    eliminate_passive(&c, &passive[..nq]).map_err(|_| Error::SingularSystem {
+    condense_serial(leg, beam_compliance).map_err(|_| Error::SingularSystem {
         method: "msa-chain",
         detail: "condensed leg compliance is not positive definite",
     })
+}
+
+/// `Σ_k D(P − node_k) K₂₂⁻¹ D(P − node_k)ᵀ` over the beam's elements, with `K₂₂` (global) of
+/// one element taken from the element matrix itself.
+fn beam_compliance(b: &PosedBeam, p: &Point3<f64>) -> Result<Matrix6<f64>> {
+    let parts = b.elements.max(1);
+    let piece = b.beam.with_length(b.beam.length / parts as f64);
+    let k22 = piece.local_blocks()[1][1];
+    let local = k22.cholesky().ok_or(Error::SingularSystem {
+        method: "msa-chain",
+        detail: "beam element block K22 is not positive definite",
+    })?;
+    let r6 = rotate6(&b.rotation);
+    let global = r6 * local.inverse() * r6.transpose();
+    let step = (b.end - b.start) / parts as f64;
+    Ok((1..=parts).fold(Matrix6::zeros(), |c, k| {
+        let d = twist_transport(&(p - (b.start + step * k as f64)));
+        c + d * global * d.transpose()
+    }))
 }
