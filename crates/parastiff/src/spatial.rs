@@ -57,6 +57,51 @@ pub fn small_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
     ) * 0.5
 }
 
+/// `G C Gᵀ` with `G = D(r) blockdiag(R, R)`: a 6×6 compliance `c` given in a local frame
+/// `R` at a point `a`, expressed in the global frame at the point `a + r`.
+///
+/// Computed with 3×3 blocks (`C = [[C_tt, C_tr], [C_trᵀ, C_rr]]`, `S = [r×]`):
+///
+/// ```text
+/// C'_rr = R C_rr Rᵀ,   C'_tr = R C_tr Rᵀ − S C'_rr,
+/// C'_tt = R C_tt Rᵀ − S C'_trᵀ − C'_tr S  ... (symmetrised)
+/// ```
+///
+/// about a third of the work of three 6×6 products.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix6, Rotation3, Vector3};
+/// use parastiff::spatial::{rotate6, transport_compliance, twist_transport};
+/// let c = Matrix6::from_fn(|i, j| 1.0 / (1.0 + i as f64 + j as f64)); // symmetric
+/// let (r, off) = (Rotation3::from_euler_angles(0.1, 0.2, 0.3), Vector3::new(0.4, -0.5, 0.6));
+/// let g = twist_transport(&off) * rotate6(&r);
+/// assert!((transport_compliance(&c, &r, &off) - g * c * g.transpose()).amax() < 1e-14);
+/// ```
+pub fn transport_compliance(
+    c: &Matrix6<f64>,
+    r: &Rotation3<f64>,
+    offset: &Vector3<f64>,
+) -> Matrix6<f64> {
+    let rm = r.matrix();
+    let rt = rm.transpose();
+    let block = |i: usize, j: usize| -> Matrix3<f64> { c.fixed_view::<3, 3>(i, j).into_owned() };
+    let rr = rm * block(3, 3) * rt;
+    let tr0 = rm * block(0, 3) * rt;
+    let tt0 = rm * block(0, 0) * rt;
+    let s = skew(offset);
+    // Twist at a + r: δ' = δ − S φ, φ' = φ, so C' = [[I, −S], [0, I]] C [[I, 0], [Sᵀ... ]]ᵀ.
+    let tr = tr0 - s * rr;
+    let tt = tt0 - s * tr0.transpose() - tr0 * s.transpose() + s * rr * s.transpose();
+    let tt = (tt + tt.transpose()) * 0.5;
+    let mut out = Matrix6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&tt);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&tr);
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&tr.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&rr);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -298,8 +298,7 @@ pub fn transported_compliance(
     b: &crate::beam::PosedBeam,
     p: &nalgebra::Point3<f64>,
 ) -> Matrix6<f64> {
-    let g = twist_transport(&(p - b.end)) * rotate6(&b.rotation);
-    g * c * g.transpose()
+    crate::spatial::transport_compliance(c, &b.rotation, &(p - b.end))
 }
 
 /// The mechanism's VJM Cartesian stiffness `K = Σ K_c` (6×6) from its posed legs.

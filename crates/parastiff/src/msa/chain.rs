@@ -22,7 +22,7 @@ use nalgebra::{Matrix6, Point3};
 use crate::beam::PosedBeam;
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
-use crate::spatial::{rotate6, twist_transport};
+use crate::spatial::transport_compliance;
 use crate::vjm::condense_serial;
 
 /// One leg's stiffness by node-by-node condensation.
@@ -43,11 +43,10 @@ fn beam_compliance(b: &PosedBeam, p: &Point3<f64>) -> Result<Matrix6<f64>> {
         method: "msa-chain",
         detail: "beam element block K22 is not positive definite",
     })?;
-    let r6 = rotate6(&b.rotation);
-    let global = r6 * local.inverse() * r6.transpose();
+    let compliance = local.inverse();
     let step = (b.end - b.start) / parts as f64;
     Ok((1..=parts).fold(Matrix6::zeros(), |c, k| {
-        let d = twist_transport(&(p - (b.start + step * k as f64)));
-        c + d * global * d.transpose()
+        let node = b.start + step * k as f64;
+        c + transport_compliance(&compliance, &b.rotation, &(p - node))
     }))
 }
