@@ -11,10 +11,11 @@
 //! K   = Σ_legs K_c                                          (eq. 14)
 //! ```
 //!
-//! The passive elimination is computed as `K_c = Yᵀ Y`, `Y = (I − U Uᵀ) R⁻¹`, where
-//! `J_θ K_θ⁻¹ J_θᵀ = R Rᵀ` (Cholesky) and `U` is an orthonormal basis of the range of
-//! `R⁻¹ J_q` found by column-pivoted Gram–Schmidt: rank-revealing, so it stays finite and
-//! correct when `J_q` loses rank near a folded leg. Only posed legs are seen here.
+//! The passive elimination is computed in the equivalent form `K_c = N (Nᵀ C N)⁻¹ Nᵀ`, with
+//! `C = J_θ K_θ⁻¹ J_θᵀ` and `N` an orthonormal basis of the wrenches the passive joints
+//! transmit (`J_qᵀ N = 0`), found by column-pivoted Householder QR of `J_q`: rank-revealing, so
+//! it stays finite and correct when `J_q` loses rank near a folded leg ([`eliminate_passive`]).
+//! Only posed legs are seen here.
 
 use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
 
@@ -174,76 +175,109 @@ fn finite_difference_jacobians(leg: &PosedLeg) -> (Matrix6xX<f64>, Matrix6xX<f64
     (j_theta, j_q)
 }
 
-/// `K_c = K⁰ − K⁰ J_q (J_qᵀ K⁰ J_q)⁺ J_qᵀ K⁰` with `K⁰ = compliance⁻¹`, rank-revealing.
+/// `K_c = K⁰ − K⁰ J_q (J_qᵀ K⁰ J_q)⁻¹ J_qᵀ K⁰` with `K⁰ = compliance⁻¹` (eq. 12–13 corrected),
+/// computed as `K_c = N (Nᵀ C N)⁻¹ Nᵀ`.
 ///
-/// `compliance` is `J_θ K_θ⁻¹ J_θᵀ` (6×6, SPD) and `passive` the columns of `J_q` (at most 6
-/// are used: a 6-vector space has no more independent directions). Returns an error if the
-/// compliance is not positive definite (a leg rigid in some direction has no finite
-/// stiffness). Allocation-free.
+/// `compliance` is `C = J_θ K_θ⁻¹ J_θᵀ` (6×6) and `passive` the columns of `J_q`. `N` is an
+/// orthonormal basis of the wrenches the passive joints transmit (`J_qᵀ N = 0`); both forms
+/// are the unique symmetric matrix that vanishes on `range J_q` and inverts `C` on
+/// `range N`. This form needs no 6×6 inverse, only the small `Nᵀ C N` (3×3 for a Tripteron
+/// leg), and `N` comes from a column-pivoted Householder QR of `J_q`: rank-revealing, so it stays
+/// finite and correct when `J_q` loses rank near a folded leg. Allocation-free. Errors if
+/// `Nᵀ C N` is not positive definite (a leg rigid in a direction it must transmit).
 pub fn eliminate_passive(
     compliance: &Matrix6<f64>,
     passive: &[Vector6<f64>],
 ) -> Result<Matrix6<f64>> {
-    let singular = |detail| Error::SingularSystem {
-        method: "vjm",
-        detail,
-    };
-    let chol = compliance.cholesky().ok_or(singular(
-        "leg compliance J_θ K_θ⁻¹ J_θᵀ is not positive definite",
-    ))?;
-    // X = R⁻¹ with compliance = R Rᵀ, so K⁰ = Xᵀ X.
-    let mut y = chol
-        .l()
-        .solve_lower_triangular(&Matrix6::identity())
-        .ok_or(singular("leg compliance factor is singular"))?;
-    let mut m = [Vector6::zeros(); 6];
+    let mut cols = [Vector6::zeros(); 6];
     let count = passive.len().min(6);
-    for (mi, j) in m.iter_mut().zip(passive) {
-        *mi = y * j;
+    cols[..count].copy_from_slice(&passive[..count]);
+    let (n, m) = transmitted_wrenches(&mut cols[..count]);
+    let n = &n[..m];
+    // G = Nᵀ C N (m×m), its Cholesky factor L, then Z = N L⁻ᵀ so that K_c = Z Zᵀ.
+    let cn: [Vector6<f64>; 6] = std::array::from_fn(|j| {
+        if j < m {
+            compliance * n[j]
+        } else {
+            Vector6::zeros()
+        }
+    });
+    let mut l = [[0.0f64; 6]; 6];
+    for i in 0..m {
+        for j in 0..=i {
+            let (li, lj) = (l[i], l[j]);
+            let dot: f64 = li[..j].iter().zip(&lj[..j]).map(|(a, b)| a * b).sum();
+            let v = n[i].dot(&cn[j]) - dot;
+            if i == j {
+                if v.is_nan() || v <= 0.0 {
+                    return Err(Error::SingularSystem {
+                        method: "vjm",
+                        detail: "leg compliance is not positive definite on the transmitted wrenches",
+                    });
+                }
+                l[i][i] = v.sqrt();
+            } else {
+                l[i][j] = v / l[j][j];
+            }
+        }
     }
-    let (basis, rank) = orthonormal_range(&mut m[..count]);
-    for u in &basis[..rank] {
-        let proj = u.transpose() * y;
-        y -= u * proj;
+    let mut z = [Vector6::zeros(); 6];
+    for i in 0..m {
+        let mut v = n[i];
+        for k in 0..i {
+            v -= z[k] * l[i][k];
+        }
+        z[i] = v / l[i][i];
     }
-    Ok(y.transpose() * y)
+    let mut k = Matrix6::zeros();
+    for zi in &z[..m] {
+        k.ger(1.0, zi, zi, 1.0);
+    }
+    Ok(k)
 }
 
-/// An orthonormal basis of the span of `cols` (overwritten), by Gram–Schmidt with column
-/// pivoting and re-orthogonalisation; a column whose remainder falls below
-/// `RANK_TOLERANCE` × the largest column norm counts as dependent. Returns the basis and
-/// its size (the numerical rank).
-fn orthonormal_range(cols: &mut [Vector6<f64>]) -> ([Vector6<f64>; 6], usize) {
+/// An orthonormal basis `N` (first `m` entries) of the complement of the span of `cols`
+/// (overwritten), i.e. of the wrenches the passive joints transmit, by Householder QR with
+/// column pivoting: a column whose remainder falls below `RANK_TOLERANCE` × the largest
+/// column norm counts as dependent (rank-revealing). `N` is the trailing `6 − rank` columns
+/// of the orthogonal factor `Q = H₀ H₁ ⋯`.
+fn transmitted_wrenches(cols: &mut [Vector6<f64>]) -> ([Vector6<f64>; 6], usize) {
     let scale = cols.iter().map(|c| c.norm()).fold(0.0, f64::max);
-    let mut basis = [Vector6::zeros(); 6];
+    let tail_norm = |c: &Vector6<f64>, k: usize| c.rows(k, 6 - k).norm();
+    let mut reflectors = [(Vector6::zeros(), 0.0); 6];
     let mut rank = 0;
-    let mut rest = cols;
-    while !rest.is_empty() {
-        let (i, norm) = rest
-            .iter()
-            .map(|c| c.norm())
-            .enumerate()
-            .fold(
-                (0, -1.0),
-                |best, cur| if cur.1 > best.1 { cur } else { best },
-            );
+    while rank < cols.len() {
+        let k = rank;
+        let (p, norm) =
+            (k..cols.len())
+                .map(|j| (j, tail_norm(&cols[j], k)))
+                .fold(
+                    (k, -1.0),
+                    |best, cur| if cur.1 > best.1 { cur } else { best },
+                );
         if norm <= RANK_TOLERANCE * scale || norm == 0.0 {
             break;
         }
-        rest.swap(0, i);
-        let (head, tail) = rest.split_at_mut(1);
-        let u = head[0] / norm;
-        for c in tail.iter_mut() {
-            for _ in 0..2 {
-                let d = u.dot(c);
-                *c -= u * d;
-            }
+        cols.swap(k, p);
+        let mut v = cols[k];
+        v.rows_mut(0, k).fill(0.0);
+        let alpha = if v[k] > 0.0 { -norm } else { norm };
+        v[k] -= alpha;
+        let beta = v.norm_squared();
+        for c in &mut cols[k + 1..] {
+            *c -= v * (2.0 * v.dot(c) / beta);
         }
-        basis[rank] = u;
+        reflectors[k] = (v, beta);
         rank += 1;
-        rest = tail;
     }
-    (basis, rank)
+    let mut n = [Vector6::zeros(); 6];
+    for (i, q) in n.iter_mut().enumerate().take(6 - rank) {
+        *q = Vector6::ith(rank + i, 1.0);
+        for (v, beta) in reflectors[..rank].iter().rev() {
+            *q -= v * (2.0 * v.dot(q) / beta);
+        }
+    }
+    (n, 6 - rank)
 }
 
 /// A leg's VJM Cartesian stiffness `K_c` (6×6).
