@@ -192,3 +192,24 @@ fn batch_reports_failures_in_place_without_aborting() {
     assert!(matches!(out[1], Err(Error::Singular { leg: "Z", .. })));
     assert!(matches!(out[2], Err(Error::InvalidParameter { .. })));
 }
+
+#[test]
+fn oversized_dense_systems_are_refused_not_aborted() {
+    let robot = Tripteron::new(TripteronParams {
+        elements_per_link: 1000,
+        ..Default::default()
+    })
+    .unwrap();
+    assert!(matches!(
+        robot.stiffness([0.5; 3], Method::Msa(MsaSolver::Dense)),
+        Err(Error::InvalidParameter {
+            name: "elements_per_link",
+            ..
+        })
+    ));
+    assert!(
+        robot
+            .stiffness([0.5; 3], Method::Msa(MsaSolver::Chain))
+            .is_ok()
+    );
+}

@@ -10,6 +10,10 @@ use crate::error::{Error, Result};
 use crate::interop::to_matrix6;
 use crate::leg::PosedLeg;
 
+/// Largest system the dense path accepts (8000² doubles ≈ 0.5 GB), so that a huge
+/// `elements_per_link` gives an error instead of an aborted allocation.
+const DENSE_LIMIT: usize = 8000;
+
 struct DenseSink<'a>(&'a mut Mat<f64>);
 
 impl Sink for DenseSink<'_> {
@@ -23,6 +27,13 @@ impl Sink for DenseSink<'_> {
 pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
     let n = 12 * node_count(leg);
     let m = n - 6;
+    if m > DENSE_LIMIT {
+        return Err(Error::InvalidParameter {
+            name: "elements_per_link",
+            value: m as f64,
+            reason: "makes the dense MSA system larger than 8000 unknowns; use the sparse or chain solver",
+        });
+    }
     let mut full = Mat::<f64>::zeros(n, n);
     assemble(leg, &mut DenseSink(&mut full), balancing_wrench_unit(leg));
     let a0 = full.as_ref().submatrix(0, 0, m, m);

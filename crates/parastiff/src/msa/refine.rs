@@ -3,7 +3,7 @@
 //! Near a folded leg the aggregated system `A` is ill-conditioned (its passive-joint rows
 //! become nearly dependent), and a plain LU solve loses a few digits. Refinement with the
 //! residual `R = B − A X` accumulated in twice the working precision (error-free `TwoSum`
-//! and `fma`-based `TwoProduct`) recovers them: after one correction `X + A⁻¹R` the result is
+//! and Dekker's `TwoProduct`) recovers them: after one correction `X + A⁻¹R` the result is
 //! accurate to round-off whenever `cond(A) · ε ≪ 1`.
 
 use faer::{Mat, MatRef};
@@ -19,15 +19,27 @@ pub(crate) fn residual(
     let mut lo = Mat::<f64>::zeros(m, k);
     for j in 0..k {
         for (row, col, value) in entries.clone() {
-            let xv = x[(col, j)];
-            let p = -value * xv;
-            let p_err = (-value).mul_add(xv, -p);
+            let (p, p_err) = two_product(-value, x[(col, j)]);
             let (s, s_err) = two_sum(hi[(row, j)], p);
             hi[(row, j)] = s;
             lo[(row, j)] += s_err + p_err;
         }
     }
     Mat::from_fn(m, k, |i, j| hi[(i, j)] + lo[(i, j)])
+}
+
+/// Dekker's error-free product: `a · b = p + e` exactly (barring overflow), with Veltkamp's
+/// splitting instead of `fma`, which is a library call on baseline x86-64.
+fn two_product(a: f64, b: f64) -> (f64, f64) {
+    const SPLIT: f64 = 134_217_729.0; // 2²⁷ + 1
+    let split = |v: f64| {
+        let c = SPLIT * v;
+        let hi = c - (c - v);
+        (hi, v - hi)
+    };
+    let p = a * b;
+    let ((ah, al), (bh, bl)) = (split(a), split(b));
+    (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
 }
 
 /// Knuth's error-free sum: `a + b = s + e` exactly.
@@ -40,6 +52,14 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn two_product_is_exact() {
+        let (a, b) = (0.1f64, 3.0f64.sqrt());
+        let (p, e) = two_product(a, b);
+        assert_eq!(p, a * b);
+        assert_eq!(e, a.mul_add(b, -p));
+    }
 
     #[test]
     fn compensated_residual_sees_below_round_off() {

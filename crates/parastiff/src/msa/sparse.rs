@@ -91,6 +91,22 @@ impl Sink for SplitSink {
     }
 }
 
+/// Per-thread scratch of the numeric factorisation, reused across poses so that the
+/// per-pose loop does not allocate (and fault in) a fresh buffer each time.
+struct Workspace {
+    buf: MemBuffer,
+    bytes: usize,
+    numeric: NumericLu<usize, f64>,
+}
+
+thread_local! {
+    static WORKSPACE: std::cell::RefCell<Workspace> = std::cell::RefCell::new(Workspace {
+        buf: MemBuffer::new(faer::dyn_stack::StackReq::empty()),
+        bytes: 0,
+        numeric: NumericLu::new(),
+    });
+}
+
 fn singular(detail: &'static str) -> Error {
     Error::SingularSystem {
         method: "msa-sparse",
@@ -132,29 +148,32 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Mat
         .lu
         .factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default())
         .or(structure.lu.solve_in_place_scratch::<f64>(6, Par::Seq));
-    let mut buf = MemBuffer::new(req);
-    let stack = MemStack::new(&mut buf);
-    let mut numeric = NumericLu::new();
-    let lu = structure
-        .lu
-        .factorize_numeric_lu(
-            &mut numeric,
-            a.as_ref(),
-            Par::Seq,
-            stack,
-            Default::default(),
-        )
-        .map_err(|_| singular("zero pivot in the sparse LU of A"))?;
-    let mut x = sink.b.clone();
-    lu.solve_in_place_with_conj(Conj::No, x.as_mut(), Par::Seq, stack);
-    let entries = sink
-        .pairs
-        .iter()
-        .zip(&sink.values)
-        .map(|(p, v)| (p.row, p.col, *v));
-    let mut r = super::refine::residual(entries, x.as_ref(), sink.b.as_ref());
-    lu.solve_in_place_with_conj(Conj::No, r.as_mut(), Par::Seq, stack);
-    x += r;
+    let x = WORKSPACE.with_borrow_mut(|work| -> Result<Mat<f64>> {
+        let Workspace {
+            buf,
+            bytes,
+            numeric,
+        } = work;
+        if *bytes < req.unaligned_bytes_required() {
+            *buf = MemBuffer::new(req);
+            *bytes = req.unaligned_bytes_required();
+        }
+        let stack = MemStack::new(buf);
+        let lu = structure
+            .lu
+            .factorize_numeric_lu(numeric, a.as_ref(), Par::Seq, stack, Default::default())
+            .map_err(|_| singular("zero pivot in the sparse LU of A"))?;
+        let mut x = sink.b.clone();
+        lu.solve_in_place_with_conj(Conj::No, x.as_mut(), Par::Seq, stack);
+        let entries = sink
+            .pairs
+            .iter()
+            .zip(&sink.values)
+            .map(|(p, v)| (p.row, p.col, *v));
+        let mut r = super::refine::residual(entries, x.as_ref(), sink.b.as_ref());
+        lu.solve_in_place_with_conj(Conj::No, r.as_mut(), Par::Seq, stack);
+        Ok(x + r)
+    })?;
     let c = sink.cd.as_ref().submatrix(0, 0, 6, m);
     let d = sink.cd.as_ref().submatrix(0, m, 6, 6);
     let k = d - c * &x;
