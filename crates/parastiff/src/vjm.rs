@@ -189,25 +189,30 @@ pub fn eliminate_passive(
     compliance: &Matrix6<f64>,
     passive: &[Vector6<f64>],
 ) -> Result<Matrix6<f64>> {
-    let mut cols = [Vector6::zeros(); 6];
-    let count = passive.len().min(6);
-    cols[..count].copy_from_slice(&passive[..count]);
-    let (n, m) = transmitted_wrenches(&mut cols[..count]);
-    let n = &n[..m];
-    // G = Nᵀ C N (m×m), its Cholesky factor L, then Z = N L⁻ᵀ so that K_c = Z Zᵀ.
-    let cn: [Vector6<f64>; 6] = std::array::from_fn(|j| {
-        if j < m {
-            compliance * n[j]
-        } else {
-            Vector6::zeros()
+    let (n, m) = transmitted_wrenches(passive);
+    let mut g = Matrix6::zeros();
+    for i in 0..m {
+        let cn = compliance * n[i];
+        for j in 0..m {
+            g[(i, j)] = n[j].dot(&cn);
         }
-    });
+    }
+    stiffness_from_restricted_compliance(&n[..m], &g)
+}
+
+/// `K_c = N G⁻¹ Nᵀ` for the `m` orthonormal wrench directions `n` and `G = Nᵀ C N` (its
+/// leading `m×m` block), as `Z Zᵀ` with `Z = N L⁻ᵀ`, `G = L Lᵀ` (Cholesky).
+fn stiffness_from_restricted_compliance(
+    n: &[Vector6<f64>],
+    g: &Matrix6<f64>,
+) -> Result<Matrix6<f64>> {
+    let m = n.len();
     let mut l = [[0.0f64; 6]; 6];
     for i in 0..m {
         for j in 0..=i {
             let (li, lj) = (l[i], l[j]);
             let dot: f64 = li[..j].iter().zip(&lj[..j]).map(|(a, b)| a * b).sum();
-            let v = n[i].dot(&cn[j]) - dot;
+            let v = g[(i, j)] - dot;
             if i == j {
                 if v.is_nan() || v <= 0.0 {
                     return Err(Error::SingularSystem {
@@ -224,8 +229,8 @@ pub fn eliminate_passive(
     let mut z = [Vector6::zeros(); 6];
     for i in 0..m {
         let mut v = n[i];
-        for k in 0..i {
-            v -= z[k] * l[i][k];
+        for (zk, lik) in z[..i].iter().zip(&l[i][..i]) {
+            v -= zk * *lik;
         }
         z[i] = v / l[i][i];
     }
@@ -236,12 +241,16 @@ pub fn eliminate_passive(
     Ok(k)
 }
 
-/// An orthonormal basis `N` (first `m` entries) of the complement of the span of `cols`
-/// (overwritten), i.e. of the wrenches the passive joints transmit, by Householder QR with
+/// An orthonormal basis `N` (first `m` entries) of the complement of the span of the
+/// `passive` twists (at most 6 used), i.e. of the wrenches the passive joints transmit, by Householder QR with
 /// column pivoting: a column whose remainder falls below `RANK_TOLERANCE` × the largest
 /// column norm counts as dependent (rank-revealing). `N` is the trailing `6 − rank` columns
 /// of the orthogonal factor `Q = H₀ H₁ ⋯`.
-fn transmitted_wrenches(cols: &mut [Vector6<f64>]) -> ([Vector6<f64>; 6], usize) {
+fn transmitted_wrenches(passive: &[Vector6<f64>]) -> ([Vector6<f64>; 6], usize) {
+    let mut store = [Vector6::zeros(); 6];
+    let count = passive.len().min(6);
+    store[..count].copy_from_slice(&passive[..count]);
+    let cols = &mut store[..count];
     let scale = cols.iter().map(|c| c.norm()).fold(0.0, f64::max);
     let tail_norm = |c: &Vector6<f64>, k: usize| c.rows(k, 6 - k).norm();
     let mut reflectors = [(Vector6::zeros(), 0.0); 6];
@@ -286,53 +295,76 @@ fn transmitted_wrenches(cols: &mut [Vector6<f64>]) -> ([Vector6<f64>; 6], usize)
 /// spring compliances `Σ J_k K_k⁻¹ J_kᵀ` directly, on the stack.
 pub fn leg_stiffness(leg: &PosedLeg, jacobians: Jacobians) -> Result<Matrix6<f64>> {
     match jacobians {
-        Jacobians::Analytic => condense_serial(leg, |b, p| {
-            Ok(transported_compliance(&b.beam.tip_compliance(), b, p))
-        }),
+        Jacobians::Analytic => condense_serial(leg, |b| Ok((b.beam.tip_compliance(), 1))),
         Jacobians::FiniteDifference => VjmLeg::new(leg, jacobians).stiffness(leg),
     }
 }
 
-/// The stiffness of a serial leg from its compliances at the platform point `P`:
-/// `C = Σ s sᵀ/k` over elastic joints plus `beam_compliance(b, P)` over beams, then the
-/// passive joints' twists at `P` projected out by [`eliminate_passive`]. Shared by analytic
-/// VJM and MSA's chain condensation, which differ only in how a beam's compliance is formed.
+/// The stiffness of a serial leg, `K_c = N (Nᵀ C N)⁻¹ Nᵀ`, accumulating `Nᵀ C N` element by
+/// element without forming the 6×6 compliance `C` at the platform point `P`.
+///
+/// `N` (6×m) spans the wrenches the passive joints transmit ([`eliminate_passive`]). An
+/// elastic joint adds `(Nᵀs)(Nᵀs)ᵀ/k`. `beam(b)` gives a local compliance `c` and a count
+/// `pieces`: the beam contributes `c` at each of the points `start + (end − start)·k/pieces`,
+/// `k = 1…pieces`, i.e. `Yᵀ c Y` with `Y` the columns of `N` moved to that point and rotated
+/// into the beam's frame (`[Rᵀf; Rᵀ(m + (P − point) × f)]`). Analytic VJM passes the
+/// cantilever tip compliance once; MSA's chain condensation passes each element's `K₂₂⁻¹`.
 pub(crate) fn condense_serial(
     leg: &PosedLeg,
-    beam_compliance: impl Fn(&crate::beam::PosedBeam, &nalgebra::Point3<f64>) -> Result<Matrix6<f64>>,
+    beam: impl Fn(&crate::beam::PosedBeam) -> Result<(Matrix6<f64>, usize)>,
 ) -> Result<Matrix6<f64>> {
     let p = leg.platform();
-    let mut c = Matrix6::zeros();
     let mut passive = [Vector6::zeros(); 6];
     let mut nq = 0;
+    for j in leg.passive_joints().take(6) {
+        passive[nq] = j.twist_at(&p);
+        nq += 1;
+    }
+    let (n, m) = transmitted_wrenches(&passive[..nq]);
+    let mut g = Matrix6::zeros();
+    let mut y = [Vector6::zeros(); 6];
     for e in &leg.elements {
         match e {
-            Element::Joint(j) => match j.stiffness {
-                Some(k) => {
+            Element::Joint(j) => {
+                if let Some(k) = j.stiffness {
                     let s = j.twist_at(&p);
-                    c += s * s.transpose() / k;
+                    let ns: [f64; 6] =
+                        std::array::from_fn(|i| if i < m { n[i].dot(&s) } else { 0.0 });
+                    for a in 0..m {
+                        for b in 0..m {
+                            g[(a, b)] += ns[a] * ns[b] / k;
+                        }
+                    }
                 }
-                None if nq < 6 => {
-                    passive[nq] = j.twist_at(&p);
-                    nq += 1;
+            }
+            Element::Beam(b) => {
+                let (c, pieces) = beam(b)?;
+                let rt = b.rotation.inverse();
+                let step = (b.end - b.start) / pieces as f64;
+                for k in 1..=pieces {
+                    let arm = p - (b.start + step * k as f64);
+                    for (yi, ni) in y.iter_mut().zip(&n[..m]) {
+                        let f = ni.fixed_rows::<3>(0).into_owned();
+                        let mo = ni.fixed_rows::<3>(3) + arm.cross(&f);
+                        let (fl, ml) = (rt * f, rt * mo);
+                        *yi = Vector6::new(fl.x, fl.y, fl.z, ml.x, ml.y, ml.z);
+                    }
+                    for a in 0..m {
+                        let cy = c * y[a];
+                        for bb in 0..=a {
+                            let v = y[bb].dot(&cy);
+                            g[(a, bb)] += v;
+                            if bb != a {
+                                g[(bb, a)] += v;
+                            }
+                        }
+                    }
                 }
-                None => {}
-            },
-            Element::Beam(b) => c += beam_compliance(b, &p)?,
+            }
             Element::Rigid { .. } => {}
         }
     }
-    eliminate_passive(&c, &passive[..nq])
-}
-
-/// A local compliance `c` (6×6) at the end of beam `b`, rotated to the global frame and moved
-/// to the point `p`: `G c Gᵀ` with `G = D(p − end) blockdiag(R, R)`.
-pub fn transported_compliance(
-    c: &Matrix6<f64>,
-    b: &crate::beam::PosedBeam,
-    p: &nalgebra::Point3<f64>,
-) -> Matrix6<f64> {
-    crate::spatial::transport_compliance(c, &b.rotation, &(p - b.end))
+    stiffness_from_restricted_compliance(&n[..m], &g)
 }
 
 /// The mechanism's VJM Cartesian stiffness `K = Σ K_c` (6×6) from its posed legs.

@@ -17,12 +17,11 @@
 //! with links split into many beam elements), in `O(N)` fixed-size 6×6 work, on the stack.
 //! It coincides algebraically with VJM, which is why the two models agree.
 
-use nalgebra::{Matrix6, Point3};
+use nalgebra::Matrix6;
 
 use crate::beam::PosedBeam;
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
-use crate::spatial::transport_compliance;
 use crate::vjm::condense_serial;
 
 /// One leg's stiffness by node-by-node condensation.
@@ -33,9 +32,9 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
     })
 }
 
-/// `Σ_k D(P − node_k) K₂₂⁻¹ D(P − node_k)ᵀ` over the beam's elements, with `K₂₂` (global) of
-/// one element taken from the element matrix itself.
-fn beam_compliance(b: &PosedBeam, p: &Point3<f64>) -> Result<Matrix6<f64>> {
+/// `K₂₂⁻¹` (local) of one of the beam's elements, taken from the element matrix itself, and
+/// the number of elements: each contributes it at its distal node.
+fn beam_compliance(b: &PosedBeam) -> Result<(Matrix6<f64>, usize)> {
     let parts = b.elements.max(1);
     let piece = b.beam.with_length(b.beam.length / parts as f64);
     let k22 = piece.local_blocks()[1][1];
@@ -43,10 +42,5 @@ fn beam_compliance(b: &PosedBeam, p: &Point3<f64>) -> Result<Matrix6<f64>> {
         method: "msa-chain",
         detail: "beam element block K22 is not positive definite",
     })?;
-    let compliance = local.inverse();
-    let step = (b.end - b.start) / parts as f64;
-    Ok((1..=parts).fold(Matrix6::zeros(), |c, k| {
-        let node = b.start + step * k as f64;
-        c + transport_compliance(&compliance, &b.rotation, &(p - node))
-    }))
+    Ok((local.inverse(), parts))
 }
