@@ -148,16 +148,17 @@ impl Beam {
     pub fn tip_compliance(&self) -> Matrix6<f64> {
         let Rigidity { ea, ei_y, ei_z, gj } = self.rigidity;
         let l = self.length;
+        let (fy, fz) = (l / ei_y, l / ei_z); // θ/m of bending about y and z
         let mut c = Matrix6::zeros();
         c[(0, 0)] = l / ea;
-        c[(1, 1)] = l * l * l / (3.0 * ei_z);
-        c[(2, 2)] = l * l * l / (3.0 * ei_y);
+        c[(1, 1)] = fz * l * l / 3.0;
+        c[(2, 2)] = fy * l * l / 3.0;
         c[(3, 3)] = l / gj;
-        c[(4, 4)] = l / ei_y;
-        c[(5, 5)] = l / ei_z;
-        c[(1, 5)] = l * l / (2.0 * ei_z);
+        c[(4, 4)] = fy;
+        c[(5, 5)] = fz;
+        c[(1, 5)] = fz * l / 2.0;
         c[(5, 1)] = c[(1, 5)];
-        c[(2, 4)] = -l * l / (2.0 * ei_y);
+        c[(2, 4)] = -fy * l / 2.0;
         c[(4, 2)] = c[(2, 4)];
         c
     }

@@ -247,46 +247,75 @@ fn stiffness_from_restricted_compliance(
 /// column norm counts as dependent (rank-revealing). `N` is the trailing `6 − rank` columns
 /// of the orthogonal factor `Q = H₀ H₁ ⋯`.
 fn transmitted_wrenches(passive: &[Vector6<f64>]) -> ([Vector6<f64>; 6], usize) {
-    let mut store = [Vector6::zeros(); 6];
     let count = passive.len().min(6);
-    store[..count].copy_from_slice(&passive[..count]);
-    let cols = &mut store[..count];
-    let scale = cols.iter().map(|c| c.norm()).fold(0.0, f64::max);
-    let tail_norm = |c: &Vector6<f64>, k: usize| c.rows(k, 6 - k).norm();
-    let mut reflectors = [(Vector6::zeros(), 0.0); 6];
+    let mut cols = [[0.0f64; 6]; 6];
+    for (c, p) in cols.iter_mut().zip(passive) {
+        c.copy_from_slice(p.as_slice());
+    }
+    // Full-length loops (rows above k masked or multiplied by zeros) so they unroll.
+    let tail2 = |c: &[f64; 6], k: usize| {
+        let mut s = 0.0;
+        for (i, v) in c.iter().enumerate() {
+            s += if i >= k { v * v } else { 0.0 };
+        }
+        s
+    };
+    let scale2 = cols[..count]
+        .iter()
+        .map(|c| tail2(c, 0))
+        .fold(0.0, f64::max);
+    let tol2 = RANK_TOLERANCE * RANK_TOLERANCE * scale2;
+    let mut reflectors = [([0.0f64; 6], 0.0f64); 6];
     let mut rank = 0;
-    while rank < cols.len() {
+    while rank < count {
         let k = rank;
-        let (p, norm) =
-            (k..cols.len())
-                .map(|j| (j, tail_norm(&cols[j], k)))
+        let (p, best2) =
+            (k..count)
+                .map(|j| (j, tail2(&cols[j], k)))
                 .fold(
                     (k, -1.0),
                     |best, cur| if cur.1 > best.1 { cur } else { best },
                 );
-        if norm <= RANK_TOLERANCE * scale || norm == 0.0 {
+        if best2 <= tol2 || best2 == 0.0 {
             break;
         }
         cols.swap(k, p);
+        let norm = best2.sqrt();
         let mut v = cols[k];
-        v.rows_mut(0, k).fill(0.0);
-        let alpha = if v[k] > 0.0 { -norm } else { norm };
-        v[k] -= alpha;
-        let beta = v.norm_squared();
-        for c in &mut cols[k + 1..] {
-            *c -= v * (2.0 * v.dot(c) / beta);
+        for vi in &mut v[..k] {
+            *vi = 0.0;
+        }
+        v[k] -= if v[k] > 0.0 { -norm } else { norm };
+        let beta = tail2(&v, k);
+        for c in &mut cols[k + 1..count] {
+            reflect(c, &v, beta);
         }
         reflectors[k] = (v, beta);
         rank += 1;
     }
     let mut n = [Vector6::zeros(); 6];
     for (i, q) in n.iter_mut().enumerate().take(6 - rank) {
-        *q = Vector6::ith(rank + i, 1.0);
+        let mut e = [0.0f64; 6];
+        e[rank + i] = 1.0;
         for (v, beta) in reflectors[..rank].iter().rev() {
-            *q -= v * (2.0 * v.dot(q) / beta);
+            reflect(&mut e, v, *beta);
         }
+        *q = Vector6::from(e);
     }
     (n, 6 - rank)
+}
+
+/// Applies the Householder reflector `I − 2 v vᵀ / β` to `x` (`v` is zero above its pivot
+/// row, so the full-length loops touch only the rows below it).
+fn reflect(x: &mut [f64; 6], v: &[f64; 6], beta: f64) {
+    let mut d = 0.0;
+    for (a, b) in v.iter().zip(x.iter()) {
+        d += a * b;
+    }
+    let d = 2.0 * d / beta;
+    for (xi, vi) in x.iter_mut().zip(v) {
+        *xi -= d * vi;
+    }
 }
 
 /// A leg's VJM Cartesian stiffness `K_c` (6×6).
