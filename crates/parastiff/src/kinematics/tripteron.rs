@@ -7,7 +7,7 @@ use nalgebra::{
 };
 
 use super::Mechanism;
-use super::planar::{Elbow, TwoLinkReach, solve_two_link};
+use super::planar::{Elbow, TwoLinkReach, TwoLinkSolution, solve_two_link};
 use crate::analysis::{self, Method, WorstCase};
 use crate::beam::{Beam, PosedBeam};
 use crate::error::{Error, Result, finite, positive};
@@ -210,9 +210,20 @@ impl Tripteron {
     /// One leg's inverse kinematics: `d` is the platform coordinate along the actuator
     /// (eq. 2), the passive angles solve the planar 2R problem in the leg frame (eqs. 3–7).
     pub fn leg_inverse_kinematics(&self, leg: TripteronLeg, p: &Point3<f64>) -> Result<LegJoints> {
+        let (d, s) = self.leg_solution(leg, p)?;
+        let (q1, q2) = (s.q1(), s.q2());
+        Ok(LegJoints {
+            d,
+            q: [q1, q2, -q1 - q2],
+        })
+    }
+
+    /// The actuator displacement and the planar solution of one leg, checked for reach and
+    /// singularity.
+    fn leg_solution(&self, leg: TripteronLeg, p: &Point3<f64>) -> Result<(f64, TwoLinkSolution)> {
         let local = leg.base().inverse_transform_point(p);
         let [l1, l2] = self.params.link_lengths;
-        let distance = local.x.hypot(local.y);
+        let distance = (local.x * local.x + local.y * local.y).sqrt();
         let solution = match solve_two_link(local.x, local.y, l1, l2, self.params.elbow) {
             TwoLinkReach::Reached(s) => s,
             TwoLinkReach::OutOfReach => {
@@ -233,10 +244,7 @@ impl Tripteron {
                 tolerance,
             });
         }
-        Ok(LegJoints {
-            d: local.z,
-            q: [solution.q1, solution.q2, -solution.q1 - solution.q2],
-        })
+        Ok((local.z, solution))
     }
 
     /// Leg forward kinematics (eq. 1):
@@ -284,13 +292,12 @@ impl Tripteron {
     }
 
     fn pose_leg(&self, leg: TripteronLeg, p: &Point3<f64>, out: &mut PosedLeg) -> Result<()> {
-        let joints = self.leg_inverse_kinematics(leg, p)?;
+        let (d, s) = self.leg_solution(leg, p)?;
         let base = leg.base();
         let axis = leg.axis();
         let l1 = self.params.link_lengths[0];
-        let carriage = base * Point3::new(0.0, 0.0, joints.d);
-        let elbow = carriage
-            + base.rotation * Vector3::new(l1 * joints.q[0].cos(), l1 * joints.q[0].sin(), 0.0);
+        let carriage = base * Point3::new(0.0, 0.0, d);
+        let elbow = carriage + base.rotation * Vector3::new(l1 * s.cos_q1, l1 * s.sin_q1, 0.0);
         let joint = |point: Point3<f64>, stiffness: Option<f64>| {
             Element::Joint(Joint {
                 kind: if stiffness.is_some() {
