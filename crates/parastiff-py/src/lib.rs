@@ -17,7 +17,6 @@ use pyo3::BoundObject;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
-use rayon::prelude::*;
 
 /// The Python module holding the exception classes (pure Python, so they carry attributes,
 /// docstrings and pickle cleanly).
@@ -975,8 +974,9 @@ impl PyTripteron {
                 // One pose, many wrenches: one stiffness, many solves.
                 match robot.stiffness(pts[0], method) {
                     Ok(k) => {
+                        // One factorisation-sized solve per wrench: cheap, no need for threads.
                         let res: Vec<_> = wrenches
-                            .par_iter()
+                            .iter()
                             .map(|w| analysis::deflection(&k, w))
                             .collect();
                         (flatten(res, 6, write_vector6), false, None)
@@ -994,12 +994,7 @@ impl PyTripteron {
                 let res = workspace::deflection_map(robot, &pts, &wrenches[0], method);
                 (flatten(res, 6, write_vector6), single_point, None)
             } else {
-                let ks = workspace::stiffness_map(robot, &pts, method);
-                let res: Vec<_> = ks
-                    .into_par_iter()
-                    .zip(wrenches.par_iter())
-                    .map(|(k, w)| k.and_then(|k| analysis::deflection(&k, w)))
-                    .collect();
+                let res = workspace::deflection_rows(robot, &pts, &wrenches, method);
                 (flatten(res, 6, write_vector6), false, None)
             }
         });
@@ -1157,10 +1152,7 @@ impl PyTripteron {
         let (pts, single) = points_arg(points)?;
         let robot = &self.robot;
         let batch = py.detach(|| {
-            let res: Vec<_> = pts
-                .par_iter()
-                .map(|p| robot.inverse_kinematics(*p))
-                .collect();
+            let res = workspace::map_points(&pts, |p| robot.inverse_kinematics(*p));
             flatten(res, 12, |legs, out| {
                 for (leg, o) in legs.iter().zip(out.chunks_mut(4)) {
                     o[0] = leg.d;

@@ -37,6 +37,38 @@ where
         .collect()
 }
 
+/// `f(p)` at every point, in parallel, in input order (for per-point work that needs no
+/// stiffness, e.g. inverse kinematics).
+pub fn map_points<T, F>(points: &[Point3<f64>], f: F) -> Vec<Result<T>>
+where
+    T: Send,
+    F: Fn(&Point3<f64>) -> Result<T> + Sync,
+{
+    points.par_iter().map(&f).collect()
+}
+
+/// Deflection twists (6) with one wrench per point: row `i` solves `K(pᵢ) tᵢ = wᵢ`.
+///
+/// # Panics
+/// If `points` and `wrenches` differ in length.
+pub fn deflection_rows<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[Point3<f64>],
+    wrenches: &[Vector6<f64>],
+    method: Method,
+) -> Vec<Result<Vector6<f64>>> {
+    assert_eq!(points.len(), wrenches.len(), "one wrench per point");
+    points
+        .par_iter()
+        .zip(wrenches)
+        .map_init(Vec::<PosedLeg>::new, |legs, (p, w)| {
+            mechanism.pose_legs_into(p, legs)?;
+            let k = stiffness_of_legs(legs, method, mechanism.symbolic_cache())?;
+            analysis::deflection(&k, w)
+        })
+        .collect()
+}
+
 /// Stiffness matrices (6×6) at every point.
 ///
 /// # Example

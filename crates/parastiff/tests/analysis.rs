@@ -85,3 +85,25 @@ fn parameters_change_the_result() {
     let c1 = analysis::translational_compliance(&k1).unwrap();
     assert!(c1[(0, 0)] < c0[(0, 0)]);
 }
+
+#[test]
+fn per_row_wrenches_and_point_maps_keep_order() {
+    let robot = Tripteron::default();
+    let mut rng = Lcg(12);
+    let points: Vec<Point3<f64>> = (0..40).map(|_| rng.point(0.05, 0.95)).collect();
+    let wrenches: Vec<Vector6<f64>> = (0..40)
+        .map(|i| Vector6::new(i as f64, 1000.0, -3.0 * i as f64, 0.0, 1.0, 0.0))
+        .collect();
+    let rows = workspace::deflection_rows(&robot, &points, &wrenches, Method::Vjm);
+    let ik = workspace::map_points(&points, |p| robot.inverse_kinematics(*p));
+    for i in 0..points.len() {
+        let t = robot
+            .deflection(points[i], wrenches[i], Method::Vjm)
+            .unwrap();
+        assert_eq!(rows[i].as_ref().unwrap(), &t);
+        assert_eq!(
+            ik[i].as_ref().unwrap(),
+            &robot.inverse_kinematics(points[i]).unwrap()
+        );
+    }
+}

@@ -251,3 +251,23 @@ mod property {
         }
     }
 }
+
+#[test]
+fn sparse_solves_alternate_between_structures_on_one_thread() {
+    // The per-thread factorisation workspace must not carry factors across structures.
+    let one = Tripteron::default();
+    let two = Tripteron::new(TripteronParams {
+        elements_per_link: 2,
+        ..Default::default()
+    })
+    .unwrap();
+    let p = Point3::new(0.4, 0.5, 0.6);
+    let sparse = Method::Msa(MsaSolver::Sparse);
+    for _ in 0..3 {
+        let (k1, k2) = (
+            one.stiffness(p, sparse).unwrap(),
+            two.stiffness(p, sparse).unwrap(),
+        );
+        assert!(rel(&k1, &k2) < 1e-11);
+    }
+}

@@ -1,6 +1,7 @@
 //! MSA with a sparse faer LU of the aggregated system; the symbolic analysis is done once per
 //! leg structure ([`Signature`]) and reused across poses.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, RwLock};
 
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -16,6 +17,8 @@ use crate::leg::PosedLeg;
 
 /// The pattern of `A` for one leg structure, with its symbolic LU.
 struct Structure {
+    /// Unique over the process, so per-thread numeric state can tell structures apart.
+    id: u64,
     signature: Signature,
     pattern: SymbolicSparseColMat<usize>,
     argsort: Argsort<usize>,
@@ -97,6 +100,8 @@ struct Workspace {
     buf: MemBuffer,
     bytes: usize,
     numeric: NumericLu<usize, f64>,
+    /// The [`Structure`] `numeric` was last used with.
+    structure_id: u64,
 }
 
 thread_local! {
@@ -104,6 +109,7 @@ thread_local! {
         buf: MemBuffer::new(faer::dyn_stack::StackReq::empty()),
         bytes: 0,
         numeric: NumericLu::new(),
+        structure_id: 0,
     });
 }
 
@@ -133,7 +139,9 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Mat
                 .map_err(|_| singular("could not build the sparsity pattern"))?;
             let lu = factorize_symbolic_lu(pattern.as_ref(), Default::default())
                 .map_err(|_| singular("symbolic LU failed"))?;
+            static NEXT_ID: AtomicU64 = AtomicU64::new(1);
             cache.insert(Structure {
+                id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
                 signature,
                 pattern,
                 argsort,
@@ -153,7 +161,13 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Mat
             buf,
             bytes,
             numeric,
+            structure_id,
         } = work;
+        if *structure_id != structure.id {
+            // The numeric factors are tied to one symbolic structure.
+            *numeric = NumericLu::new();
+            *structure_id = structure.id;
+        }
         if *bytes < req.unaligned_bytes_required() {
             *buf = MemBuffer::new(req);
             *bytes = req.unaligned_bytes_required();
