@@ -654,8 +654,11 @@ def main() -> None:
         w("`benches/python/py_bindings.py`: median of repeated calls on a (10⁵, 3) float64 array; "
           "*2 threads*: two Python threads each making the same call at once (the binding releases "
           "the GIL), speed-up = 2 × one-call time ÷ two-thread time. With the default rayon pool "
-          "one call already uses both cores, so ~1× is expected; with `RAYON_NUM_THREADS=1` each "
-          "call is single-threaded and ~2× shows the GIL is released.")
+          "one call already uses both cores, so ~1× is expected; with `RAYON_NUM_THREADS=1` the "
+          "two calls share that one pool worker, so ~1× is expected there too: threads cannot "
+          "beat the pool's cores. That the GIL is released is tested directly by "
+          "`tests/test_concurrency.py` (another Python thread keeps running during a 10⁵-pose "
+          "batch).")
         w("")
         w("| method | poses/s (one call) | 2-thread speed-up | poses/s, RAYON_NUM_THREADS=1 | 2-thread speed-up, 1 rayon thread |")
         w("|---|---|---|---|---|")
