@@ -391,7 +391,7 @@ def main() -> None:
         fig.tight_layout()
         fig.savefig(PNG)
         png_note = f"![MSA scaling]({PNG.relative_to(ROOT).as_posix()})"
-    except Exception as exc:  # noqa: BLE001
+    except Exception as exc:
         png_note = f"(plot not written: {exc})"
 
     # --- big maps -----------------------------------------------------------------------------

@@ -1,5 +1,10 @@
-"""The README's Python example: stiffness, VJM == MSA, deflections (run: python examples/quickstart.py)."""
+"""The README's Python example: stiffness, VJM == MSA, deflections.
+
+Run: ``python examples/quickstart.py`` (after ``pip install .``).
+"""
+
 import numpy as np
+
 import parastiff as ps
 
 robot = ps.Tripteron()                                   # the paper's robot (SI units)

@@ -29,5 +29,5 @@ echo "== pytest"
 echo "== stubtest"
 "$VPY" -m mypy.stubtest parastiff._parastiff
 echo "== ruff"
-"$VPY" -m ruff check python tests
+"$VPY" -m ruff check python tests examples benches
 echo "== all checks passed"

@@ -34,10 +34,11 @@ def main() -> None:
     args = parser.parse_args()
     try:
         import numpy as np
+
         import parastiff as ps
 
         robot = ps.Tripteron()
-    except Exception as exc:  # noqa: BLE001 - any import/constructor failure means "skip"
+    except Exception as exc:
         print(json.dumps({"available": False, "reason": f"{type(exc).__name__}: {exc}"}))
         return
 
@@ -54,13 +55,16 @@ def main() -> None:
     for name, kw in cases:
         try:
             robot.stiffness(points[:1000], **kw)  # warm-up (and feature check)
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             out["methods"][name] = {"error": f"{type(exc).__name__}: {exc}"}
             continue
         one = _median_time(lambda kw=kw: robot.stiffness(points, **kw), args.repeats)
 
         def two_threads(kw=kw) -> None:
-            ts = [threading.Thread(target=robot.stiffness, args=(points,), kwargs=kw) for _ in range(2)]
+            ts = [
+                threading.Thread(target=robot.stiffness, args=(points,), kwargs=kw)
+                for _ in range(2)
+            ]
             for t in ts:
                 t.start()
             for t in ts:

@@ -95,7 +95,7 @@ def tip_compliance(length: float, diameter: float, E: float, G: float) -> np.nda
 
 def _skew(v: np.ndarray) -> np.ndarray:
     """Stacked skew matrices ``[v x]`` for ``v`` of shape (N, 3) -> (N, 3, 3)."""
-    s = np.zeros(v.shape[:-1] + (3, 3))
+    s = np.zeros((*v.shape[:-1], 3, 3))
     s[..., 0, 1] = -v[..., 2]
     s[..., 0, 2] = v[..., 1]
     s[..., 1, 0] = v[..., 2]
