@@ -75,7 +75,7 @@ impl SymbolicCache {
 /// Splits the full system into the triplets of `A` and dense `B`, `C`, `D`.
 struct SplitSink {
     m: usize,
-    pairs: Vec<Pair<usize, usize>>,
+    pairs: Option<Vec<Pair<usize, usize>>>,
     values: Vec<f64>,
     b: Mat<f64>,
     cd: Mat<f64>,
@@ -84,7 +84,9 @@ struct SplitSink {
 impl Sink for SplitSink {
     fn add(&mut self, row: usize, col: usize, value: f64) {
         if row < self.m && col < self.m {
-            self.pairs.push(Pair::new(row, col));
+            if let Some(pairs) = &mut self.pairs {
+                pairs.push(Pair::new(row, col));
+            }
             self.values.push(value);
         } else if row < self.m {
             self.b[(row, col - self.m)] += value;
@@ -123,19 +125,22 @@ fn singular(detail: &'static str) -> Error {
 /// `K = D − C A⁻¹ B` of one leg by a sparse LU of `A`, reusing `cache`'s symbolic analysis.
 pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Matrix6<f64>> {
     let m = 12 * node_count(leg) - 6;
+    let signature = Signature::of(leg);
+    let cached = cache.get(&signature);
     let mut sink = SplitSink {
         m,
-        pairs: Vec::new(),
+        // The pattern is only needed to analyse a structure not seen before.
+        pairs: cached.is_none().then(Vec::new),
         values: Vec::new(),
         b: Mat::zeros(m, 6),
         cd: Mat::zeros(6, m + 6),
     };
     assemble(leg, &mut sink, balancing_wrench_unit(leg));
-    let signature = Signature::of(leg);
-    let structure = match cache.get(&signature) {
+    let structure = match cached {
         Some(s) => s,
         None => {
-            let (pattern, argsort) = SymbolicSparseColMat::try_new_from_indices(m, m, &sink.pairs)
+            let pairs = sink.pairs.as_deref().unwrap_or_default();
+            let (pattern, argsort) = SymbolicSparseColMat::try_new_from_indices(m, m, pairs)
                 .map_err(|_| singular("could not build the sparsity pattern"))?;
             let lu = factorize_symbolic_lu(pattern.as_ref(), Default::default())
                 .map_err(|_| singular("symbolic LU failed"))?;
@@ -179,11 +184,10 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Mat
             .map_err(|_| singular("zero pivot in the sparse LU of A"))?;
         let mut x = sink.b.clone();
         lu.solve_in_place_with_conj(Conj::No, x.as_mut(), Par::Seq, stack);
-        let entries = sink
-            .pairs
-            .iter()
-            .zip(&sink.values)
-            .map(|(p, v)| (p.row, p.col, *v));
+        let (col_ptr, row_idx, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+        let entries = (0..m).flat_map(|col| {
+            (col_ptr[col]..col_ptr[col + 1]).map(move |k| (row_idx[k], col, val[k]))
+        });
         let mut r = super::refine::residual(entries, x.as_ref(), sink.b.as_ref());
         lu.solve_in_place_with_conj(Conj::No, r.as_mut(), Par::Seq, stack);
         Ok(x + r)
