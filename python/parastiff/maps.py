@@ -591,7 +591,8 @@ def worst_case_map(
     The deflection is ``force · λ_max(C_tt)`` (``C_tt`` the translational block of
     ``C = K⁻¹``), the same number as ``robot.max_deflection``; the twist is the one under
     the force ``force · v`` along the top eigenvector ``v`` of ``C_tt`` (sign arbitrary,
-    normalised so that the largest component of ``v`` is positive). Parameters as in
+    normalised so that the largest component of ``v`` is positive). Both come from the
+    core (``robot.worst_case`` and ``robot.deflection``). Parameters as in
     :func:`deflection_map`.
     """
     _check_method(method, solver)
@@ -606,23 +607,25 @@ def worst_case_map(
     twists = np.full((n, 6), np.nan)
     defl = np.full(n, np.nan)
     dirs = np.full((n, 3), np.nan)
+    def worst(p: np.ndarray, f: float, **kwargs: Any) -> np.ndarray:
+        # The core's worst case: (deflection, direction) packed as (N, 4).
+        d, v = robot.worst_case(p, f, **kwargs)[:2]
+        return np.column_stack([np.atleast_1d(d), np.reshape(v, (-1, 3))])
+
     for s in _chunks(n, chunk_size):
         sub = codes[s]
-        k = _call_batched(robot.stiffness, pts[s], sub, (6, 6), kw)
+        dv = _call_batched(worst, pts[s], sub, (4,), kw, force)
         codes[s] = sub
         ok = sub == 0
         if ok.any():
-            c = np.linalg.inv(k[ok])
-            c = 0.5 * (c + c.transpose(0, 2, 1))
-            lam, vec = np.linalg.eigh(c[:, :3, :3])
-            v = vec[:, :, -1]
+            v = dv[ok, 1:]
             big = np.take_along_axis(v, np.argmax(np.abs(v), axis=1)[:, None], axis=1)
             v = v * np.where(big < 0, -1.0, 1.0)
             wr = np.zeros((v.shape[0], 6))
             wr[:, :3] = force * v
             idx = np.flatnonzero(ok) + s.start
-            twists[idx] = np.einsum("nij,nj->ni", c, wr)
-            defl[idx] = force * lam[:, -1]
+            twists[idx] = np.reshape(robot.deflection(pts[idx], wr, **kw), (-1, 6))
+            defl[idx] = dv[ok, 0]
             dirs[idx] = v
         if progress is not None:
             progress(s.stop - s.start)
