@@ -1,6 +1,6 @@
 //! The few conversions between nalgebra (small fixed-size geometry) and faer (solves).
 
-use faer::{Mat, MatRef};
+use faer::MatRef;
 use nalgebra::Matrix6;
 
 /// Copies a 6×6 faer matrix into nalgebra.
@@ -9,15 +9,15 @@ pub(crate) fn to_matrix6(m: MatRef<'_, f64>) -> Matrix6<f64> {
     Matrix6::from_fn(|r, c| m[(r, c)])
 }
 
-/// Copies a nalgebra 6×6 matrix into faer.
-#[allow(dead_code)]
-pub(crate) fn to_faer(m: &Matrix6<f64>) -> Mat<f64> {
-    Mat::from_fn(6, 6, |r, c| m[(r, c)])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use faer::Mat;
+
+    /// Copies a nalgebra 6×6 matrix into faer (only the round-trip test needs this direction).
+    fn to_faer(m: &Matrix6<f64>) -> Mat<f64> {
+        Mat::from_fn(6, 6, |r, c| m[(r, c)])
+    }
 
     #[test]
     fn round_trip_keeps_row_column_order() {
