@@ -56,6 +56,20 @@ pub enum Error {
         /// What was singular.
         detail: &'static str,
     },
+    /// A model description (file or parts) is invalid: unknown or missing key, wrong type,
+    /// zero-length link, non-unit axis, unknown material, NaN, …
+    #[error("{}", invalid_model_message(source_name, path, *line, reason))]
+    InvalidModel {
+        /// Where the model came from: the file path, `preset NAME`, or empty.
+        source_name: String,
+        /// The key path of the offending entry, e.g. `legs[2].chain[3]`; empty for the whole
+        /// model.
+        path: String,
+        /// The 1-based line in the file, when known.
+        line: Option<usize>,
+        /// What is wrong, in words.
+        reason: String,
+    },
 }
 
 /// `Result` with parastiff's [`Error`].
@@ -85,4 +99,20 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {
             reason: "must be finite",
         })
     }
+}
+
+/// `"SOURCE: PATH: line L: REASON"`, leaving out the parts that are not known.
+fn invalid_model_message(source: &str, path: &str, line: Option<usize>, reason: &str) -> String {
+    let mut out = String::new();
+    for part in [source, path] {
+        if !part.is_empty() {
+            out.push_str(part);
+            out.push_str(": ");
+        }
+    }
+    if let Some(l) = line {
+        out.push_str(&format!("line {l}: "));
+    }
+    out.push_str(reason);
+    out
 }
