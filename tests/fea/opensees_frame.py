@@ -36,21 +36,24 @@ How each piece is modelled, and how exact it is:
   translations (prismatic) and rotations (revolute) separately. For each of the two parts:
   no free direction, all three directions free, or free directions along global axes →
   ``equalDOF`` on the constrained global DOFs: **exact**. An elastic joint along a global axis
-  adds a ``zeroLength`` spring on that global DOF: exact too. Only a part whose free
-  directions are *not* global axes (a revolute, universal or prismatic joint on an oblique
-  axis) is modelled by a ``zeroLength`` element in a local frame (``-orient``) with the joint's
-  spring (if elastic) on the free local DOF and a **penalty** stiffness ``p`` on each
-  constrained local DOF. OpenSees 3.7 has no exact way here: its ``Transformation`` handler
-  takes one retained node per constrained node (a constraint on a rotated combination of
-  DOFs cannot be chained from ``equalDOF``/``rigidLink``), and its ``Lagrange`` handler
-  aborts on every partial constraint (``LagrangeMP_FE ... ConstrainedDOFs size != Lagrange
-  size``). The penalty costs two errors: a modelling error ``~ k / p`` where the constrained
-  direction carries load (``k`` the stiffness of the rest of the path; none where it carries
-  none, e.g. the U, prismatic and S joints of a two-force strut), and a rounding error
-  ``~ ε p / k_free`` (``ε = 2.2e-16``) from rotating ``p`` into the global frame, which
-  stiffens the free direction. ``p = penalty × s`` with ``s`` the largest translational
-  (or rotational) stiffness of the model's beams and springs; ``tests/test_fea_opensees.py``
-  measures both errors.
+  adds a ``zeroLength`` spring on that global DOF: exact too.
+- **Penalty springs, where OpenSees has no exact way**: (1) a part whose free directions are
+  *not* global axes (a revolute, universal or prismatic joint on an oblique axis) becomes a
+  ``zeroLength`` element in a local frame (``-orient``): the joint's spring (if elastic) on
+  the free local DOF, a penalty stiffness on each constrained one; (2) every third edge of a
+  run of consecutive constraints becomes penalty springs on its global DOFs, because the
+  ``Transformation`` handler gets chained constraints **silently wrong** (a node constrained
+  by one ``equalDOF`` and retained by another, or behind a ``rigidLink``, moves wrongly;
+  measured on OpenSees 3.7.1), see ``_orient_constraints``. The ``Lagrange`` handler is no
+  way out: it aborts on every partial constraint (``LagrangeMP_FE ... ConstrainedDOFs size
+  != Lagrange size``). A penalty ``p`` costs a modelling error (a power series in ``1/p``
+  where the constraint carries load) and a rounding error ``~ ε p / k`` (``ε = 2.2e-16``,
+  ``k`` the stiffness it competes with). So the compliance is computed at three penalties
+  and **extrapolated to an infinite penalty** (Richardson, see
+  :func:`stiffness_by_opensees`), starting from ``p`` = the model's largest stiffness and
+  growing ×10 only until the extrapolation has converged. Measured (the tests): the
+  Tripteron rotated so that every axis is oblique agrees with the closed form to 5e-11, a
+  Gough–Stewart frame with oblique U and prismatic joints to 1e-11.
 
 Analysis: ``Transformation`` constraints, ``RCM`` numbering, the ``UmfPack`` direct solver,
 ``Linear`` algorithm, ``LoadControl 1``. Each analysis is checked (return code, finite twist),
@@ -79,8 +82,10 @@ GLOBAL_AXIS_TOLERANCE = 1e-12
 RANK_TOLERANCE = 1e-9
 #: Relative distance (to the model's size) within which two points coincide.
 POINT_TOLERANCE = 1e-9
-#: Default penalty factor (multiplies the model's largest stiffness); see the module doc.
-DEFAULT_PENALTY = 1e6
+#: First penalty factor tried (multiplies the model's largest stiffness); see the module doc.
+DEFAULT_PENALTY = 1.0
+#: Largest relative gap between the two first-order penalty extrapolations that is accepted.
+EXTRAPOLATION_TOLERANCE = 1e-7
 
 
 class FrameModelError(ValueError):
@@ -118,10 +123,12 @@ def load_opensees() -> ModuleType:
 @dataclass
 class _ZeroLength:
     """A ``zeroLength`` element: stiffness ``k[i]`` on DOF ``dofs[i]`` (1–6), in the global
-    frame when ``orient`` is None, else in the local frame ``(x, yp)``."""
+    frame when ``orient`` is None, else in the local frame ``(x, yp)``. Where
+    ``penalty[i]``, ``k[i]`` is a stiffness scale that the penalty factor multiplies."""
 
     dofs: tuple[int, ...]
     k: tuple[float, ...]
+    penalty: tuple[bool, ...]
     orient: tuple[np.ndarray, np.ndarray] | None = None
 
 
@@ -139,6 +146,18 @@ class _Edge:
     def constrained(self) -> bool:
         return self.rigid or bool(self.dofs)
 
+    def to_penalty(self, scales: tuple[float, float], leg: str) -> None:
+        """Replaces the exact ``equalDOF`` by penalty springs on the same global DOFs (used
+        where the ``Transformation`` handler would need a chain of constraints)."""
+        if self.rigid:
+            raise FrameModelError(
+                f"leg {leg!r}: a rigid offset between two other constraints cannot be modelled "
+                "(OpenSees' Transformation handler gets chained constraints wrong)"
+            )
+        ks = tuple(scales[0] if d <= 3 else scales[1] for d in self.dofs)
+        self.springs.append(_ZeroLength(self.dofs, ks, (True,) * len(ks)))
+        self.dofs = ()
+
 
 @dataclass
 class _LegPlan:
@@ -147,6 +166,8 @@ class _LegPlan:
     name: str
     points: list[np.ndarray]
     edges: list[_Edge]
+    mps: list[tuple[int, int, _Edge]] = field(default_factory=list)
+    fixes: dict[int, _Edge] = field(default_factory=dict)
 
 
 def _vector(e: dict[str, Any], key: str, where: str, shape: tuple[int, ...]) -> np.ndarray:
@@ -221,16 +242,19 @@ def _joint_edge(joints: list[dict[str, Any]], p_t: float, p_r: float) -> _Edge:
         if x is None:
             if spring is not None:
                 axis = int(np.argmax(np.abs(dirs[0])))
-                edge.springs.append(_ZeroLength((offset + axis + 1,), (spring,)))
+                edge.springs.append(_ZeroLength((offset + axis + 1,), (spring,), (False,)))
             continue
         # Free along x (rank 1: constrain local y, z) or normal to x (rank 2: constrain x).
         locals_ = (1, 2) if rank == 1 else (0,)
         ks = [penalty] * len(locals_)
         lds = [offset + d + 1 for d in locals_]
+        flags = [True] * len(locals_)
         if spring is not None:
             lds.insert(0, offset + 1)
             ks.insert(0, spring)
-        edge.springs.append(_ZeroLength(tuple(lds), tuple(ks), _orthonormal_frame(x)))
+            flags.insert(0, False)
+        frame = _orthonormal_frame(x)
+        edge.springs.append(_ZeroLength(tuple(lds), tuple(ks), tuple(flags), frame))
     edge.dofs = tuple(dofs)
     return edge
 
@@ -328,7 +352,7 @@ def _plan_leg(
     items: list[tuple[str, dict[str, Any]]],
     platform: np.ndarray,
     tol: float,
-    penalties: tuple[float, float],
+    scales: tuple[float, float],
 ) -> _LegPlan:
     """Nodes and edges of one leg; consecutive passive joints at one point form one edge."""
     first = items[0][1]
@@ -339,7 +363,7 @@ def _plan_leg(
     def flush() -> None:
         if group:
             points.append(current)
-            edges.append(_joint_edge(list(group), *penalties))
+            edges.append(_joint_edge(list(group), *scales))
             group.clear()
 
     for ie, (kind, e) in enumerate(items):
@@ -355,7 +379,7 @@ def _plan_leg(
         flush()
         if kind == "joint":
             points.append(current)
-            edges.append(_joint_edge([e], *penalties))
+            edges.append(_joint_edge([e], *scales))
         elif kind == "rigid" and np.linalg.norm(e["end"] - start) > tol:
             current = e["end"]
             points.append(current)
@@ -373,47 +397,63 @@ def _plan_leg(
     return _LegPlan(name, points, edges)
 
 
-def _orient_constraints(plan: _LegPlan) -> tuple[list[tuple[int, int, _Edge]], dict[int, _Edge]]:
-    """Directs the leg's constraints for the ``Transformation`` handler.
+def _orient_constraints(plan: _LegPlan, scales: tuple[float, float]) -> None:
+    """Directs the leg's exact constraints for the ``Transformation`` handler, in place.
 
-    That handler allows one retained node per constrained node and follows chains, so every
-    maximal run of consecutive constrained edges is directed away from one root: the platform
-    node if the run reaches it (it is shared by all legs, so it must stay retained), else the
-    ground (the first node of the run then gets fixed DOFs instead of a constraint), else the
-    run's proximal node. Returns ``(retained, constrained, edge)`` triples (leg node indices)
-    and the edges that fix node 1's DOFs.
+    That handler takes one retained node per constrained node, and it gets *chains* wrong
+    without a warning (a node constrained by one ``equalDOF`` and retained by another, even
+    behind a ``rigidLink``, moves wrongly; measured on OpenSees 3.7.1). So no node may be both:
+    in a run of consecutive constrained edges, two edges share their middle node as the
+    retained one, and every third edge becomes penalty springs on the same global DOFs
+    (:meth:`_Edge.to_penalty`). The platform node is shared by all legs, so it is always
+    retained; a run from the ground fixes node 1's DOFs instead of constraining it (a fixed
+    node may be retained). Fills ``plan.mps`` with ``(retained, constrained, edge)`` (leg node
+    indices; edge ``e`` joins nodes ``e`` and ``e + 1``) and ``plan.fixes``.
     """
-    n = len(plan.edges)
-    mps: list[tuple[int, int, _Edge]] = []
-    fixes: dict[int, _Edge] = {}
-    k = 0
+    edges, n = plan.edges, len(plan.edges)
+    mps, k = plan.mps, 0
     while k < n:
-        if not plan.edges[k].constrained:
+        if not edges[k].constrained:
             k += 1
             continue
-        a = k
-        while k < n and plan.edges[k].constrained:
+        lo = k
+        while k < n and edges[k].constrained:
             k += 1
-        run = range(a, k)  # edge e joins nodes e and e + 1
-        if k == n:
-            if a == 0:
-                raise FrameModelError(
-                    f"leg {plan.name!r}: no flexible element between the ground and the platform"
-                )
-            mps.extend((e + 1, e, plan.edges[e]) for e in run)
-        else:
-            if a == 0:
-                fixes[1] = plan.edges[0]
-                run = range(1, k)
-            mps.extend((e, e + 1, plan.edges[e]) for e in run)
-    return mps, fixes
+        hi = k
+        if hi == n:  # the platform end: retained by the platform node
+            if n == 1:
+                edges[0].to_penalty(scales, plan.name)
+                continue
+            mps.append((n, n - 1, edges[n - 1]))
+            hi -= 1
+            if hi > lo:
+                edges[hi - 1].to_penalty(scales, plan.name)
+                hi -= 1
+        e = lo
+        if e == 0 and e < hi:
+            plan.fixes[1] = edges[0]
+            e = 1
+            if e < hi:
+                mps.append((1, 2, edges[1]))
+                e = 2
+            if e < hi:
+                edges[e].to_penalty(scales, plan.name)
+                e += 1
+        while e < hi:
+            mps.append((e + 1, e, edges[e]))
+            if e + 1 < hi:
+                mps.append((e + 1, e + 2, edges[e + 1]))
+            if e + 2 < hi:
+                edges[e + 2].to_penalty(scales, plan.name)
+            e += 3
 
 
 class _Frame:
     """Emits leg plans into the OpenSees domain, numbering nodes, materials and elements."""
 
-    def __init__(self, ops: ModuleType, platform: np.ndarray) -> None:
+    def __init__(self, ops: ModuleType, platform: np.ndarray, factor: float) -> None:
         self.ops = ops
+        self.factor = factor
         self.tags = {"node": 0, "ele": 0, "transf": 0}
         self.materials: dict[float, int] = {}
         ops.wipe()
@@ -439,11 +479,10 @@ class _Frame:
         ground = self.node(plan.points[0])
         self.ops.fix(ground, 1, 1, 1, 1, 1, 1)
         tags = [ground, *(self.node(p) for p in plan.points[1:-1]), self.platform]
-        mps, fixes = _orient_constraints(plan)
-        for i, edge in fixes.items():
+        for i, edge in plan.fixes.items():
             flags = [1] * 6 if edge.rigid else [int(d in edge.dofs) for d in range(1, 7)]
             self.ops.fix(tags[i], *flags)
-        for retained, constrained, edge in mps:
+        for retained, constrained, edge in plan.mps:
             if edge.rigid:
                 self.ops.rigidLink("beam", tags[retained], tags[constrained])
             else:
@@ -455,7 +494,7 @@ class _Frame:
                 self.beam(tags[e], tags[e + 1], edge.beam)
 
     def zero_length(self, i: int, j: int, s: _ZeroLength) -> None:
-        mats = [self.material(k) for k in s.k]
+        mats = [self.material(k * self.factor if p else k) for k, p in zip(s.k, s.penalty)]
         args: list[Any] = ["-mat", *mats, "-dir", *s.dofs]
         if s.orient is not None:
             args += ["-orient", *map(float, s.orient[0]), *map(float, s.orient[1])]
@@ -499,11 +538,16 @@ def stiffness_by_opensees(
     """The 6×6 Cartesian stiffness ``K`` of the posed mechanism at ``platform_point``.
 
     ``legs`` is described in the module docstring. ``K = C⁻¹`` with ``C``'s column ``i`` the
-    platform twist under the unit wrench ``eᵢ`` (six OpenSees linear static analyses).
-    ``penalty`` scales the penalty stiffness of joints on oblique axes (module docstring).
+    platform twist under the unit wrench ``eᵢ`` (six OpenSees linear static analyses). When
+    the model needs penalty springs, ``C`` is computed for the penalty factors ``f, 2f, 4f``
+    and extrapolated to ``f → ∞`` (Richardson, in ``h = 1/f``):
+    ``C∞ = (8 C(4f) − 6 C(2f) + C(f)) / 3 + O(h³)``, with ``f`` the smallest of
+    ``penalty × 10ᵏ`` (``k = 0…6``) at which the two first-order estimates ``2C(2f) − C(f)``
+    and ``2C(4f) − C(2f)`` agree to :data:`EXTRAPOLATION_TOLERANCE`.
 
     Raises :class:`FrameModelError` for a bad description, :class:`FrameAnalysisError` when
-    OpenSees fails or ``C`` is not symmetric positive definite.
+    OpenSees fails, ``C`` is not symmetric positive definite or the extrapolation does not
+    converge.
     """
     platform = np.asarray(platform_point, dtype=float)
     if platform.shape != (3,) or not np.all(np.isfinite(platform)):
@@ -512,15 +556,42 @@ def stiffness_by_opensees(
         raise FrameModelError(f"penalty: must be finite and > 0, got {penalty!r}")
     tol = POINT_TOLERANCE * _model_size(legs, platform)
     parsed = _parse_legs(legs, tol)
-    kt, kr = _stiffness_scales([items for _, items in parsed])
-    plans = [
-        _plan_leg(name, items, platform, tol, (penalty * kt, penalty * kr))
-        for name, items in parsed
-    ]
-    frame = _Frame(load_opensees(), platform)
+    scales = _stiffness_scales([items for _, items in parsed])
+    plans = [_plan_leg(name, items, platform, tol, scales) for name, items in parsed]
+    for plan in plans:
+        _orient_constraints(plan, scales)
+    ops = load_opensees()
+    if not any(any(s.penalty) for plan in plans for e in plan.edges for s in e.springs):
+        return np.linalg.inv(_checked_compliance(_compliance(ops, plans, platform, 1.0)))
+    return np.linalg.inv(_checked_compliance(_extrapolated(ops, plans, platform, penalty)))
+
+
+def _extrapolated(
+    ops: ModuleType, plans: list[_LegPlan], platform: np.ndarray, penalty: float
+) -> np.ndarray:
+    """``C`` extrapolated to an infinite penalty, from the smallest factor ``f`` (``penalty``,
+    then ×10 up to 1e6 times it) whose two first-order estimates agree to
+    :data:`EXTRAPOLATION_TOLERANCE` — small ``f`` keeps the rounding error ``~ ε f`` small."""
+    gap = np.inf
+    for f in penalty * 10.0 ** np.arange(7):
+        c1, c2, c4 = (_compliance(ops, plans, platform, m * f) for m in (1, 2, 4))
+        r1, r2 = 2 * c2 - c1, 2 * c4 - c2
+        gap = float(np.max(np.abs(r2 - r1)) / np.max(np.abs(r2)))
+        if gap <= EXTRAPOLATION_TOLERANCE:
+            return (4 * r2 - r1) / 3
+    raise FrameAnalysisError(
+        f"the penalty extrapolation has not converged up to the factor {f:g} "
+        f"(first-order estimates differ by {gap:.1e})"
+    )
+
+
+def _compliance(
+    ops: ModuleType, plans: list[_LegPlan], platform: np.ndarray, factor: float
+) -> np.ndarray:
+    """``C`` (6×6) of the frame with penalty factor ``factor``: six analyses."""
+    frame = _Frame(ops, platform, factor)
     for plan in plans:
         frame.leg(plan)
-    ops = frame.ops
     ops.timeSeries("Constant", 1)
     ops.constraints("Transformation")
     ops.numberer("RCM")
@@ -528,9 +599,10 @@ def stiffness_by_opensees(
     ops.algorithm("Linear")
     ops.integrator("LoadControl", 1.0)
     ops.analysis("Static")
-    compliance = np.column_stack([frame.twist(w, 10 + i) for i, w in enumerate(np.eye(6))])
-    ops.wipe()
-    return np.linalg.inv(_checked_compliance(compliance))
+    try:
+        return np.column_stack([frame.twist(w, 10 + i) for i, w in enumerate(np.eye(6))])
+    finally:
+        ops.wipe()
 
 
 def _checked_compliance(c: np.ndarray) -> np.ndarray:
