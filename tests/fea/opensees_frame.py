@@ -606,11 +606,14 @@ def _compliance(
 
 
 def _checked_compliance(c: np.ndarray) -> np.ndarray:
-    """``c`` if it is symmetric (Maxwell–Betti, to 1e-8) and positive definite."""
+    """``c`` if it is symmetric (Maxwell–Betti, to 1e-8) and positive definite with a
+    condition number below 1e11. A mechanism's frame is singular, but the direct solver
+    still returns twists of ``~ 1 / (ε k)`` along the free motion: a condition number of
+    ``1e13`` and more, far beyond that of a regular pose."""
     scale = float(np.max(np.abs(c)))
     if not scale > 0 or np.max(np.abs(c - c.T)) > 1e-8 * scale:
         raise FrameAnalysisError(f"the compliance is not symmetric:\n{c}")
     eig = np.linalg.eigvalsh((c + c.T) / 2)
-    if eig[0] <= 1e-14 * eig[-1]:
+    if eig[0] <= 1e-11 * eig[-1]:
         raise FrameAnalysisError(f"the compliance is singular (eigenvalues {eig.tolist()})")
     return c
