@@ -306,7 +306,7 @@ def legs_layout(robot: Any, point: np.ndarray, orientation: np.ndarray) -> list[
 def preset_poses(robot: Any, n: int, tilt: float, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
     """``n`` regular poses (point, orientation) inside the model's ``[workspace]`` (shrunk by
     10 % towards its centre), orientations within ``tilt`` rad of its ``rpy``."""
-    import tomllib
+    tomllib = pytest.importorskip("tomllib", reason="reading [workspace] needs Python >= 3.11")
 
     ws = tomllib.loads(robot.to_toml())["workspace"]
     lo, hi = np.array(ws["min"], float), np.array(ws["max"], float)
@@ -326,11 +326,51 @@ def preset_poses(robot: Any, n: int, tilt: float, seed: int) -> list[tuple[np.nd
     pytest.fail(f"fewer than {n} regular poses found in the workspace of {robot.name!r}")
 
 
+def check_against_opensees(robot: Any, n: int, tilt: float, seed: int) -> int:
+    """Asserts ``robot``'s VJM stiffness equals the OpenSees frame's to 1e-8 at ``n`` poses."""
+    for point, r in preset_poses(robot, n, tilt, seed):
+        expected = stiffness_by_opensees(legs_layout(robot, point, r), point)
+        k = robot.stiffness(point, orientation=r, method="vjm")
+        assert rel_err(k, expected) < 1e-8, (robot.name, point.tolist(), r.tolist())
+    return n
+
+
 @pytest.mark.skipif(not hasattr(ps, "Model"), reason="ps.Model is not on this branch yet")
 @pytest.mark.parametrize(("preset", "tilt"), [("tripteron-platform", 0.0), ("gough-stewart", 0.1)])
 def test_preset_equals_opensees(preset: str, tilt: float) -> None:
-    robot = ps.Model.preset(preset)
-    for point, r in preset_poses(robot, 12, tilt, seed=len(preset)):
-        expected = stiffness_by_opensees(legs_layout(robot, point, r), point)
-        k = robot.stiffness(point, orientation=r, method="vjm")
-        assert rel_err(k, expected) < 1e-8, (preset, point.tolist(), r.tolist())
+    assert check_against_opensees(ps.Model.preset(preset), 12, tilt, seed=len(preset)) == 12
+
+
+class TripteronStandIn:
+    """``ps.Tripteron`` behind the planned ``ps.Model`` interface (``posed_legs``,
+    ``stiffness(..., orientation=)``, ``to_toml``, ``name``), so that the preset machinery
+    above (adapter, pose sampler) runs before ``ps.Model`` lands."""
+
+    name = "tripteron stand-in"
+
+    def posed_legs(self, point: np.ndarray, orientation: np.ndarray) -> list[dict[str, Any]]:
+        assert np.allclose(orientation, np.eye(3))
+        legs = []
+        for leg in tripteron_legs(np.asarray(point, float)):
+            elements = []
+            for e in leg["elements"]:
+                if e["kind"] == "joint":
+                    elastic = e["stiffness"] is not None
+                    elements.append({"kind": "joint", "joint": e["joint"], "elastic": elastic,
+                                     "start": e["point"], "end": e["point"], "axis": e["axis"],
+                                     "stiffness": e["stiffness"] if elastic else 0.0})  # fmt: skip
+                else:
+                    elements.append(dict(e))
+            legs.append({"name": leg["name"], "elements": elements})
+        return legs
+
+    def stiffness(self, points: Any, orientation: np.ndarray, **kwargs: Any) -> Any:
+        assert np.allclose(orientation, np.eye(3))
+        return ps.Tripteron().stiffness(points, **kwargs)
+
+    def to_toml(self) -> str:
+        return "[workspace]\nmin = [0.0, 0.0, 0.0]\nmax = [1.0, 1.0, 1.0]\nrpy = [0.0, 0.0, 0.0]\n"
+
+
+def test_the_preset_check_runs_on_a_stand_in() -> None:
+    assert check_against_opensees(TripteronStandIn(), 10, 0.0, seed=7) == 10
