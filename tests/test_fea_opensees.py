@@ -138,6 +138,21 @@ def test_springs_behind_a_rigid_offset_equal_the_closed_form() -> None:
     assert rel_err(np.linalg.inv(k), d @ c_tip @ d.T) < 1e-10
 
 
+def test_springs_at_the_ground_equal_the_closed_form() -> None:
+    # Three elastic revolutes about x, y, z at the ground, then a cantilever: a run of three
+    # constraints from the ground (fixed DOFs, one equalDOF, one penalty edge).
+    springs, tip = (1e5, 2e5, 3e5), np.array([0.3, -0.2, 0.9])
+    chain = [joint("revolute", np.eye(3)[i], [0, 0, 0], k) for i, k in enumerate(springs)]
+    chain.append(beam([0, 0, 0], tip, RIGIDITY, [1, 0, 0]))
+    k = stiffness_by_opensees([{"name": "g", "elements": chain}], tip)
+    t, d = blockdiag(chain[-1]["rotation"]), transport(tip)
+    base = np.zeros((6, 6))
+    base[3:, 3:] = np.diag([1 / s for s in springs])
+    length = float(np.linalg.norm(tip))
+    expected = d @ base @ d.T + t @ cantilever_compliance(length, **RIGIDITY) @ t.T
+    assert rel_err(np.linalg.inv(k), expected) < 1e-10
+
+
 # ---- (b) Gough–Stewart two-force struts against the closed form ----------------------------
 
 STRUT = rod(0.05, 2.1e11, 8.1e10)

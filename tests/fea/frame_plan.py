@@ -175,11 +175,13 @@ def plan_leg(
         if kind == "joint" and e["stiffness"] is None:
             group.append(e)
             continue
+        if kind == "rigid" and np.linalg.norm(e["end"] - start) <= tol:
+            continue  # a zero-length offset: the same node (and the joint group goes on)
         flush()
         if kind == "joint":
             points.append(current)
             edges.append(_joint_edge([e], *scales))
-        elif kind == "rigid" and np.linalg.norm(e["end"] - start) > tol:
+        elif kind == "rigid":
             current = e["end"]
             points.append(current)
             edges.append(Edge(rigid=True))

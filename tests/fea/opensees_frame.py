@@ -80,6 +80,7 @@ from .leg_layout import POINT_TOLERANCE, FrameModelError, model_size, parse_legs
 
 __all__ = ["FrameAnalysisError", "FrameModelError", "load_opensees", "stiffness_by_opensees"]
 
+
 class FrameAnalysisError(RuntimeError):
     """OpenSees failed, or its result did not pass the checks (singular, unbalanced)."""
 
