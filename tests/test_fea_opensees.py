@@ -248,6 +248,21 @@ def test_tripteron_centre_compliance_is_the_spec_value() -> None:
     assert abs(c[0, 0] - 1.203e-6) < 1e-9 and abs(c[0, 0] - c[2, 2]) < 1e-15
 
 
+@pytest.mark.parametrize("point", TRIPTERON_POSES)
+def test_tripteron_seen_from_an_offset_point_equals_parastiff(point: list[float]) -> None:
+    # Each leg's last revolute, then a rigid offset to q: the pattern of a platform with
+    # attachments (the revolute becomes penalty springs). C_q = D C_p Dᵀ, D = transport(q − p).
+    p = np.array(point)
+    q = p + np.array([0.05, -0.08, 0.1])
+    legs = tripteron_legs(p)
+    for leg in legs:
+        leg["elements"].append({"kind": "rigid", "start": p, "end": q})
+    d = transport(q - p)
+    c_p = np.linalg.inv(ps.Tripteron().stiffness(p, method="vjm"))
+    expected = np.linalg.inv(d @ c_p @ d.T)
+    assert rel_err(stiffness_by_opensees(legs, q), expected) < 1e-9
+
+
 @pytest.mark.parametrize("point", TRIPTERON_POSES[:2])
 def test_rotated_tripteron_with_oblique_axes_equals_parastiff(point: list[float]) -> None:
     # Every joint axis oblique: the penalty path throughout, in a loaded closed-loop frame.

@@ -52,8 +52,9 @@ How each piece is modelled, and how exact it is:
   **extrapolated to an infinite penalty** (Richardson, see :func:`stiffness_by_opensees`),
   starting from ``p`` = the model's largest stiffness and growing ×10 only until the
   extrapolation has converged. Measured (the tests): the Tripteron rotated so that every axis is
-  oblique agrees with parastiff's Tripteron to 5e-11, a Gough–Stewart frame with oblique U and
-  prismatic joints with the closed form to 5e-13.
+  oblique agrees with parastiff's Tripteron to 6e-11, the Tripteron seen from an offset point
+  (its last revolutes as penalty springs behind rigid offsets) to 7e-10, a Gough–Stewart frame
+  with oblique U and prismatic joints with the closed form to 5e-13; exact paths to 1e-12.
 
 Analysis: ``Transformation`` constraints, ``RCM`` numbering, the ``UmfPack`` direct solver,
 ``Linear`` algorithm, ``LoadControl 1``. Each analysis is checked (return code, finite twist),
