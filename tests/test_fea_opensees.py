@@ -312,7 +312,15 @@ BEAM_KEYS = ("start", "end", "rotation", "ea", "ei_y", "ei_z", "gj", "elements")
 
 
 def legs_layout(robot: Any, point: np.ndarray, orientation: np.ndarray) -> list[dict[str, Any]]:
-    """``robot.posed_legs(point, orientation=...)`` in the frame builder's layout."""
+    """``robot.posed_legs(point, orientation=r)`` in the frame builder's layout.
+
+    Each leg must be ``{"name", "elements": [...]}`` in chain order, each element a dict with
+    ``kind`` and: joints ``joint`` (``"revolute"``/``"prismatic"``), ``elastic``, ``start``
+    (the joint's point), ``axis`` (unit, global) and ``stiffness`` (read when elastic);
+    beams :data:`BEAM_KEYS` (``rotation``: columns local x, y, z in the global frame;
+    rigidities ``EA`` N, ``EI_y``, ``EI_z``, ``GJ`` N·m²; ``elements`` sub-elements); rigid
+    offsets ``start``, ``end``. A missing key fails the test naming it.
+    """
     legs = []
     for leg in robot.posed_legs(point, orientation=orientation):
         elements = []
@@ -338,7 +346,9 @@ def preset_poses(robot: Any, n: int, tilt: float, seed: int) -> list[tuple[np.nd
     10 % towards its centre), orientations within ``tilt`` rad of its ``rpy``."""
     tomllib = pytest.importorskip("tomllib", reason="reading [workspace] needs Python >= 3.11")
 
-    ws = tomllib.loads(robot.to_toml())["workspace"]
+    ws = tomllib.loads(robot.to_toml()).get("workspace")
+    if ws is None:
+        pytest.fail(f"{robot.name!r} has no [workspace] to take poses from")
     lo, hi = np.array(ws["min"], float), np.array(ws["max"], float)
     lo, hi = lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)
     roll, pitch, yaw = ws.get("rpy", [0.0, 0.0, 0.0])
