@@ -242,6 +242,18 @@ def test_tripteron_equals_parastiff(point: list[float]) -> None:
     assert rel_err(k, ps.Tripteron().stiffness(p, method="vjm")) < 1e-10
 
 
+def test_rigid_offsets_from_the_ground_change_nothing() -> None:
+    # The ground moved away from each leg's first joint by a rigid offset: still the ground.
+    p = np.array([0.3, 0.6, 0.7])
+    legs = tripteron_legs(p)
+    for leg in legs:
+        first = leg["elements"][0]["point"]
+        offset = {"kind": "rigid", "start": first + np.array([0.1, -0.2, 0.3]), "end": first}
+        leg["elements"].insert(0, offset)
+    k = stiffness_by_opensees(legs, p)
+    assert rel_err(k, ps.Tripteron().stiffness(p, method="vjm")) < 1e-10
+
+
 def test_tripteron_centre_compliance_is_the_spec_value() -> None:
     p = np.array([0.5, 0.5, 0.5])
     c = np.linalg.inv(stiffness_by_opensees(tripteron_legs(p), p))
@@ -255,8 +267,10 @@ def test_tripteron_seen_from_an_offset_point_equals_parastiff(point: list[float]
     p = np.array(point)
     q = p + np.array([0.05, -0.08, 0.1])
     legs = tripteron_legs(p)
+    middle = p + np.array([0.1, 0.0, 0.0])  # two rigid offsets in a row: one body
     for leg in legs:
-        leg["elements"].append({"kind": "rigid", "start": p, "end": q})
+        leg["elements"].append({"kind": "rigid", "start": p, "end": middle})
+        leg["elements"].append({"kind": "rigid", "start": middle, "end": q})
     d = transport(q - p)
     c_p = np.linalg.inv(ps.Tripteron().stiffness(p, method="vjm"))
     expected = np.linalg.inv(d @ c_p @ d.T)

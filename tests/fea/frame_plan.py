@@ -181,6 +181,8 @@ def plan_leg(
         if kind == "joint":
             points.append(current)
             edges.append(_joint_edge([e], *scales))
+        elif kind == "rigid" and edges and edges[-1].rigid:
+            current = points[-1] = e["end"]  # two rigid offsets in a row are one
         elif kind == "rigid":
             current = e["end"]
             points.append(current)
@@ -207,9 +209,10 @@ def orient_constraints(plan: LegPlan, scales: tuple[float, float]) -> None:
     in a run of consecutive constrained edges, two edges share their middle node as the
     retained one, and every third edge becomes penalty springs on the same global DOFs
     (:meth:`Edge.to_penalty`). The platform node is shared by all legs, so it is always
-    retained; a run from the ground fixes node 1's DOFs instead of constraining it (a fixed
-    node may be retained). Fills ``plan.mps`` with ``(retained, constrained, edge)`` (leg node
-    indices; edge ``e`` joins nodes ``e`` and ``e + 1``) and ``plan.fixes``.
+    retained; a run from the ground fixes the DOFs of its first node instead of constraining
+    it (a fixed node may be retained), and rigid offsets from the ground are ground (fixed).
+    Fills ``plan.mps`` with ``(retained, constrained, edge)`` (leg node indices; edge ``e``
+    joins nodes ``e`` and ``e + 1``) and ``plan.fixes``.
     """
     edges, n = plan.edges, len(plan.edges)
     mps, k = plan.mps, 0
@@ -232,11 +235,14 @@ def orient_constraints(plan: LegPlan, scales: tuple[float, float]) -> None:
                 hi -= 1
         e = lo
         if e == 0 and e < hi:
-            plan.fixes[1] = edges[0]
-            e = 1
+            while e < hi - 1 and edges[e].rigid:  # a rigid offset from the ground is ground
+                plan.fixes[e + 1] = edges[e]
+                e += 1
+            plan.fixes[e + 1] = edges[e]
+            e += 1
             if e < hi:
-                mps.append((1, 2, edges[1]))
-                e = 2
+                mps.append((e, e + 1, edges[e]))
+                e += 1
             if e < hi:
                 edges[e].to_penalty(scales, plan.name)
                 e += 1
