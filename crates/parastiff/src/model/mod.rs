@@ -20,6 +20,16 @@
 //! SKELETON: the types below are the contract between the format side and the kinematics
 //! side; bodies are filled in by those two pieces of work.
 
+mod build;
+mod describe;
+mod format;
+mod presets;
+
+pub use build::{AXIS_NORM_TOLERANCE, MAX_ELEMENTS_PER_LINK, MIN_LINK_LENGTH};
+
+use std::path::Path;
+use std::sync::Arc;
+
 use nalgebra::{Isometry3, Rotation3, Unit, Vector3};
 
 use crate::beam::Beam;
@@ -131,6 +141,21 @@ pub struct Model {
     /// A length scale of the model (m), for relative tolerances: over the legs, the largest
     /// sum of |base origin|, |attachment origin|, link lengths and rigid offsets.
     pub(crate) size: f64,
+    /// The parsed file this model was compiled from, for [`Model::to_toml`]; `None` for a
+    /// model built from parts. Not part of equality (see [`Description`]).
+    pub(crate) description: Description,
+}
+
+/// The parsed model file behind a [`Model`]. Two models are equal when their compiled
+/// content is equal, whatever names their files gave to materials and sections, so this
+/// wrapper always compares equal.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Description(pub(crate) Option<Arc<format::ModelFile>>);
+
+impl PartialEq for Description {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Model {
@@ -213,6 +238,151 @@ impl Model {
             workspace,
             ik,
             size,
+            description: Description(None),
         })
+    }
+
+    /// This model, remembering the file it was compiled from.
+    pub(crate) fn with_description(mut self, file: format::ModelFile) -> Model {
+        self.description = Description(Some(Arc::new(file)));
+        self
+    }
+}
+
+/// Reading and writing model files (`docs/model-format.md`).
+impl Model {
+    /// Reads a model from the text of a model file.
+    ///
+    /// Every problem is an [`Error::InvalidModel`](crate::Error::InvalidModel) with the key
+    /// path and the line of the offending entry (`source_name` is empty; [`Model::from_file`]
+    /// and [`Model::preset`] fill it in).
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Error, Model};
+    /// let text = r#"
+    /// [materials.steel]
+    /// young_modulus = 2.1e11
+    /// shear_modulus = 8.1e10
+    /// [sections.rod]
+    /// shape = "circle"
+    /// diameter = 0.02
+    /// [[legs]]
+    /// name = "A"
+    /// base = { xyz = [0, 0, 0] }
+    /// attach = { xyz = [0, 0, 0] }
+    /// chain = [
+    ///   { joint = "prismatic", axis = [0, 0, 1], stiffness = 1e6 },
+    ///   { link = [0, 0, 0.5], material = "steel", section = "rod" },
+    /// ]
+    /// "#;
+    /// let model = Model::from_toml_str(text)?;
+    /// assert_eq!(model.legs()[0].dof(), 1);
+    /// // A typo is an error naming its key path and line.
+    /// let bad = text.replace("section = \"rod\"", "sectoin = \"rod\"");
+    /// match Model::from_toml_str(&bad) {
+    ///     Err(Error::InvalidModel { path, line, .. }) => {
+    ///         assert_eq!(path, "legs[0].chain[1]");
+    ///         assert_eq!(line, Some(15));
+    ///     }
+    ///     other => panic!("{other:?}"),
+    /// }
+    /// # Ok::<(), parastiff::Error>(())
+    /// ```
+    pub fn from_toml_str(text: &str) -> crate::error::Result<Model> {
+        Model::from_source(text, "")
+    }
+
+    /// Reads a model file. I/O and encoding errors are
+    /// [`Error::InvalidModel`](crate::Error::InvalidModel) too, with the file path as
+    /// `source_name` and the operating system's message.
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Error, Model};
+    /// let err = Model::from_file("/no/such/model.toml").unwrap_err();
+    /// assert!(matches!(err, Error::InvalidModel { ref source_name, .. }
+    ///     if source_name == "/no/such/model.toml"));
+    /// ```
+    pub fn from_file(path: impl AsRef<Path>) -> crate::error::Result<Model> {
+        let path = path.as_ref();
+        let source_name = path.display().to_string();
+        let text =
+            std::fs::read_to_string(path).map_err(|e| crate::error::Error::InvalidModel {
+                source_name: source_name.clone(),
+                path: String::new(),
+                line: None,
+                reason: format!("cannot read the file: {e}"),
+            })?;
+        Model::from_source(&text, &source_name)
+    }
+
+    /// A shipped preset by name (see [`Model::presets`]); an unknown name is an
+    /// [`Error::InvalidModel`](crate::Error::InvalidModel) listing the presets.
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::Model;
+    /// let hexapod = Model::preset("gough-stewart")?;
+    /// assert_eq!(hexapod.legs().len(), 6);
+    /// assert!(hexapod.legs().iter().all(|leg| leg.dof() == 6));
+    /// assert!(Model::preset("delta").is_err());
+    /// # Ok::<(), parastiff::Error>(())
+    /// ```
+    pub fn preset(name: &str) -> crate::error::Result<Model> {
+        let source_name = format!("preset {name}");
+        match presets::text(name) {
+            Some(text) => Model::from_source(text, &source_name),
+            None => Err(crate::error::Error::InvalidModel {
+                source_name,
+                path: String::new(),
+                line: None,
+                reason: format!("unknown preset; the presets are {:?}", presets::NAMES),
+            }),
+        }
+    }
+
+    /// The names of the shipped presets, sorted.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(parastiff::Model::presets(), ["gough-stewart", "tripteron", "tripteron-platform"]);
+    /// ```
+    pub fn presets() -> &'static [&'static str] {
+        &presets::NAMES
+    }
+
+    /// The model as a model file: `Model::from_toml_str(&m.to_toml()) == Ok(m)`.
+    ///
+    /// A model read from a file writes that file back (without its comments, floats in their
+    /// shortest exact form). A model built from parts ([`Model::from_parts`]) is described
+    /// from its compiled content: frames as `xyz` + `rpy`, each link's rigidities as a
+    /// material and section that reproduce them; that round trip is exact up to the rounding
+    /// of those conversions (about 1e-15 relative).
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::Model;
+    /// let m = Model::preset("tripteron")?;
+    /// assert_eq!(Model::from_toml_str(&m.to_toml())?, m);
+    /// # Ok::<(), parastiff::Error>(())
+    /// ```
+    pub fn to_toml(&self) -> String {
+        match &self.description.0 {
+            Some(file) => format::write(file),
+            None => format::write(&describe::describe(self)),
+        }
+    }
+
+    fn from_source(text: &str, source_name: &str) -> crate::error::Result<Model> {
+        let invalid = |path: &format::KeyPath, line, reason| crate::error::Error::InvalidModel {
+            source_name: source_name.to_owned(),
+            path: path.to_string(),
+            line,
+            reason,
+        };
+        let file = format::parse(text).map_err(|f| invalid(&f.path, f.line, f.reason))?;
+        build::compile(&file)
+            .map_err(|p| invalid(&p.path, format::line_of(text, &p.path), p.reason))
     }
 }

@@ -1,0 +1,431 @@
+//! The model file (TOML): its serde schema, parsing with key paths and lines, and writing.
+//!
+//! The schema mirrors `docs/model-format.md` key for key. Every table denies unknown keys, so
+//! a typo is an error naming its key path. A chain item is one struct with every key optional:
+//! which combination is present is checked afterwards (in `build`), which gives clearer
+//! messages ("a link takes no `axis`") than serde's "data did not match any variant".
+//!
+//! Semantic errors found after parsing (an unknown material, a zero-length link) carry a
+//! [`KeyPath`]; [`line_of`] finds that path's line in the source text through toml's spans.
+
+use std::collections::BTreeMap;
+use std::fmt::{self, Write as _};
+
+use serde::Deserialize;
+
+/// The whole model file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ModelFile {
+    pub name: Option<String>,
+    #[serde(default)]
+    pub materials: BTreeMap<String, MaterialSpec>,
+    #[serde(default)]
+    pub sections: BTreeMap<String, SectionSpec>,
+    pub defaults: Option<DefaultsSpec>,
+    pub workspace: Option<WorkspaceSpec>,
+    pub ik: Option<IkSpec>,
+    pub legs: Vec<LegSpec>,
+}
+
+/// `[materials.NAME]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct MaterialSpec {
+    pub young_modulus: f64,
+    pub shear_modulus: f64,
+}
+
+/// The `shape` of a `[sections.NAME]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum Shape {
+    Circle,
+    Tube,
+    Rectangle,
+}
+
+impl Shape {
+    fn keyword(self) -> &'static str {
+        match self {
+            Shape::Circle => "circle",
+            Shape::Tube => "tube",
+            Shape::Rectangle => "rectangle",
+        }
+    }
+}
+
+/// `[sections.NAME]`: which dimensions are required depends on `shape` (checked in `build`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SectionSpec {
+    pub shape: Shape,
+    pub diameter: Option<f64>,
+    pub inner_diameter: Option<f64>,
+    pub width: Option<f64>,
+    pub height: Option<f64>,
+}
+
+/// `[defaults]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct DefaultsSpec {
+    pub material: Option<String>,
+    pub section: Option<String>,
+    /// Signed, so that a negative count gets this crate's message rather than serde's.
+    pub elements: Option<i64>,
+}
+
+/// `[workspace]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct WorkspaceSpec {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+    pub rpy: Option<[f64; 3]>,
+}
+
+/// `[ik]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct IkSpec {
+    pub tolerance: Option<f64>,
+    pub singularity_tolerance: Option<f64>,
+}
+
+/// `base = { .. }` and `attach = { .. }`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct FrameSpec {
+    pub xyz: [f64; 3],
+    pub rpy: Option<[f64; 3]>,
+}
+
+/// One `[[legs]]` entry.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct LegSpec {
+    pub name: String,
+    pub base: FrameSpec,
+    pub attach: FrameSpec,
+    pub seed: Option<Vec<f64>>,
+    pub chain: Vec<ChainItemSpec>,
+}
+
+/// The `joint = ".."` keyword of a chain item.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum JointType {
+    Prismatic,
+    Revolute,
+    Universal,
+    Spherical,
+}
+
+impl JointType {
+    fn keyword(self) -> &'static str {
+        match self {
+            JointType::Prismatic => "prismatic",
+            JointType::Revolute => "revolute",
+            JointType::Universal => "universal",
+            JointType::Spherical => "spherical",
+        }
+    }
+}
+
+/// One chain item, every key optional; `build` checks that exactly one of `joint`, `link`,
+/// `rigid` is present with only the keys that kind takes.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ChainItemSpec {
+    pub joint: Option<JointType>,
+    pub axis: Option<[f64; 3]>,
+    pub axes: Option<[[f64; 3]; 2]>,
+    pub stiffness: Option<f64>,
+    pub link: Option<[f64; 3]>,
+    pub section: Option<String>,
+    pub material: Option<String>,
+    pub elements: Option<i64>,
+    pub rigid: Option<[f64; 3]>,
+    pub rpy: Option<[f64; 3]>,
+}
+
+/// One step of a key path: a table key or an array index.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) enum Segment {
+    Key(String),
+    Index(usize),
+}
+
+/// A key path into the file, displayed as `legs[2].chain[3].link`.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub(crate) struct KeyPath(pub Vec<Segment>);
+
+impl KeyPath {
+    /// This path extended by a key.
+    pub fn key(&self, key: &str) -> KeyPath {
+        let mut out = self.clone();
+        out.0.push(Segment::Key(key.to_owned()));
+        out
+    }
+
+    /// This path extended by an index.
+    pub fn index(&self, index: usize) -> KeyPath {
+        let mut out = self.clone();
+        out.0.push(Segment::Index(index));
+        out
+    }
+}
+
+impl fmt::Display for KeyPath {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, segment) in self.0.iter().enumerate() {
+            match segment {
+                Segment::Key(k) if i == 0 => f.write_str(k)?,
+                Segment::Key(k) => write!(f, ".{k}")?,
+                Segment::Index(n) => write!(f, "[{n}]")?,
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A parse failure: the key path (possibly empty), the line if known, and the message.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ParseFailure {
+    pub path: KeyPath,
+    pub line: Option<usize>,
+    pub reason: String,
+}
+
+/// Parses `text` into the schema. Syntax errors, type errors, unknown and missing keys all
+/// come back with the key path serde was at and toml's line.
+pub(crate) fn parse(text: &str) -> Result<ModelFile, ParseFailure> {
+    let deserializer = toml::Deserializer::parse(text).map_err(|e| ParseFailure {
+        path: KeyPath::default(),
+        line: e.span().map(|s| line_at(text, s.start)),
+        reason: e.message().to_owned(),
+    })?;
+    serde_path_to_error::deserialize(deserializer).map_err(|e| {
+        let mut path = convert_path(e.path());
+        let inner = e.into_inner();
+        let reason = inner.message().to_owned();
+        // serde_path_to_error ends the path at the offending key itself; the issue's form
+        // names the table that holds it: `legs[2].chain[3]: unknown field "lenght"`.
+        if reason.starts_with("unknown field") {
+            path.0.pop();
+        }
+        let line = inner
+            .span()
+            .map(|s| line_at(text, s.start))
+            .or_else(|| line_of(text, &path));
+        ParseFailure { path, line, reason }
+    })
+}
+
+fn convert_path(path: &serde_path_to_error::Path) -> KeyPath {
+    use serde_path_to_error::Segment as S;
+    KeyPath(
+        path.iter()
+            .filter_map(|s| match s {
+                S::Seq { index } => Some(Segment::Index(*index)),
+                S::Map { key } | S::Enum { variant: key } => Some(Segment::Key(key.clone())),
+                S::Unknown => None,
+            })
+            .collect(),
+    )
+}
+
+/// The 1-based line of byte `offset` in `text`.
+fn line_at(text: &str, offset: usize) -> usize {
+    let end = offset.min(text.len());
+    text.as_bytes()[..end]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// The line of the value at `path` in `text` (or of its deepest existing ancestor), from
+/// toml's spans; `None` when the text does not parse or the path leads nowhere.
+pub(crate) fn line_of(text: &str, path: &KeyPath) -> Option<usize> {
+    use toml::de::{DeTable, DeValue};
+    let root = DeTable::parse(text).ok()?;
+    let mut span = root.span();
+    let mut value: Option<&DeValue<'_>> = None;
+    let mut table: Option<&DeTable<'_>> = Some(root.get_ref());
+    for segment in &path.0 {
+        let next = match (segment, table, value) {
+            (Segment::Key(k), Some(t), _) => t
+                .iter()
+                .find(|(key, _)| key.get_ref().as_ref() == k.as_str())
+                .map(|(_, v)| v),
+            (Segment::Index(i), _, Some(DeValue::Array(a))) => a.get(*i),
+            _ => None,
+        };
+        let Some(next) = next else { break };
+        if !next.span().is_empty() {
+            span = next.span();
+        }
+        value = Some(next.get_ref());
+        table = match next.get_ref() {
+            DeValue::Table(t) => Some(t),
+            _ => None,
+        };
+    }
+    Some(line_at(text, span.start))
+}
+
+/// Writes `file` as TOML that parses back to an equal `ModelFile`: floats in Rust's shortest
+/// round-trip form, chain items as inline tables, one line each.
+pub(crate) fn write(file: &ModelFile) -> String {
+    let mut out = String::new();
+    if let Some(name) = &file.name {
+        let _ = writeln!(out, "name = {}\n", string(name));
+    }
+    for (name, m) in &file.materials {
+        let _ = writeln!(out, "[materials.{}]", key(name));
+        let _ = writeln!(out, "young_modulus = {}", float(m.young_modulus));
+        let _ = writeln!(out, "shear_modulus = {}\n", float(m.shear_modulus));
+    }
+    for (name, s) in &file.sections {
+        let _ = writeln!(out, "[sections.{}]", key(name));
+        let _ = writeln!(out, "shape = {}", string(s.shape.keyword()));
+        let dims = [
+            ("diameter", s.diameter),
+            ("inner_diameter", s.inner_diameter),
+            ("width", s.width),
+            ("height", s.height),
+        ];
+        for (k, v) in dims {
+            if let Some(v) = v {
+                let _ = writeln!(out, "{k} = {}", float(v));
+            }
+        }
+        out.push('\n');
+    }
+    if let Some(d) = &file.defaults {
+        out.push_str("[defaults]\n");
+        push_opt(&mut out, "material", d.material.as_deref().map(string));
+        push_opt(&mut out, "section", d.section.as_deref().map(string));
+        push_opt(&mut out, "elements", d.elements.map(|n| n.to_string()));
+        out.push('\n');
+    }
+    if let Some(w) = &file.workspace {
+        out.push_str("[workspace]\n");
+        let _ = writeln!(out, "min = {}", vector(&w.min));
+        let _ = writeln!(out, "max = {}", vector(&w.max));
+        push_opt(&mut out, "rpy", w.rpy.as_ref().map(vector));
+        out.push('\n');
+    }
+    if let Some(ik) = &file.ik {
+        out.push_str("[ik]\n");
+        push_opt(&mut out, "tolerance", ik.tolerance.map(float));
+        let singular = ik.singularity_tolerance.map(float);
+        push_opt(&mut out, "singularity_tolerance", singular);
+        out.push('\n');
+    }
+    for leg in &file.legs {
+        write_leg(&mut out, leg);
+    }
+    out
+}
+
+fn write_leg(out: &mut String, leg: &LegSpec) {
+    out.push_str("[[legs]]\n");
+    let _ = writeln!(out, "name = {}", string(&leg.name));
+    let _ = writeln!(out, "base = {}", frame(&leg.base));
+    let _ = writeln!(out, "attach = {}", frame(&leg.attach));
+    if let Some(seed) = &leg.seed {
+        let values: Vec<String> = seed.iter().map(|&v| float(v)).collect();
+        let _ = writeln!(out, "seed = [{}]", values.join(", "));
+    }
+    out.push_str("chain = [\n");
+    for item in &leg.chain {
+        let _ = writeln!(out, "  {},", chain_item(item));
+    }
+    out.push_str("]\n\n");
+}
+
+fn push_opt(out: &mut String, k: &str, value: Option<String>) {
+    if let Some(v) = value {
+        let _ = writeln!(out, "{k} = {v}");
+    }
+}
+
+fn chain_item(item: &ChainItemSpec) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut put = |k: &str, v: Option<String>| {
+        if let Some(v) = v {
+            parts.push(format!("{k} = {v}"));
+        }
+    };
+    put("joint", item.joint.map(|j| string(j.keyword())));
+    put("axis", item.axis.as_ref().map(vector));
+    put(
+        "axes",
+        item.axes
+            .as_ref()
+            .map(|[a, b]| format!("[{}, {}]", vector(a), vector(b))),
+    );
+    put("stiffness", item.stiffness.map(float));
+    put("link", item.link.as_ref().map(vector));
+    put("rigid", item.rigid.as_ref().map(vector));
+    put("rpy", item.rpy.as_ref().map(vector));
+    put("section", item.section.as_deref().map(string));
+    put("material", item.material.as_deref().map(string));
+    put("elements", item.elements.map(|n| n.to_string()));
+    format!("{{ {} }}", parts.join(", "))
+}
+
+fn frame(f: &FrameSpec) -> String {
+    match &f.rpy {
+        Some(rpy) => format!("{{ xyz = {}, rpy = {} }}", vector(&f.xyz), vector(rpy)),
+        None => format!("{{ xyz = {} }}", vector(&f.xyz)),
+    }
+}
+
+fn vector(v: &[f64; 3]) -> String {
+    format!("[{}, {}, {}]", float(v[0]), float(v[1]), float(v[2]))
+}
+
+/// A TOML float that parses back to exactly `v`: Rust's `{:?}` is the shortest round-trip
+/// decimal (`0.75`, `1000000.0`, `1e-7`), all valid TOML floats; non-finite values (never in
+/// a valid model) use TOML's own spelling.
+pub(crate) fn float(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf".into() } else { "-inf".into() }
+    } else {
+        format!("{v:?}")
+    }
+}
+
+/// A TOML basic string.
+fn string(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            c if (c as u32) < 0x20 || c as u32 == 0x7f => {
+                let _ = write!(out, "\\u{:04X}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// A TOML key: bare when it can be, quoted otherwise.
+fn key(k: &str) -> String {
+    let bare = !k.is_empty()
+        && k.bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
+    if bare { k.to_owned() } else { string(k) }
+}
