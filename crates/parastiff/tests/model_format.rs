@@ -769,3 +769,48 @@ proptest! {
         never_panics(&text);
     }
 }
+
+/// The ```toml blocks of `docs/model-format.md`, each with the preset it claims to be (from a
+/// `<!-- preset: NAME -->` line right before it).
+fn doc_blocks() -> Vec<(Option<String>, String)> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/model-format.md");
+    let doc = std::fs::read_to_string(path).unwrap();
+    let mut blocks = Vec::new();
+    let mut claim = None;
+    let mut lines = doc.lines();
+    while let Some(line) = lines.next() {
+        if let Some(name) = line.strip_prefix("<!-- preset: ") {
+            claim = Some(name.trim_end_matches("-->").trim().to_owned());
+        } else if line.trim_end() == "```toml" {
+            let mut block = String::new();
+            for l in lines.by_ref().take_while(|l| l.trim_end() != "```") {
+                block.push_str(l);
+                block.push('\n');
+            }
+            blocks.push((claim.take(), block));
+        } else if !line.trim().is_empty() {
+            claim = None;
+        }
+    }
+    blocks
+}
+
+#[test]
+fn every_toml_example_of_the_format_document_parses_and_presets_match() {
+    let blocks = doc_blocks();
+    assert!(blocks.len() >= 4, "the document has its examples");
+    let mut shown = Vec::new();
+    for (claim, block) in &blocks {
+        let model = Model::from_toml_str(block)
+            .unwrap_or_else(|e| panic!("example {claim:?} does not parse: {e}\n{block}"));
+        if let Some(name) = claim {
+            assert_eq!(model, Model::preset(name).unwrap(), "{name}");
+            let file = concat!(env!("CARGO_MANIFEST_DIR"), "/src/model/presets/");
+            let text = std::fs::read_to_string(format!("{file}{name}.toml")).unwrap();
+            assert_eq!(block, &text, "the document shows preset {name} verbatim");
+            shown.push(name.as_str());
+        }
+    }
+    shown.sort_unstable();
+    assert_eq!(shown, Model::presets(), "every preset is documented");
+}

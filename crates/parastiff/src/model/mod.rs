@@ -283,7 +283,7 @@ impl Model {
     /// match Model::from_toml_str(&bad) {
     ///     Err(Error::InvalidModel { path, line, .. }) => {
     ///         assert_eq!(path, "legs[0].chain[1]");
-    ///         assert_eq!(line, Some(15));
+    ///         assert_eq!(line, Some(14)); // the link's line
     ///     }
     ///     other => panic!("{other:?}"),
     /// }
