@@ -814,3 +814,26 @@ fn every_toml_example_of_the_format_document_parses_and_presets_match() {
     shown.sort_unstable();
     assert_eq!(shown, Model::presets(), "every preset is documented");
 }
+
+#[test]
+fn deeply_nested_input_is_an_error_not_a_crash() {
+    for open in ["[", "{ a = ", "[{ b = "] {
+        let close: String = open
+            .chars()
+            .rev()
+            .filter_map(|c| match c {
+                '[' => Some(']'),
+                '{' => Some('}'),
+                _ => None,
+            })
+            .collect();
+        for depth in [100, 50_000] {
+            let unclosed = format!("legs = {}", open.repeat(depth));
+            let balanced = format!("legs = {}1{}", open.repeat(depth), close.repeat(depth));
+            for text in [unclosed, balanced] {
+                let result = Model::from_toml_str(&text);
+                assert!(matches!(result, Err(Error::InvalidModel { .. })));
+            }
+        }
+    }
+}

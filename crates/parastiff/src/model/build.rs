@@ -6,14 +6,11 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use super::format::{
-    ChainItemSpec, FrameSpec, JointType, KeyPath, LegSpec, ModelFile, SectionSpec, Shape,
-};
-use super::{ChainItem, ChainJoint, IkSettings, LegModel, Model, WorkspaceBox};
-use crate::beam::Beam;
-use crate::leg::JointKind;
+use super::chain_spec;
+use super::format::{FrameSpec, KeyPath, LegSpec, ModelFile, SectionSpec, Shape};
+use super::{ChainItem, IkSettings, LegModel, Model, WorkspaceBox};
 use crate::material::Material;
 use crate::section::Section;
 
@@ -35,9 +32,9 @@ pub(crate) struct Problem {
     pub reason: String,
 }
 
-type Checked<T> = Result<T, Problem>;
+pub(super) type Checked<T> = Result<T, Problem>;
 
-fn problem<T>(path: &KeyPath, reason: impl Into<String>) -> Checked<T> {
+pub(super) fn problem<T>(path: &KeyPath, reason: impl Into<String>) -> Checked<T> {
     Err(Problem {
         path: path.clone(),
         reason: reason.into(),
@@ -80,7 +77,7 @@ pub(crate) fn compile(file: &ModelFile) -> Checked<Model> {
     Ok(model.with_description(file.clone()))
 }
 
-fn finite(path: &KeyPath, v: f64) -> Checked<f64> {
+pub(super) fn finite(path: &KeyPath, v: f64) -> Checked<f64> {
     if v.is_finite() {
         Ok(v)
     } else {
@@ -88,7 +85,7 @@ fn finite(path: &KeyPath, v: f64) -> Checked<f64> {
     }
 }
 
-fn positive(path: &KeyPath, v: f64) -> Checked<f64> {
+pub(super) fn positive(path: &KeyPath, v: f64) -> Checked<f64> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
@@ -96,7 +93,7 @@ fn positive(path: &KeyPath, v: f64) -> Checked<f64> {
     }
 }
 
-fn finite3(path: &KeyPath, v: &[f64; 3]) -> Checked<Vector3<f64>> {
+pub(super) fn finite3(path: &KeyPath, v: &[f64; 3]) -> Checked<Vector3<f64>> {
     for (i, &x) in v.iter().enumerate() {
         finite(&path.index(i), x)?;
     }
@@ -175,10 +172,10 @@ fn section(s: &SectionSpec, path: &KeyPath) -> Checked<Section> {
 }
 
 /// `[defaults]`, resolved against the named materials and sections.
-struct Defaults {
-    material: Option<String>,
-    section: Option<String>,
-    elements: usize,
+pub(super) struct Defaults {
+    pub material: Option<String>,
+    pub section: Option<String>,
+    pub elements: usize,
 }
 
 impl Defaults {
@@ -214,13 +211,13 @@ impl Defaults {
 }
 
 /// Materials, sections and defaults, for compiling links.
-struct Library {
-    materials: BTreeMap<String, Material>,
-    sections: BTreeMap<String, Section>,
-    defaults: Defaults,
+pub(super) struct Library {
+    pub materials: BTreeMap<String, Material>,
+    pub sections: BTreeMap<String, Section>,
+    pub defaults: Defaults,
 }
 
-fn lookup<'a, T>(
+pub(super) fn lookup<'a, T>(
     map: &'a BTreeMap<String, T>,
     name: &str,
     what: &str,
@@ -235,7 +232,7 @@ fn lookup<'a, T>(
     })
 }
 
-fn element_count(n: i64, path: &KeyPath) -> Checked<usize> {
+pub(super) fn element_count(n: i64, path: &KeyPath) -> Checked<usize> {
     match usize::try_from(n) {
         Ok(n) if (1..=MAX_ELEMENTS_PER_LINK).contains(&n) => Ok(n),
         _ => problem(
@@ -283,7 +280,7 @@ fn ik_settings(file: &ModelFile, path: &KeyPath) -> Checked<IkSettings> {
 }
 
 /// `R = Rz(yaw)·Ry(pitch)·Rx(roll)` (URDF), checked finite.
-fn rotation(path: &KeyPath, rpy: &Option<[f64; 3]>) -> Checked<UnitQuaternion<f64>> {
+pub(super) fn rotation(path: &KeyPath, rpy: &Option<[f64; 3]>) -> Checked<UnitQuaternion<f64>> {
     let r = match rpy {
         Some(r) => finite3(path, r)?,
         None => Vector3::zeros(),
@@ -312,7 +309,7 @@ fn leg(spec: &LegSpec, library: &Library, path: &KeyPath) -> Checked<LegModel> {
     }
     let mut chain = Vec::new();
     for (j, item) in spec.chain.iter().enumerate() {
-        chain_item(item, library, &chain_path.index(j), &mut chain)?;
+        chain_spec::chain_item(item, library, &chain_path.index(j), &mut chain)?;
     }
     let dof = chain
         .iter()
@@ -344,220 +341,4 @@ fn leg(spec: &LegSpec, library: &Library, path: &KeyPath) -> Checked<LegModel> {
         seed,
         chain,
     })
-}
-
-/// The keys present in a chain item, for "takes no `..`" messages.
-fn present_keys(item: &ChainItemSpec) -> Vec<&'static str> {
-    let flags = [
-        ("joint", item.joint.is_some()),
-        ("axis", item.axis.is_some()),
-        ("axes", item.axes.is_some()),
-        ("stiffness", item.stiffness.is_some()),
-        ("link", item.link.is_some()),
-        ("section", item.section.is_some()),
-        ("material", item.material.is_some()),
-        ("elements", item.elements.is_some()),
-        ("rigid", item.rigid.is_some()),
-        ("rpy", item.rpy.is_some()),
-    ];
-    flags.iter().filter(|f| f.1).map(|f| f.0).collect()
-}
-
-/// Rejects keys that the item's kind does not take.
-fn only_keys(item: &ChainItemSpec, kind: &str, allowed: &[&str], path: &KeyPath) -> Checked<()> {
-    match present_keys(item)
-        .into_iter()
-        .find(|k| !allowed.contains(k))
-    {
-        Some(k) => problem(
-            &path.key(k),
-            format!("a {kind} takes no `{k}` (it takes {allowed:?})"),
-        ),
-        None => Ok(()),
-    }
-}
-
-fn chain_item(
-    item: &ChainItemSpec,
-    library: &Library,
-    path: &KeyPath,
-    out: &mut Vec<ChainItem>,
-) -> Checked<()> {
-    let kinds = [
-        item.joint.is_some(),
-        item.link.is_some(),
-        item.rigid.is_some(),
-    ];
-    if kinds.iter().filter(|&&k| k).count() != 1 {
-        return problem(
-            path,
-            "a chain item needs exactly one of `joint`, `link` or `rigid`",
-        );
-    }
-    if let Some(kind) = item.joint {
-        joint(item, kind, path, out)
-    } else if let Some(to) = &item.link {
-        only_keys(
-            item,
-            "link",
-            &["link", "section", "material", "elements"],
-            path,
-        )?;
-        out.push(link(item, to, library, path)?);
-        Ok(())
-    } else {
-        only_keys(item, "rigid offset", &["rigid", "rpy"], path)?;
-        let t = finite3(&path.key("rigid"), item.rigid.as_ref().unwrap_or(&[0.0; 3]))?;
-        let r = rotation(&path.key("rpy"), &item.rpy)?;
-        out.push(ChainItem::Rigid(Isometry3::from_parts(
-            Translation3::from(t),
-            r,
-        )));
-        Ok(())
-    }
-}
-
-fn unit_axis(path: &KeyPath, v: &[f64; 3]) -> Checked<Unit<Vector3<f64>>> {
-    let a = finite3(path, v)?;
-    let norm = a.norm();
-    if norm == 0.0 {
-        return problem(path, "the axis is zero");
-    }
-    if (norm - 1.0).abs() > AXIS_NORM_TOLERANCE {
-        let reason = format!("the axis has norm {norm}, not 1 (within {AXIS_NORM_TOLERANCE:e})");
-        return problem(path, reason);
-    }
-    Ok(Unit::new_normalize(a))
-}
-
-fn joint(
-    item: &ChainItemSpec,
-    kind: JointType,
-    path: &KeyPath,
-    out: &mut Vec<ChainItem>,
-) -> Checked<()> {
-    let stiffness = item
-        .stiffness
-        .map(|k| positive(&path.key("stiffness"), k))
-        .transpose()?;
-    let revolute = |axis| {
-        ChainItem::Joint(ChainJoint {
-            kind: JointKind::Revolute,
-            axis,
-            stiffness,
-        })
-    };
-    match kind {
-        JointType::Prismatic | JointType::Revolute => {
-            only_keys(
-                item,
-                "prismatic or revolute joint",
-                &["joint", "axis", "stiffness"],
-                path,
-            )?;
-            let Some(axis) = &item.axis else {
-                return problem(path, "a prismatic or revolute joint needs `axis`");
-            };
-            let axis = unit_axis(&path.key("axis"), axis)?;
-            out.push(ChainItem::Joint(ChainJoint {
-                kind: if kind == JointType::Prismatic {
-                    JointKind::Prismatic
-                } else {
-                    JointKind::Revolute
-                },
-                axis,
-                stiffness,
-            }));
-        }
-        JointType::Universal => {
-            only_keys(
-                item,
-                "universal joint",
-                &["joint", "axes", "stiffness"],
-                path,
-            )?;
-            let Some([a, b]) = &item.axes else {
-                return problem(path, "a universal joint needs `axes = [[..], [..]]`");
-            };
-            let a = unit_axis(&path.key("axes").index(0), a)?;
-            let b = unit_axis(&path.key("axes").index(1), b)?;
-            if a.cross(&b).norm() <= AXIS_NORM_TOLERANCE {
-                return problem(
-                    &path.key("axes"),
-                    "the two axes of a universal joint are parallel",
-                );
-            }
-            out.extend([revolute(a), revolute(b)]);
-        }
-        JointType::Spherical => {
-            only_keys(item, "spherical joint", &["joint"], path)?;
-            out.extend([Vector3::x_axis(), Vector3::y_axis(), Vector3::z_axis()].map(revolute));
-        }
-    }
-    Ok(())
-}
-
-fn link(item: &ChainItemSpec, to: &[f64; 3], lib: &Library, path: &KeyPath) -> Checked<ChainItem> {
-    let to = finite3(&path.key("link"), to)?;
-    let length = to.norm();
-    if length < MIN_LINK_LENGTH {
-        let reason = format!("a link of length {length} m (zero-length links are not allowed)");
-        return problem(&path.key("link"), reason);
-    }
-    let material_name = item.material.as_ref().or(lib.defaults.material.as_ref());
-    let Some(material_name) = material_name else {
-        return problem(
-            path,
-            "no material: give `material` or `[defaults] material`",
-        );
-    };
-    let material = lookup(
-        &lib.materials,
-        material_name,
-        "material",
-        &path.key("material"),
-    )?;
-    let section_name = item.section.as_ref().or(lib.defaults.section.as_ref());
-    let Some(section_name) = section_name else {
-        return problem(path, "no section: give `section` or `[defaults] section`");
-    };
-    let section = lookup(&lib.sections, section_name, "section", &path.key("section"))?;
-    let elements = match item.elements {
-        Some(n) => element_count(n, &path.key("elements"))?,
-        None => lib.defaults.elements,
-    };
-    let beam = Beam::new(length, section, material).map_err(|e| Problem {
-        path: path.clone(),
-        reason: e.to_string(),
-    })?;
-    let r = beam.rigidity;
-    if ![r.ea, r.ei_y, r.ei_z, r.gj]
-        .iter()
-        .all(|v| v.is_finite() && *v > 0.0)
-    {
-        return problem(
-            path,
-            format!("the link's rigidities {r:?} are not finite and > 0"),
-        );
-    }
-    Ok(ChainItem::Link {
-        to,
-        beam,
-        elements,
-        local: link_frame(&to),
-    })
-}
-
-/// The link's local frame: `x` along `to`, `z` the current `z` made orthogonal to it (the
-/// current `y` when `z ∥ to`), `y = z × x`.
-pub(crate) fn link_frame(to: &Vector3<f64>) -> Rotation3<f64> {
-    let x = to.normalize();
-    let orthogonal = |v: Vector3<f64>| v - x * x.dot(&v);
-    let mut z = orthogonal(Vector3::z());
-    if z.norm() <= 1e-9 {
-        z = orthogonal(Vector3::y());
-    }
-    let z = z.normalize();
-    let y = z.cross(&x);
-    Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]))
 }

@@ -1,7 +1,7 @@
 //! A model file describing a [`Model`] built from parts (no file behind it), for `to_toml`.
 //!
 //! Frames become `xyz` + URDF `rpy`; every distinct set of link rigidities becomes one
-//! material and one section that reproduce it: a circle when that is exact, otherwise a
+//! material and one section that reproduce it: a circle when `EI_y = EI_z`, otherwise a
 //! rectangle (`b`, `h` from `EI_z/EA`, `EI_y/EA`; `E` from `EA`; `G` from `GJ`), which can
 //! represent any four positive rigidities. Joints are written one DOF each.
 
@@ -133,13 +133,10 @@ fn material_and_section(r: &Rigidity) -> (MaterialSpec, SectionSpec) {
         }
     };
     if r.ei_y == r.ei_z {
-        // Circle: I/A = d²/16.
+        // Circle: I/A = d²/16 (any axisymmetric section, a tube too, has these rigidities).
         let diameter = 4.0 * (r.ei_y / r.ea).sqrt();
-        let circle = Section::SolidCircle { diameter };
-        let m = fit(circle);
-        if Rigidity::new(&circle, &m) == *r {
-            return spec(m, Shape::Circle, Some(diameter), None, None);
-        }
+        let m = fit(Section::SolidCircle { diameter });
+        return spec(m, Shape::Circle, Some(diameter), None, None);
     }
     // Rectangle: I_y/A = h²/12, I_z/A = b²/12.
     let height = (12.0 * r.ei_y / r.ea).sqrt();

@@ -21,6 +21,7 @@
 //! side; bodies are filled in by those two pieces of work.
 
 mod build;
+mod chain_spec;
 mod describe;
 mod format;
 mod presets;
