@@ -140,7 +140,8 @@ def hexapod_leg(i):
     base_angle = math.radians(120 * j + (105 if second else 15))
     platform_angle = math.radians(120 * j + (75 if second else 45))
     b = [BASE_RADIUS * math.cos(base_angle), BASE_RADIUS * math.sin(base_angle), 0.0]
-    a = [PLATFORM_RADIUS * math.cos(platform_angle), PLATFORM_RADIUS * math.sin(platform_angle), 0.0]
+    pr = PLATFORM_RADIUS
+    a = [pr * math.cos(platform_angle), pr * math.sin(platform_angle), 0.0]
     s = [a[0] - b[0], a[1] - b[1], HOME_HEIGHT]
     length = math.sqrt(sum(x * x for x in s))
     z = [x / length for x in s]
@@ -170,8 +171,9 @@ chain = [
 def gough_stewart():
     head = f"""# Gough–Stewart platform (6-UPS hexapod)
 # Written by scripts/generate_presets.py; see docs/model-format.md.
-# Base U joints on a {BASE_RADIUS} m circle, platform S joints on a {PLATFORM_RADIUS} m circle, both in pairs
-# 30° apart; home: platform point {HOME_HEIGHT} m above the base centre, platform parallel to the base.
+# Base U joints on a {BASE_RADIUS} m circle, platform S joints on a {PLATFORM_RADIUS} m circle,
+# both in pairs 30° apart; home: the platform point {HOME_HEIGHT} m above the base centre,
+# the platform parallel to the base.
 # Each leg's base frame sits at its U joint with z along the home strut.
 name = "Gough-Stewart platform (6-UPS)"
 

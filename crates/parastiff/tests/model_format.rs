@@ -454,6 +454,10 @@ fn the_tripteron_preset_is_the_papers_robot() {
         assert!(dt == 0.0, "{}: base translation off by {dt:e}", leg.name);
         let dr = rotation_error(&leg.base, &base);
         assert!(dr < 1e-15, "{}: base rotation off by {dr:e}", leg.name);
+        println!(
+            "leg {}: base rotation within {dr:e} of TripteronLeg::base()",
+            leg.name
+        );
         assert_eq!(leg.attach.translation.vector, Vector3::zeros());
         assert!(rotation_error(&leg.attach, &leg.base) == 0.0);
         assert_eq!(leg.seed, vec![0.0, -0.6, 1.2, -0.6]);
@@ -750,6 +754,17 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
 
     #[test]
+    fn floats_are_written_exactly(a in any::<f64>(), b in any::<f64>()) {
+        prop_assume!(a.is_finite() && b.is_finite());
+        let text = edit("seed = [0.0, 0.0]", &format!("seed = [{a:e}, {b:e}]"));
+        let m = Model::from_toml_str(&text).unwrap();
+        let again = Model::from_toml_str(&m.to_toml()).unwrap();
+        let bits: Vec<u64> = again.legs()[0].seed.iter().map(|v| v.to_bits()).collect();
+        prop_assert_eq!(bits, vec![a.to_bits(), b.to_bits()]);
+        prop_assert_eq!(again, m);
+    }
+
+    #[test]
     fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..600)) {
         never_panics(&String::from_utf8_lossy(&bytes));
     }
@@ -835,5 +850,28 @@ fn deeply_nested_input_is_an_error_not_a_crash() {
                 assert!(matches!(result, Err(Error::InvalidModel { .. })));
             }
         }
+    }
+}
+
+#[test]
+fn extreme_floats_are_written_exactly() {
+    let values = [
+        -0.0,
+        5e-324,
+        f64::MIN_POSITIVE,
+        f64::MAX,
+        -f64::MAX,
+        1e-7,
+        1e16,
+        0.1 + 0.2,
+    ];
+    for pair in values.chunks(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let text = edit("seed = [0.0, 0.0]", &format!("seed = [{a:e}, {b:e}]"));
+        let m = Model::from_toml_str(&text).unwrap();
+        let written = m.to_toml();
+        let again = Model::from_toml_str(&written).unwrap();
+        let bits: Vec<u64> = again.legs()[0].seed.iter().map(|v| v.to_bits()).collect();
+        assert_eq!(bits, [a.to_bits(), b.to_bits()], "{written}");
     }
 }
