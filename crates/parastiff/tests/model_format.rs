@@ -150,6 +150,25 @@ fn bad_files_name_their_key_path_and_line() {
             "no material",
         ),
         (
+            edit("[sections.rod]\nshape = \"circle\"\ndiameter = 0.02\n", ""),
+            "defaults.section",
+            7,
+            "unknown section",
+        ),
+        (
+            edit("[sections.rod]\nshape = \"circle\"\ndiameter = 0.02\n", "")
+                .replace("section = \"rod\"\n", ""),
+            "legs[0].chain[1]",
+            17,
+            "no section",
+        ),
+        (
+            edit("shape = \"circle\"\n", ""),
+            "sections.rod",
+            5,
+            "missing field `shape`",
+        ),
+        (
             edit("shape = \"circle\"", "shape = \"tube\""),
             "sections.rod",
             5,

@@ -12,8 +12,11 @@
 //! here: a `Model` is plain data, `Send + Sync`, cheap to share.
 //!
 //! Layout of this module (one concept per file):
-//! - `format`: the serde schema of the model file, parse errors with key paths, `to_toml`;
-//! - `build`: validation and compilation of a parsed file into a [`Model`];
+//! - `format`: the serde schema of the model file, parse errors with key paths and lines,
+//!   writing a file back (`to_toml`);
+//! - `build`: validation and compilation of a parsed file into a [`Model`] (`chain_spec`:
+//!   one chain item);
+//! - `describe`: the file describing a model built from parts;
 //! - `presets`: the shipped model files (`include_str!`);
 //! - `pose` (with `kinematics::chain` and `kinematics::ik`): posing a leg by numerical IK.
 //!
