@@ -894,3 +894,89 @@ fn extreme_floats_are_written_exactly() {
         assert_eq!(bits, [a.to_bits(), b.to_bits()], "{written}");
     }
 }
+
+#[test]
+fn the_issues_example_file_parses() {
+    let text = r#"
+name = "Tripteron with a triangular platform"     # optional
+
+[materials.aluminium]                              # any number, referenced by name
+young_modulus = 7.0e10                             # Pa
+shear_modulus = 2.55e10                            # Pa
+[sections.rod]                                     # shape = "circle" (diameter) | "tube" (diameter,
+shape = "circle"                                   #   inner_diameter) | "rectangle" (width along the
+diameter = 0.15                                    #   beam's local y, height along local z), m
+[defaults]                                         # used by every link that names none
+material = "aluminium"
+section = "rod"
+elements = 1                                       # beam elements per link (MSA)
+
+[workspace]                                        # optional: default region and orientation of maps
+min = [0.0, 0.0, 0.0]
+max = [1.0, 1.0, 1.0]
+rpy = [0.0, 0.0, 0.0]
+
+[[legs]]
+name = "Z"
+base = { xyz = [0, 0, 0], rpy = [0, 0, 0] }        # the chain's first frame in the world
+attach = { xyz = [-0.05, 0.0866, 0], rpy = [0, 0, 0] }  # the chain's last frame in the platform frame
+seed = [0.0, -0.6, 1.2, -0.6]                      # joint values where IK starts (default: zeros)
+chain = [
+  { joint = "prismatic", axis = [0, 0, 1], stiffness = 1.0e6 },   # with stiffness: elastic (N/m)
+  { joint = "revolute", axis = [0, 0, 1] },                       # without: passive
+  { link = [0.75, 0, 0] },                         # flexible beam from the frame origin to this point
+  { joint = "revolute", axis = [0, 0, 1] },
+  { link = [0.75, 0, 0], section = "rod", elements = 4 },
+  { joint = "revolute", axis = [0, 0, 1] },
+]
+"#;
+    let m = Model::from_toml_str(text).unwrap();
+    let leg = &m.legs()[0];
+    assert_eq!(
+        leg.attach.translation.vector,
+        Vector3::new(-0.05, 0.0866, 0.0)
+    );
+    let elements: Vec<usize> = leg
+        .chain
+        .iter()
+        .filter_map(|c| match c {
+            ChainItem::Link { elements, .. } => Some(*elements),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(elements, [1, 4]);
+    assert_eq!(Model::from_toml_str(&m.to_toml()).unwrap(), m);
+}
+
+#[test]
+fn a_links_local_frame_follows_the_documented_rule() {
+    let locals = |to: &str| {
+        let m = Model::from_toml_str(&edit("link = [0, 0, 0.5]", &format!("link = {to}"))).unwrap();
+        match m.legs()[0].chain[1] {
+            ChainItem::Link { local, .. } => local.into_inner(),
+            ref other => panic!("{other:?}"),
+        }
+    };
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    // Along z: x = z, z = the current y, y = z × x = the current x.
+    let cases = [
+        (
+            "[0, 0, 0.5]",
+            [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        ),
+        // Oblique in the xz-plane: z is the current z made orthogonal to the link.
+        ("[1, 0, 1]", [[h, 0.0, h], [0.0, 1.0, 0.0], [-h, 0.0, h]]),
+        // Along x: the identity.
+        (
+            "[0.75, 0, 0]",
+            [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        ),
+    ];
+    for (to, [x, y, z]) in cases {
+        let r = locals(to);
+        for (k, want) in [x, y, z].iter().enumerate() {
+            let err = (r.column(k) - Vector3::from(*want)).amax();
+            assert!(err < 1e-15, "link {to}: column {k} = {:?}", r.column(k));
+        }
+    }
+}
