@@ -362,7 +362,10 @@ impl Model {
     /// shortest exact form). A model built from parts ([`Model::from_parts`]) is described
     /// from its compiled content: frames as `xyz` + `rpy`, each link's rigidities as a
     /// material and section that reproduce them; that round trip is exact up to the rounding
-    /// of those conversions (about 1e-15 relative).
+    /// of those conversions (about 1e-15 relative). A link is written by its end point, so its
+    /// local frame comes back as the format's rule (see [`ChainItem::Link`]).
+    ///
+    /// Model equality compares the compiled content only (not material or section names).
     ///
     /// # Example
     /// ```
