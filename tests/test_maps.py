@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import parastiff as ps
-from parastiff.maps import CSV_HEADER, FLAGS, leg_distances, paper_claims, pose_flags
+from parastiff.maps import CSV_HEADER, FLAGS, pose_flags
 
 FX = np.array([1000.0, 0, 0, 0, 0, 0])
 FZ = np.array([0, 0, 1000.0, 0, 0, 0])
@@ -48,13 +48,6 @@ def test_grid_ranges_and_errors():
 
 
 # ---------------------------------------------------------------- geometry and flags
-def test_leg_distances():
-    d = leg_distances([[1.0, 0.0, 0.0], [0.0, 0.0, 0.3], [0.5, 0.5, 0.5]])
-    np.testing.assert_allclose(d[0], [1.0, np.sqrt(2), 1.0])
-    np.testing.assert_allclose(d[1], [np.hypot(1, 0.3), 0.7, 0.0])
-    np.testing.assert_allclose(d[2], [np.sqrt(0.5)] * 3)
-
-
 def test_flags_mark_the_folding_edges(robot):
     g = ps.grid(5)
     codes = pose_flags(robot, g.points)
@@ -227,84 +220,3 @@ def test_plots_are_figures(robot, tmp_path):
     assert isinstance(fig2, Figure)
     assert len([a for a in fig2.axes if a.get_visible()]) >= 4
     assert (tmp_path / "b.png").stat().st_size > 1000
-
-
-# ---------------------------------------------------------------- the paper's claims (§VI)
-@pytest.fixture(scope="module")
-def paper_maps(robot):
-    g = ps.grid(11)
-    maps = {
-        "fx": ps.deflection_map(robot, g, FX, name="fx"),
-        "fy": ps.deflection_map(robot, g, [0, 1000.0, 0, 0, 0, 0], name="fy"),
-        "fz": ps.deflection_map(robot, g, FZ, name="fz"),
-        "worst": ps.worst_case_map(robot, g, 1000.0),
-    }
-    return maps, paper_claims(robot, maps)
-
-
-def test_claim1_deflection_follows_the_distance_from_leg_j(paper_maps):
-    _maps, claims = paper_maps
-    c1 = claims["claim1"]
-    assert c1["holds"]
-    for key, r in c1["per_axis"].items():
-        assert r["variance_explained_by_distance"] >= 0.95, key
-        assert r["spearman_rho"] >= 0.95, key  # grows with the distance
-        # the maximum lies on the edge opposite leg j's actuator line (largest distance, √2 m)
-        assert r["distance_at_max_m"] == pytest.approx(np.sqrt(2), abs=1e-12)
-    # Fig. 4b: force along Y, maximum on the edge x = 1, z = 0
-    assert c1["per_axis"]["fy"]["max_at"][0] == 1.0
-    assert c1["per_axis"]["fy"]["max_at"][2] == 0.0
-
-
-def test_claim2_worst_point_is_farthest_from_the_y_and_z_lines(paper_maps):
-    maps, claims = paper_maps
-    c2 = claims["claim2"]
-    assert c2["holds"]
-    assert c2["points_farther_than_worst_point"] == 0
-    d = c2["worst_point_distances_m"]
-    assert d["Y"] ** 2 + d["Z"] ** 2 == pytest.approx(
-        max(map(sum, (leg_distances(maps["worst"].points[maps["worst"].valid])[:, 1:] ** 2)))
-    )
-
-
-def test_claim2_on_the_paper_grid(robot):
-    g = ps.paper_grid()
-    maps = {
-        k: ps.deflection_map(robot, g, w, name=k)
-        for k, w in (("fx", FX), ("fy", [0, 1000.0, 0, 0, 0, 0]), ("fz", FZ))
-    }
-    maps["worst"] = ps.worst_case_map(robot, g)
-    c = paper_claims(robot, maps)
-    assert c["claim1"]["holds"]
-    assert c["claim2"]["holds"]
-    assert c["claim2"]["worst_point"] == pytest.approx([0.9, 0.9, 0.1])
-
-
-def test_equal_points_remark_is_approximate(paper_maps):
-    """(1,0,0), (1,0,1), (1,1,1) are regular; their worst cases agree only to a few per cent."""
-    _, claims = paper_maps
-    e = claims["equal_points"]
-    assert e["flags"] == ["ok", "ok", "ok"]
-    assert (
-        sorted(np.round(np.sort(np.array(e["distances_m"]), axis=1), 12).tolist())
-        == [[1, 1, np.round(np.sqrt(2), 12)]] * 3
-    )
-    assert 0 < e["relative_spread"] < 0.05
-
-
-def test_claim2_on_the_default_grid_is_one_step_off(robot):
-    """On the 21³ boundary grid the farthest point (1, 1, 0) is singular (leg X folds): the
-    maximum sits one grid step from the farthest regular points, 0.01 % above them."""
-    g = ps.grid(21)
-    maps = {
-        k: ps.deflection_map(robot, g, w, name=k)
-        for k, w in (("fx", FX), ("fy", [0, 1000.0, 0, 0, 0, 0]), ("fz", FZ))
-    }
-    maps["worst"] = ps.worst_case_map(robot, g)
-    c = paper_claims(robot, maps)
-    assert c["claim1"]["holds"]
-    c2 = c["claim2"]
-    assert c2["holds"]
-    assert 0 <= c2["relative_gap"] < 1e-3
-    assert c2["distance_worst_to_farthest_m"] <= 0.05 * np.sqrt(2) + 1e-12
-    assert pose_flags(robot, [[1.0, 1.0, 0.0]]).tolist() == [1]

@@ -1,0 +1,623 @@
+"""The paper's reproduction: ``parastiff paper``, its summary and the claims of §VI.
+
+Everything specific to the reproduced paper (the Tripteron of its §II, the loads of its
+Figs. 4–6, its qualitative claims and the numbers it printed) lives here; the generic maps,
+grids and figures are in :mod:`parastiff.maps` and :mod:`parastiff.plotting`.
+
+* :func:`run_paper` — computes the four maps of Figs. 4a–c and 5 with VJM and MSA, their
+  difference (Fig. 6), the timings of §VII and the claims, and writes :data:`PAPER_FILES`.
+* :func:`paper_claims` — measures the claims of §VI on computed maps.
+* :func:`summary_markdown` — the human-readable ``summary.md``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import platform
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .maps import (
+    FLAGS,
+    LEG_NAMES,
+    SOLVERS,
+    DeflectionMap,
+    Grid,
+    _method_kwargs,
+    deflection_map,
+    pose_flags,
+    worst_case_map,
+)
+
+__all__ = [
+    "PAPER_FILES",
+    "PAPER_LOADS",
+    "leg_distances",
+    "paper_claims",
+    "run_paper",
+    "summary_markdown",
+]
+
+#: The files ``parastiff paper`` writes (a stable interface).
+PAPER_FILES: tuple[str, ...] = (
+    "fig4a.png",
+    "fig4b.png",
+    "fig4c.png",
+    "fig5.png",
+    "fig6.png",
+    "slices_fx.png",
+    "slices_fy.png",
+    "slices_fz.png",
+    "slices_worst.png",
+    "slices_diff.png",
+    "maps.npz",
+    "map_fx.csv",
+    "map_fy.csv",
+    "map_fz.csv",
+    "map_worst.csv",
+    "summary.md",
+    "summary.json",
+)
+
+#: The loads of Figs. 4a–c: map name -> (figure file stem, wrench at 1000 N).
+PAPER_LOADS: dict[str, tuple[str, np.ndarray]] = {
+    "fx": ("fig4a", np.array([1000.0, 0, 0, 0, 0, 0])),
+    "fy": ("fig4b", np.array([0, 1000.0, 0, 0, 0, 0])),
+    "fz": ("fig4c", np.array([0, 0, 1000.0, 0, 0, 0])),
+}
+
+
+def leg_distances(points: Any) -> np.ndarray:
+    """Distance (m) of each point from each leg's actuator line, shape ``(N, 3)``, legs X, Y, Z.
+
+    Actuator lines of the Tripteron (SPEC §2): X: ``y = 1, z = 0``; Y: ``x = 0, z = 1``;
+    Z: ``x = 0, y = 0``.
+    """
+    p = np.atleast_2d(np.asarray(points, dtype=float))
+    x, y, z = p[:, 0], p[:, 1], p[:, 2]
+    return np.stack([np.hypot(y - 1.0, z), np.hypot(x, z - 1.0), np.hypot(x, y)], axis=1)
+
+
+# --------------------------------------------------------------------------------------
+# formatting helpers of the summary
+# --------------------------------------------------------------------------------------
+def _fmt_point(p: Sequence[float] | None) -> str:
+    return "n/a" if p is None else "(" + ", ".join(f"{c:.4g}" for c in p) + ")"
+
+
+def _cell(text: str) -> str:
+    """Escapes a Markdown table cell."""
+    return text.replace("|", "\\|")
+
+
+def _mm(v: float | None) -> str:
+    return "n/a" if v is None else f"{v * 1e3:.6g} mm"
+
+
+# --------------------------------------------------------------------------------------
+# parastiff paper
+# --------------------------------------------------------------------------------------
+def _compute_all(
+    robot: Any,
+    g: Grid,
+    method: str,
+    solver: str | None,
+    force: float,
+    prog: Any,
+    chunk: int,
+) -> dict[str, DeflectionMap]:
+    maps: dict[str, DeflectionMap] = {}
+    for key, (_, w) in PAPER_LOADS.items():
+        if prog is not None:
+            prog.stage(f"{method} {key}")
+        maps[key] = deflection_map(
+            robot,
+            g,
+            w * (force / 1000.0),
+            method=method,
+            solver=solver,
+            chunk_size=chunk,
+            progress=prog,
+            name=key,
+        )
+    if prog is not None:
+        prog.stage(f"{method} worst")
+    maps["worst"] = worst_case_map(
+        robot, g, force, method=method, solver=solver, chunk_size=chunk, progress=prog, name="worst"
+    )
+    return maps
+
+
+def run_paper(
+    robot: Any,
+    g: Grid,
+    out: Path,
+    *,
+    solver: str | None = None,
+    force: float = 1000.0,
+    figures: bool = True,
+    quiet: bool = True,
+    paper_grid: bool = False,
+    compare_solvers: bool = False,
+) -> dict[str, Any]:
+    """Runs the paper's reproduction into ``out``; returns the summary (as in summary.json)."""
+    import parastiff as ps
+
+    # The CLI's progress bar and parameter dump; imported here because the CLI imports us.
+    from .cli import Progress, _chunk, robot_parameters
+
+    if solver is None and "chain" in getattr(ps, "SOLVERS", ()):
+        solver = "chain"
+    regular = g.points[pose_flags(robot, g.points) == 0][:1]
+    if not regular.size:
+        raise ValueError(
+            f"the grid has no regular point (all {g.size} points are singular or unreachable)"
+        )
+    out.mkdir(parents=True, exist_ok=True)
+    # warm-up (one pose each) so one-time costs are not charged to a method
+    robot.stiffness(regular, method="vjm")
+    robot.stiffness(regular, method="msa", **({"solver": solver} if solver else {}))
+    prog = Progress(8 * g.size, enabled=not quiet)
+    results: dict[str, dict[str, DeflectionMap]] = {}
+    timing: dict[str, float] = {}
+    for method in ("vjm", "msa"):
+        t0 = time.perf_counter()
+        results[method] = _compute_all(robot, g, method, solver, force, prog, _chunk(g.size))
+        timing[method] = time.perf_counter() - t0
+    solver_times: dict[str, float] = {}
+    if compare_solvers:
+        for sol in getattr(ps, "SOLVERS", SOLVERS):
+            prog.stage(f"msa {sol} fx")
+            m = deflection_map(
+                robot,
+                g,
+                PAPER_LOADS["fx"][1] * (force / 1000.0),
+                method="msa",
+                solver=sol,
+                chunk_size=_chunk(g.size),
+                progress=None,
+            )
+            solver_times[sol] = m.time_s
+        m = deflection_map(robot, g, PAPER_LOADS["fx"][1] * (force / 1000.0), method="vjm")
+        solver_times["vjm"] = m.time_s
+    prog.close()
+    vjm, msa = results["vjm"], results["msa"]
+    diffs = {k: vjm[k].difference(msa[k]) for k in vjm}
+    diff_all = np.full(g.size, np.nan)
+    ok_all = np.all([d.valid for d in diffs.values()], axis=0)
+    diff_all[ok_all] = np.max([d.deflection[ok_all] for d in diffs.values()], axis=0)
+    diff_map = DeflectionMap(
+        points=g.points,
+        twists=np.full((g.size, 6), np.nan),
+        deflection=diff_all,
+        flags=np.where(ok_all, "ok", vjm["worst"].flags),
+        method="vjm-msa",
+        solver=None,
+        load=f"max over the four {force:g} N loads of |VJM - MSA|",
+        grid=g,
+        name="diff",
+    )
+    max_diff = float(np.max(diff_all[ok_all])) if ok_all.any() else float("nan")
+    max_defl = (
+        max(float(np.nanmax(vjm[k].deflection)) for k in vjm) if ok_all.any() else float("nan")
+    )
+
+    # conditioning of K (SPEC §4: report it near singular poses); not part of the timings
+    cond = np.full(g.size, np.nan)
+    okw = vjm["worst"].valid
+    if hasattr(robot, "condition_number") and okw.any():
+        cond[okw] = np.asarray(robot.condition_number(g.points[okw], method="vjm"), dtype=float)
+    cond_summary = None
+    if np.isfinite(cond).any():
+        i_hi, i_lo = int(np.nanargmax(cond)), int(np.nanargmin(cond))
+        cond_summary = {
+            "max": float(cond[i_hi]),
+            "max_at": g.points[i_hi].tolist(),
+            "min": float(cond[i_lo]),
+            "min_at": g.points[i_lo].tolist(),
+            "note": "2-norm condition number of K (VJM) over the regular points; K mixes N/m "
+            "and N*m/rad, so the value depends on the unit of length",
+        }
+
+    # data
+    for key, m in vjm.items():
+        m.to_csv(out / f"map_{key}.csv")
+    arrays: dict[str, Any] = {
+        "points": g.points,
+        "grid_x": g.x,
+        "grid_y": g.y,
+        "grid_z": g.z,
+        "flags": vjm["worst"].flags.astype("U11"),
+        "difference": diff_all,
+        "condition_number": cond,
+    }
+    for method, maps in results.items():
+        for key, m in maps.items():
+            arrays[f"{method}_{key}_twists"] = m.twists
+            arrays[f"{method}_{key}_deflection"] = m.deflection
+        arrays[f"{method}_worst_directions"] = maps["worst"].directions
+    for key, (_, w) in PAPER_LOADS.items():
+        arrays[f"wrench_{key}"] = w * (force / 1000.0)
+    np.savez_compressed(out / "maps.npz", **arrays)
+
+    # figures
+    t_fig = time.perf_counter()
+    if figures:
+        if not quiet:
+            print("writing figures ...", file=sys.stderr)
+        for key, (fig, _) in PAPER_LOADS.items():
+            vjm[key].plot(
+                out / f"{fig}.png",
+                title=f"Fig. {fig[3:]}: deflection under {vjm[key].load} (VJM = MSA)",
+            )
+            vjm[key].plot_slices(out / f"slices_{key}.png")
+        vjm["worst"].plot(
+            out / "fig5.png",
+            title=f"Fig. 5: maximum deflection, |F| = {force:g} N in any direction",
+        )
+        vjm["worst"].plot_slices(out / "slices_worst.png")
+        diff_map.plot(
+            out / "fig6.png",
+            unit="m",
+            cmap="magma",
+            label="|VJM - MSA|",
+            title="Fig. 6: VJM - MSA deflection difference (max over the 4 loads), max "
+            f"{max_diff:.2e} m",
+        )
+        diff_map.plot_slices(
+            out / "slices_diff.png",
+            unit="m",
+            cmap="magma",
+            label="|VJM - MSA|",
+            title="VJM - MSA difference, z-slices",
+        )
+    t_fig = time.perf_counter() - t_fig
+
+    counts = vjm["worst"].counts
+    n_ok = counts["ok"]
+    summary: dict[str, Any] = {
+        "parastiff_version": getattr(ps, "__version__", "unknown"),
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "grid_points": g.size,
+        "grid": {
+            **g.describe(),
+            "paper_grid": paper_grid,
+            "includes_boundary": bool(np.isclose(g.x.min(), 0) and np.isclose(g.x.max(), 1)),
+        },
+        "point_flags": counts,
+        "parameters": robot_parameters(robot),
+        "force_N": force,
+        "solver": solver or "default",
+        "time_s": {"vjm": timing["vjm"], "msa": timing["msa"]},
+        "time_s_per_map": {m: {k: results[m][k].time_s for k in results[m]} for m in results},
+        "time_s_note": (
+            "wall time of each method for the four maps over the whole grid "
+            "(3 force maps + worst case), through the batched API, after a one-pose warm-up; "
+            "figures not included"
+        ),
+        "speed_ratio": timing["vjm"] / timing["msa"] if timing["msa"] > 0 else None,
+        "msa_solver_time_s": solver_times or None,
+        "poses_per_s": {m: 4 * n_ok / timing[m] if timing[m] > 0 else None for m in timing},
+        "max_vjm_msa_difference_m": max_diff,
+        "max_vjm_msa_difference_per_map_m": {
+            k: (float(np.max(d.deflection[d.valid])) if d.valid.any() else None)
+            for k, d in diffs.items()
+        },
+        "max_vjm_msa_relative_difference": max_diff / max_defl if max_defl > 0 else None,
+        "condition_number": cond_summary,
+        "maps": {
+            k: {
+                key: val
+                for key, val in m.describe().items()
+                if key not in ("method", "solver", "name")
+            }
+            for k, m in vjm.items()
+        },
+        "claims": paper_claims(robot, vjm, method="vjm") if n_ok else None,
+        "figures_time_s": t_fig,
+        "files": [f for f in PAPER_FILES if figures or not f.endswith(".png")],
+    }
+    (out / "summary.json").write_text(
+        json.dumps(_jsonable(summary), indent=2, allow_nan=False) + "\n", encoding="utf-8"
+    )
+    (out / "summary.md").write_text(summary_markdown(summary), encoding="utf-8")
+    return summary
+
+
+def _jsonable(v: Any) -> Any:
+    """NaN/inf -> None, numpy scalars -> Python numbers (strict JSON)."""
+    if isinstance(v, dict):
+        return {k: _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, (np.floating, float)):
+        return float(v) if math.isfinite(v) else None
+    if isinstance(v, np.integer):
+        return int(v)
+    if isinstance(v, np.bool_):
+        return bool(v)
+    return v
+
+
+def summary_markdown(s: dict[str, Any]) -> str:
+    """The human-readable summary.md of a ``parastiff paper`` run."""
+    g = s["grid"]
+    fl = s["point_flags"]
+    lines = [
+        "# parastiff paper — summary",
+        "",
+        f"Grid: {g['shape'][0]}×{g['shape'][1]}×{g['shape'][2]} = {s['grid_points']} points, "
+        f"x ∈ [{g['x']['min']:g}, {g['x']['max']:g}], y ∈ [{g['y']['min']:g}, {g['y']['max']:g}], "
+        f"z ∈ [{g['z']['min']:g}, {g['z']['max']:g}] m"
+        + (" (the authors' interior grid)" if g.get("paper_grid") else "")
+        + f"; regular {fl['ok']}, singular {fl['singular']}, unreachable {fl['unreachable']}.",
+        "",
+        "Parameters: " + ", ".join(f"`{k}` = {v}" for k, v in s["parameters"].items()) + ".",
+        "",
+        "## Deflection maps (VJM; MSA identical to the precision below)",
+        "",
+        "| map | load | min (mm) | at (m) | max (mm) | at (m) |",
+        "|---|---|---:|---|---:|---|",
+    ]
+    figs = {"fx": "Fig. 4a", "fy": "Fig. 4b", "fz": "Fig. 4c", "worst": "Fig. 5"}
+    for k, m in s["maps"].items():
+        lines.append(
+            f"| {figs.get(k, k)} `{k}` | {_cell(m['load'])} | {m['min']['value_m'] * 1e3:.4f} | "
+            f"{_fmt_point(m['min']['at'])} "
+            f"| {m['max']['value_m'] * 1e3:.4f} | {_fmt_point(m['max']['at'])} |"
+            if m["min"]["value_m"] is not None
+            else f"| {figs.get(k, k)} `{k}` | {_cell(m['load'])} | n/a | | n/a | |"
+        )
+    t = s["time_s"]
+    lines += [
+        "",
+        "## VJM vs MSA (§VII)",
+        "",
+        "| | VJM | MSA |",
+        "|---|---:|---:|",
+        f"| wall time, 4 maps × {s['grid_points']} points (s) | {t['vjm']:.3f} | {t['msa']:.3f} |",
+        f"| regular poses per second | {s['poses_per_s']['vjm']:.4g} | "
+        f"{s['poses_per_s']['msa']:.4g} |",
+        "",
+        f"Speed ratio VJM/MSA: **{s['speed_ratio']:.3g}** (paper: 97 s / 4.5 s ≈ 22 with its "
+        "Python code). "
+        f"MSA solver: {s['solver']}.",
+    ]
+    st = s.get("msa_solver_time_s")
+    if st:
+        lines += [
+            "",
+            "Wall time of one map (1000 N along +X, whole grid) per solver:",
+            "",
+            "| " + " | ".join(("VJM" if k == "vjm" else f"MSA {k}") for k in st) + " |",
+            "|" + "---:|" * len(st),
+            "| " + " | ".join(f"{v:.3f} s" for v in st.values()) + " |",
+        ]
+    lines += [
+        "",
+        f"Largest VJM–MSA deflection difference: **{s['max_vjm_msa_difference_m']:.3e} m** "
+        f"(relative {s['max_vjm_msa_relative_difference']:.2e}; paper: ~1e-15 m).",
+        "",
+    ]
+    c = s.get("claims")
+    if c:
+        c1 = c["claim1"]
+        lines += [
+            "## The paper's claims (§VI), measured",
+            "",
+            f"**Claim 1** — {c1['statement']}: "
+            f"{'holds' if c1['holds'] else 'does NOT hold'} (criterion: share of variance "
+            "explained by the "
+            f"distance ≥ {c1['threshold_variance_explained']}).",
+            "",
+            "| load | leg | variance explained by distance | Spearman ρ | max deviation at "
+            "equal distance (mm) | max at (m) | its distance / largest (m) |",
+            "|---|---|---:|---:|---:|---|---|",
+        ]
+        for k, r in c1["per_axis"].items():
+            lines.append(
+                f"| {k} | {r['leg']} | {r['variance_explained_by_distance']:.4f} | "
+                f"{r['spearman_rho']:.4f} | "
+                f"{r['max_abs_deviation_within_equal_distance_m'] * 1e3:.4f} | "
+                f"{_fmt_point(r['max_at'])} | "
+                f"{r['distance_at_max_m']:.4f} / {r['largest_distance_m']:.4f} |"
+            )
+        c2 = c["claim2"]
+        far = ", ".join(_fmt_point(p) for p in c2["farthest_points"])
+        d = c2["worst_point_distances_m"]
+        if c2["exact"]:
+            verdict = "holds exactly"
+        elif c2["holds"]:
+            verdict = "holds to within the tolerance (not exactly)"
+        else:
+            verdict = "does NOT hold"
+        lines += [
+            "",
+            f"**Claim 2** — {c2['statement']}: {verdict}. "
+            f"Worst point {_fmt_point(c2['worst_point'])} with {_mm(c2['worst_deflection_m'])} "
+            f"(distances X {d['X']:.4f}, Y {d['Y']:.4f}, Z {d['Z']:.4f} m); regular point(s) "
+            f"farthest from the Y and Z lines (max r_Y² + r_Z²): {far}, deflection "
+            f"{_mm(c2['farthest_point_deflection_m'])} (relative gap {c2['relative_gap']:.2e}, "
+            f"tolerance {c2['gap_tolerance']:g}; {c2['distance_worst_to_farthest_m']:.3g} m "
+            f"apart); {c2['points_farther_than_worst_point']} regular point(s) are farther "
+            "than the worst point.",
+        ]
+        e = c["equal_points"]
+        if e.get("deflection_m") is not None:
+            vals = ", ".join(f"{v * 1e3:.6f}" for v in e["deflection_m"])
+            lines += [
+                "",
+                f"**Remark** — {e['statement']}: "
+                f"{'holds' if e['holds'] else 'only approximately (not to 1e-9)'}: "
+                f"{vals} mm (relative spread {e['relative_spread']:.2e}; flags "
+                f"{', '.join(e['flags'])}).",
+            ]
+        else:
+            lines += [
+                "",
+                f"**Remark** — {e['statement']}: not checked, flags {', '.join(e['flags'])}.",
+            ]
+    k = s.get("condition_number")
+    if k:
+        lines += [
+            "",
+            f"Condition number of K (VJM) over the regular points: {k['min']:.4g} at "
+            f"{_fmt_point(k['min_at'])} … {k['max']:.4g} at {_fmt_point(k['max_at'])} "
+            "(2-norm; K mixes N/m and N*m/rad).",
+        ]
+    lines += [
+        "",
+        "Files: " + ", ".join(f"`{f}`" for f in s["files"]) + ".",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------
+# The paper's qualitative claims (§VI), measured
+# --------------------------------------------------------------------------------------
+def _ranks(a: np.ndarray) -> np.ndarray:
+    order = np.argsort(a, kind="stable")
+    r = np.empty(a.size)
+    r[order] = np.arange(a.size, dtype=float)
+    # average ranks over ties
+    _, inv, cnt = np.unique(a, return_inverse=True, return_counts=True)
+    sums = np.bincount(inv, weights=r)
+    return (sums / cnt)[inv]
+
+
+def _distance_dependence(defl: np.ndarray, dist: np.ndarray) -> dict[str, Any]:
+    """How much of the variation of ``defl`` a function of ``dist`` alone explains."""
+    key = np.round(dist, 9)
+    _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
+    means = np.bincount(inv, weights=defl) / cnt
+    resid = defl - means[inv]
+    ss_tot = float(np.sum((defl - defl.mean()) ** 2))
+    eta2 = 1.0 - float(np.sum(resid**2)) / ss_tot if ss_tot > 0 else 1.0
+    spread = np.zeros(cnt.size)
+    np.maximum.at(spread, inv, np.abs(resid))
+    rd, rv = _ranks(dist), _ranks(defl)
+    rho = float(np.corrcoef(rd, rv)[0, 1]) if rd.std() > 0 and rv.std() > 0 else float("nan")
+    return {
+        "variance_explained_by_distance": eta2,
+        "spearman_rho": rho,
+        "distance_groups": int(cnt.size),
+        "max_abs_deviation_within_equal_distance_m": float(spread.max()),
+        "mean_deflection_m": float(defl.mean()),
+    }
+
+
+def paper_claims(
+    robot: Any,
+    maps: dict[str, DeflectionMap],
+    *,
+    method: str | None = None,
+    threshold: float = 0.9,
+    gap_tolerance: float = 1e-3,
+) -> dict[str, Any]:
+    """Checks the paper's §VI claims on measured maps.
+
+    ``maps`` holds ``"fx"``, ``"fy"``, ``"fz"`` (1000 N along +X, +Y, +Z) and ``"worst"``
+    maps of the same points. Returns a JSON-friendly dict:
+
+    * ``claim1`` — "for a force along axis j the deflection depends only on the distance from
+      leg j's actuator line": per axis, the share of the deflection's variance explained by
+      that distance (the correlation ratio η² over groups of equal distance), the Spearman
+      rank correlation with the distance and the largest deviation among points of equal
+      distance. It ``holds`` if η² ≥ ``threshold`` for every axis.
+    * ``claim2`` — "the worst-case point is the one farthest from the Y and Z actuator lines":
+      the arg-max of the worst-case map against the regular point(s) maximising
+      ``r_Y² + r_Z²``. ``exact`` if the arg-max is such a point; it ``holds`` if it is exact
+      or the deflection there is within ``gap_tolerance`` (relative) of the maximum (the
+      farthest point of the cube, (1, 1, 0), is on leg X's actuator line, hence singular, so
+      on the boundary grid the maximum sits next to it).
+    * ``equal_points`` — the remark that (1,0,0), (1,0,1) and (1,1,1) (each 1 m from two
+      actuator lines and √2 m from the third) have equal worst-case deflection, evaluated
+      through ``robot.max_deflection`` when the points are regular.
+    """
+    out: dict[str, Any] = {}
+    per_axis = {}
+    for j, key in enumerate(("fx", "fy", "fz")):
+        m = maps[key]
+        v = m.valid
+        dist = leg_distances(m.points[v])[:, j]
+        res = _distance_dependence(m.deflection[v], dist)
+        imax = int(np.argmax(m.deflection[v]))
+        res["max_at"] = [float(c) for c in m.points[v][imax]]
+        res["distance_at_max_m"] = float(dist[imax])
+        res["largest_distance_m"] = float(dist.max())
+        res["leg"] = LEG_NAMES[j]
+        res["holds"] = bool(res["variance_explained_by_distance"] >= threshold)
+        per_axis[key] = res
+    out["claim1"] = {
+        "statement": (
+            "for a force along axis j the deflection depends only on the distance "
+            "from leg j's actuator line"
+        ),
+        "threshold_variance_explained": threshold,
+        "per_axis": per_axis,
+        "holds": all(r["holds"] for r in per_axis.values()),
+    }
+
+    w = maps["worst"]
+    v = w.valid
+    pv = w.points[v]
+    d = leg_distances(pv)
+    score = d[:, 1] ** 2 + d[:, 2] ** 2
+    far = np.flatnonzero(score >= score.max() - 1e-9)
+    imax = int(np.argmax(w.deflection[v]))
+    worst_max = float(w.deflection[v][imax])
+    far_defl = w.deflection[v][far]
+    best_far = far[int(np.argmax(far_defl))]
+    rank = int(np.count_nonzero(score > score[imax] + 1e-12))
+    far_max = float(w.deflection[v][best_far])
+    gap = (worst_max - far_max) / worst_max
+    exact = bool(imax in set(far.tolist()) or gap <= 1e-12)
+    out["claim2"] = {
+        "statement": "the worst-case point is the one farthest from the Y and Z actuator lines",
+        "worst_point": [float(c) for c in pv[imax]],
+        "worst_deflection_m": worst_max,
+        "worst_point_distances_m": {
+            "X": float(d[imax, 0]),
+            "Y": float(d[imax, 1]),
+            "Z": float(d[imax, 2]),
+        },
+        "farthest_points": [[float(c) for c in pv[i]] for i in far],
+        "farthest_point_deflection_m": far_max,
+        "points_farther_than_worst_point": rank,
+        "distance_worst_to_farthest_m": float(np.min(np.linalg.norm(pv[far] - pv[imax], axis=1))),
+        "relative_gap": gap,
+        "gap_tolerance": gap_tolerance,
+        "exact": exact,
+        "holds": bool(exact or gap <= gap_tolerance),
+    }
+
+    pts = np.array([[1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0]])
+    codes = pose_flags(robot, pts)
+    eq: dict[str, Any] = {
+        "statement": "(1,0,0), (1,0,1) and (1,1,1) have equal worst-case deflection",
+        "points": pts.tolist(),
+        "flags": [FLAGS[c] for c in codes],
+        "distances_m": leg_distances(pts).tolist(),
+    }
+    if np.all(codes == 0):
+        force = float(w.force if w.force is not None else 1000.0)
+        kw = _method_kwargs(method or w.method, w.solver)
+        vals = np.asarray(robot.max_deflection(pts, force=force, **kw), dtype=float).reshape(-1)
+        spread = float((vals.max() - vals.min()) / vals.max())
+        eq.update(
+            deflection_m=vals.tolist(),
+            relative_spread=spread,
+            holds=bool(spread <= 1e-9),
+        )
+    else:
+        eq.update(deflection_m=None, relative_spread=None, holds=None)
+    out["equal_points"] = eq
+    return out

@@ -1,0 +1,302 @@
+"""The paper's reproduction (parastiff.paper): ``parastiff paper`` end to end and the claims."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import parastiff as ps
+from parastiff import paper
+from parastiff.maps import CSV_HEADER, pose_flags
+from parastiff.paper import leg_distances, paper_claims
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+CSV_NAMES = ("map_fx.csv", "map_fy.csv", "map_fz.csv", "map_worst.csv")
+WRENCHES = {
+    "fx": [1000.0, 0, 0, 0, 0, 0],
+    "fy": [0, 1000.0, 0, 0, 0, 0],
+    "fz": [0, 0, 1000.0, 0, 0, 0],
+}
+
+
+def run(
+    *args: str, exe: list[str] | None = None, timeout: float = 300
+) -> subprocess.CompletedProcess:
+    cmd = (exe or [sys.executable, "-m", "parastiff"]) + list(args)
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+
+
+def read_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    lines = path.read_text().splitlines()
+    assert lines[0] == CSV_HEADER
+    rows = [line.split(",") for line in lines[1:]]
+    return np.array([[float(c) for c in r[:7]] for r in rows]), np.array([r[7] for r in rows])
+
+
+def assert_png(path: Path) -> None:
+    import matplotlib.image
+
+    assert path.read_bytes()[:8] == PNG_SIGNATURE, path
+    img = matplotlib.image.imread(path)
+    assert img.ndim == 3, path
+    assert min(img.shape[:2]) > 200, path
+    assert float(np.std(img)) > 0.01, f"{path} looks blank"
+
+
+# ---------------------------------------------------------------- parastiff paper
+@pytest.fixture(scope="module")
+def paper_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper")
+    r = run("paper", "--out", str(out), "--grid", "6", "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert r.stderr == ""
+    assert r.stdout == ""
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_paper_writes_every_file(paper_run):
+    out, summary = paper_run
+    for name in paper.PAPER_FILES:
+        assert (out / name).is_file(), name
+        assert (out / name).stat().st_size > 0, name
+    for name in ("fig4a.png", "fig4b.png", "fig4c.png", "fig5.png", "fig6.png"):
+        assert_png(out / name)
+    slices = sorted(p.name for p in out.glob("slices_*.png"))
+    assert slices == [
+        "slices_diff.png",
+        "slices_fx.png",
+        "slices_fy.png",
+        "slices_fz.png",
+        "slices_worst.png",
+    ]
+    for name in slices:
+        assert_png(out / name)
+    assert sorted(summary["files"]) == sorted(paper.PAPER_FILES)
+
+
+def test_paper_csv_files(paper_run):
+    out, _ = paper_run
+    g = ps.grid(6)
+    for name in CSV_NAMES:
+        data, flags = read_csv(out / name)
+        assert data.shape == (216, 7)
+        np.testing.assert_array_equal(data[:, :3], g.points)
+        assert set(flags.tolist()) == {
+            "ok",
+            "singular",
+        }  # the default grid includes the folding edges
+        ok = flags == "ok"
+        assert ok.sum() == 216 - 17
+        assert np.all(np.isnan(data[~ok, 3:]))
+        assert np.all(np.isfinite(data[ok, 3:]))
+        np.testing.assert_allclose(data[ok, 6], np.linalg.norm(data[ok, 3:6], axis=1), rtol=1e-12)
+
+
+def test_paper_numbers_match_the_api(paper_run):
+    out, summary = paper_run
+    robot = ps.Tripteron()
+    pts = ps.grid(6).points
+    rng = np.random.default_rng(0)
+    for key, w in WRENCHES.items():
+        data, flags = read_csv(out / f"map_{key}.csv")
+        idx = rng.choice(np.flatnonzero(flags == "ok"), 10, replace=False)
+        t = robot.deflection(pts[idx], w, method="vjm")
+        np.testing.assert_allclose(data[idx, 3:6], t[:, :3], rtol=1e-12)
+        m = summary["maps"][key]
+        i = int(np.nanargmax(data[:, 6]))
+        assert m["max"]["value_m"] == pytest.approx(data[i, 6], rel=1e-12)
+        assert m["max"]["at"] == pytest.approx(pts[i].tolist())
+        assert m["min"]["value_m"] == pytest.approx(np.nanmin(data[:, 6]), rel=1e-12)
+        assert m["load"] == f"F = 1000 N along +{key[1].upper()}"
+    data, flags = read_csv(out / "map_worst.csv")
+    ok = flags == "ok"
+    np.testing.assert_allclose(
+        data[ok, 6], robot.max_deflection(pts[ok], force=1000.0, method="msa"), rtol=1e-11
+    )
+    # npz holds both methods and agrees with the CSV
+    z = np.load(out / "maps.npz", allow_pickle=False)
+    np.testing.assert_array_equal(z["vjm_worst_deflection"], data[:, 6])
+    np.testing.assert_array_equal(z["flags"], flags)
+    diff = np.nanmax(np.abs(z["vjm_fz_deflection"] - z["msa_fz_deflection"]))
+    assert diff <= summary["max_vjm_msa_difference_m"] + 1e-300
+    assert summary["max_vjm_msa_difference_m"] == pytest.approx(np.nanmax(z["difference"]))
+
+
+def test_paper_summary_json(paper_run):
+    _, s = paper_run
+    assert s["grid_points"] == 216
+    assert s["point_flags"] == {"ok": 199, "singular": 17, "unreachable": 0}
+    assert s["time_s"]["vjm"] > 0
+    assert s["time_s"]["msa"] > 0
+    assert s["speed_ratio"] == pytest.approx(s["time_s"]["vjm"] / s["time_s"]["msa"])
+    assert 0 <= s["max_vjm_msa_difference_m"] <= 1e-11 * 2e-3  # SPEC §5: 1e-11 relative
+    assert s["parameters"]["link_lengths"] == [0.75, 0.75]
+    assert s["parameters"]["actuator_stiffness"] == 1e6
+    assert s["grid"]["includes_boundary"] is True
+    assert s["grid"]["paper_grid"] is False
+
+
+def test_paper_claims_hold(paper_run):
+    _, s = paper_run
+    c = s["claims"]
+    assert c["claim1"]["holds"]
+    for r in c["claim1"]["per_axis"].values():
+        assert r["variance_explained_by_distance"] > 0.95
+        assert r["spearman_rho"] > 0.95
+    assert c["claim2"]["holds"]
+    e = c["equal_points"]
+    assert e["flags"] == ["ok", "ok", "ok"]
+    assert e["relative_spread"] < 0.05
+
+
+def test_paper_summary_is_strict_json(paper_run):
+    out, s = paper_run
+
+    def no_constants(c: str) -> None:
+        raise AssertionError(f"non-standard JSON constant {c}")
+
+    json.loads((out / "summary.json").read_text(), parse_constant=no_constants)
+    k = s["condition_number"]
+    assert k["max"] >= k["min"] >= 1
+
+
+def test_paper_without_regular_points_is_bad_input(tmp_path):
+    r = run("paper", "--out", str(tmp_path / "x"), "--grid", "1")
+    assert r.returncode == 2
+    assert r.stderr.strip() == (
+        "parastiff: error: the grid has no regular point (all 1 points are singular or unreachable)"
+    )
+    assert not (tmp_path / "x").exists()
+
+
+def test_paper_summary_md(paper_run):
+    out, s = paper_run
+    md = (out / "summary.md").read_text()
+    assert "Speed ratio VJM/MSA" in md
+    assert "Claim 1" in md
+    assert "Claim 2" in md
+    assert f"{s['time_s']['vjm']:.3f}" in md
+
+
+def test_paper_grid_option(tmp_path):
+    r = run("paper", "--out", str(tmp_path), "--paper-grid", "--no-figures", "--quiet")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["grid_points"] == 729
+    assert s["point_flags"]["ok"] == 729
+    assert s["grid"]["paper_grid"] is True
+    assert s["claims"]["claim2"]["worst_point"] == pytest.approx([0.9, 0.9, 0.1])
+    assert not list(tmp_path.glob("*.png"))
+
+
+def test_paper_progress_message(tmp_path):
+    r = run("paper", "--out", str(tmp_path), "--grid", "3", "--no-figures")
+    assert r.returncode == 0
+    assert "VJM" in r.stderr
+    assert "MSA" in r.stderr
+    assert str(tmp_path) in r.stderr
+
+
+# ---------------------------------------------------------------- geometry of the claims
+FX = np.array([1000.0, 0, 0, 0, 0, 0])
+FZ = np.array([0, 0, 1000.0, 0, 0, 0])
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return ps.Tripteron()
+
+
+def test_leg_distances():
+    d = leg_distances([[1.0, 0.0, 0.0], [0.0, 0.0, 0.3], [0.5, 0.5, 0.5]])
+    np.testing.assert_allclose(d[0], [1.0, np.sqrt(2), 1.0])
+    np.testing.assert_allclose(d[1], [np.hypot(1, 0.3), 0.7, 0.0])
+    np.testing.assert_allclose(d[2], [np.sqrt(0.5)] * 3)
+
+
+# ---------------------------------------------------------------- the paper's claims (§VI)
+@pytest.fixture(scope="module")
+def paper_maps(robot):
+    g = ps.grid(11)
+    maps = {
+        "fx": ps.deflection_map(robot, g, FX, name="fx"),
+        "fy": ps.deflection_map(robot, g, [0, 1000.0, 0, 0, 0, 0], name="fy"),
+        "fz": ps.deflection_map(robot, g, FZ, name="fz"),
+        "worst": ps.worst_case_map(robot, g, 1000.0),
+    }
+    return maps, paper_claims(robot, maps)
+
+
+def test_claim1_deflection_follows_the_distance_from_leg_j(paper_maps):
+    _maps, claims = paper_maps
+    c1 = claims["claim1"]
+    assert c1["holds"]
+    for key, r in c1["per_axis"].items():
+        assert r["variance_explained_by_distance"] >= 0.95, key
+        assert r["spearman_rho"] >= 0.95, key  # grows with the distance
+        # the maximum lies on the edge opposite leg j's actuator line (largest distance, √2 m)
+        assert r["distance_at_max_m"] == pytest.approx(np.sqrt(2), abs=1e-12)
+    # Fig. 4b: force along Y, maximum on the edge x = 1, z = 0
+    assert c1["per_axis"]["fy"]["max_at"][0] == 1.0
+    assert c1["per_axis"]["fy"]["max_at"][2] == 0.0
+
+
+def test_claim2_worst_point_is_farthest_from_the_y_and_z_lines(paper_maps):
+    maps, claims = paper_maps
+    c2 = claims["claim2"]
+    assert c2["holds"]
+    assert c2["points_farther_than_worst_point"] == 0
+    d = c2["worst_point_distances_m"]
+    assert d["Y"] ** 2 + d["Z"] ** 2 == pytest.approx(
+        max(map(sum, (leg_distances(maps["worst"].points[maps["worst"].valid])[:, 1:] ** 2)))
+    )
+
+
+def test_claim2_on_the_paper_grid(robot):
+    g = ps.paper_grid()
+    maps = {
+        k: ps.deflection_map(robot, g, w, name=k)
+        for k, w in (("fx", FX), ("fy", [0, 1000.0, 0, 0, 0, 0]), ("fz", FZ))
+    }
+    maps["worst"] = ps.worst_case_map(robot, g)
+    c = paper_claims(robot, maps)
+    assert c["claim1"]["holds"]
+    assert c["claim2"]["holds"]
+    assert c["claim2"]["worst_point"] == pytest.approx([0.9, 0.9, 0.1])
+
+
+def test_equal_points_remark_is_approximate(paper_maps):
+    """(1,0,0), (1,0,1), (1,1,1) are regular; their worst cases agree only to a few per cent."""
+    _, claims = paper_maps
+    e = claims["equal_points"]
+    assert e["flags"] == ["ok", "ok", "ok"]
+    assert (
+        sorted(np.round(np.sort(np.array(e["distances_m"]), axis=1), 12).tolist())
+        == [[1, 1, np.round(np.sqrt(2), 12)]] * 3
+    )
+    assert 0 < e["relative_spread"] < 0.05
+
+
+def test_claim2_on_the_default_grid_is_one_step_off(robot):
+    """On the 21³ boundary grid the farthest point (1, 1, 0) is singular (leg X folds): the
+    maximum sits one grid step from the farthest regular points, 0.01 % above them."""
+    g = ps.grid(21)
+    maps = {
+        k: ps.deflection_map(robot, g, w, name=k)
+        for k, w in (("fx", FX), ("fy", [0, 1000.0, 0, 0, 0, 0]), ("fz", FZ))
+    }
+    maps["worst"] = ps.worst_case_map(robot, g)
+    c = paper_claims(robot, maps)
+    assert c["claim1"]["holds"]
+    c2 = c["claim2"]
+    assert c2["holds"]
+    assert 0 <= c2["relative_gap"] < 1e-3
+    assert c2["distance_worst_to_farthest_m"] <= 0.05 * np.sqrt(2) + 1e-12
+    assert pose_flags(robot, [[1.0, 1.0, 0.0]]).tolist() == [1]
