@@ -66,7 +66,8 @@ def test_paper_writes_every_file(paper_run):
     for name in paper.PAPER_FILES:
         assert (out / name).is_file(), name
         assert (out / name).stat().st_size > 0, name
-    for name in ("fig4a.png", "fig4b.png", "fig4c.png", "fig5.png", "fig6.png"):
+    pngs = ("fig4a.png", "fig4b.png", "fig4c.png", "fig5.png", "fig6.png")
+    for name in (*pngs, "rotation.png", "ellipsoids.png"):
         assert_png(out / name)
     slices = sorted(p.name for p in out.glob("slices_*.png"))
     assert slices == [
@@ -127,6 +128,18 @@ def test_paper_numbers_match_the_api(paper_run):
     diff = np.nanmax(np.abs(z["vjm_fz_deflection"] - z["msa_fz_deflection"]))
     assert diff <= summary["max_vjm_msa_difference_m"] + 1e-300
     assert summary["max_vjm_msa_difference_m"] == pytest.approx(np.nanmax(z["difference"]))
+    # the relative difference of Fig. 6, recomputed from both methods' twists
+    rel = [
+        np.linalg.norm(z[f"vjm_{k}_twists"][:, :3] - z[f"msa_{k}_twists"][:, :3], axis=1)
+        / z[f"vjm_{k}_deflection"]
+        for k in WRENCHES
+    ]
+    rel.append(
+        np.abs(z["vjm_worst_deflection"] - z["msa_worst_deflection"]) / z["vjm_worst_deflection"]
+    )
+    assert summary["max_vjm_msa_relative_difference"] == pytest.approx(np.nanmax(rel), rel=1e-12)
+    np.testing.assert_allclose(z["relative_difference"], np.max(rel, axis=0), rtol=1e-12)
+    assert summary["max_vjm_msa_relative_difference"] < summary["agreement_threshold"] == 1e-11
 
 
 def test_paper_summary_json(paper_run):
@@ -135,7 +148,8 @@ def test_paper_summary_json(paper_run):
     assert s["point_flags"] == {"ok": 199, "singular": 17, "unreachable": 0}
     assert s["time_s"]["vjm"] > 0
     assert s["time_s"]["msa"] > 0
-    assert s["speed_ratio"] == pytest.approx(s["time_s"]["vjm"] / s["time_s"]["msa"])
+    assert s["msa_time_relative_to_vjm"] == pytest.approx(s["time_s"]["msa"] / s["time_s"]["vjm"])
+    assert "speed_ratio" not in s  # one wording: "MSA takes r× the time of VJM"
     assert 0 <= s["max_vjm_msa_difference_m"] <= 1e-11 * 2e-3  # SPEC §5: 1e-11 relative
     assert s["parameters"]["link_lengths"] == [0.75, 0.75]
     assert s["parameters"]["actuator_stiffness"] == 1e6
@@ -179,7 +193,9 @@ def test_paper_without_regular_points_is_bad_input(tmp_path):
 def test_paper_summary_md(paper_run):
     out, s = paper_run
     md = (out / "summary.md").read_text()
-    assert "Speed ratio VJM/MSA" in md
+    assert "speed ratio" not in md.lower()
+    r = s["time_s"]["msa"] / s["time_s"]["vjm"]
+    assert f"MSA takes **{r:.2g}×** the time of VJM" in md
     assert "Claim 1" in md
     assert "Claim 2" in md
     assert f"{s['time_s']['vjm']:.3f}" in md
@@ -300,3 +316,48 @@ def test_claim2_on_the_default_grid_is_one_step_off(robot):
     assert 0 <= c2["relative_gap"] < 1e-3
     assert c2["distance_worst_to_farthest_m"] <= 0.05 * np.sqrt(2) + 1e-12
     assert pose_flags(robot, [[1.0, 1.0, 0.0]]).tolist() == [1]
+
+
+# ---------------------------------------------------------------- summary beside the paper
+def test_summary_compares_with_the_paper_in_numbers(paper_run):
+    """summary.md quotes the paper's §VII timings and ~1e-15 m, and the authors' colour bars."""
+    out, s = paper_run
+    md = (out / "summary.md").read_text()
+    p = s["paper"]
+    assert p["time_s"] == {"vjm": 97.0, "msa": 4.5}  # §VII: "1 minute and 37 seconds", "4.5 s"
+    assert "| 97 | 4.5 |" in md
+    assert f"Paper: MSA takes {4.5 / 97:.2g}× the time of VJM" in md
+    assert "paper: ~1e-15 m" in md
+    assert "| 1.10 – 1.40 |" in md
+    assert "| 2.0 – 2.6 |" in md
+
+
+def test_authors_grid_ranges_match_the_api(paper_run):
+    """parastiff's ranges on the 9³ grid 0.1…0.9, recomputed by robot.deflection."""
+    out, s = paper_run
+    md = (out / "summary.md").read_text()
+    robot = ps.Tripteron()
+    pts = np.stack(np.meshgrid(*(np.linspace(0.1, 0.9, 9),) * 3, indexing="ij"), axis=-1).reshape(
+        -1, 3
+    )
+    loads = {**WRENCHES, "fxyz": [1000.0, 1000.0, 1000.0, 0, 0, 0]}
+    for key, w in loads.items():
+        d = np.linalg.norm(robot.deflection(pts, w, method="msa")[:, :3], axis=1) * 1e3
+        r = s["authors_grid_ranges_mm"][key]
+        assert r["points_ok"] == 729
+        assert r["min_mm"] == pytest.approx(d.min(), rel=1e-10)
+        assert r["max_mm"] == pytest.approx(d.max(), rel=1e-10)
+        assert f"{d.min():.3f} – {d.max():.3f}" in md
+    # the authors' single-axis colour bar (1.10–1.40 mm) brackets parastiff's range
+    for key in WRENCHES:
+        r = s["authors_grid_ranges_mm"][key]
+        assert r["min_mm"] >= 1.10 and r["max_mm"] <= 1.40
+
+
+def test_rotation_summary_matches_the_npz(paper_run):
+    out, s = paper_run
+    z = np.load(out / "maps.npz")
+    for key in ("fx", "fy", "fz", "worst"):
+        rot = np.linalg.norm(z[f"vjm_{key}_twists"][:, 3:], axis=1)
+        assert s["rotation_max_rad"][key] == pytest.approx(np.nanmax(rot), rel=1e-12)
+        assert 0 < s["rotation_max_rad"][key] < 1e-2

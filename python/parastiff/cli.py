@@ -31,6 +31,7 @@ import numpy as np
 from .maps import (
     FLAGS,
     SOLVERS,
+    DeflectionMap,
     Grid,
     deflection_map,
     leg_distances,
@@ -452,7 +453,8 @@ def _cmd_paper(args: argparse.Namespace) -> int:
         print(
             f"{s['grid_points']} points ({s['point_flags']['ok']} regular): VJM {t['vjm']:.3f} "
             f"s, MSA {t['msa']:.3f} s "
-            f"(ratio {s['speed_ratio']:.3g}), max VJM-MSA difference "
+            f"(MSA takes {s['msa_time_relative_to_vjm']:.2g}x the time of VJM), max VJM-MSA "
+            "difference "
             f"{s['max_vjm_msa_difference_m']:.2e} m; "
             f"total {time.perf_counter() - t0:.1f} s. Wrote {len(s['files'])} files to {args.out}",
             file=sys.stderr,
@@ -492,13 +494,26 @@ def _cmd_map(args: argparse.Namespace) -> int:
         f"{_mm(mx['value_m'])} at {_fmt_point(mx['at'])}"
     )
     if args.out is not None:
-        args.out.mkdir(parents=True, exist_ok=True)
-        m.to_csv(args.out / "map.csv")
-        m.to_npz(args.out / "map.npz")
-        m.plot(args.out / "map.png")
-        m.plot_slices(args.out / "slices.png")
-        print(f"wrote map.csv, map.npz, map.png, slices.png to {args.out}")
+        _write_map_outputs(args.out, m, robot)
+        print(f"wrote {', '.join(MAP_FILES)} to {args.out}")
     return 0
+
+
+#: The files ``parastiff map --out DIR`` writes (``summary.json`` last, the completion marker).
+MAP_FILES: tuple[str, ...] = ("map.csv", "map.npz", "map.png", "slices.png", "summary.json")
+
+
+def _write_map_outputs(out: Path, m: DeflectionMap, robot: Any) -> None:
+    """Writes MAP_FILES through the atomic output folder (see parastiff._output)."""
+    from ._output import OutputFolder
+
+    folder = OutputFolder(out, produces=MAP_FILES, writes=MAP_FILES[:-1], command="map")
+    folder.begin()
+    folder.write("map.csv", m.to_csv)
+    folder.write("map.npz", m.to_npz)
+    folder.write("map.png", m.plot)
+    folder.write("slices.png", m.plot_slices)
+    folder.finish(_jsonable({"map": m.describe(), "parameters": robot_parameters(robot)}))
 
 
 def _cmd_stiffness(args: argparse.Namespace) -> int:

@@ -12,7 +12,6 @@ grids and figures are in :mod:`parastiff.maps` and :mod:`parastiff.plotting`.
 
 from __future__ import annotations
 
-import json
 import math
 import platform
 import sys
@@ -23,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from ._output import MARKER, OutputFolder
 from .maps import (
     FLAGS,
     LEG_NAMES,
@@ -56,6 +56,8 @@ PAPER_FILES: tuple[str, ...] = (
     "slices_fz.png",
     "slices_worst.png",
     "slices_diff.png",
+    "rotation.png",
+    "ellipsoids.png",
     "maps.npz",
     "map_fx.csv",
     "map_fy.csv",
@@ -70,6 +72,21 @@ PAPER_LOADS: dict[str, tuple[str, np.ndarray]] = {
     "fx": ("fig4a", np.array([1000.0, 0, 0, 0, 0, 0])),
     "fy": ("fig4b", np.array([0, 1000.0, 0, 0, 0, 0])),
     "fz": ("fig4c", np.array([0, 0, 1000.0, 0, 0, 0])),
+}
+
+#: Relative VJM–MSA difference below which the two models count as agreeing (Fig. 6).
+AGREEMENT_THRESHOLD = 1e-11
+
+#: What the paper (§VII, Fig. 6) and the maps published with the authors' code report.
+PAPER_REFERENCE: dict[str, Any] = {
+    "time_s": {"vjm": 97.0, "msa": 4.5},
+    "time_note": "the authors' Python code, whole workspace, average of 100 runs (§VII: "
+    "'1 minute and 37 seconds' for VJM, '4.5 seconds' for MSA)",
+    "msa_time_relative_to_vjm": 4.5 / 97.0,
+    "max_vjm_msa_difference_m": 1e-15,
+    "map_ranges_mm": {"axis_1000N": [1.10, 1.40], "fxyz_1000N": [2.0, 2.6]},
+    "map_ranges_note": "colour bars of the maps published with the authors' code, 9³ grid "
+    "0.1…0.9 m: 1000 N along one axis, and the force (1000, 1000, 1000) N",
 }
 
 
@@ -134,6 +151,130 @@ def _compute_all(
     return maps
 
 
+def paper_files(figures: bool = True) -> tuple[str, ...]:
+    """The files one ``parastiff paper`` run writes (without the PNGs if not ``figures``)."""
+    return tuple(f for f in PAPER_FILES if figures or not f.endswith(".png"))
+
+
+def _difference_maps(
+    vjm: dict[str, DeflectionMap], msa: dict[str, DeflectionMap], g: Grid, force: float
+) -> tuple[dict[str, DeflectionMap], DeflectionMap, DeflectionMap]:
+    """Per-load VJM − MSA maps, and their maxima over the loads: absolute (m) and relative."""
+    diffs = {k: vjm[k].difference(msa[k]) for k in vjm}
+    ok = np.all([d.valid for d in diffs.values()], axis=0)
+    absolute = np.full(g.size, np.nan)
+    relative = np.full(g.size, np.nan)
+    if ok.any():
+        absolute[ok] = np.max([d.deflection[ok] for d in diffs.values()], axis=0)
+        relative[ok] = np.max([diffs[k].deflection[ok] / vjm[k].deflection[ok] for k in vjm], 0)
+    flags = np.where(ok, "ok", vjm["worst"].flags)
+
+    def as_map(values: np.ndarray, load: str, name: str) -> DeflectionMap:
+        nan = np.full((g.size, 6), np.nan)
+        return DeflectionMap(g.points, nan, values, flags, "vjm-msa", None, load, grid=g, name=name)
+
+    loads = f"max over the four {force:g} N loads"
+    return (
+        diffs,
+        as_map(absolute, f"{loads} of |VJM − MSA|", "diff"),
+        as_map(relative, f"{loads} of |VJM − MSA| / |VJM|", "reldiff"),
+    )
+
+
+def _condition(robot: Any, g: Grid, valid: np.ndarray) -> tuple[np.ndarray, dict | None]:
+    """Condition number of K (VJM) per point and its range (not part of the timings)."""
+    cond = np.full(g.size, np.nan)
+    if hasattr(robot, "condition_number") and valid.any():
+        cond[valid] = np.asarray(robot.condition_number(g.points[valid], method="vjm"), float)
+    if not np.isfinite(cond).any():
+        return cond, None
+    i_hi, i_lo = int(np.nanargmax(cond)), int(np.nanargmin(cond))
+    return cond, {
+        "max": float(cond[i_hi]),
+        "max_at": g.points[i_hi].tolist(),
+        "min": float(cond[i_lo]),
+        "min_at": g.points[i_lo].tolist(),
+        "note": "2-norm condition number of K (VJM) over the regular points; K mixes N/m "
+        "and N*m/rad, so the value depends on the unit of length",
+    }
+
+
+def reference_ranges(robot: Any) -> dict[str, Any]:
+    """Deflection ranges on the authors' 9³ grid 0.1…0.9 m under their published loads (mm).
+
+    The loads of the colour bars published with the authors' code: 1000 N along each axis
+    and the force (1000, 1000, 1000) N; computed with VJM (MSA agrees, see Fig. 6).
+    """
+    g = Grid.paper()
+    loads = {
+        "fx": [1000.0, 0, 0, 0, 0, 0],
+        "fy": [0, 1000.0, 0, 0, 0, 0],
+        "fz": [0, 0, 1000.0, 0, 0, 0],
+        "fxyz": [1000.0, 1000.0, 1000.0, 0, 0, 0],
+    }
+    out: dict[str, Any] = {}
+    for key, w in loads.items():
+        m = deflection_map(robot, g, w, name=key)
+        v = m.deflection[m.valid]
+        out[key] = {
+            "load": m.load,
+            "points_ok": int(v.size),
+            "min_mm": float(v.min() * 1e3) if v.size else None,
+            "max_mm": float(v.max() * 1e3) if v.size else None,
+        }
+    return out
+
+
+def _arrays(results: dict, g: Grid, diff: DeflectionMap, rel: DeflectionMap, cond, force):
+    arrays: dict[str, Any] = {
+        "points": g.points,
+        "grid_x": g.x,
+        "grid_y": g.y,
+        "grid_z": g.z,
+        "flags": results["vjm"]["worst"].flags.astype("U11"),
+        "difference": diff.deflection,
+        "relative_difference": rel.deflection,
+        "condition_number": cond,
+    }
+    for method, maps in results.items():
+        for key, m in maps.items():
+            arrays[f"{method}_{key}_twists"] = m.twists
+            arrays[f"{method}_{key}_deflection"] = m.deflection
+        arrays[f"{method}_worst_directions"] = maps["worst"].directions
+    for key, (_, w) in PAPER_LOADS.items():
+        arrays[f"wrench_{key}"] = w * (force / 1000.0)
+    return arrays
+
+
+def _write_figures(
+    folder: OutputFolder,
+    robot: Any,
+    vjm: dict[str, DeflectionMap],
+    rel: DeflectionMap,
+    force: float,
+) -> None:
+    from . import plotting
+
+    for key, (fig, _) in PAPER_LOADS.items():
+        title = f"Fig. {fig[3:]}: deflection under {vjm[key].load} (VJM = MSA)"
+        folder.write(f"{fig}.png", lambda p, k=key, t=title: vjm[k].plot(p, title=t))
+        folder.write(f"slices_{key}.png", lambda p, k=key: vjm[k].plot_slices(p))
+    title = f"Fig. 5: maximum deflection, |F| = {force:g} N in any direction"
+    folder.write("fig5.png", lambda p: vjm["worst"].plot(p, title=title))
+    folder.write("slices_worst.png", lambda p: vjm["worst"].plot_slices(p))
+    style = {"unit": "1", "log": True, "threshold": AGREEMENT_THRESHOLD, "cmap": "magma"}
+    style["label"] = "relative difference |VJM − MSA| / |VJM|"
+    title = "Fig. 6: relative VJM − MSA difference (max over the 4 loads)"
+    folder.write("fig6.png", lambda p: plotting.scatter3d(rel, p, title=title, **style))
+    title = "Relative VJM − MSA difference, z-slices"
+    folder.write("slices_diff.png", lambda p: plotting.slices(rel, p, title=title, **style))
+    folder.write("rotation.png", lambda p: plotting.rotation_slices(vjm, p))
+    pts = np.array(
+        [[0.5, 0.5, 0.5], [0.2, 0.2, 0.8], [0.8, 0.2, 0.2], [0.2, 0.8, 0.2], [0.8, 0.8, 0.8]]
+    )
+    folder.write("ellipsoids.png", lambda p: plotting.ellipsoids(robot, pts, p, force=force))
+
+
 def run_paper(
     robot: Any,
     g: Grid,
@@ -146,7 +287,11 @@ def run_paper(
     paper_grid: bool = False,
     compare_solvers: bool = False,
 ) -> dict[str, Any]:
-    """Runs the paper's reproduction into ``out``; returns the summary (as in summary.json)."""
+    """Runs the paper's reproduction into ``out``; returns the summary (as in summary.json).
+
+    Files are written through :class:`parastiff._output.OutputFolder`: each one atomically,
+    ``summary.json`` last, stale outputs of an earlier run removed.
+    """
     import parastiff as ps
 
     # The CLI's progress bar and parameter dump; imported here because the CLI imports us.
@@ -159,7 +304,8 @@ def run_paper(
         raise ValueError(
             f"the grid has no regular point (all {g.size} points are singular or unreachable)"
         )
-    out.mkdir(parents=True, exist_ok=True)
+    folder = OutputFolder(out, produces=PAPER_FILES, writes=paper_files(figures), command="paper")
+    folder.begin()
     # warm-up (one pose each) so one-time costs are not charged to a method
     robot.stiffness(regular, method="vjm")
     robot.stiffness(regular, method="msa", **({"solver": solver} if solver else {}))
@@ -172,115 +318,33 @@ def run_paper(
         timing[method] = time.perf_counter() - t0
     solver_times: dict[str, float] = {}
     if compare_solvers:
+        w = PAPER_LOADS["fx"][1] * (force / 1000.0)
         for sol in getattr(ps, "SOLVERS", SOLVERS):
             prog.stage(f"msa {sol} fx")
-            m = deflection_map(
-                robot,
-                g,
-                PAPER_LOADS["fx"][1] * (force / 1000.0),
-                method="msa",
-                solver=sol,
-                chunk_size=_chunk(g.size),
-                progress=None,
-            )
+            m = deflection_map(robot, g, w, method="msa", solver=sol, chunk_size=_chunk(g.size))
             solver_times[sol] = m.time_s
-        m = deflection_map(robot, g, PAPER_LOADS["fx"][1] * (force / 1000.0), method="vjm")
-        solver_times["vjm"] = m.time_s
+        solver_times["vjm"] = deflection_map(robot, g, w, method="vjm").time_s
     prog.close()
-    vjm, msa = results["vjm"], results["msa"]
-    diffs = {k: vjm[k].difference(msa[k]) for k in vjm}
-    diff_all = np.full(g.size, np.nan)
-    ok_all = np.all([d.valid for d in diffs.values()], axis=0)
-    diff_all[ok_all] = np.max([d.deflection[ok_all] for d in diffs.values()], axis=0)
-    diff_map = DeflectionMap(
-        points=g.points,
-        twists=np.full((g.size, 6), np.nan),
-        deflection=diff_all,
-        flags=np.where(ok_all, "ok", vjm["worst"].flags),
-        method="vjm-msa",
-        solver=None,
-        load=f"max over the four {force:g} N loads of |VJM - MSA|",
-        grid=g,
-        name="diff",
-    )
-    max_diff = float(np.max(diff_all[ok_all])) if ok_all.any() else float("nan")
-    max_defl = (
-        max(float(np.nanmax(vjm[k].deflection)) for k in vjm) if ok_all.any() else float("nan")
-    )
+    vjm = results["vjm"]
+    diffs, diff, rel = _difference_maps(vjm, results["msa"], g, force)
+    cond, cond_summary = _condition(robot, g, vjm["worst"].valid)
 
-    # conditioning of K (SPEC §4: report it near singular poses); not part of the timings
-    cond = np.full(g.size, np.nan)
-    okw = vjm["worst"].valid
-    if hasattr(robot, "condition_number") and okw.any():
-        cond[okw] = np.asarray(robot.condition_number(g.points[okw], method="vjm"), dtype=float)
-    cond_summary = None
-    if np.isfinite(cond).any():
-        i_hi, i_lo = int(np.nanargmax(cond)), int(np.nanargmin(cond))
-        cond_summary = {
-            "max": float(cond[i_hi]),
-            "max_at": g.points[i_hi].tolist(),
-            "min": float(cond[i_lo]),
-            "min_at": g.points[i_lo].tolist(),
-            "note": "2-norm condition number of K (VJM) over the regular points; K mixes N/m "
-            "and N*m/rad, so the value depends on the unit of length",
-        }
-
-    # data
     for key, m in vjm.items():
-        m.to_csv(out / f"map_{key}.csv")
-    arrays: dict[str, Any] = {
-        "points": g.points,
-        "grid_x": g.x,
-        "grid_y": g.y,
-        "grid_z": g.z,
-        "flags": vjm["worst"].flags.astype("U11"),
-        "difference": diff_all,
-        "condition_number": cond,
-    }
-    for method, maps in results.items():
-        for key, m in maps.items():
-            arrays[f"{method}_{key}_twists"] = m.twists
-            arrays[f"{method}_{key}_deflection"] = m.deflection
-        arrays[f"{method}_worst_directions"] = maps["worst"].directions
-    for key, (_, w) in PAPER_LOADS.items():
-        arrays[f"wrench_{key}"] = w * (force / 1000.0)
-    np.savez_compressed(out / "maps.npz", **arrays)
-
-    # figures
+        folder.write(f"map_{key}.csv", m.to_csv)
+    arrays = _arrays(results, g, diff, rel, cond, force)
+    folder.write("maps.npz", lambda p: np.savez_compressed(p, **arrays))
     t_fig = time.perf_counter()
     if figures:
         if not quiet:
             print("writing figures ...", file=sys.stderr)
-        for key, (fig, _) in PAPER_LOADS.items():
-            vjm[key].plot(
-                out / f"{fig}.png",
-                title=f"Fig. {fig[3:]}: deflection under {vjm[key].load} (VJM = MSA)",
-            )
-            vjm[key].plot_slices(out / f"slices_{key}.png")
-        vjm["worst"].plot(
-            out / "fig5.png",
-            title=f"Fig. 5: maximum deflection, |F| = {force:g} N in any direction",
-        )
-        vjm["worst"].plot_slices(out / "slices_worst.png")
-        diff_map.plot(
-            out / "fig6.png",
-            unit="m",
-            cmap="magma",
-            label="|VJM - MSA|",
-            title="Fig. 6: VJM - MSA deflection difference (max over the 4 loads), max "
-            f"{max_diff:.2e} m",
-        )
-        diff_map.plot_slices(
-            out / "slices_diff.png",
-            unit="m",
-            cmap="magma",
-            label="|VJM - MSA|",
-            title="VJM - MSA difference, z-slices",
-        )
+        _write_figures(folder, robot, vjm, rel, force)
     t_fig = time.perf_counter() - t_fig
 
     counts = vjm["worst"].counts
     n_ok = counts["ok"]
+    valid = diff.valid
+    max_diff = float(np.max(diff.deflection[valid])) if valid.any() else None
+    max_rel = float(np.max(rel.deflection[valid])) if valid.any() else None
     summary: dict[str, Any] = {
         "parastiff_version": getattr(ps, "__version__", "unknown"),
         "python": platform.python_version(),
@@ -302,7 +366,7 @@ def run_paper(
             "(3 force maps + worst case), through the batched API, after a one-pose warm-up; "
             "figures not included"
         ),
-        "speed_ratio": timing["vjm"] / timing["msa"] if timing["msa"] > 0 else None,
+        "msa_time_relative_to_vjm": timing["msa"] / timing["vjm"] if timing["vjm"] > 0 else None,
         "msa_solver_time_s": solver_times or None,
         "poses_per_s": {m: 4 * n_ok / timing[m] if timing[m] > 0 else None for m in timing},
         "max_vjm_msa_difference_m": max_diff,
@@ -310,7 +374,8 @@ def run_paper(
             k: (float(np.max(d.deflection[d.valid])) if d.valid.any() else None)
             for k, d in diffs.items()
         },
-        "max_vjm_msa_relative_difference": max_diff / max_defl if max_defl > 0 else None,
+        "max_vjm_msa_relative_difference": max_rel,
+        "agreement_threshold": AGREEMENT_THRESHOLD,
         "condition_number": cond_summary,
         "maps": {
             k: {
@@ -320,15 +385,18 @@ def run_paper(
             }
             for k, m in vjm.items()
         },
+        "rotation_max_rad": {
+            k: float(np.nanmax(np.linalg.norm(m.twists[:, 3:], axis=1))) if n_ok else None
+            for k, m in vjm.items()
+        },
+        "authors_grid_ranges_mm": reference_ranges(robot),
+        "paper": PAPER_REFERENCE,
         "claims": paper_claims(robot, vjm, method="vjm") if n_ok else None,
         "figures_time_s": t_fig,
-        "files": [f for f in PAPER_FILES if figures or not f.endswith(".png")],
     }
-    (out / "summary.json").write_text(
-        json.dumps(_jsonable(summary), indent=2, allow_nan=False) + "\n", encoding="utf-8"
-    )
-    (out / "summary.md").write_text(summary_markdown(summary), encoding="utf-8")
-    return summary
+    summary["files"] = [*folder.writes, MARKER]
+    folder.write_text("summary.md", summary_markdown(summary))
+    return folder.finish(_jsonable(summary))
 
 
 def _jsonable(v: Any) -> Any:
@@ -375,37 +443,8 @@ def summary_markdown(s: dict[str, Any]) -> str:
             if m["min"]["value_m"] is not None
             else f"| {figs.get(k, k)} `{k}` | {_cell(m['load'])} | n/a | | n/a | |"
         )
-    t = s["time_s"]
-    lines += [
-        "",
-        "## VJM vs MSA (§VII)",
-        "",
-        "| | VJM | MSA |",
-        "|---|---:|---:|",
-        f"| wall time, 4 maps × {s['grid_points']} points (s) | {t['vjm']:.3f} | {t['msa']:.3f} |",
-        f"| regular poses per second | {s['poses_per_s']['vjm']:.4g} | "
-        f"{s['poses_per_s']['msa']:.4g} |",
-        "",
-        f"Speed ratio VJM/MSA: **{s['speed_ratio']:.3g}** (paper: 97 s / 4.5 s ≈ 22 with its "
-        "Python code). "
-        f"MSA solver: {s['solver']}.",
-    ]
-    st = s.get("msa_solver_time_s")
-    if st:
-        lines += [
-            "",
-            "Wall time of one map (1000 N along +X, whole grid) per solver:",
-            "",
-            "| " + " | ".join(("VJM" if k == "vjm" else f"MSA {k}") for k in st) + " |",
-            "|" + "---:|" * len(st),
-            "| " + " | ".join(f"{v:.3f} s" for v in st.values()) + " |",
-        ]
-    lines += [
-        "",
-        f"Largest VJM–MSA deflection difference: **{s['max_vjm_msa_difference_m']:.3e} m** "
-        f"(relative {s['max_vjm_msa_relative_difference']:.2e}; paper: ~1e-15 m).",
-        "",
-    ]
+    lines += _reference_lines(s)
+    lines += _timing_lines(s)
     c = s.get("claims")
     if c:
         c1 = c["claim1"]
@@ -478,6 +517,91 @@ def summary_markdown(s: dict[str, Any]) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _times(a: float, b: float) -> str:
+    """'A takes r× the time of B' with r = a / b, in the one wording used everywhere."""
+    return f"{a / b:.2g}×" if b > 0 else "n/a"
+
+
+def _reference_lines(s: dict[str, Any]) -> list[str]:
+    """The authors' colour-bar ranges beside parastiff's on the same grid and loads."""
+    ref = s.get("authors_grid_ranges_mm")
+    if not ref:
+        return []
+    pr = s["paper"]["map_ranges_mm"]
+
+    def rng(r: dict[str, Any]) -> str:
+        return "n/a" if r["min_mm"] is None else f"{r['min_mm']:.3f} – {r['max_mm']:.3f}"
+
+    lines = [
+        "",
+        "### Beside the maps published with the authors' code (9³ grid 0.1…0.9 m)",
+        "",
+        "| load | authors' colour bar (mm) | parastiff, same grid and load (mm) |",
+        "|---|---:|---:|",
+    ]
+    for key in ("fx", "fy", "fz"):
+        lines.append(
+            f"| {_cell(ref[key]['load'])} | {pr['axis_1000N'][0]:.2f} – "
+            f"{pr['axis_1000N'][1]:.2f} | {rng(ref[key])} |"
+        )
+    lines += [
+        f"| {_cell(ref['fxyz']['load'])} | {pr['fxyz_1000N'][0]:.1f} – "
+        f"{pr['fxyz_1000N'][1]:.1f} | {rng(ref['fxyz'])} |",
+        "",
+        "A colour bar's ends bound the plotted values, so the authors' maps lie within the "
+        "ranges shown, not necessarily at their ends.",
+    ]
+    return lines
+
+
+def _timing_lines(s: dict[str, Any]) -> list[str]:
+    """§VII: the timings and the VJM–MSA difference, beside the paper's numbers."""
+    t, p = s["time_s"], s["paper"]
+    lines = [
+        "",
+        "## VJM vs MSA (§VII)",
+        "",
+        "| | parastiff VJM | parastiff MSA | paper VJM | paper MSA |",
+        "|---|---:|---:|---:|---:|",
+        f"| wall time, 4 maps × {s['grid_points']} points (s) | {t['vjm']:.3f} | "
+        f"{t['msa']:.3f} | {p['time_s']['vjm']:g} | {p['time_s']['msa']:g} |",
+        f"| regular poses per second | {s['poses_per_s']['vjm']:.4g} | "
+        f"{s['poses_per_s']['msa']:.4g} | | |",
+        "",
+        f"parastiff: MSA takes **{_times(t['msa'], t['vjm'])}** the time of VJM (MSA solver: "
+        f"{s['solver']}). Paper: MSA takes {_times(p['time_s']['msa'], p['time_s']['vjm'])} "
+        f"the time of VJM ({p['time_note']}).",
+    ]
+    st = s.get("msa_solver_time_s")
+    if st:
+        lines += [
+            "",
+            "Wall time of one map (1000 N along +X, whole grid) per solver:",
+            "",
+            "| " + " | ".join(("VJM" if k == "vjm" else f"MSA {k}") for k in st) + " |",
+            "|" + "---:|" * len(st),
+            "| " + " | ".join(f"{v:.3f} s" for v in st.values()) + " |",
+        ]
+    d, r = s["max_vjm_msa_difference_m"], s["max_vjm_msa_relative_difference"]
+    if d is not None:
+        verdict = "below" if r < s["agreement_threshold"] else "ABOVE"
+        lines += [
+            "",
+            f"Largest VJM–MSA deflection difference: **{d:.2g} m** (relative {r:.2g}, "
+            f"{verdict} the agreement threshold {s['agreement_threshold']:g}); paper: "
+            f"~{p['max_vjm_msa_difference_m']:g} m.",
+        ]
+    rot = s.get("rotation_max_rad") or {}
+    if rot:
+        lines += [
+            "",
+            "Largest platform rotation |[rx, ry, rz]| under each load (`rotation.png`): "
+            + ", ".join(f"{k} {v * 1e3:.3g} mrad" for k, v in rot.items() if v is not None)
+            + ".",
+        ]
+    return [*lines, ""]
 
 
 # --------------------------------------------------------------------------------------

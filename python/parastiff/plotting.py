@@ -4,10 +4,18 @@ Figures are built on ``matplotlib.figure.Figure`` directly (no ``pyplot`` state)
 files works headless with the Agg canvas and a returned figure displays in notebooks.
 
 * :func:`scatter3d` — the paper's Figs. 4–6: a 3-D scatter of the grid points coloured by
-  deflection (mm by default), a colour bar, the load in the title. Flagged (singular or
+  deflection (mm by default), a colour bar, the load in the title. Points are small and
+  semi-transparent and the octant facing the viewer is cut away, so the interior shows; the
+  map's minimum and maximum are marked (value and point). Flagged (singular or
   unreachable) points are drawn as small grey crosses and are not part of the colour scale.
 * :func:`slices` — heat maps of the deflection on z-slices of the grid, one shared colour
-  scale, so the inside of the cube is visible.
+  scale, minimum and maximum marked on their slices.
+* :func:`rotation_slices` — the platform's rotation ``‖[rx, ry, rz]‖`` under each load.
+* :func:`ellipsoids` — compliance ellipsoids: the deflections under every force direction
+  of one magnitude at a few poses, computed by ``robot.deflection``.
+
+``log=True`` draws a logarithmic colour scale and ``threshold=`` marks a value on the
+colour bar (Fig. 6: the relative VJM − MSA difference against the 1e-11 agreement bound).
 """
 
 from __future__ import annotations
@@ -20,10 +28,12 @@ import numpy as np
 if TYPE_CHECKING:
     from .maps import DeflectionMap
 
-__all__ = ["UNITS", "scatter3d", "slices"]
+__all__ = ["UNITS", "ellipsoids", "rotation_slices", "scatter3d", "semi_axes", "slices"]
 
 #: Display units: name -> scale from metres.
-UNITS: dict[str, float] = {"m": 1.0, "mm": 1e3, "um": 1e6}
+UNITS: dict[str, float] = {"m": 1.0, "mm": 1e3, "um": 1e6, "1": 1.0}
+#: Smallest value drawn on a logarithmic scale (exact zeros are shown there).
+LOG_FLOOR = 1e-18
 
 
 def _figure(figsize: tuple[float, float]) -> Any:
@@ -41,7 +51,76 @@ def _save(fig: Any, path: str | Path | None, dpi: int) -> None:
 
 
 def _label(unit: str, what: str = "deflection") -> str:
+    if unit == "1":
+        return what
     return f"{what} [{'µm' if unit == 'um' else unit}]"
+
+
+def _fmt_point(p: np.ndarray) -> str:
+    return "(" + ", ".join(f"{c:.3g}" for c in p) + ")"
+
+
+def _fmt_value(v: float, unit: str) -> str:
+    return f"{v:.3g}" if unit == "1" else f"{v:.4g} {'µm' if unit == 'um' else unit}"
+
+
+def _extremes(m: DeflectionMap, scale: float) -> list[tuple[str, int, float]]:
+    """``[("min", index, value), ("max", index, value)]`` over the regular points."""
+    idx = np.flatnonzero(m.valid)
+    if idx.size == 0:
+        return []
+    vals = m.deflection[idx]
+    return [
+        ("min", int(idx[np.argmin(vals)]), float(vals.min() * scale)),
+        ("max", int(idx[np.argmax(vals)]), float(vals.max() * scale)),
+    ]
+
+
+#: Marker styles of the extremes: (marker, face colour).
+_EXTREME_STYLE = {"min": ("v", "tab:blue"), "max": ("^", "tab:red")}
+
+
+def _norm(values: np.ndarray, log: bool, threshold: float | None) -> Any:
+    from matplotlib.colors import LogNorm, Normalize
+
+    finite = values[np.isfinite(values)]
+    if not log:
+        lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+        return Normalize(lo, hi)
+    pos = finite[finite > 0]
+    lo = float(pos.min()) if pos.size else LOG_FLOOR
+    hi = float(pos.max()) if pos.size else 10 * LOG_FLOOR
+    if threshold is not None:  # keep the threshold on the scale, whatever the data
+        lo, hi = min(lo, threshold / 10), max(hi, threshold * 10)
+    return LogNorm(max(lo, LOG_FLOOR), hi)
+
+
+def _colorbar(fig: Any, mappable: Any, ax: Any, label: str, unit: str, threshold: float | None):
+    cb = fig.colorbar(mappable, ax=ax, shrink=0.7, pad=0.08)
+    cb.set_label(label)
+    if unit == "m" and not hasattr(mappable.norm, "_scale"):
+        cb.formatter.set_powerlimits((-2, 2))
+        cb.update_ticks()
+    if threshold is not None:
+        cb.ax.axhline(threshold, color="cyan", lw=2.0)
+        cb.ax.text(
+            -0.3,
+            threshold,
+            f"threshold {threshold:g}",
+            transform=cb.ax.get_yaxis_transform(),
+            ha="right",
+            va="center",
+            fontsize=7,
+            color="0.1",
+            rotation=90,
+        )
+    return cb
+
+
+def _cut_away(p: np.ndarray) -> np.ndarray:
+    """Mask of points kept: all but the octant facing the default view (x high, y low, z high)."""
+    mid = 0.5 * (p.min(axis=0) + p.max(axis=0))
+    return ~((p[:, 0] > mid[0]) & (p[:, 1] < mid[1]) & (p[:, 2] > mid[2]))
 
 
 def scatter3d(
@@ -54,7 +133,11 @@ def scatter3d(
     cmap: str = "viridis",
     label: str = "deflection",
     show_flagged: bool = True,
-    dpi: int = 100,
+    cut_away: bool = True,
+    alpha: float = 0.45,
+    log: bool = False,
+    threshold: float | None = None,
+    dpi: int = 110,
 ) -> Any:
     """3-D scatter of ``m``'s points coloured by deflection; returns the Figure.
 
@@ -68,48 +151,103 @@ def scatter3d(
         Defaults to the map's load and method.
     ax : mpl_toolkits.mplot3d.Axes3D, optional
         Draw into an existing 3-D axes instead of a new figure.
-    unit : {"mm", "m", "um"}
-        Colour-bar unit (values are stored in m).
+    unit : {"mm", "m", "um", "1"}
+        Colour-bar unit (values are stored in m; ``"1"`` for dimensionless maps).
+    cut_away : bool
+        Leave out the octant facing the viewer (its points are in the slices figure).
+    alpha : float
+        Opacity of the points (the interior shows through).
+    log, threshold : bool, float
+        Logarithmic colour scale; a value marked on the colour bar (in display units).
+
+    The minimum and maximum over the regular points are always drawn (even inside the cut
+    octant), with their value and point in the legend.
     """
     if unit not in UNITS:
         raise ValueError(f"unknown unit {unit!r}: expected one of {sorted(UNITS)}")
     if ax is None:
-        fig = _figure((7.2, 6.0))
-        ax = fig.add_subplot(projection="3d")
+        fig = _figure((7.6, 6.2))
+        ax = fig.add_subplot(projection="3d", computed_zorder=False)
     else:
         fig = ax.figure
     v = m.valid
-    n = max(int(v.sum()), 1)
-    size = float(np.clip(2500.0 / n ** (2.0 / 3.0), 3.0, 60.0))
     p = m.points
-    vals = m.deflection[v] * UNITS[unit]
+    keep = _cut_away(p) if cut_away and m.grid is not None else np.ones(len(p), bool)
+    shown = v & keep
+    n = max(int(shown.sum()), 1)
+    size = float(np.clip(900.0 / n ** (2.0 / 3.0), 2.0, 40.0))
+    scale = UNITS[unit]
+    vals = m.deflection * scale
+    if log:
+        vals = np.maximum(vals, LOG_FLOOR)
+    norm = _norm(vals[v], log, threshold)
     sc = ax.scatter(
-        p[v, 0], p[v, 1], p[v, 2], c=vals, cmap=cmap, s=size, depthshade=False, linewidths=0
+        p[shown, 0],
+        p[shown, 1],
+        p[shown, 2],
+        c=vals[shown],
+        cmap=cmap,
+        norm=norm,
+        s=size,
+        alpha=alpha,
+        depthshade=False,
+        linewidths=0,
     )
     if show_flagged and (~v).any():
+        bad = ~v & keep
         ax.scatter(
-            p[~v, 0],
-            p[~v, 1],
-            p[~v, 2],
-            c="0.6",
+            p[bad, 0],
+            p[bad, 1],
+            p[bad, 2],
+            c="0.55",
             marker="x",
             s=size * 1.5,
             linewidths=0.8,
             depthshade=False,
             label=f"singular / unreachable ({int((~v).sum())}, not in colour scale)",
         )
-        ax.legend(loc="upper left", fontsize=7, frameon=False)
-    cb = fig.colorbar(sc, ax=ax, shrink=0.7, pad=0.08)
-    cb.set_label(_label(unit, label))
-    if unit == "m":
-        cb.formatter.set_powerlimits((-2, 2))
-        cb.update_ticks()
+    for kind, i, val in _extremes(m, scale):
+        marker, color = _EXTREME_STYLE[kind]
+        ax.scatter(
+            [p[i, 0]],
+            [p[i, 1]],
+            [p[i, 2]],
+            marker=marker,
+            s=140,
+            c=color,
+            edgecolors="k",
+            linewidths=1.0,
+            depthshade=False,
+            zorder=10,
+            label=f"{kind} {_fmt_value(val, unit)} at {_fmt_point(p[i])} m",
+        )
+    ax.legend(loc="upper left", fontsize=7, frameon=True, framealpha=0.8)
+    _colorbar(fig, sc, ax, _label(unit, label), unit, threshold)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
-    ax.set_title(title if title is not None else f"{m.load} ({m.method.upper()})", fontsize=10)
+    cut = "; front octant cut away" if cut_away and m.grid is not None else ""
+    ax.set_title(
+        (title if title is not None else f"{m.load} ({m.method.upper()})") + cut, fontsize=10
+    )
     _save(fig, path, dpi)
     return fig
+
+
+def _edges(a: np.ndarray) -> np.ndarray:
+    if a.size == 1:
+        return np.array([a[0] - 0.5, a[0] + 0.5])
+    mid = 0.5 * (a[1:] + a[:-1])
+    return np.concatenate([[2 * a[0] - mid[0]], mid, [2 * a[-1] - mid[-1]]])
+
+
+def _slice_indices(nz: int, max_panels: int, must: list[int]) -> np.ndarray:
+    """Evenly spaced z-indices, with the slices holding ``must`` swapped in for their nearest."""
+    ks = np.unique(np.round(np.linspace(0, nz - 1, min(nz, max_panels))).astype(int))
+    for k in must:
+        if k not in ks:
+            ks[np.argmin(np.abs(ks - k))] = k
+    return np.unique(ks)
 
 
 def slices(
@@ -121,11 +259,14 @@ def slices(
     unit: str = "mm",
     cmap: str = "viridis",
     label: str = "deflection",
+    log: bool = False,
+    threshold: float | None = None,
     dpi: int = 100,
 ) -> Any:
     """Heat maps (x horizontal, y vertical) of the deflection on up to ``max_panels`` z-slices.
 
-    Needs ``m.grid``; flagged points are grey. All panels share one colour scale.
+    Needs ``m.grid``; flagged points are grey. All panels share one colour scale; the slices
+    holding the minimum and the maximum are always among them, with both marked.
     """
     if m.grid is None:
         raise ValueError("slices need a map computed on a Grid (m.grid is None)")
@@ -135,41 +276,49 @@ def slices(
 
     g = m.grid
     nx, ny, nz = g.shape
-    vals = np.where(m.valid, m.deflection * UNITS[unit], np.nan).reshape(nx, ny, nz)
-    ks = np.unique(np.round(np.linspace(0, nz - 1, min(nz, max_panels))).astype(int))
+    scale = UNITS[unit]
+    flat = np.where(m.valid, m.deflection * scale, np.nan)
+    if log:
+        flat = np.where(np.isfinite(flat), np.maximum(flat, LOG_FLOOR), np.nan)
+    vals = flat.reshape(nx, ny, nz)
+    ext = _extremes(m, scale)
+    ks = _slice_indices(nz, max_panels, [int(i % nz) for _, i, _ in ext])
     cols = int(np.ceil(np.sqrt(ks.size)))
     rows = int(np.ceil(ks.size / cols))
-    fig = _figure((3.0 * cols + 1.2, 2.8 * rows + 0.6))
+    fig = _figure((3.0 * cols + 1.4, 2.8 * rows + 0.9))
     axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
-    finite = vals[np.isfinite(vals)]
-    vmin, vmax = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+    norm = _norm(flat, log, threshold)
     cm = mpl.colormaps[cmap].with_extremes(bad="0.8")
-
-    def edges(a: np.ndarray) -> np.ndarray:
-        if a.size == 1:
-            return np.array([a[0] - 0.5, a[0] + 0.5])
-        mid = 0.5 * (a[1:] + a[:-1])
-        return np.concatenate([[2 * a[0] - mid[0]], mid, [2 * a[-1] - mid[-1]]])
-
-    xe, ye = edges(g.x), edges(g.y)
+    xe, ye = _edges(g.x), _edges(g.y)
     im = None
     for ax, k in zip(axes, ks):
-        im = ax.pcolormesh(
-            xe, ye, np.ma.masked_invalid(vals[:, :, k].T), cmap=cm, vmin=vmin, vmax=vmax
-        )
-        ax.set_title(f"z = {g.z[k]:.3g} m", fontsize=9)
+        im = ax.pcolormesh(xe, ye, np.ma.masked_invalid(vals[:, :, k].T), cmap=cm, norm=norm)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=7)
         ax.set_xlabel("x [m]", fontsize=8)
         ax.set_ylabel("y [m]", fontsize=8)
+        marks = []
+        for kind, i, val in ext:
+            if i % nz == k:
+                marker, color = _EXTREME_STYLE[kind]
+                pt = m.points[i]
+                ax.plot(pt[0], pt[1], marker=marker, ms=9, mfc=color, mec="k", ls="none")
+                marks.append(
+                    f"{'▼' if kind == 'min' else '▲'} {kind} {_fmt_value(val, unit)} at "
+                    f"{_fmt_point(pt)}"
+                )
+        # the extremes are named in the title: a legend inside the panel can hide them
+        ax.set_title("\n".join([f"z = {g.z[k]:.3g} m", *marks]), fontsize=8)
     for ax in axes[ks.size :]:
         ax.set_visible(False)
     if im is not None:
         cb = fig.colorbar(im, ax=axes.tolist(), shrink=0.8)
         cb.set_label(_label(unit, label))
-        if unit == "m":
+        if unit == "m" and not log:
             cb.formatter.set_powerlimits((-2, 2))
             cb.update_ticks()
+        if threshold is not None:
+            cb.ax.axhline(threshold, color="cyan", lw=2.0)
     fig.suptitle(
         title
         if title is not None
@@ -178,3 +327,175 @@ def slices(
     )
     _save(fig, path, dpi)
     return fig
+
+
+def rotation_slices(
+    maps: dict[str, DeflectionMap],
+    path: str | Path | None = None,
+    *,
+    n_slices: int = 3,
+    cmap: str = "cividis",
+    dpi: int = 100,
+) -> Any:
+    """The platform rotation ``‖[rx, ry, rz]‖`` (mrad) under each map's load, on z-slices.
+
+    One row per map (its own colour scale), ``n_slices`` evenly spaced z-slices per row; the
+    largest rotation of each row is marked on its slice.
+    """
+    import matplotlib as mpl
+
+    keys = [k for k, m in maps.items() if m.grid is not None]
+    if not keys:
+        raise ValueError("rotation_slices needs maps computed on a Grid")
+    g = maps[keys[0]].grid
+    nx, ny, nz = g.shape
+    ncol = min(nz, n_slices)
+    fig = _figure((3.0 * ncol + 1.6, 2.8 * len(keys) + 0.8))
+    axes = fig.subplots(len(keys), ncol, squeeze=False)
+    cm = mpl.colormaps[cmap].with_extremes(bad="0.8")
+    xe, ye = _edges(g.x), _edges(g.y)
+    for r, (row, key) in enumerate(zip(axes, keys)):
+        m = maps[key]
+        rot = np.where(m.valid, np.linalg.norm(m.twists[:, 3:], axis=1) * 1e3, np.nan)
+        vals = rot.reshape(nx, ny, nz)
+        norm = _norm(rot, False, None)
+        imax = int(np.nanargmax(rot)) if np.isfinite(rot).any() else None
+        ks = _slice_indices(nz, n_slices, [] if imax is None else [imax % nz])
+        im = None
+        for c, (ax, k) in enumerate(zip(row, ks)):
+            im = ax.pcolormesh(xe, ye, np.ma.masked_invalid(vals[:, :, k].T), cmap=cm, norm=norm)
+            title = f"{key}: z = {g.z[k]:.3g} m"
+            if imax is not None and imax % nz == k:
+                pt = m.points[imax]
+                ax.plot(pt[0], pt[1], "^", ms=8, mfc="tab:red", mec="k", ls="none")
+                title += f"\n▲ max {rot[imax]:.3g} mrad at {_fmt_point(pt)}"
+            ax.set_title(title, fontsize=8)
+            ax.set_aspect("equal")
+            ax.tick_params(labelsize=6)
+            if r == len(keys) - 1:
+                ax.set_xlabel("x [m]", fontsize=7)
+            if c == 0:
+                ax.set_ylabel("y [m]", fontsize=7)
+        cb = fig.colorbar(im, ax=row.tolist(), shrink=0.85)
+        cb.set_label(f"rotation [mrad]\n{m.load}", fontsize=7)
+    fig.suptitle(
+        "Platform rotation |[rx, ry, rz]| under the loads of Figs. 4-5 (VJM); grey: singular",
+        fontsize=10,
+    )
+    _save(fig, path, dpi)
+    return fig
+
+
+def _sphere(n_az: int = 24, n_el: int = 13) -> np.ndarray:
+    az, el = np.meshgrid(np.linspace(0, 2 * np.pi, n_az), np.linspace(-np.pi / 2, np.pi / 2, n_el))
+    return np.stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)], axis=-1)
+
+
+def semi_axes(robot: Any, points: Any, *, force: float = 1000.0, method: str = "vjm"):
+    """Semi-axes (m, descending) and axes of the compliance ellipsoids at ``points``.
+
+    The deflection under a force ``f`` is ``C_tt f`` (``C_tt`` the translational block of
+    ``K⁻¹``, ``K`` from ``robot.stiffness``), so the forces of norm ``force`` map onto an
+    ellipsoid with semi-axes ``force · eig(C_tt)`` along the eigenvectors. Returns
+    ``(lengths (N, 3), directions (N, 3, 3))``, directions as columns.
+    """
+    pts = np.atleast_2d(np.asarray(points, dtype=float))
+    k = np.reshape(robot.stiffness(pts, method=method), (-1, 6, 6))
+    ctt = np.linalg.inv(k)[:, :3, :3]
+    lam, vec = np.linalg.eigh(0.5 * (ctt + np.swapaxes(ctt, 1, 2)))
+    return force * lam[:, ::-1], vec[:, :, ::-1]
+
+
+def ellipsoids(
+    robot: Any,
+    points: Any,
+    path: str | Path | None = None,
+    *,
+    force: float = 1000.0,
+    method: str = "vjm",
+    size: float = 0.14,
+    dpi: int = 110,
+) -> Any:
+    """Compliance ellipsoids at ``points``: the deflections under every force of ``force`` N.
+
+    The surface at a point is ``{t(F·u) : ‖u‖ = 1}``, the translations of
+    ``robot.deflection(point, [F·u, 0, 0, 0])`` for force directions ``u`` on a sphere
+    (no mechanics re-derived here), drawn around the point magnified so that the largest
+    one has semi-axis ``size`` m (the magnification is in the legend's title). Its principal
+    axes (:func:`semi_axes`) are drawn as lines, the longest in black; the legend gives the
+    three semi-axes in mm — the longest is the worst-case deflection of Fig. 5.
+    """
+    pts = np.atleast_2d(np.asarray(points, dtype=float))
+    if pts.ndim != 2 or pts.shape[1] != 3 or not np.all(np.isfinite(pts)):
+        raise ValueError(f"points must be finite, shape (N, 3), got {np.shape(points)}")
+    u = _sphere()
+    dirs = u.reshape(-1, 3)
+    wr = np.zeros((dirs.shape[0], 6))
+    wr[:, :3] = force * dirs
+    surfaces = []
+    for p in pts:
+        t = np.asarray(robot.deflection(np.repeat(p[None], len(dirs), 0), wr, method=method))
+        surfaces.append(t[:, :3].reshape(u.shape))
+    lengths, axes = semi_axes(robot, pts, force=force, method=method)
+    mag = size / float(lengths.max())
+    fig = _figure((7.6, 6.6))
+    ax = fig.add_subplot(projection="3d")
+    for p, surf, ln, ax3, c in zip(pts, surfaces, lengths, axes, _colors(len(pts))):
+        xyz = p + mag * surf
+        ax.plot_surface(
+            xyz[..., 0],
+            xyz[..., 1],
+            xyz[..., 2],
+            color=c,
+            alpha=0.35,
+            linewidth=0.15,
+            edgecolor="0.3",
+            shade=True,
+        )
+        for j in range(3):
+            seg = np.array([p - mag * ln[j] * ax3[:, j], p + mag * ln[j] * ax3[:, j]])
+            ax.plot(*seg.T, color="k" if j == 0 else c, lw=2.0 if j == 0 else 1.0)
+        ax.plot(
+            [],
+            [],
+            "s",
+            color=c,
+            label=f"{_fmt_point(p)}: semi-axes " + " / ".join(f"{v * 1e3:.3f}" for v in ln) + " mm",
+        )
+    for e in _cube_edges():
+        ax.plot(*e.T, color="0.6", lw=0.8)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_zlim(0, 1)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.legend(
+        loc="upper left",
+        fontsize=7,
+        title=f"deflection magnified ×{mag:.3g}; black: longest axis",
+        title_fontsize=7,
+    )
+    ax.set_title(
+        f"Compliance ellipsoids: deflection under |F| = {force:g} N in every direction "
+        f"({method.upper()})",
+        fontsize=10,
+    )
+    _save(fig, path, dpi)
+    return fig
+
+
+def _colors(n: int) -> list[Any]:
+    """``n`` distinct colours of the default cycle."""
+    import matplotlib as mpl
+
+    cyc = mpl.rcParams["axes.prop_cycle"].by_key()["color"]
+    return [cyc[i % len(cyc)] for i in range(n)]
+
+
+def _cube_edges() -> list[np.ndarray]:
+    c = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+    return [
+        np.array([a, b]) for i, a in enumerate(c) for b in c[i + 1 :] if np.sum(np.abs(a - b)) == 1
+    ]
