@@ -361,3 +361,105 @@ def test_rotation_summary_matches_the_npz(paper_run):
         rot = np.linalg.norm(z[f"vjm_{key}_twists"][:, 3:], axis=1)
         assert s["rotation_max_rad"][key] == pytest.approx(np.nanmax(rot), rel=1e-12)
         assert 0 < s["rotation_max_rad"][key] < 1e-2
+
+
+# ---------------------------------------------------------------- what the figures contain
+@pytest.fixture(scope="module")
+def small_maps(robot):
+    g = ps.grid(7)
+    maps = {k: ps.deflection_map(robot, g, w, name=k) for k, w in WRENCHES.items()}
+    maps["worst"] = ps.worst_case_map(robot, g)
+    return maps
+
+
+def _legend_texts(ax) -> list[str]:
+    return [t.get_text() for t in ax.get_legend().get_texts()]
+
+
+def test_scatter_marks_the_minimum_and_maximum(small_maps):
+    from parastiff import plotting
+
+    m = small_maps["fx"]
+    fig = plotting.scatter3d(m)
+    ax = fig.axes[0]
+    texts = _legend_texts(ax)
+    v = np.flatnonzero(m.valid)
+    i_min = v[np.argmin(m.deflection[v])]
+    i_max = v[np.argmax(m.deflection[v])]
+    for kind, i in (("min", i_min), ("max", i_max)):
+        label = next(t for t in texts if t.startswith(kind))
+        assert f"{m.deflection[i] * 1e3:.4g} mm" in label
+        assert "(" + ", ".join(f"{c:.3g}" for c in m.points[i]) + ")" in label
+        coll = next(c for c in ax.collections if c.get_label() == label)
+        np.testing.assert_allclose(np.ravel(coll._offsets3d), m.points[i])
+    # the point cloud is semi-transparent and the front octant is cut away
+    cloud = ax.collections[0]
+    assert cloud.get_alpha() < 1
+    assert len(cloud._offsets3d[0]) < m.valid.sum()
+    assert "cut away" in ax.get_title()
+
+
+def test_fig6_is_a_log_scale_with_the_threshold_marked(small_maps):
+    from matplotlib.colors import LogNorm
+
+    from parastiff import plotting
+
+    m = small_maps["fz"]
+    rel = ps.DeflectionMap(
+        m.points, m.twists, np.where(m.valid, 1e-15, np.nan), m.flags, "x", None, "rel", grid=m.grid
+    )
+    for fig in (
+        plotting.scatter3d(rel, unit="1", log=True, threshold=1e-11),
+        plotting.slices(rel, unit="1", log=True, threshold=1e-11),
+    ):
+        cbar_ax = fig.axes[-1]
+        mappable = next(a for a in fig.axes if a.collections).collections[0]
+        assert isinstance(mappable.norm, LogNorm)
+        assert mappable.norm.vmin <= 1e-15 < 1e-11 < mappable.norm.vmax  # threshold on the scale
+        lines = [ln.get_ydata()[0] for ln in cbar_ax.get_lines()]
+        assert 1e-11 in lines
+
+
+def test_slices_name_the_extremes_on_their_slices(small_maps):
+    m = small_maps["worst"]
+    fig = m.plot_slices(max_panels=3)  # the extremes' slices are swapped in
+    titles = [a.get_title() for a in fig.axes if a.get_visible()]
+    v = np.flatnonzero(m.valid)
+    for kind, i in (("min", v[np.argmin(m.deflection[v])]), ("max", v[np.argmax(m.deflection[v])])):
+        t = next(t for t in titles if f"{kind} {m.deflection[i] * 1e3:.4g} mm" in t)
+        assert t.startswith(f"z = {m.points[i, 2]:.3g} m")
+
+
+def test_rotation_figure_shows_each_loads_largest_rotation(small_maps):
+    from parastiff import plotting
+
+    fig = plotting.rotation_slices(small_maps)
+    titles = "\n".join(a.get_title() for a in fig.axes)
+    for m in small_maps.values():
+        rot = np.linalg.norm(m.twists[:, 3:], axis=1) * 1e3
+        assert f"max {np.nanmax(rot):.3g} mrad" in titles
+    labels = [a.get_ylabel() for a in fig.axes if "rotation [mrad]" in a.get_ylabel()]
+    assert len(labels) == 4
+
+
+def test_ellipsoids_match_the_worst_case_of_the_core(robot):
+    from parastiff import plotting
+
+    pts = np.array([[0.5, 0.5, 0.5], [0.2, 0.2, 0.8], [0.8, 0.8, 0.2]])
+    lengths, axes = plotting.semi_axes(robot, pts, force=1000.0)
+    # longest semi-axis = the core's worst-case deflection (robot.max_deflection, MSA)
+    np.testing.assert_allclose(
+        lengths[:, 0], robot.max_deflection(pts, force=1000.0, method="msa"), rtol=1e-10
+    )
+    # an axis direction, pushed with 1000 N, deflects along itself by its semi-axis
+    for p, ln, ax3 in zip(pts, lengths, axes):
+        for j in range(3):
+            t = robot.deflection(p, [*(1000.0 * ax3[:, j]), 0, 0, 0], method="msa")[:3]
+            np.testing.assert_allclose(t, ln[j] * ax3[:, j], rtol=1e-9, atol=1e-15)
+    fig = plotting.ellipsoids(robot, pts)
+    ax = fig.axes[0]
+    texts = _legend_texts(ax)
+    assert len(texts) == 3
+    for t, ln in zip(texts, lengths):
+        assert " / ".join(f"{v * 1e3:.3f}" for v in ln) + " mm" in t
+    assert "magnified" in ax.get_legend().get_title().get_text()
