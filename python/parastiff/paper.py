@@ -80,8 +80,8 @@ AGREEMENT_THRESHOLD = 1e-11
 #: What the paper (§VII, Fig. 6) and the maps published with the authors' code report.
 PAPER_REFERENCE: dict[str, Any] = {
     "time_s": {"vjm": 97.0, "msa": 4.5},
-    "time_note": "the authors' Python code, whole workspace, average of 100 runs (§VII: "
-    "'1 minute and 37 seconds' for VJM, '4.5 seconds' for MSA)",
+    "time_note": "the authors' Python code over the whole workspace, average of 100 runs; "
+    "§VII: '1 minute and 37 seconds' for VJM, '4.5 seconds' for MSA",
     "msa_time_relative_to_vjm": 4.5 / 97.0,
     "max_vjm_msa_difference_m": 1e-15,
     "map_ranges_mm": {"axis_1000N": [1.10, 1.40], "fxyz_1000N": [2.0, 2.6]},
@@ -264,9 +264,12 @@ def _write_figures(
     folder.write("slices_worst.png", lambda p: vjm["worst"].plot_slices(p))
     style = {"unit": "1", "log": True, "threshold": AGREEMENT_THRESHOLD, "cmap": "magma"}
     style["label"] = "relative difference |VJM − MSA| / |VJM|"
-    title = "Fig. 6: relative VJM − MSA difference (max over the 4 loads)"
+    v = rel.deflection[rel.valid]
+    above = f"{int(np.count_nonzero(v > AGREEMENT_THRESHOLD))} of {v.size} points above "
+    title = f"Fig. 6: relative VJM − MSA difference (max over the 4 loads)\n{above}"
+    title += f"the agreement threshold {AGREEMENT_THRESHOLD:g}"
     folder.write("fig6.png", lambda p: plotting.scatter3d(rel, p, title=title, **style))
-    title = "Relative VJM − MSA difference, z-slices"
+    title = f"Relative VJM − MSA difference, z-slices; {above}{AGREEMENT_THRESHOLD:g}"
     folder.write("slices_diff.png", lambda p: plotting.slices(rel, p, title=title, **style))
     folder.write("rotation.png", lambda p: plotting.rotation_slices(vjm, p))
     pts = np.array(
@@ -538,22 +541,34 @@ def _reference_lines(s: dict[str, Any]) -> list[str]:
         "",
         "### Beside the maps published with the authors' code (9³ grid 0.1…0.9 m)",
         "",
-        "| load | authors' colour bar (mm) | parastiff, same grid and load (mm) |",
-        "|---|---:|---:|",
+        "| load | authors' colour bar (mm) | parastiff, same grid and load (mm) | "
+        "parastiff within the bar |",
+        "|---|---:|---:|---|",
     ]
-    for key in ("fx", "fy", "fz"):
+    rows = [(k, pr["axis_1000N"], ".2f") for k in ("fx", "fy", "fz")]
+    for key, (lo, hi), f in [*rows, ("fxyz", pr["fxyz_1000N"], ".1f")]:
+        r = ref[key]
         lines.append(
-            f"| {_cell(ref[key]['load'])} | {pr['axis_1000N'][0]:.2f} – "
-            f"{pr['axis_1000N'][1]:.2f} | {rng(ref[key])} |"
+            f"| {_cell(r['load'])} | {lo:{f}} – {hi:{f}} | {rng(r)} | {_within(r, lo, hi)} |"
         )
     lines += [
-        f"| {_cell(ref['fxyz']['load'])} | {pr['fxyz_1000N'][0]:.1f} – "
-        f"{pr['fxyz_1000N'][1]:.1f} | {rng(ref['fxyz'])} |",
         "",
         "A colour bar's ends bound the plotted values, so the authors' maps lie within the "
         "ranges shown, not necessarily at their ends.",
     ]
     return lines
+
+
+def _within(r: dict[str, Any], lo: float, hi: float) -> str:
+    """Whether parastiff's range [min, max] lies inside the bar [lo, hi], else by how much not."""
+    if r["min_mm"] is None:
+        return "n/a"
+    out = []
+    if r["min_mm"] < lo:
+        out.append(f"min {lo - r['min_mm']:.3f} mm below")
+    if r["max_mm"] > hi:
+        out.append(f"max {r['max_mm'] - hi:.3f} mm above")
+    return "yes" if not out else "no: " + ", ".join(out)
 
 
 def _timing_lines(s: dict[str, Any]) -> list[str]:

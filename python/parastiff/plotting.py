@@ -134,7 +134,7 @@ def scatter3d(
     label: str = "deflection",
     show_flagged: bool = True,
     cut_away: bool = True,
-    alpha: float = 0.45,
+    alpha: float = 0.6,
     log: bool = False,
     threshold: float | None = None,
     dpi: int = 110,
@@ -175,7 +175,7 @@ def scatter3d(
     keep = _cut_away(p) if cut_away and m.grid is not None else np.ones(len(p), bool)
     shown = v & keep
     n = max(int(shown.sum()), 1)
-    size = float(np.clip(900.0 / n ** (2.0 / 3.0), 2.0, 40.0))
+    size = float(np.clip(2000.0 / n ** (2.0 / 3.0), 3.0, 40.0))
     scale = UNITS[unit]
     vals = m.deflection * scale
     if log:
