@@ -38,16 +38,33 @@ def run(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
     return subprocess.run(cli(*args), capture_output=True, text=True, timeout=timeout, env=env)
 
 
-def killed_run(args: list[str], after_s: float) -> int | None:
-    """Starts the CLI, SIGKILLs it after ``after_s`` seconds; returns its exit code if it ended."""
+def _snapshot(folder: Path) -> frozenset:
+    try:
+        return frozenset((p.name, p.stat().st_size, p.stat().st_mtime_ns) for p in folder.iterdir())
+    except FileNotFoundError:  # not created yet, or a file vanished while listing
+        return frozenset()
+
+
+def killed_run(args: list[str], folder: Path, changes: int, delay_s: float) -> int | None:
+    """Runs the CLI and SIGKILLs it ``delay_s`` after the ``changes``-th change seen in
+    ``folder`` (a file created, grown, renamed or removed), i.e. at a random moment of the
+    writing phase, often inside a write. Returns the exit code if the run ended first."""
     env = {**os.environ, "MPLBACKEND": "Agg"}
     p = subprocess.Popen(cli(*args), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     try:
-        return p.wait(timeout=after_s)
-    except subprocess.TimeoutExpired:
-        p.send_signal(signal.SIGKILL)
+        seen, last, deadline = 0, _snapshot(folder), time.monotonic() + 240
+        while seen < changes and p.poll() is None:
+            assert time.monotonic() < deadline, "the run neither changed the folder nor ended"
+            now = _snapshot(folder)
+            if now != last:
+                seen, last = seen + 1, now
+            time.sleep(0.001)
+        time.sleep(delay_s)
+    finally:
+        if p.poll() is None:
+            p.send_signal(signal.SIGKILL)
         p.wait(timeout=30)
-        return None
+    return None if p.returncode == -signal.SIGKILL else p.returncode
 
 
 # ---------------------------------------------------------------- independent checks of files
@@ -132,15 +149,15 @@ def test_a_complete_run_is_consistent(complete_run):
 
 @pytest.mark.parametrize("seed", range(3))
 def test_sigkill_at_random_moments_leaves_only_complete_files(complete_run, tmp_path, seed):
-    """Fresh folder, then a second run with another load into it; both killed at random."""
-    _, elapsed = complete_run
+    """A run into a fresh folder, then one with another load into a folder holding a complete
+    run, each SIGKILLed at a random moment of its writing phase; then a run that completes."""
+    src, _ = complete_run
     rng = np.random.default_rng(seed)
-    out = tmp_path / "out"
-    for force in ("1000", "900"):
-        code = killed_run(
-            ["paper", "--out", str(out), "--grid", str(GRID), "--quiet", "--force", force],
-            after_s=float(rng.uniform(0.1, 1.1) * elapsed),
-        )
+    fresh, rerun = tmp_path / "fresh", tmp_path / "rerun"
+    shutil.copytree(src, rerun)
+    for out, force in ((fresh, "1000"), (rerun, "900")):
+        args = ["paper", "--out", str(out), "--grid", str(GRID), "--quiet", "--force", force]
+        code = killed_run(args, out, int(rng.integers(1, 30)), float(rng.uniform(0, 0.3)))
         if out.exists():
             s = check_outputs(out, GRID**3)
             if code is None:
@@ -148,12 +165,12 @@ def test_sigkill_at_random_moments_leaves_only_complete_files(complete_run, tmp_
                 assert s is None or s["force_N"] == float(force)
             else:
                 assert code == 0 and s is not None and s["force_N"] == float(force)
-    # the next run into the same folder recognises what the killed ones left and completes
-    r = run("paper", "--out", str(out), "--grid", str(GRID), "--quiet", "--no-figures")
+    # the next run into the same folder recognises what the killed one left and completes
+    r = run("paper", "--out", str(rerun), "--grid", str(GRID), "--quiet", "--no-figures")
     assert r.returncode == 0, r.stderr
-    s = check_outputs(out, GRID**3)
+    s = check_outputs(rerun, GRID**3)
     assert s is not None and not any(f.endswith(".png") for f in s["files"])
-    assert not [p.name for p in out.iterdir() if p.name.startswith(".")]
+    assert not [p.name for p in rerun.iterdir() if p.name.startswith(".")]
 
 
 def test_second_run_killed_never_leaves_new_files_beside_the_old_summary(complete_run, tmp_path):
