@@ -468,6 +468,7 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 def _cmd_map(args: argparse.Namespace) -> int:
     robot = _robot(args)
     g = _grid(args)
+    out = _map_output_folder(args.out) if args.out is not None else None  # refuse before computing
     prog = Progress(g.size, enabled=not args.quiet)
     common: dict[str, Any] = {
         "method": args.method,
@@ -493,8 +494,8 @@ def _cmd_map(args: argparse.Namespace) -> int:
         f"deflection min {_mm(mn['value_m'])} at {_fmt_point(mn['at'])}, max "
         f"{_mm(mx['value_m'])} at {_fmt_point(mx['at'])}"
     )
-    if args.out is not None:
-        _write_map_outputs(args.out, m, robot)
+    if out is not None:
+        _write_map_outputs(out, m, robot)
         print(f"wrote {', '.join(MAP_FILES)} to {args.out}")
     return 0
 
@@ -503,12 +504,17 @@ def _cmd_map(args: argparse.Namespace) -> int:
 MAP_FILES: tuple[str, ...] = ("map.csv", "map.npz", "map.png", "slices.png", "summary.json")
 
 
-def _write_map_outputs(out: Path, m: DeflectionMap, robot: Any) -> None:
-    """Writes MAP_FILES through the atomic output folder (see parastiff._output)."""
+def _map_output_folder(out: Path) -> Any:
+    """The atomic output folder of ``map --out`` (see parastiff._output), checked and begun."""
     from ._output import OutputFolder
 
     folder = OutputFolder(out, produces=MAP_FILES, writes=MAP_FILES[:-1], command="map")
     folder.begin()
+    return folder
+
+
+def _write_map_outputs(folder: Any, m: DeflectionMap, robot: Any) -> None:
+    """Writes MAP_FILES, each atomically, summary.json (with sizes and SHA-256) last."""
     folder.write("map.csv", m.to_csv)
     folder.write("map.npz", m.to_npz)
     folder.write("map.png", m.plot)
