@@ -28,6 +28,7 @@ from typing import Any, NoReturn, TextIO
 
 import numpy as np
 
+from ._paper_summary import _fmt_point, _jsonable, _mm
 from .maps import (
     FLAGS,
     SOLVERS,
@@ -37,7 +38,7 @@ from .maps import (
     leg_distances,
     worst_case_map,
 )
-from .paper import PAPER_FILES, _fmt_point, _jsonable, _mm, run_paper, summary_markdown
+from .paper import PAPER_FILES, run_paper, summary_markdown
 
 __all__ = ["PAPER_FILES", "main", "run_paper"]
 
