@@ -357,10 +357,31 @@ def test_authors_grid_ranges_match_the_api(paper_run):
 def test_rotation_summary_matches_the_npz(paper_run):
     out, s = paper_run
     z = np.load(out / "maps.npz")
-    for key in ("fx", "fy", "fz", "worst"):
+    for key in ("fx", "fy", "fz"):
         rot = np.linalg.norm(z[f"vjm_{key}_twists"][:, 3:], axis=1)
         assert s["rotation_max_rad"][key] == pytest.approx(np.nanmax(rot), rel=1e-12)
         assert 0 < s["rotation_max_rad"][key] < 1e-2
+    assert s["rotation_max_rad"]["any"] >= max(s["rotation_max_rad"][k] for k in WRENCHES)
+
+
+def test_largest_rotation_over_all_directions_is_that_of_the_compliance(robot, small_maps):
+    """rotation_rows' "any" row against F·σ_max(C_rt), C = K⁻¹ from robot.stiffness (MSA),
+    and against brute force: the rotation under 2000 random force directions never exceeds it
+    and comes within 1e-3 of it."""
+    rows = paper.rotation_rows(small_maps, 1000.0)
+    m = small_maps["fx"]
+    idx = np.flatnonzero(m.valid)[::37]
+    c = np.linalg.inv(robot.stiffness(m.points[idx], method="msa"))
+    expected = 1000.0 * np.linalg.norm(c[:, 3:, :3], ord=2, axis=(1, 2))
+    np.testing.assert_allclose(rows["any"][1][idx], expected, rtol=1e-9)
+    assert np.all(np.isnan(rows["any"][1][~m.valid]))
+    u = np.random.default_rng(1).normal(size=(2000, 3))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    p = m.points[idx[0]]
+    w = np.hstack([1000.0 * u, np.zeros((2000, 3))])
+    rot = np.linalg.norm(robot.deflection(np.repeat(p[None], 2000, 0), w)[:, 3:], axis=1)
+    assert rot.max() <= rows["any"][1][idx[0]] * (1 + 1e-12)
+    assert rot.max() >= rows["any"][1][idx[0]] * (1 - 1e-3)
 
 
 # ---------------------------------------------------------------- what the figures contain
@@ -433,13 +454,15 @@ def test_slices_name_the_extremes_on_their_slices(small_maps):
 def test_rotation_figure_shows_each_loads_largest_rotation(small_maps):
     from parastiff import plotting
 
-    fig = plotting.rotation_slices(small_maps)
+    rows = paper.rotation_rows(small_maps, 1000.0)
+    fig = plotting.rotation_slices(rows, small_maps["fx"].grid)
     titles = "\n".join(a.get_title() for a in fig.axes)
-    for m in small_maps.values():
-        rot = np.linalg.norm(m.twists[:, 3:], axis=1) * 1e3
-        assert f"max {np.nanmax(rot):.3g} mrad" in titles
+    for key, (_label, values) in rows.items():
+        assert f"{key}: z = " in titles
+        assert f"max {np.nanmax(values) * 1e3:.3g} mrad" in titles
     labels = [a.get_ylabel() for a in fig.axes if "rotation [mrad]" in a.get_ylabel()]
     assert len(labels) == 4
+    assert any("largest over all directions" in lab for lab in labels)
 
 
 def test_ellipsoids_match_the_worst_case_of_the_core(robot):

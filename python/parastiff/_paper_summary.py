@@ -14,6 +14,14 @@ import numpy as np
 
 __all__ = ["summary_markdown"]
 
+#: How the rotation rows of the summary read.
+_ROTATION_LOADS = {
+    "fx": "force along +X",
+    "fy": "force along +Y",
+    "fz": "force along +Z",
+    "any": "force in the worst direction for rotation",
+}
+
 
 def _fmt_point(p: Sequence[float] | None) -> str:
     return "n/a" if p is None else "(" + ", ".join(f"{c:.4g}" for c in p) + ")"
@@ -238,8 +246,12 @@ def _timing_lines(s: dict[str, Any]) -> list[str]:
     if rot:
         lines += [
             "",
-            "Largest platform rotation |[rx, ry, rz]| under each load (`rotation.png`): "
-            + ", ".join(f"{k} {v * 1e3:.3g} mrad" for k, v in rot.items() if v is not None)
-            + ".",
+            "Largest platform rotation |[rx, ry, rz]| over the grid (`rotation.png`): "
+            + ", ".join(
+                f"{_ROTATION_LOADS.get(k, k)} {v * 1e3:.3g} mrad"
+                for k, v in rot.items()
+                if v is not None
+            )
+            + f" (|F| = {s['force_N']:g} N).",
         ]
     return [*lines, ""]

@@ -43,6 +43,7 @@ __all__ = [
     "paper_claims",
     "paper_files",
     "reference_ranges",
+    "rotation_rows",
     "run_paper",
     "summary_markdown",
 ]
@@ -233,9 +234,29 @@ def _arrays(results: dict, g: Grid, diff: DeflectionMap, rel: DeflectionMap, con
     return arrays
 
 
+def rotation_rows(vjm: dict[str, DeflectionMap], force: float) -> dict[str, tuple[str, Any]]:
+    """Rotation norms (rad) under the loads of Figs. 4a–c, and the largest over all directions.
+
+    The twist is linear in the load, so the rotations under ``force`` along X, Y and Z are
+    the columns of ``force · C_rt`` (``C_rt`` the rotation-from-force block of ``K⁻¹``):
+    the largest rotation over all force directions of that magnitude is the largest
+    singular value of the 3×3 matrix of those three rotations — from the maps' twists,
+    unlike the rotation under Fig. 5's worst-deflection direction, which is not unique
+    where two compliances are equal.
+    """
+    rows = {k: (vjm[k].load, np.linalg.norm(vjm[k].twists[:, 3:], axis=1)) for k in PAPER_LOADS}
+    cols = np.stack([vjm[k].twists[:, 3:] for k in PAPER_LOADS], axis=2)  # (N, 3 rot, 3 loads)
+    ok = np.all(np.isfinite(cols), axis=(1, 2))
+    worst = np.full(ok.size, np.nan)
+    worst[ok] = np.linalg.norm(cols[ok], ord=2, axis=(1, 2))
+    rows["any"] = (f"largest over all directions, |F| = {force:g} N", worst)
+    return rows
+
+
 def _write_figures(
     folder: OutputFolder,
     robot: Any,
+    g: Grid,
     vjm: dict[str, DeflectionMap],
     rel: DeflectionMap,
     force: float,
@@ -258,7 +279,12 @@ def _write_figures(
     folder.write("fig6.png", lambda p: plotting.scatter3d(rel, p, title=title, **style))
     title = f"Relative VJM − MSA difference, z-slices; {above}{AGREEMENT_THRESHOLD:g}"
     folder.write("slices_diff.png", lambda p: plotting.slices(rel, p, title=title, **style))
-    folder.write("rotation.png", lambda p: plotting.rotation_slices(vjm, p))
+    rows = rotation_rows(vjm, force)
+    title = (
+        f"Platform rotation |[rx, ry, rz]| under the loads of Figs. 4a-c and any |F| = {force:g} N"
+    )
+    title += " (VJM); grey: singular"
+    folder.write("rotation.png", lambda p: plotting.rotation_slices(rows, g, p, title=title))
     pts = np.array(
         [[0.5, 0.5, 0.5], [0.2, 0.2, 0.8], [0.8, 0.2, 0.2], [0.2, 0.8, 0.2], [0.8, 0.8, 0.8]]
     )
@@ -327,7 +353,7 @@ def run_paper(
     if figures:
         if not quiet:
             print("writing figures ...", file=sys.stderr)
-        _write_figures(folder, robot, vjm, rel, force)
+        _write_figures(folder, robot, g, vjm, rel, force)
     t_fig = time.perf_counter() - t_fig
 
     counts = vjm["worst"].counts
@@ -376,8 +402,8 @@ def run_paper(
             for k, m in vjm.items()
         },
         "rotation_max_rad": {
-            k: float(np.nanmax(np.linalg.norm(m.twists[:, 3:], axis=1))) if n_ok else None
-            for k, m in vjm.items()
+            k: float(np.nanmax(v)) if n_ok else None
+            for k, (_, v) in rotation_rows(vjm, force).items()
         },
         "authors_grid_ranges_mm": reference_ranges(robot),
         "paper": PAPER_REFERENCE,

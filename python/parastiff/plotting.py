@@ -10,7 +10,8 @@ files works headless with the Agg canvas and a returned figure displays in noteb
   unreachable) points are drawn as small grey crosses and are not part of the colour scale.
 * :func:`slices` — heat maps of the deflection on z-slices of the grid, one shared colour
   scale, minimum and maximum marked on their slices.
-* :func:`rotation_slices` — the platform's rotation ``‖[rx, ry, rz]‖`` under each load.
+* :func:`rotation_slices` — the platform's rotation ``‖[rx, ry, rz]‖`` on z-slices, one row
+  per load (:func:`rotations`).
 * :func:`ellipsoids` — compliance ellipsoids: the deflections under every force direction
   of one magnitude at a few poses, computed by ``robot.deflection``.
 
@@ -26,9 +27,17 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from .maps import DeflectionMap
+    from .maps import DeflectionMap, Grid
 
-__all__ = ["UNITS", "ellipsoids", "rotation_slices", "scatter3d", "semi_axes", "slices"]
+__all__ = [
+    "UNITS",
+    "ellipsoids",
+    "rotation_slices",
+    "rotations",
+    "scatter3d",
+    "semi_axes",
+    "slices",
+]
 
 #: Display units: name -> scale from metres.
 UNITS: dict[str, float] = {"m": 1.0, "mm": 1e3, "um": 1e6, "1": 1.0}
@@ -329,34 +338,48 @@ def slices(
     return fig
 
 
+def rotations(maps: dict[str, DeflectionMap]) -> dict[str, tuple[str, np.ndarray]]:
+    """Rotation rows for :func:`rotation_slices`: ``name -> (load, ‖[rx, ry, rz]‖ in rad)``.
+
+    One row per map, the norm of its twists' rotation part (NaN at flagged points).
+    """
+    return {
+        k: (m.load, np.where(m.valid, np.linalg.norm(m.twists[:, 3:], axis=1), np.nan))
+        for k, m in maps.items()
+    }
+
+
 def rotation_slices(
-    maps: dict[str, DeflectionMap],
+    rows: dict[str, tuple[str, np.ndarray]],
+    grid: Grid,
     path: str | Path | None = None,
     *,
     n_slices: int = 3,
     cmap: str = "cividis",
+    title: str | None = None,
     dpi: int = 100,
 ) -> Any:
-    """The platform rotation ``‖[rx, ry, rz]‖`` (mrad) under each map's load, on z-slices.
+    """Rotations of the platform (mrad) on z-slices of ``grid``, one row per entry of ``rows``.
 
-    One row per map (its own colour scale), ``n_slices`` evenly spaced z-slices per row; the
-    largest rotation of each row is marked on its slice.
+    ``rows`` maps a short name to ``(label, values)``, ``values`` in rad per grid point (NaN
+    where flagged; e.g. from :func:`rotations`). Each row has its own colour scale and
+    ``n_slices`` z-slices, among them the one holding the row's maximum, which is marked.
     """
     import matplotlib as mpl
 
-    keys = [k for k, m in maps.items() if m.grid is not None]
-    if not keys:
-        raise ValueError("rotation_slices needs maps computed on a Grid")
-    g = maps[keys[0]].grid
-    nx, ny, nz = g.shape
+    if not rows:
+        raise ValueError("rotation_slices needs at least one row")
+    nx, ny, nz = grid.shape
+    points = grid.points
     ncol = min(nz, n_slices)
-    fig = _figure((3.0 * ncol + 1.6, 2.8 * len(keys) + 0.8))
-    axes = fig.subplots(len(keys), ncol, squeeze=False)
+    fig = _figure((3.0 * ncol + 1.6, 2.8 * len(rows) + 0.8))
+    axes = fig.subplots(len(rows), ncol, squeeze=False)
     cm = mpl.colormaps[cmap].with_extremes(bad="0.8")
-    xe, ye = _edges(g.x), _edges(g.y)
-    for r, (row, key) in enumerate(zip(axes, keys)):
-        m = maps[key]
-        rot = np.where(m.valid, np.linalg.norm(m.twists[:, 3:], axis=1) * 1e3, np.nan)
+    xe, ye = _edges(grid.x), _edges(grid.y)
+    for r, (row, (key, (label, values))) in enumerate(zip(axes, rows.items())):
+        rot = np.asarray(values, dtype=float).reshape(-1) * 1e3
+        if rot.size != grid.size:
+            raise ValueError(f"row {key!r} has {rot.size} values for {grid.size} grid points")
         vals = rot.reshape(nx, ny, nz)
         norm = _norm(rot, False, None)
         imax = int(np.nanargmax(rot)) if np.isfinite(rot).any() else None
@@ -364,22 +387,24 @@ def rotation_slices(
         im = None
         for c, (ax, k) in enumerate(zip(row, ks)):
             im = ax.pcolormesh(xe, ye, np.ma.masked_invalid(vals[:, :, k].T), cmap=cm, norm=norm)
-            title = f"{key}: z = {g.z[k]:.3g} m"
+            text = f"{key}: z = {grid.z[k]:.3g} m"
             if imax is not None and imax % nz == k:
-                pt = m.points[imax]
+                pt = points[imax]
                 ax.plot(pt[0], pt[1], "^", ms=8, mfc="tab:red", mec="k", ls="none")
-                title += f"\n▲ max {rot[imax]:.3g} mrad at {_fmt_point(pt)}"
-            ax.set_title(title, fontsize=8)
+                text += f"\n▲ max {rot[imax]:.3g} mrad at {_fmt_point(pt)}"
+            ax.set_title(text, fontsize=8)
             ax.set_aspect("equal")
             ax.tick_params(labelsize=6)
-            if r == len(keys) - 1:
+            if r == len(rows) - 1:
                 ax.set_xlabel("x [m]", fontsize=7)
             if c == 0:
                 ax.set_ylabel("y [m]", fontsize=7)
         cb = fig.colorbar(im, ax=row.tolist(), shrink=0.85)
-        cb.set_label(f"rotation [mrad]\n{m.load}", fontsize=7)
+        cb.set_label(f"rotation [mrad]\n{label}", fontsize=7)
     fig.suptitle(
-        "Platform rotation |[rx, ry, rz]| under the loads of Figs. 4-5 (VJM); grey: singular",
+        title
+        if title is not None
+        else "Platform rotation |[rx, ry, rz]|, z-slices; grey: singular/unreachable",
         fontsize=10,
     )
     _save(fig, path, dpi)
