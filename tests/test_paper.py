@@ -486,3 +486,14 @@ def test_ellipsoids_match_the_worst_case_of_the_core(robot):
     for t, ln in zip(texts, lengths):
         assert " / ".join(f"{v * 1e3:.3f}" for v in ln) + " mm" in t
     assert "magnified" in ax.get_legend().get_title().get_text()
+
+
+def test_the_moved_names_stay_importable():
+    """paper_claims and leg_distances moved to parastiff.paper; the old paths re-export them."""
+    import parastiff.maps
+    from parastiff import cli
+
+    assert ps.paper_claims is paper.paper_claims is parastiff.maps.paper_claims
+    assert ps.leg_distances is paper.leg_distances is parastiff.maps.leg_distances
+    assert cli.run_paper is paper.run_paper
+    assert cli.PAPER_FILES == paper.PAPER_FILES
