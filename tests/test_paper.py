@@ -150,6 +150,9 @@ def test_paper_summary_json(paper_run):
     assert s["time_s"]["msa"] > 0
     assert s["msa_time_relative_to_vjm"] == pytest.approx(s["time_s"]["msa"] / s["time_s"]["vjm"])
     assert "speed_ratio" not in s  # one wording: "MSA takes r× the time of VJM"
+    load = s["machine_load"]  # timings are read against the competition for the CPUs
+    assert load["cpus"] == os.cpu_count()
+    assert load["load_average_1min_before"] >= 0 and load["load_average_1min_after"] >= 0
     assert 0 <= s["max_vjm_msa_difference_m"] <= 1e-11 * 2e-3  # SPEC §5: 1e-11 relative
     assert s["parameters"]["link_lengths"] == [0.75, 0.75]
     assert s["parameters"]["actuator_stiffness"] == 1e6

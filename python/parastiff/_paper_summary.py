@@ -223,6 +223,15 @@ def _timing_lines(s: dict[str, Any]) -> list[str]:
         f"{s['solver']}). Paper: MSA takes {_times(p['time_s']['msa'], p['time_s']['vjm'])} "
         f"the time of VJM ({p['time_note']}).",
     ]
+    ld = s.get("machine_load") or {}
+    if ld.get("load_average_1min_before") is not None:
+        lines += [
+            "",
+            f"Load average (1 min) on this machine's {ld['cpus']} logical CPUs: "
+            f"{ld['load_average_1min_before']:.2f} before the timed maps, "
+            f"{ld['load_average_1min_after']:.2f} after; a load above the CPU count means other "
+            "processes competed for the CPUs and the wall times above are inflated.",
+        ]
     st = s.get("msa_solver_time_s")
     if st:
         lines += [

@@ -12,6 +12,7 @@ grids and figures are in :mod:`parastiff.maps` and :mod:`parastiff.plotting`.
 
 from __future__ import annotations
 
+import os
 import platform
 import sys
 import time
@@ -137,6 +138,13 @@ def _compute_all(
         robot, g, force, method=method, solver=solver, chunk_size=chunk, progress=prog, name="worst"
     )
     return maps
+
+
+def _load_average() -> float | None:
+    try:
+        return float(os.getloadavg()[0])
+    except (AttributeError, OSError):  # not available on this platform
+        return None
 
 
 def paper_files(figures: bool = True) -> tuple[str, ...]:
@@ -322,6 +330,7 @@ def run_paper(
         )
     folder = OutputFolder(out, produces=PAPER_FILES, writes=paper_files(figures), command="paper")
     folder.begin()
+    load_before = _load_average()
     # warm-up (one pose each) so one-time costs are not charged to a method
     robot.stiffness(regular, method="vjm")
     robot.stiffness(regular, method="msa", **({"solver": solver} if solver else {}))
@@ -382,6 +391,12 @@ def run_paper(
             "(3 force maps + worst case), through the batched API, after a one-pose warm-up; "
             "figures not included"
         ),
+        "machine_load": {
+            "cpus": os.cpu_count(),
+            "load_average_1min_before": load_before,
+            "load_average_1min_after": _load_average(),
+            "note": "other processes competing for the CPUs inflate the timings",
+        },
         "msa_time_relative_to_vjm": timing["msa"] / timing["vjm"] if timing["vjm"] > 0 else None,
         "msa_solver_time_s": solver_times or None,
         "poses_per_s": {m: 4 * n_ok / timing[m] if timing[m] > 0 else None for m in timing},
