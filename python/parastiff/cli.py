@@ -20,7 +20,6 @@ import argparse
 import json
 import math
 import os
-import platform
 import sys
 import time
 from collections.abc import Sequence
@@ -29,6 +28,7 @@ from typing import Any, NoReturn, TextIO
 
 import numpy as np
 
+from ._paper_summary import _fmt_point, _jsonable, _mm
 from .maps import (
     FLAGS,
     SOLVERS,
@@ -36,33 +36,11 @@ from .maps import (
     Grid,
     deflection_map,
     leg_distances,
-    paper_claims,
-    pose_flags,
     worst_case_map,
 )
+from .paper import PAPER_FILES, run_paper, summary_markdown
 
 __all__ = ["PAPER_FILES", "main", "run_paper"]
-
-#: The files ``parastiff paper`` writes (a stable interface).
-PAPER_FILES: tuple[str, ...] = (
-    "fig4a.png",
-    "fig4b.png",
-    "fig4c.png",
-    "fig5.png",
-    "fig6.png",
-    "slices_fx.png",
-    "slices_fy.png",
-    "slices_fz.png",
-    "slices_worst.png",
-    "slices_diff.png",
-    "maps.npz",
-    "map_fx.csv",
-    "map_fy.csv",
-    "map_fz.csv",
-    "map_worst.csv",
-    "summary.md",
-    "summary.json",
-)
 
 #: Robot keyword arguments of ``parastiff.Tripteron`` exposed as options.
 ROBOT_PARAMETERS: tuple[str, ...] = (
@@ -75,12 +53,6 @@ ROBOT_PARAMETERS: tuple[str, ...] = (
     "elements_per_link",
     "singularity_tolerance",
 )
-
-PAPER_LOADS: dict[str, tuple[str, np.ndarray]] = {
-    "fx": ("fig4a", np.array([1000.0, 0, 0, 0, 0, 0])),
-    "fy": ("fig4b", np.array([0, 1000.0, 0, 0, 0, 0])),
-    "fz": ("fig4c", np.array([0, 0, 1000.0, 0, 0, 0])),
-}
 
 
 # --------------------------------------------------------------------------------------
@@ -460,391 +432,6 @@ def _say(args: argparse.Namespace, msg: str) -> None:
         print(msg, file=sys.stderr)
 
 
-def _fmt_point(p: Sequence[float] | None) -> str:
-    return "n/a" if p is None else "(" + ", ".join(f"{c:.4g}" for c in p) + ")"
-
-
-def _cell(text: str) -> str:
-    """Escapes a Markdown table cell."""
-    return text.replace("|", "\\|")
-
-
-def _mm(v: float | None) -> str:
-    return "n/a" if v is None else f"{v * 1e3:.6g} mm"
-
-
-# --------------------------------------------------------------------------------------
-# parastiff paper
-# --------------------------------------------------------------------------------------
-def _compute_all(
-    robot: Any, g: Grid, method: str, solver: str | None, force: float, prog: Progress | None
-) -> dict[str, DeflectionMap]:
-    chunk = _chunk(g.size)
-    maps: dict[str, DeflectionMap] = {}
-    for key, (_, w) in PAPER_LOADS.items():
-        if prog is not None:
-            prog.stage(f"{method} {key}")
-        maps[key] = deflection_map(
-            robot,
-            g,
-            w * (force / 1000.0),
-            method=method,
-            solver=solver,
-            chunk_size=chunk,
-            progress=prog,
-            name=key,
-        )
-    if prog is not None:
-        prog.stage(f"{method} worst")
-    maps["worst"] = worst_case_map(
-        robot, g, force, method=method, solver=solver, chunk_size=chunk, progress=prog, name="worst"
-    )
-    return maps
-
-
-def run_paper(
-    robot: Any,
-    g: Grid,
-    out: Path,
-    *,
-    solver: str | None = None,
-    force: float = 1000.0,
-    figures: bool = True,
-    quiet: bool = True,
-    paper_grid: bool = False,
-    compare_solvers: bool = False,
-) -> dict[str, Any]:
-    """Runs the paper's reproduction into ``out``; returns the summary (as in summary.json)."""
-    import parastiff as ps
-
-    if solver is None and "chain" in getattr(ps, "SOLVERS", ()):
-        solver = "chain"
-    regular = g.points[pose_flags(robot, g.points) == 0][:1]
-    if not regular.size:
-        raise ValueError(
-            f"the grid has no regular point (all {g.size} points are singular or unreachable)"
-        )
-    out.mkdir(parents=True, exist_ok=True)
-    # warm-up (one pose each) so one-time costs are not charged to a method
-    robot.stiffness(regular, method="vjm")
-    robot.stiffness(regular, method="msa", **({"solver": solver} if solver else {}))
-    prog = Progress(8 * g.size, enabled=not quiet)
-    results: dict[str, dict[str, DeflectionMap]] = {}
-    timing: dict[str, float] = {}
-    for method in ("vjm", "msa"):
-        t0 = time.perf_counter()
-        results[method] = _compute_all(robot, g, method, solver, force, prog)
-        timing[method] = time.perf_counter() - t0
-    solver_times: dict[str, float] = {}
-    if compare_solvers:
-        for sol in getattr(ps, "SOLVERS", SOLVERS):
-            prog.stage(f"msa {sol} fx")
-            m = deflection_map(
-                robot,
-                g,
-                PAPER_LOADS["fx"][1] * (force / 1000.0),
-                method="msa",
-                solver=sol,
-                chunk_size=_chunk(g.size),
-                progress=None,
-            )
-            solver_times[sol] = m.time_s
-        m = deflection_map(robot, g, PAPER_LOADS["fx"][1] * (force / 1000.0), method="vjm")
-        solver_times["vjm"] = m.time_s
-    prog.close()
-    vjm, msa = results["vjm"], results["msa"]
-    diffs = {k: vjm[k].difference(msa[k]) for k in vjm}
-    diff_all = np.full(g.size, np.nan)
-    ok_all = np.all([d.valid for d in diffs.values()], axis=0)
-    diff_all[ok_all] = np.max([d.deflection[ok_all] for d in diffs.values()], axis=0)
-    diff_map = DeflectionMap(
-        points=g.points,
-        twists=np.full((g.size, 6), np.nan),
-        deflection=diff_all,
-        flags=np.where(ok_all, "ok", vjm["worst"].flags),
-        method="vjm-msa",
-        solver=None,
-        load=f"max over the four {force:g} N loads of |VJM - MSA|",
-        grid=g,
-        name="diff",
-    )
-    max_diff = float(np.max(diff_all[ok_all])) if ok_all.any() else float("nan")
-    max_defl = (
-        max(float(np.nanmax(vjm[k].deflection)) for k in vjm) if ok_all.any() else float("nan")
-    )
-
-    # conditioning of K (SPEC §4: report it near singular poses); not part of the timings
-    cond = np.full(g.size, np.nan)
-    okw = vjm["worst"].valid
-    if hasattr(robot, "condition_number") and okw.any():
-        cond[okw] = np.asarray(robot.condition_number(g.points[okw], method="vjm"), dtype=float)
-    cond_summary = None
-    if np.isfinite(cond).any():
-        i_hi, i_lo = int(np.nanargmax(cond)), int(np.nanargmin(cond))
-        cond_summary = {
-            "max": float(cond[i_hi]),
-            "max_at": g.points[i_hi].tolist(),
-            "min": float(cond[i_lo]),
-            "min_at": g.points[i_lo].tolist(),
-            "note": "2-norm condition number of K (VJM) over the regular points; K mixes N/m "
-            "and N*m/rad, so the value depends on the unit of length",
-        }
-
-    # data
-    for key, m in vjm.items():
-        m.to_csv(out / f"map_{key}.csv")
-    arrays: dict[str, Any] = {
-        "points": g.points,
-        "grid_x": g.x,
-        "grid_y": g.y,
-        "grid_z": g.z,
-        "flags": vjm["worst"].flags.astype("U11"),
-        "difference": diff_all,
-        "condition_number": cond,
-    }
-    for method, maps in results.items():
-        for key, m in maps.items():
-            arrays[f"{method}_{key}_twists"] = m.twists
-            arrays[f"{method}_{key}_deflection"] = m.deflection
-        arrays[f"{method}_worst_directions"] = maps["worst"].directions
-    for key, (_, w) in PAPER_LOADS.items():
-        arrays[f"wrench_{key}"] = w * (force / 1000.0)
-    np.savez_compressed(out / "maps.npz", **arrays)
-
-    # figures
-    t_fig = time.perf_counter()
-    if figures:
-        if not quiet:
-            print("writing figures ...", file=sys.stderr)
-        for key, (fig, _) in PAPER_LOADS.items():
-            vjm[key].plot(
-                out / f"{fig}.png",
-                title=f"Fig. {fig[3:]}: deflection under {vjm[key].load} (VJM = MSA)",
-            )
-            vjm[key].plot_slices(out / f"slices_{key}.png")
-        vjm["worst"].plot(
-            out / "fig5.png",
-            title=f"Fig. 5: maximum deflection, |F| = {force:g} N in any direction",
-        )
-        vjm["worst"].plot_slices(out / "slices_worst.png")
-        diff_map.plot(
-            out / "fig6.png",
-            unit="m",
-            cmap="magma",
-            label="|VJM - MSA|",
-            title="Fig. 6: VJM - MSA deflection difference (max over the 4 loads), max "
-            f"{max_diff:.2e} m",
-        )
-        diff_map.plot_slices(
-            out / "slices_diff.png",
-            unit="m",
-            cmap="magma",
-            label="|VJM - MSA|",
-            title="VJM - MSA difference, z-slices",
-        )
-    t_fig = time.perf_counter() - t_fig
-
-    counts = vjm["worst"].counts
-    n_ok = counts["ok"]
-    summary: dict[str, Any] = {
-        "parastiff_version": getattr(ps, "__version__", "unknown"),
-        "python": platform.python_version(),
-        "machine": platform.machine(),
-        "grid_points": g.size,
-        "grid": {
-            **g.describe(),
-            "paper_grid": paper_grid,
-            "includes_boundary": bool(np.isclose(g.x.min(), 0) and np.isclose(g.x.max(), 1)),
-        },
-        "point_flags": counts,
-        "parameters": robot_parameters(robot),
-        "force_N": force,
-        "solver": solver or "default",
-        "time_s": {"vjm": timing["vjm"], "msa": timing["msa"]},
-        "time_s_per_map": {m: {k: results[m][k].time_s for k in results[m]} for m in results},
-        "time_s_note": (
-            "wall time of each method for the four maps over the whole grid "
-            "(3 force maps + worst case), through the batched API, after a one-pose warm-up; "
-            "figures not included"
-        ),
-        "speed_ratio": timing["vjm"] / timing["msa"] if timing["msa"] > 0 else None,
-        "msa_solver_time_s": solver_times or None,
-        "poses_per_s": {m: 4 * n_ok / timing[m] if timing[m] > 0 else None for m in timing},
-        "max_vjm_msa_difference_m": max_diff,
-        "max_vjm_msa_difference_per_map_m": {
-            k: (float(np.max(d.deflection[d.valid])) if d.valid.any() else None)
-            for k, d in diffs.items()
-        },
-        "max_vjm_msa_relative_difference": max_diff / max_defl if max_defl > 0 else None,
-        "condition_number": cond_summary,
-        "maps": {
-            k: {
-                key: val
-                for key, val in m.describe().items()
-                if key not in ("method", "solver", "name")
-            }
-            for k, m in vjm.items()
-        },
-        "claims": paper_claims(robot, vjm, method="vjm") if n_ok else None,
-        "figures_time_s": t_fig,
-        "files": [f for f in PAPER_FILES if figures or not f.endswith(".png")],
-    }
-    (out / "summary.json").write_text(
-        json.dumps(_jsonable(summary), indent=2, allow_nan=False) + "\n", encoding="utf-8"
-    )
-    (out / "summary.md").write_text(summary_markdown(summary), encoding="utf-8")
-    return summary
-
-
-def _jsonable(v: Any) -> Any:
-    """NaN/inf -> None, numpy scalars -> Python numbers (strict JSON)."""
-    if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
-    if isinstance(v, (np.floating, float)):
-        return float(v) if math.isfinite(v) else None
-    if isinstance(v, np.integer):
-        return int(v)
-    if isinstance(v, np.bool_):
-        return bool(v)
-    return v
-
-
-def summary_markdown(s: dict[str, Any]) -> str:
-    """The human-readable summary.md of a ``parastiff paper`` run."""
-    g = s["grid"]
-    fl = s["point_flags"]
-    lines = [
-        "# parastiff paper — summary",
-        "",
-        f"Grid: {g['shape'][0]}×{g['shape'][1]}×{g['shape'][2]} = {s['grid_points']} points, "
-        f"x ∈ [{g['x']['min']:g}, {g['x']['max']:g}], y ∈ [{g['y']['min']:g}, {g['y']['max']:g}], "
-        f"z ∈ [{g['z']['min']:g}, {g['z']['max']:g}] m"
-        + (" (the authors' interior grid)" if g.get("paper_grid") else "")
-        + f"; regular {fl['ok']}, singular {fl['singular']}, unreachable {fl['unreachable']}.",
-        "",
-        "Parameters: " + ", ".join(f"`{k}` = {v}" for k, v in s["parameters"].items()) + ".",
-        "",
-        "## Deflection maps (VJM; MSA identical to the precision below)",
-        "",
-        "| map | load | min (mm) | at (m) | max (mm) | at (m) |",
-        "|---|---|---:|---|---:|---|",
-    ]
-    figs = {"fx": "Fig. 4a", "fy": "Fig. 4b", "fz": "Fig. 4c", "worst": "Fig. 5"}
-    for k, m in s["maps"].items():
-        lines.append(
-            f"| {figs.get(k, k)} `{k}` | {_cell(m['load'])} | {m['min']['value_m'] * 1e3:.4f} | "
-            f"{_fmt_point(m['min']['at'])} "
-            f"| {m['max']['value_m'] * 1e3:.4f} | {_fmt_point(m['max']['at'])} |"
-            if m["min"]["value_m"] is not None
-            else f"| {figs.get(k, k)} `{k}` | {_cell(m['load'])} | n/a | | n/a | |"
-        )
-    t = s["time_s"]
-    lines += [
-        "",
-        "## VJM vs MSA (§VII)",
-        "",
-        "| | VJM | MSA |",
-        "|---|---:|---:|",
-        f"| wall time, 4 maps × {s['grid_points']} points (s) | {t['vjm']:.3f} | {t['msa']:.3f} |",
-        f"| regular poses per second | {s['poses_per_s']['vjm']:.4g} | "
-        f"{s['poses_per_s']['msa']:.4g} |",
-        "",
-        f"Speed ratio VJM/MSA: **{s['speed_ratio']:.3g}** (paper: 97 s / 4.5 s ≈ 22 with its "
-        "Python code). "
-        f"MSA solver: {s['solver']}.",
-    ]
-    st = s.get("msa_solver_time_s")
-    if st:
-        lines += [
-            "",
-            "Wall time of one map (1000 N along +X, whole grid) per solver:",
-            "",
-            "| " + " | ".join(("VJM" if k == "vjm" else f"MSA {k}") for k in st) + " |",
-            "|" + "---:|" * len(st),
-            "| " + " | ".join(f"{v:.3f} s" for v in st.values()) + " |",
-        ]
-    lines += [
-        "",
-        f"Largest VJM–MSA deflection difference: **{s['max_vjm_msa_difference_m']:.3e} m** "
-        f"(relative {s['max_vjm_msa_relative_difference']:.2e}; paper: ~1e-15 m).",
-        "",
-    ]
-    c = s.get("claims")
-    if c:
-        c1 = c["claim1"]
-        lines += [
-            "## The paper's claims (§VI), measured",
-            "",
-            f"**Claim 1** — {c1['statement']}: "
-            f"{'holds' if c1['holds'] else 'does NOT hold'} (criterion: share of variance "
-            "explained by the "
-            f"distance ≥ {c1['threshold_variance_explained']}).",
-            "",
-            "| load | leg | variance explained by distance | Spearman ρ | max deviation at "
-            "equal distance (mm) | max at (m) | its distance / largest (m) |",
-            "|---|---|---:|---:|---:|---|---|",
-        ]
-        for k, r in c1["per_axis"].items():
-            lines.append(
-                f"| {k} | {r['leg']} | {r['variance_explained_by_distance']:.4f} | "
-                f"{r['spearman_rho']:.4f} | "
-                f"{r['max_abs_deviation_within_equal_distance_m'] * 1e3:.4f} | "
-                f"{_fmt_point(r['max_at'])} | "
-                f"{r['distance_at_max_m']:.4f} / {r['largest_distance_m']:.4f} |"
-            )
-        c2 = c["claim2"]
-        far = ", ".join(_fmt_point(p) for p in c2["farthest_points"])
-        d = c2["worst_point_distances_m"]
-        if c2["exact"]:
-            verdict = "holds exactly"
-        elif c2["holds"]:
-            verdict = "holds to within the tolerance (not exactly)"
-        else:
-            verdict = "does NOT hold"
-        lines += [
-            "",
-            f"**Claim 2** — {c2['statement']}: {verdict}. "
-            f"Worst point {_fmt_point(c2['worst_point'])} with {_mm(c2['worst_deflection_m'])} "
-            f"(distances X {d['X']:.4f}, Y {d['Y']:.4f}, Z {d['Z']:.4f} m); regular point(s) "
-            f"farthest from the Y and Z lines (max r_Y² + r_Z²): {far}, deflection "
-            f"{_mm(c2['farthest_point_deflection_m'])} (relative gap {c2['relative_gap']:.2e}, "
-            f"tolerance {c2['gap_tolerance']:g}; {c2['distance_worst_to_farthest_m']:.3g} m "
-            f"apart); {c2['points_farther_than_worst_point']} regular point(s) are farther "
-            "than the worst point.",
-        ]
-        e = c["equal_points"]
-        if e.get("deflection_m") is not None:
-            vals = ", ".join(f"{v * 1e3:.6f}" for v in e["deflection_m"])
-            lines += [
-                "",
-                f"**Remark** — {e['statement']}: "
-                f"{'holds' if e['holds'] else 'only approximately (not to 1e-9)'}: "
-                f"{vals} mm (relative spread {e['relative_spread']:.2e}; flags "
-                f"{', '.join(e['flags'])}).",
-            ]
-        else:
-            lines += [
-                "",
-                f"**Remark** — {e['statement']}: not checked, flags {', '.join(e['flags'])}.",
-            ]
-    k = s.get("condition_number")
-    if k:
-        lines += [
-            "",
-            f"Condition number of K (VJM) over the regular points: {k['min']:.4g} at "
-            f"{_fmt_point(k['min_at'])} … {k['max']:.4g} at {_fmt_point(k['max_at'])} "
-            "(2-norm; K mixes N/m and N*m/rad).",
-        ]
-    lines += [
-        "",
-        "Files: " + ", ".join(f"`{f}`" for f in s["files"]) + ".",
-        "",
-    ]
-    return "\n".join(lines)
-
-
 def _cmd_paper(args: argparse.Namespace) -> int:
     robot = _robot(args)
     g = _grid(args)
@@ -867,7 +454,8 @@ def _cmd_paper(args: argparse.Namespace) -> int:
         print(
             f"{s['grid_points']} points ({s['point_flags']['ok']} regular): VJM {t['vjm']:.3f} "
             f"s, MSA {t['msa']:.3f} s "
-            f"(ratio {s['speed_ratio']:.3g}), max VJM-MSA difference "
+            f"(MSA takes {s['msa_time_relative_to_vjm']:.2g}x the time of VJM), max VJM-MSA "
+            "difference "
             f"{s['max_vjm_msa_difference_m']:.2e} m; "
             f"total {time.perf_counter() - t0:.1f} s. Wrote {len(s['files'])} files to {args.out}",
             file=sys.stderr,
@@ -881,6 +469,7 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 def _cmd_map(args: argparse.Namespace) -> int:
     robot = _robot(args)
     g = _grid(args)
+    out = _map_output_folder(args.out) if args.out is not None else None  # refuse before computing
     prog = Progress(g.size, enabled=not args.quiet)
     common: dict[str, Any] = {
         "method": args.method,
@@ -906,14 +495,32 @@ def _cmd_map(args: argparse.Namespace) -> int:
         f"deflection min {_mm(mn['value_m'])} at {_fmt_point(mn['at'])}, max "
         f"{_mm(mx['value_m'])} at {_fmt_point(mx['at'])}"
     )
-    if args.out is not None:
-        args.out.mkdir(parents=True, exist_ok=True)
-        m.to_csv(args.out / "map.csv")
-        m.to_npz(args.out / "map.npz")
-        m.plot(args.out / "map.png")
-        m.plot_slices(args.out / "slices.png")
-        print(f"wrote map.csv, map.npz, map.png, slices.png to {args.out}")
+    if out is not None:
+        _write_map_outputs(out, m, robot)
+        print(f"wrote {', '.join(MAP_FILES)} to {args.out}")
     return 0
+
+
+#: The files ``parastiff map --out DIR`` writes (``summary.json`` last, the completion marker).
+MAP_FILES: tuple[str, ...] = ("map.csv", "map.npz", "map.png", "slices.png", "summary.json")
+
+
+def _map_output_folder(out: Path) -> Any:
+    """The atomic output folder of ``map --out`` (see parastiff._output), checked and begun."""
+    from ._output import OutputFolder
+
+    folder = OutputFolder(out, produces=MAP_FILES, writes=MAP_FILES[:-1], command="map")
+    folder.begin()
+    return folder
+
+
+def _write_map_outputs(folder: Any, m: DeflectionMap, robot: Any) -> None:
+    """Writes MAP_FILES, each atomically, summary.json (with sizes and SHA-256) last."""
+    folder.write("map.csv", m.to_csv)
+    folder.write("map.npz", m.to_npz)
+    folder.write("map.png", m.plot)
+    folder.write("slices.png", m.plot_slices)
+    folder.finish(_jsonable({"map": m.describe(), "parameters": robot_parameters(robot)}))
 
 
 def _cmd_stiffness(args: argparse.Namespace) -> int:
