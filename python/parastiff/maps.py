@@ -1,9 +1,15 @@
-"""Deflection maps over a workspace grid, computed through the batched API.
+"""Deflection maps over a workspace grid, computed through the batched API of any robot.
 
 A deflection map is the platform's small displacement (twist) under one load at every
-point of a grid, with a per-point flag telling regular (``"ok"``) poses from the ones where
-a leg folds (``"singular"``) or cannot reach (``"unreachable"``, SPEC §4). Flagged points
-carry NaN values: they are never computed silently and are left out of colour scales.
+point of a grid, with a per-point flag from the core (see :mod:`parastiff.pose_status`):
+``"ok"``, ``"singular"`` (a leg folds), ``"unreachable"`` (SPEC §4), ``"invalid"`` or
+``"failed"``. Flagged points carry NaN values: they are never computed silently and are
+left out of colour scales.
+
+The robot is anything with the batch API (``ps.Tripteron``, ``ps.Model``): ``deflection``,
+``worst_case``, ``inverse_kinematics`` (or ``status``), with ``on_error="nan"``. A model's
+platform orientation is the ``orientation=`` keyword ((3, 3), (N, 3, 3) or a scipy
+``Rotation``); ``None`` is the robot's default.
 
 Example
 -------
@@ -22,7 +28,9 @@ global frame, at the platform point.
 
 from __future__ import annotations
 
+import json
 import math
+import operator
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -31,11 +39,22 @@ from typing import Any
 
 import numpy as np
 
+from ._errors import InvalidParameterError
+from .grids import Grid, as_points, grid, paper_grid
+from .pose_status import (
+    FAILED,
+    FLAGS,
+    call_batched,
+    orientation_kwargs,
+    orientation_rows,
+    pose_flags,
+    take_rows,
+)
+
 __all__ = [
+    "BYTES_PER_POINT",
     "FLAGS",
     "LEG_NAMES",
-    "METHODS",
-    "SOLVERS",
     "DeflectionMap",
     "Grid",
     "deflection_map",
@@ -47,152 +66,23 @@ __all__ = [
     "worst_case_map",
 ]
 
-#: Per-point flags, in the order of the integer codes returned by :func:`pose_flags`.
-FLAGS: tuple[str, str, str] = ("ok", "singular", "unreachable")
 #: Legs in the order of :func:`leg_distances` (and of the core's checks).
 LEG_NAMES: tuple[str, str, str] = ("X", "Y", "Z")
 #: The stable CSV header of every map file.
 CSV_HEADER = "x,y,z,dx,dy,dz,deflection,flag"
-
-#: Stiffness models accepted by the maps (as ``Tripteron.stiffness``'s ``method``).
-METHODS: tuple[str, ...] = ("vjm", "msa", "vjm-fd", "msa-dense", "msa-sparse", "msa-chain")
-#: MSA linear solvers (``solver`` argument; VJM takes none).
-SOLVERS: tuple[str, ...] = ("dense", "sparse", "chain")
+#: The flags every map reports a count of; ``"invalid"`` and ``"failed"`` are counted when
+#: they occur.
+MAP_FLAGS: tuple[str, str, str] = ("ok", "singular", "unreachable")
+#: Peak memory of one map per grid point, bytes, measured (``parastiff map`` with ``--out``,
+#: 10⁶ points, peak RSS minus the idle interpreter) and rounded up: used to refuse grids
+#: that do not fit in memory before allocating them.
+BYTES_PER_POINT = 600
 
 ProgressFn = Callable[[int], None]
 
 
 # --------------------------------------------------------------------------------------
-# Grids
-# --------------------------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
-class Grid:
-    """A rectilinear grid of platform points (m).
-
-    Points are ordered ``x`` slowest, ``z`` fastest (as the core's ``workspace::grid``),
-    so a per-point array of length ``N`` reshapes to ``shape = (nx, ny, nz)``.
-
-    Attributes
-    ----------
-    x, y, z : ndarray
-        The 1-D coordinates along each axis, m.
-    """
-
-    x: np.ndarray
-    y: np.ndarray
-    z: np.ndarray
-
-    def __post_init__(self) -> None:
-        for name in ("x", "y", "z"):
-            a = np.asarray(getattr(self, name), dtype=float).reshape(-1)
-            if a.size == 0 or not np.all(np.isfinite(a)):
-                raise ValueError(f"grid axis {name} must be a non-empty array of finite numbers")
-            object.__setattr__(self, name, a)
-
-    @classmethod
-    def cube(
-        cls,
-        n: int | Sequence[int] = 21,
-        lo: float | Sequence[float] = 0.0,
-        hi: float | Sequence[float] = 1.0,
-    ) -> Grid:
-        """``n`` points per axis (or ``(nx, ny, nz)``) from ``lo`` to ``hi`` inclusive.
-
-        ``lo`` and ``hi`` are scalars (the same for every axis) or 3 values, m.
-        """
-        ns = _three(n, "n", int)
-        los = _three(lo, "lo", float)
-        his = _three(hi, "hi", float)
-        axes = []
-        for k, (nk, a, b) in enumerate(zip(ns, los, his)):
-            if nk < 1:
-                raise ValueError(f"grid needs at least 1 point per axis, got {nk} along {'xyz'[k]}")
-            if not (math.isfinite(a) and math.isfinite(b)) or b < a:
-                raise ValueError(
-                    f"grid range along {'xyz'[k]} must be finite with lo <= hi, got {a}..{b}"
-                )
-            axes.append(np.linspace(a, b, nk) if nk > 1 else np.array([a]))
-        return cls(*axes)
-
-    @classmethod
-    def paper(cls) -> Grid:
-        """The authors' interior grid: 0.1 … 0.9 m, 9 points per axis (729 points)."""
-        return cls.cube(9, 0.1, 0.9)
-
-    @property
-    def shape(self) -> tuple[int, int, int]:
-        """``(nx, ny, nz)``."""
-        return (self.x.size, self.y.size, self.z.size)
-
-    @property
-    def size(self) -> int:
-        """Number of points ``N = nx·ny·nz``."""
-        return self.x.size * self.y.size * self.z.size
-
-    @property
-    def points(self) -> np.ndarray:
-        """All points, shape ``(N, 3)``, m; ``x`` slowest, ``z`` fastest."""
-        gx, gy, gz = np.meshgrid(self.x, self.y, self.z, indexing="ij")
-        return np.stack([gx.ravel(), gy.ravel(), gz.ravel()], axis=1)
-
-    def describe(self) -> dict[str, Any]:
-        """JSON-friendly description (shape, ranges and steps)."""
-        out: dict[str, Any] = {"shape": list(self.shape), "points": self.size}
-        for name in ("x", "y", "z"):
-            a = getattr(self, name)
-            out[name] = {"min": float(a.min()), "max": float(a.max()), "n": int(a.size)}
-        return out
-
-    def __repr__(self) -> str:
-        parts = ", ".join(
-            f"{n}=[{getattr(self, n).min():g}..{getattr(self, n).max():g}]×{getattr(self, n).size}"
-            for n in ("x", "y", "z")
-        )
-        return f"Grid({parts})"
-
-
-def grid(
-    n: int | Sequence[int] = 21,
-    lo: float | Sequence[float] = 0.0,
-    hi: float | Sequence[float] = 1.0,
-) -> Grid:
-    """The grid of ``n`` points per axis over ``[lo, hi]`` (m), boundary included.
-
-    The default is the paper's workspace, the 1 m cube, at 21 points per axis (9261 points).
-    See :meth:`Grid.cube`.
-    """
-    return Grid.cube(n, lo, hi)
-
-
-def paper_grid() -> Grid:
-    """The authors' interior grid 0.1 … 0.9 m with 9 points per axis (see :meth:`Grid.paper`)."""
-    return Grid.paper()
-
-
-def _three(v: Any, name: str, kind: type) -> tuple[Any, Any, Any]:
-    if np.ndim(v) == 0:
-        return (kind(v),) * 3  # type: ignore[return-value]
-    vals = [kind(a) for a in v]
-    if len(vals) != 3:
-        raise ValueError(f"{name} must be a scalar or 3 values, got {len(vals)}")
-    return (vals[0], vals[1], vals[2])
-
-
-def _as_points(where: Grid | Any) -> tuple[np.ndarray, Grid | None]:
-    if isinstance(where, Grid):
-        return where.points, where
-    p = np.asarray(where, dtype=float)
-    if p.ndim == 1 and p.shape == (3,):
-        p = p[None, :]
-    if p.ndim != 2 or p.shape[1] != 3:
-        raise ValueError(f"points must be a Grid or an array of shape (N, 3), got shape {p.shape}")
-    if not np.all(np.isfinite(p)):
-        raise ValueError("points must be finite (no NaN or inf)")
-    return p, None
-
-
-# --------------------------------------------------------------------------------------
-# Geometry: distances to the actuator lines, singular / unreachable flags
+# Geometry of the Tripteron (the paper's claims): distances to the actuator lines
 # --------------------------------------------------------------------------------------
 def leg_distances(points: Any) -> np.ndarray:
     """Distance (m) of each point from each leg's actuator line, shape ``(N, 3)``, legs X, Y, Z.
@@ -203,31 +93,6 @@ def leg_distances(points: Any) -> np.ndarray:
     p = np.atleast_2d(np.asarray(points, dtype=float))
     x, y, z = p[:, 0], p[:, 1], p[:, 2]
     return np.stack([np.hypot(y - 1.0, z), np.hypot(x, z - 1.0), np.hypot(x, y)], axis=1)
-
-
-def pose_flags(robot: Any, points: Any) -> np.ndarray:
-    """Per-point status code (``0`` ok, ``1`` singular, ``2`` unreachable), shape ``(N,)``.
-
-    Mirrors the core's inverse kinematics without computing any stiffness: for each leg in
-    the order X, Y, Z, a point is *unreachable* if its distance ``r`` from the leg's actuator
-    line is outside ``[|l1 − l2|, l1 + l2]`` and *singular* (leg folded or stretched) if
-    ``|sin q2| ≤ robot.singularity_tolerance`` (default 1e-6), with
-    ``cos q2 = (r² − l1² − l2²) / (2 l1 l2)``. The first failing leg decides, as in the core.
-    ``FLAGS[code]`` gives the flag's name.
-    """
-    l1, l2 = (float(v) for v in getattr(robot, "link_lengths", (0.75, 0.75)))
-    tol = float(getattr(robot, "singularity_tolerance", 1e-6))
-    r = leg_distances(points)
-    codes = np.zeros(r.shape[0], dtype=np.int8)
-    for leg in range(3):
-        rl = r[:, leg]
-        out = (rl > l1 + l2) | (rl < abs(l1 - l2))
-        c2 = np.clip((rl * rl - l1 * l1 - l2 * l2) / (2.0 * l1 * l2), -1.0, 1.0)
-        sing = ~out & (np.sqrt(np.maximum(1.0 - c2 * c2, 0.0)) <= tol)
-        undecided = codes == 0
-        codes[undecided & out] = 2
-        codes[undecided & sing] = 1
-    return codes
 
 
 # --------------------------------------------------------------------------------------
@@ -248,9 +113,10 @@ class DeflectionMap:
     deflection : ndarray, shape (N,)
         ``‖[dx, dy, dz]‖``, m; NaN at flagged points.
     flags : ndarray of str, shape (N,)
-        ``"ok"``, ``"singular"`` or ``"unreachable"``.
+        ``"ok"``, ``"singular"``, ``"unreachable"``, ``"invalid"`` or ``"failed"`` (the core's
+        status of the point, see :mod:`parastiff.pose_status`).
     method, solver : str
-        How the stiffness was computed (``solver`` is ``None`` for VJM).
+        How the stiffness was computed (``solver`` as passed; ``None`` for the default).
     load : str
         Human-readable load, e.g. ``"F = 1000 N along +X"``.
     wrench : ndarray (6,) or None
@@ -265,6 +131,11 @@ class DeflectionMap:
         The grid the points come from (needed for :meth:`plot_slices`).
     name : str
         Short name used in file names (``"fx"``, ``"worst"``, …).
+    extra : dict
+        JSON-friendly metadata written with the map (e.g. the model's record, see
+        ``parastiff map``), in :meth:`describe` and in :meth:`to_npz`'s ``metadata``.
+    orientation : ndarray (3, 3) or (N, 3, 3), or None
+        The platform orientation passed to the robot (``None``: the robot's default).
     """
 
     points: np.ndarray
@@ -281,6 +152,7 @@ class DeflectionMap:
     grid: Grid | None = None
     name: str = "map"
     extra: dict[str, Any] = field(default_factory=dict)
+    orientation: np.ndarray | None = None
 
     # ---- basic views -----------------------------------------------------------------
     @property
@@ -290,8 +162,10 @@ class DeflectionMap:
 
     @property
     def counts(self) -> dict[str, int]:
-        """Number of points per flag."""
-        return {f: int(np.count_nonzero(self.flags == f)) for f in FLAGS}
+        """Number of points per flag: always ``ok``, ``singular``, ``unreachable``; also
+        ``invalid`` and ``failed`` when some point has them."""
+        n = {f: int(np.count_nonzero(self.flags == f)) for f in FLAGS}
+        return {f: k for f, k in n.items() if f in MAP_FLAGS or k}
 
     def _extreme(self, fn: Callable[[np.ndarray], Any]) -> dict[str, Any]:
         v = self.valid
@@ -322,6 +196,7 @@ class DeflectionMap:
             "max": self.max(),
             "mean_m": float(np.mean(self.deflection[v])) if v.any() else None,
             "time_s": self.time_s,
+            **self.extra,
         }
 
     def __repr__(self) -> str:
@@ -402,6 +277,10 @@ class DeflectionMap:
         arrays: dict[str, Any] = self.arrays()
         arrays["method"] = np.asarray(self.method)
         arrays["load"] = np.asarray(self.load)
+        if self.orientation is not None:
+            arrays["orientation"] = np.asarray(self.orientation, dtype=float)
+        if self.extra:
+            arrays["metadata"] = np.asarray(json.dumps(self.extra, sort_keys=True))
         if self.grid is not None:
             arrays.update(grid_x=self.grid.x, grid_y=self.grid.y, grid_z=self.grid.z)
         np.savez_compressed(path, **arrays)
@@ -431,62 +310,37 @@ class DeflectionMap:
 # Computing maps
 # --------------------------------------------------------------------------------------
 def _chunks(n: int, chunk_size: int | None) -> list[slice]:
-    if n == 0:
-        return []
-    size = n if not chunk_size or chunk_size <= 0 else int(chunk_size)
+    """Row slices of ``chunk_size`` (``None``: all rows at once)."""
+    if chunk_size is None:
+        size = max(n, 1)
+    else:
+        bad = isinstance(chunk_size, (bool, np.bool_))
+        try:
+            size = operator.index(chunk_size)
+        except TypeError:
+            bad = True
+        if bad or size < 1:
+            raise InvalidParameterError(
+                f"invalid parameter chunk_size = {chunk_size!r}: must be None or an integer >= 1",
+                name="chunk_size",
+                value=chunk_size,
+                reason="must be None or an integer >= 1",
+            )
     return [slice(i, min(i + size, n)) for i in range(0, n, size)]
 
 
 def _method_kwargs(method: str, solver: str | None) -> dict[str, Any]:
+    # The solver is passed whenever given: the core decides which combinations are valid.
     kw: dict[str, Any] = {"method": method}
-    if solver is not None and method == "msa":
+    if solver is not None:
         kw["solver"] = solver
     return kw
 
 
-def _first_array(result: Any) -> np.ndarray:
-    # on_error="nan" may return the values alone or (values, mask, ...).
-    if isinstance(result, tuple):
-        result = result[0]
-    return np.asarray(result, dtype=float)
-
-
-def _call_batched(
-    fn: Callable[..., Any],
-    pts: np.ndarray,
-    codes: np.ndarray,
-    out_shape: tuple[int, ...],
-    kwargs: dict[str, Any],
-    *args: Any,
-) -> np.ndarray:
-    """``fn(pts[ok], *args, **kwargs)`` at the regular points; NaN elsewhere.
-
-    Points the geometric pre-check found regular but the core still rejects (a tolerance
-    edge case) are re-run with ``on_error="nan"`` and flagged singular in ``codes``.
-    """
-    import parastiff as ps
-
-    out = np.full((pts.shape[0], *out_shape), np.nan)
-    ok = codes == 0
-    if not ok.any():
-        return out
-    try:
-        out[ok] = np.asarray(fn(pts[ok], *args, **kwargs), dtype=float).reshape(-1, *out_shape)
-    except ps.ParastiffError:
-        vals = _first_array(fn(pts[ok], *args, on_error="nan", **kwargs)).reshape(-1, *out_shape)
-        bad = ~np.all(np.isfinite(vals.reshape(vals.shape[0], -1)), axis=1)
-        idx = np.flatnonzero(ok)
-        codes[idx[bad]] = 1
-        vals[bad] = np.nan
-        out[ok] = vals
-    return out
-
-
-def _check_method(method: str, solver: str | None) -> None:
-    if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}: expected one of {', '.join(METHODS)}")
-    if solver is not None and solver not in SOLVERS:
-        raise ValueError(f"unknown solver {solver!r}: expected one of {', '.join(SOLVERS)}")
+def _check_arguments(robot: Any, kw: dict[str, Any], orientation: Any) -> None:
+    """Lets the core reject the method, solver and orientation before any work (0 rows)."""
+    extra = {} if orientation is None else {"orientation": orientation}
+    robot.stiffness(np.empty((0, 3)), **kw, **extra)
 
 
 def _describe_wrench(w: np.ndarray) -> str:
@@ -503,6 +357,18 @@ def _describe_wrench(w: np.ndarray) -> str:
     return ", ".join(parts) or "no load"
 
 
+def _flag_names(codes: np.ndarray) -> np.ndarray:
+    return np.asarray(FLAGS, dtype="U11")[codes]
+
+
+def _setup(robot: Any, where: Any, orientation: Any, method: str, solver: str | None) -> Any:
+    pts, g = as_points(where)
+    orient = orientation_rows(orientation, pts.shape[0])
+    kw = _method_kwargs(method, solver)
+    _check_arguments(robot, kw, orient)
+    return pts, g, orient, kw
+
+
 def deflection_map(
     robot: Any,
     grid: Grid | Any,
@@ -510,6 +376,7 @@ def deflection_map(
     *,
     method: str = "vjm",
     solver: str | None = None,
+    orientation: Any = None,
     chunk_size: int | None = None,
     progress: ProgressFn | None = None,
     name: str = "map",
@@ -518,18 +385,22 @@ def deflection_map(
 
     Parameters
     ----------
-    robot : parastiff.Tripteron
-        The robot.
+    robot : parastiff.Tripteron or parastiff.Model
+        Anything with the batch API.
     grid : Grid or array_like, shape (N, 3)
         The points, m.
     wrench : array_like, shape (6,)
         ``[fx, fy, fz, mx, my, mz]`` in N and N·m, global frame, at the platform point.
-    method : {"vjm", "msa"}
-        Stiffness model.
-    solver : {"dense", "sparse", "chain"}, optional
-        MSA linear solver (ignored by VJM); ``None`` uses the library default.
+    method : str
+        Stiffness model (one of ``ps.METHODS``).
+    solver : str, optional
+        MSA linear solver (one of ``ps.SOLVERS``); ``None`` uses the library default. The core
+        rejects a solver with a method that takes none.
+    orientation : (3, 3), (N, 3, 3) or scipy Rotation, optional
+        Platform orientation (models only); ``None`` is the robot's default.
     chunk_size : int, optional
-        Poses per batched call (default: all at once). Smaller chunks let ``progress`` report.
+        Poses per batched call (``None``: all at once; else an integer ``>= 1``). Smaller
+        chunks let ``progress`` report.
     progress : callable, optional
         Called with the number of poses finished after each chunk.
     name : str
@@ -538,40 +409,44 @@ def deflection_map(
     Returns
     -------
     DeflectionMap
-        Twists, deflections and flags; singular and unreachable points are NaN and flagged.
+        Twists, deflections and flags; flagged points are NaN.
     """
-    _check_method(method, solver)
     w = np.asarray(wrench, dtype=float).reshape(-1)
     if w.shape != (6,) or not np.all(np.isfinite(w)):
-        raise ValueError(
+        raise InvalidParameterError(
             "wrench must be 6 finite numbers [fx, fy, fz, mx, my, mz], got "
-            f"{np.asarray(wrench).tolist()}"
+            f"{np.asarray(wrench).tolist()}",
+            name="wrench",
+            value=np.asarray(wrench).tolist(),
+            reason="must be 6 finite numbers",
         )
-    pts, g = _as_points(grid)
-    kw = _method_kwargs(method, solver)
+    pts, g, orient, kw = _setup(robot, grid, orientation, method, solver)
+    slices = _chunks(pts.shape[0], chunk_size)
     t0 = time.perf_counter()
-    codes = pose_flags(robot, pts)
+    codes = pose_flags(robot, pts, orient)
+
+    def call(p: np.ndarray, on_error: str = "raise", **o: Any) -> Any:
+        return robot.deflection(p, w, **kw, on_error=on_error, **o)
+
     twists = np.full((pts.shape[0], 6), np.nan)
-    for s in _chunks(pts.shape[0], chunk_size):
-        sub = codes[s]
-        twists[s] = _call_batched(robot.deflection, pts[s], sub, (6,), kw, w)
-        codes[s] = sub
+    for s in slices:
+        sub = codes[s]  # a view: call_batched updates the flags of rows the core rejects
+        twists[s] = call_batched(call, pts[s], take_rows(orient, s), sub, 6)
         if progress is not None:
             progress(s.stop - s.start)
-    defl = np.linalg.norm(twists[:, :3], axis=1)
-    elapsed = time.perf_counter() - t0
     return DeflectionMap(
         points=pts,
         twists=twists,
-        deflection=defl,
-        flags=np.asarray(FLAGS, dtype="U11")[codes],
+        deflection=np.linalg.norm(twists[:, :3], axis=1),
+        flags=_flag_names(codes),
         method=method,
-        solver=solver if method == "msa" else None,
+        solver=solver,
         load=_describe_wrench(w),
         wrench=w,
-        time_s=elapsed,
+        time_s=time.perf_counter() - t0,
         grid=g,
         name=name,
+        orientation=orient,
     )
 
 
@@ -582,6 +457,7 @@ def worst_case_map(
     *,
     method: str = "vjm",
     solver: str | None = None,
+    orientation: Any = None,
     chunk_size: int | None = None,
     progress: ProgressFn | None = None,
     name: str = "worst",
@@ -595,54 +471,67 @@ def worst_case_map(
     core (``robot.worst_case`` and ``robot.deflection``). Parameters as in
     :func:`deflection_map`.
     """
-    _check_method(method, solver)
     force = float(force)
     if not (math.isfinite(force) and force > 0):
-        raise ValueError(f"force must be finite and > 0 N, got {force}")
-    pts, g = _as_points(grid)
-    kw = _method_kwargs(method, solver)
+        raise InvalidParameterError(
+            f"invalid parameter force = {force:g}: force must be finite and > 0 N",
+            name="force",
+            value=force,
+            reason="must be finite and > 0 N",
+        )
+    pts, g, orient, kw = _setup(robot, grid, orientation, method, solver)
+    slices = _chunks(pts.shape[0], chunk_size)
     t0 = time.perf_counter()
-    codes = pose_flags(robot, pts)
+    codes = pose_flags(robot, pts, orient)
     n = pts.shape[0]
     twists = np.full((n, 6), np.nan)
     defl = np.full(n, np.nan)
     dirs = np.full((n, 3), np.nan)
-    def worst(p: np.ndarray, f: float, **kwargs: Any) -> np.ndarray:
-        # The core's worst case: (deflection, direction) packed as (N, 4).
-        d, v = robot.worst_case(p, f, **kwargs)[:2]
-        return np.column_stack([np.atleast_1d(d), np.reshape(v, (-1, 3))])
 
-    for s in _chunks(n, chunk_size):
+    def worst(p: np.ndarray, on_error: str = "raise", **o: Any) -> Any:
+        # The core's worst case, (deflection, direction[, mask]) packed as ((n, 4)[, mask]).
+        r = robot.worst_case(p, force, **kw, on_error=on_error, **o)
+        packed = np.column_stack([np.atleast_1d(r[0]), np.reshape(r[1], (-1, 3))])
+        return (packed, r[2]) if on_error == "nan" else packed
+
+    for s in slices:
         sub = codes[s]
-        dv = _call_batched(worst, pts[s], sub, (4,), kw, force)
-        codes[s] = sub
-        ok = sub == 0
-        if ok.any():
+        o = take_rows(orient, s)
+        dv = call_batched(worst, pts[s], o, sub, 4)
+        ok = np.flatnonzero(sub == 0)
+        if ok.size:
             v = dv[ok, 1:]
             big = np.take_along_axis(v, np.argmax(np.abs(v), axis=1)[:, None], axis=1)
             v = v * np.where(big < 0, -1.0, 1.0)
-            wr = np.zeros((v.shape[0], 6))
+            wr = np.zeros((ok.size, 6))
             wr[:, :3] = force * v
-            idx = np.flatnonzero(ok) + s.start
-            twists[idx] = np.reshape(robot.deflection(pts[idx], wr, **kw), (-1, 6))
-            defl[idx] = dv[ok, 0]
-            dirs[idx] = v
+            # The twist under that force; a row the core rejects here is "failed".
+            res = robot.deflection(
+                pts[s][ok], wr, **kw, on_error="nan", **orientation_kwargs(take_rows(o, ok))
+            )
+            tw = np.asarray(res[0], dtype=float).reshape(ok.size, 6)
+            good = np.asarray(res[-1], dtype=bool).reshape(-1) & np.all(np.isfinite(tw), axis=1)
+            sub[ok[~good]] = FAILED
+            idx = ok[good] + s.start
+            twists[idx] = tw[good]
+            defl[idx] = dv[ok[good], 0]
+            dirs[idx] = v[good]
         if progress is not None:
             progress(s.stop - s.start)
-    elapsed = time.perf_counter() - t0
     return DeflectionMap(
         points=pts,
         twists=twists,
         deflection=defl,
-        flags=np.asarray(FLAGS, dtype="U11")[codes],
+        flags=_flag_names(codes),
         method=method,
-        solver=solver if method == "msa" else None,
+        solver=solver,
         load=f"worst case of |F| = {force:g} N over all directions",
         force=force,
         directions=dirs,
-        time_s=elapsed,
+        time_s=time.perf_counter() - t0,
         grid=g,
         name=name,
+        orientation=orient,
     )
 
 

@@ -1,0 +1,180 @@
+"""Per-pose status from the core, and batched calls that keep it.
+
+Every status here comes from the core, never from Python geometry: ``robot.status(points)``
+when the robot has it; otherwise the core's inverse kinematics (``on_error="nan"``) finds the
+failing rows and the typed exception of each failing row says why. A row is
+
+* ``"ok"`` — regular pose;
+* ``"singular"`` — a leg is folded or stretched (:class:`SingularPoseError`);
+* ``"unreachable"`` — a leg cannot reach the pose (:class:`UnreachablePoseError`);
+* ``"invalid"`` — a NaN or infinite coordinate, or any other rejected input
+  (:class:`InvalidParameterError`);
+* ``"failed"`` — the pose is regular but the stiffness computation itself failed (e.g. a
+  solve the core could not verify, :class:`SingularSystemError`).
+
+Example
+-------
+>>> import numpy as np
+>>> import parastiff as ps
+>>> r = ps.Tripteron()
+>>> [ps.maps.FLAGS[c] for c in ps.pose_flags(r, [[0.5, 0.5, 0.5], [0, 0, 0.5], [np.nan, 0, 0]])]
+['ok', 'singular', 'invalid']
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ._errors import (
+    InvalidParameterError,
+    ParastiffError,
+    SingularPoseError,
+    UnreachablePoseError,
+)
+from .grids import as_points
+
+__all__ = [
+    "FLAGS",
+    "call_batched",
+    "orientation_kwargs",
+    "orientation_rows",
+    "pose_flags",
+    "take_rows",
+]
+
+#: Per-point flags, in the order of the integer codes returned by :func:`pose_flags`.
+FLAGS: tuple[str, str, str, str, str] = ("ok", "singular", "unreachable", "invalid", "failed")
+OK, SINGULAR, UNREACHABLE, INVALID, FAILED = range(5)
+_CODE = {name: code for code, name in enumerate(FLAGS)}
+
+
+def orientation_rows(orientation: Any, n: int) -> np.ndarray | None:
+    """``orientation`` as ``None``, a ``(3, 3)`` or an ``(n, 3, 3)`` float array.
+
+    Accepts anything with ``.as_matrix()`` (``scipy.spatial.transform.Rotation``). Whether the
+    matrices are rotations is the core's check; here only the shape is.
+    """
+    if orientation is None:
+        return None
+    if hasattr(orientation, "as_matrix"):
+        orientation = orientation.as_matrix()
+    try:
+        o = np.asarray(orientation, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(
+            "invalid parameter orientation: must be a (3, 3) or (N, 3, 3) array of numbers",
+            name="orientation",
+            value=type(orientation).__name__,
+            reason="must be a (3, 3) or (N, 3, 3) array of numbers",
+        ) from None
+    if o.shape != (3, 3) and o.shape != (n, 3, 3):
+        raise InvalidParameterError(
+            f"invalid parameter orientation of shape {o.shape}: must be (3, 3) or ({n}, 3, 3)",
+            name="orientation",
+            value=o.shape,
+            reason=f"must have shape (3, 3) or ({n}, 3, 3)",
+        )
+    return o
+
+
+def take_rows(orientation: np.ndarray | None, rows: Any) -> np.ndarray | None:
+    """The orientation of ``rows`` (an index array or a slice): one shared matrix stays one."""
+    if orientation is None or orientation.ndim == 2:
+        return orientation
+    return orientation[rows]
+
+
+def orientation_kwargs(orientation: np.ndarray | None) -> dict[str, Any]:
+    """``{"orientation": o}``, or ``{}`` for ``None``."""
+    # The Tripteron's methods take no orientation keyword: pass it only when given.
+    return {} if orientation is None else {"orientation": orientation}
+
+
+def _code_of(error: BaseException) -> int:
+    if isinstance(error, SingularPoseError):
+        return SINGULAR
+    if isinstance(error, UnreachablePoseError):
+        return UNREACHABLE
+    if isinstance(error, InvalidParameterError):
+        return INVALID
+    return FAILED
+
+
+def _classify(call: Callable[..., Any], pts: np.ndarray, orient: np.ndarray | None) -> np.ndarray:
+    """Why each of these (failing) rows fails: one single-row call each, its typed error."""
+    codes = np.full(pts.shape[0], FAILED, dtype=np.int8)
+    for i in range(pts.shape[0]):
+        o = orient if orient is None or orient.ndim == 2 else orient[i]
+        try:
+            call(pts[i], **orientation_kwargs(o))
+        except ParastiffError as e:
+            codes[i] = _code_of(e)
+    return codes
+
+
+def _core_status(robot: Any, pts: np.ndarray, orient: np.ndarray | None) -> np.ndarray:
+    status = getattr(robot, "status", None)
+    if status is not None:
+        names = np.asarray(status(pts, **orientation_kwargs(orient))).reshape(-1)
+        unknown = set(names.tolist()) - set(FLAGS)
+        if unknown:
+            raise ParastiffError(f"the core returned an unknown pose status {sorted(unknown)}")
+        return np.array([_CODE[s] for s in names.tolist()], dtype=np.int8)
+    out = robot.inverse_kinematics(pts, on_error="nan", **orientation_kwargs(orient))
+    ok = np.asarray(out[-1], dtype=bool).reshape(-1)
+    codes = np.zeros(pts.shape[0], dtype=np.int8)
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        codes[bad] = _classify(robot.inverse_kinematics, pts[bad], take_rows(orient, bad))
+    return codes
+
+
+def pose_flags(robot: Any, points: Any, orientation: Any = None) -> np.ndarray:
+    """Per-point status code from the core, shape ``(N,)``: ``FLAGS[code]`` is its name.
+
+    Codes: ``0`` ok, ``1`` singular, ``2`` unreachable, ``3`` invalid (a NaN or infinite
+    coordinate), ``4`` failed. Computes no stiffness. ``points`` is a :class:`Grid`, one point
+    ``(3,)`` or ``(N, 3)``; ``orientation`` (models only) as in the robot's methods. ``None``,
+    non-numeric points or a wrong shape raise :class:`InvalidParameterError`.
+    """
+    pts, _ = as_points(points, finite=False)
+    orient = orientation_rows(orientation, pts.shape[0])
+    finite = np.all(np.isfinite(pts), axis=1)
+    codes = np.full(pts.shape[0], INVALID, dtype=np.int8)
+    rows = np.flatnonzero(finite)
+    if rows.size:
+        codes[rows] = _core_status(robot, pts[rows], take_rows(orient, rows))
+    return codes
+
+
+def call_batched(
+    call: Callable[..., Any],
+    pts: np.ndarray,
+    orient: np.ndarray | None,
+    codes: np.ndarray,
+    width: int,
+) -> np.ndarray:
+    """``call(points, orientation=..., on_error="nan")`` at the rows with ``codes == 0``.
+
+    ``call`` returns ``(values, ..., mask)`` like the batch methods; ``values`` reshapes to
+    ``(n, width)``. Returns ``(N, width)`` values, NaN at the other rows. Rows the core still
+    rejects are re-run one by one and ``codes`` is updated **in place** with the reason of
+    each (its typed error), so no failure is mislabelled.
+    """
+    out = np.full((pts.shape[0], width), np.nan)
+    rows = np.flatnonzero(codes == OK)
+    if not rows.size:
+        return out
+    o = take_rows(orient, rows)
+    res = call(pts[rows], on_error="nan", **orientation_kwargs(o))
+    vals = np.asarray(res[0], dtype=float).reshape(rows.size, width)
+    good = np.asarray(res[-1], dtype=bool).reshape(-1) & np.all(np.isfinite(vals), axis=1)
+    out[rows[good]] = vals[good]
+    bad = rows[~good]
+    if bad.size:
+        # A row that fails in the batch but not alone stays "failed": not a checked result.
+        codes[bad] = _classify(call, pts[bad], take_rows(orient, bad))
+    return out
