@@ -6,12 +6,18 @@ Commands
     Reproduces the paper (Figs. 4a–c, 5, 6 and the VJM/MSA comparison of §VII) and writes
     ``fig4a.png fig4b.png fig4c.png fig5.png fig6.png slices_*.png maps.npz map_fx.csv
     map_fy.csv map_fz.csv map_worst.csv summary.md summary.json`` into ``DIR``.
-``parastiff map``
-    One deflection map with any load, method, solver, grid and robot parameters.
-``parastiff stiffness X Y Z``
-    The 6×6 Cartesian stiffness matrix at one point, its eigenvalues and condition number.
+``parastiff map [--model M]``
+    One deflection map of any robot with any load, method, solver, region and orientation.
+``parastiff stiffness X Y Z [--model M]``
+    The 6×6 Cartesian stiffness matrix at one point, as the core computes it, with its
+    eigenvalues, compliance, worst case and condition number.
+``parastiff show --model M --at X,Y,Z --out robot.png``
+    Draws the posed mechanism (optionally its deflection under ``--wrench``).
+``parastiff presets``
+    Lists the shipped model presets.
 
-Exit codes: 0 success, 2 bad input (one-line message on stderr, no traceback), 1 I/O error.
+Exit codes: 0 success, 2 bad input (one-line message on stderr, no traceback; also when no
+point of a map could be computed), 1 I/O error or out of memory.
 """
 
 from __future__ import annotations
@@ -29,19 +35,31 @@ from typing import Any, NoReturn, TextIO
 
 import numpy as np
 
+from . import METHODS, SOLVERS
+from .cli_args import (
+    check_memory,
+    elbow,
+    finite,
+    floats,
+    join_negative_values,
+    out_path,
+    positive_int,
+)
 from .maps import (
+    BYTES_PER_POINT,
     FLAGS,
-    SOLVERS,
     DeflectionMap,
     Grid,
     deflection_map,
-    leg_distances,
     paper_claims,
     pose_flags,
     worst_case_map,
 )
 
 __all__ = ["PAPER_FILES", "main", "run_paper"]
+
+# The argument parsers of the paper command's options (kept under their old names).
+_floats, _finite, _positive_int, _elbow = floats, finite, positive_int, elbow
 
 #: The files ``parastiff paper`` writes (a stable interface).
 PAPER_FILES: tuple[str, ...] = (
@@ -82,6 +100,32 @@ PAPER_LOADS: dict[str, tuple[str, np.ndarray]] = {
     "fz": ("fig4c", np.array([0, 0, 1000.0, 0, 0, 0])),
 }
 
+#: Options whose value may start with "-" (``--force -1000,0,0``): see ``join_negative_values``.
+VALUE_OPTIONS: tuple[str, ...] = (
+    "--force",
+    "--wrench",
+    "--worst",
+    "--box",
+    "--rpy",
+    "--at",
+    "--x",
+    "--y",
+    "--z",
+    "--link-lengths",
+    "--diameter",
+    "--young-modulus",
+    "--shear-modulus",
+    "--actuator-stiffness",
+    "--elbow",
+    "--singularity-tolerance",
+    "--scale",
+    "--grid",
+    "--elements-per-link",
+)
+
+#: The paper command computes eight maps and their differences: memory per grid point.
+PAPER_BYTES_PER_POINT = 8 * BYTES_PER_POINT
+
 
 # --------------------------------------------------------------------------------------
 # argparse plumbing
@@ -93,113 +137,76 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
-def _floats(n: int | None, what: str):
-    def parse(text: str) -> list[float]:
-        try:
-            vals = [float(t) for t in text.replace(" ", "").split(",") if t != ""]
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{what}: expected comma-separated numbers, got {text!r}"
-            ) from None
-        if n is not None and len(vals) != n:
-            raise argparse.ArgumentTypeError(
-                f"{what}: expected {n} comma-separated numbers, got {text!r}"
-            )
-        if not all(math.isfinite(v) for v in vals):
-            raise argparse.ArgumentTypeError(f"{what}: values must be finite, got {text!r}")
-        return vals
-
-    return parse
-
-
-def _finite(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return v
-
-
-def _positive_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {v}")
-    return v
-
-
-def _elbow(text: str) -> int:
-    if text.strip() in ("+1", "1", "+"):
-        return 1
-    if text.strip() in ("-1", "-"):
-        return -1
-    raise argparse.ArgumentTypeError(f"elbow must be +1 or -1, got {text!r}")
-
-
 def _add_robot_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group(
-        "robot parameters (SI units; defaults: the paper's robot, same names as the Python "
-        "keywords)"
+        "robot parameters of the built-in Tripteron (without --model; SI units; defaults: the "
+        "paper's robot, same names as the Python keywords)"
     )
     g.add_argument(
         "--link-lengths",
-        type=_floats(2, "--link-lengths"),
+        type=floats(2, "--link-lengths"),
         metavar="L1,L2",
         help="link lengths l1,l2 in m (default 0.75,0.75)",
     )
+    g.add_argument("--diameter", type=finite, metavar="M", help="link diameter in m (default 0.15)")
     g.add_argument(
-        "--diameter", type=_finite, metavar="M", help="link diameter in m (default 0.15)"
+        "--young-modulus", type=finite, metavar="PA", help="Young's modulus E in Pa (default 7e10)"
     )
     g.add_argument(
-        "--young-modulus", type=_finite, metavar="PA", help="Young's modulus E in Pa (default 7e10)"
-    )
-    g.add_argument(
-        "--shear-modulus",
-        type=_finite,
-        metavar="PA",
-        help="shear modulus G in Pa (default 2.55e10)",
+        "--shear-modulus", type=finite, metavar="PA", help="shear modulus G in Pa (default 2.55e10)"
     )
     g.add_argument(
         "--actuator-stiffness",
-        type=_finite,
+        type=finite,
         metavar="N/M",
         help="prismatic actuator stiffness k_a in N/m (default 1e6)",
     )
     g.add_argument(
-        "--elbow", type=_elbow, metavar="+1|-1", help="elbow branch: +1 (sin q2 > 0, default) or -1"
+        "--elbow", type=elbow, metavar="+1|-1", help="elbow branch: +1 (sin q2 > 0, default) or -1"
     )
     g.add_argument(
         "--elements-per-link",
-        type=_positive_int,
+        type=positive_int,
         metavar="N",
         help="MSA beam elements per link (default 1; does not change the result)",
     )
     g.add_argument(
         "--singularity-tolerance",
-        type=_finite,
+        type=finite,
         metavar="TOL",
         help="a leg is singular when |sin q2| <= TOL (default 1e-6)",
     )
 
 
-def _add_method_options(p: argparse.ArgumentParser, *, method: bool = True) -> None:
-    if method:
+def _add_model_options(p: argparse.ArgumentParser, *, rpy: bool = True) -> None:
+    p.add_argument(
+        "--model",
+        metavar="PATH_OR_PRESET",
+        help="a model file (docs/model-format.md) or a preset name (see 'parastiff presets'); "
+        "default: the paper's Tripteron with the robot options below",
+    )
+    if rpy:
         p.add_argument(
-            "--method",
-            choices=("vjm", "msa"),
-            default="vjm",
-            help="stiffness model: virtual joints (vjm, default) or matrix structural analysis "
-            "(msa)",
+            "--rpy",
+            type=floats(3, "--rpy"),
+            metavar="R,P,Y",
+            help="platform orientation, roll,pitch,yaw in rad (URDF convention, models only; "
+            "default: the model's [workspace] rpy)",
         )
+
+
+def _add_method_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--method",
+        choices=METHODS,
+        default="vjm",
+        help="stiffness model: virtual joints (vjm, default) or matrix structural analysis (msa)",
+    )
     p.add_argument(
         "--solver",
         choices=SOLVERS,
         default=None,
-        help="linear solver of MSA (default: the library's)",
+        help="linear solver of MSA (only with --method msa; default: the library's)",
     )
 
 
@@ -207,11 +214,18 @@ def _add_grid_options(p: argparse.ArgumentParser, *, default_n: int = 21) -> Non
     g = p.add_argument_group("grid (m; the boundary of the range is included)")
     g.add_argument(
         "--grid",
-        type=_positive_int,
+        type=positive_int,
         default=default_n,
         metavar="N",
-        help=f"points per axis over the 1 m cube [0,1]^3 (default {default_n}, i.e. "
-        f"{default_n**3} points)",
+        help=f"points per axis over the region (default {default_n}, i.e. {default_n**3} "
+        "points); the region is --box, else the model's [workspace], else the 1 m cube of the "
+        "built-in Tripteron",
+    )
+    g.add_argument(
+        "--box",
+        type=floats(6, "--box"),
+        metavar="XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
+        help="the region in m (overrides the model's [workspace])",
     )
     g.add_argument(
         "--paper-grid",
@@ -221,31 +235,14 @@ def _add_grid_options(p: argparse.ArgumentParser, *, default_n: int = 21) -> Non
     for ax in "xyz":
         g.add_argument(
             f"--{ax}",
-            type=_floats(None, f"--{ax}"),
+            type=floats(None, f"--{ax}"),
             metavar="LO,HI[,N]",
-            help=f"range of {ax} in m, optionally with its number of points (default 0,1,N of "
-            "--grid)",
+            help=f"range of {ax} in m, optionally with its number of points (overrides the "
+            "region along this axis)",
         )
 
 
-def _build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(
-        prog="parastiff",
-        description=(
-            "Stiffness analysis of the Tripteron parallel manipulator (VJM and MSA). "
-            "Units are SI everywhere: m, N, N*m, rad, Pa. Twists [dx,dy,dz,rx,ry,rz] (m, rad) and "
-            "wrenches [fx,fy,fz,mx,my,mz] (N, N*m) are in the global frame at the platform point; "
-            "'deflection' is the norm of the translation |[dx,dy,dz]| in m."
-        ),
-        epilog="Start with: parastiff paper --out results",
-    )
-    try:
-        from . import __version__ as version
-    except ImportError:  # pragma: no cover - depends on the package build
-        version = "unknown"
-    parser.add_argument("--version", action="version", version=f"parastiff {version}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-
+def _add_paper_parser(sub: Any) -> None:
     p = sub.add_parser(
         "paper",
         help="reproduce the paper's deflection maps (Figs. 4-6), timings and claims",
@@ -265,7 +262,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--out",
         required=True,
-        type=Path,
+        type=out_path,
         metavar="DIR",
         help="output directory (created if missing)",
     )
@@ -296,77 +293,50 @@ def _build_parser() -> argparse.ArgumentParser:
     _add_robot_options(p)
     p.set_defaults(func=_cmd_paper)
 
-    p = sub.add_parser(
-        "map",
-        help="one deflection map with any load, method, grid and robot",
-        description=(
-            "Computes one deflection map and prints its min/max. With --out DIR also writes "
-            "map.csv (x,y,z,dx,dy,dz,deflection in m, flag), map.npz, map.png (3-D scatter, "
-            "mm) and "
-            "slices.png. The load is --wrench, --force or (default) --worst 1000."
-        ),
-    )
-    load = p.add_mutually_exclusive_group()
-    load.add_argument(
-        "--wrench",
-        type=_floats(6, "--wrench"),
-        metavar="FX,FY,FZ,MX,MY,MZ",
-        help="wrench at the platform point: forces in N, moments in N*m, global frame",
-    )
-    load.add_argument(
-        "--force",
-        type=_floats(3, "--force"),
-        metavar="FX,FY,FZ",
-        help="pure force at the platform point in N, global frame",
-    )
-    load.add_argument(
-        "--worst",
-        type=_finite,
-        metavar="F",
-        help="worst case over all force directions of magnitude F in N (default 1000)",
-    )
-    _add_method_options(p)
-    _add_grid_options(p)
-    p.add_argument("--out", type=Path, metavar="DIR", help="output directory for map.csv/.npz/.png")
-    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
-    _add_robot_options(p)
-    p.set_defaults(func=_cmd_map)
 
-    p = sub.add_parser(
-        "stiffness",
-        help="print the 6x6 Cartesian stiffness matrix at a point",
+def _build_parser() -> argparse.ArgumentParser:
+    from . import cli_commands as cmd
+
+    parser = _Parser(
+        prog="parastiff",
         description=(
-            "Prints the Cartesian stiffness matrix K (w = K t; rows/columns [x,y,z,rx,ry,rz]; "
-            "N/m, N/rad, N*m/m, N*m/rad), its eigenvalues, its condition number and the "
-            "translational compliance."
+            "Stiffness analysis of parallel manipulators (VJM and MSA): the paper's Tripteron "
+            "built in, any mechanism from a model file or preset (--model). "
+            "Units are SI everywhere: m, N, N*m, rad, Pa. Twists [dx,dy,dz,rx,ry,rz] (m, rad) and "
+            "wrenches [fx,fy,fz,mx,my,mz] (N, N*m) are in the global frame at the platform point; "
+            "'deflection' is the norm of the translation |[dx,dy,dz]| in m."
         ),
+        epilog="Start with: parastiff paper --out results",
     )
-    for ax in "xyz":
-        p.add_argument(ax, type=_finite, metavar=ax.upper(), help=f"platform {ax} coordinate in m")
-    _add_method_options(p)
-    p.add_argument(
-        "--force",
-        type=_finite,
-        default=1000.0,
-        metavar="N",
-        help="force magnitude for the worst-case deflection line (default 1000)",
-    )
-    p.add_argument("--json", action="store_true", help="print JSON instead of text")
-    _add_robot_options(p)
-    p.set_defaults(func=_cmd_stiffness)
+    try:
+        from . import __version__ as version
+    except ImportError:  # pragma: no cover - depends on the package build
+        version = "unknown"
+    parser.add_argument("--version", action="version", version=f"parastiff {version}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    _add_paper_parser(sub)
+    cmd.add_map_parser(sub)
+    cmd.add_stiffness_parser(sub)
+    cmd.add_show_parser(sub)
+    cmd.add_presets_parser(sub)
     return parser
 
 
 # --------------------------------------------------------------------------------------
 # helpers
 # --------------------------------------------------------------------------------------
-def _robot(args: argparse.Namespace) -> Any:
-    import parastiff as ps
-
+def tripteron_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    """The built-in Tripteron's keyword arguments given on the command line."""
     kw = {k: getattr(args, k) for k in ROBOT_PARAMETERS if getattr(args, k, None) is not None}
     if "link_lengths" in kw:
         kw["link_lengths"] = tuple(kw["link_lengths"])
-    return ps.Tripteron(**kw)
+    return kw
+
+
+def _robot(args: argparse.Namespace) -> Any:
+    import parastiff as ps
+
+    return ps.Tripteron(**tripteron_kwargs(args))
 
 
 def robot_parameters(robot: Any) -> dict[str, Any]:
@@ -387,27 +357,51 @@ def robot_parameters(robot: Any) -> dict[str, Any]:
     return out
 
 
-def _grid(args: argparse.Namespace) -> Grid:
+def grid_from_args(
+    args: argparse.Namespace,
+    region: tuple[Sequence[float], Sequence[float]] = ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0)),
+    bytes_per_point: int = BYTES_PER_POINT,
+) -> Grid:
+    """The grid of ``--grid/--box/--x/--y/--z/--paper-grid`` over ``region`` ``(lo, hi)``.
+
+    Refuses (``ValueError``, exit 2) a grid whose estimated memory does not fit, before
+    building it.
+    """
     if getattr(args, "paper_grid", False):
         return Grid.paper()
-    n = args.grid
-    axes = []
-    for ax in "xyz":
+    lo, hi = [float(v) for v in region[0]], [float(v) for v in region[1]]
+    box = getattr(args, "box", None)
+    if box is not None:
+        lo, hi = list(box[0::2]), list(box[1::2])
+    ns = [args.grid] * 3
+    for k, ax in enumerate("xyz"):
         r = getattr(args, ax, None)
         if r is None:
-            axes.append(np.linspace(0.0, 1.0, n) if n > 1 else np.array([0.0]))
             continue
         if len(r) not in (2, 3):
             raise ValueError(f"--{ax} needs LO,HI or LO,HI,N, got {','.join(f'{v:g}' for v in r)}")
-        lo, hi = r[0], r[1]
-        k = n if len(r) == 2 else r[2]
-        if k != int(k) or k < 1:
-            raise ValueError(f"--{ax}: the number of points must be an integer >= 1, got {k:g}")
-        if hi < lo:
-            raise ValueError(f"--{ax}: LO must be <= HI, got {lo:g},{hi:g}")
-        k = int(k)
-        axes.append(np.linspace(lo, hi, k) if k > 1 else np.array([lo]))
-    return Grid(*axes)
+        if len(r) == 3 and (r[2] != int(r[2]) or r[2] < 1):
+            raise ValueError(f"--{ax}: the number of points must be an integer >= 1, got {r[2]:g}")
+        if r[1] < r[0]:
+            raise ValueError(f"--{ax}: LO must be <= HI, got {r[0]:g},{r[1]:g}")
+        lo[k], hi[k] = r[0], r[1]
+        if len(r) == 3:
+            ns[k] = int(r[2])
+    for k, ax in enumerate("xyz"):
+        if hi[k] < lo[k]:
+            raise ValueError(f"--box: {ax}min must be <= {ax}max, got {lo[k]:g},{hi[k]:g}")
+    n = ns[0] * ns[1] * ns[2]
+    check_memory(
+        f"a grid of {ns[0]}x{ns[1]}x{ns[2]} = {n:.4g} points",
+        float(n) * bytes_per_point,
+        "use a smaller --grid (or --x/--y/--z with fewer points)",
+    )
+    return Grid.cube(ns, lo, hi)
+
+
+def _grid(args: argparse.Namespace) -> Grid:
+    # The paper's grid: the built-in robot's 1 m cube, eight maps' worth of memory per point.
+    return grid_from_args(args, bytes_per_point=PAPER_BYTES_PER_POINT)
 
 
 class Progress:
@@ -876,105 +870,12 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------------------
-# parastiff map / stiffness
-# --------------------------------------------------------------------------------------
-def _cmd_map(args: argparse.Namespace) -> int:
-    robot = _robot(args)
-    g = _grid(args)
-    prog = Progress(g.size, enabled=not args.quiet)
-    common: dict[str, Any] = {
-        "method": args.method,
-        "solver": args.solver,
-        "chunk_size": _chunk(g.size),
-        "progress": prog,
-    }
-    if args.wrench is not None or args.force is not None:
-        w = np.array(args.wrench if args.wrench is not None else [*args.force, 0.0, 0.0, 0.0])
-        m = deflection_map(robot, g, w, **common)
-    else:
-        m = worst_case_map(robot, g, 1000.0 if args.worst is None else args.worst, **common)
-    prog.close()
-    c = m.counts
-    print(f"load: {m.load}; method: {m.method}" + (f" ({m.solver})" if m.solver else ""))
-    print(
-        f"points: {m.flags.size} (ok {c['ok']}, singular {c['singular']}, unreachable "
-        f"{c['unreachable']}); "
-        f"time {m.time_s:.3f} s"
-    )
-    mn, mx = m.min(), m.max()
-    print(
-        f"deflection min {_mm(mn['value_m'])} at {_fmt_point(mn['at'])}, max "
-        f"{_mm(mx['value_m'])} at {_fmt_point(mx['at'])}"
-    )
-    if args.out is not None:
-        args.out.mkdir(parents=True, exist_ok=True)
-        m.to_csv(args.out / "map.csv")
-        m.to_npz(args.out / "map.npz")
-        m.plot(args.out / "map.png")
-        m.plot_slices(args.out / "slices.png")
-        print(f"wrote map.csv, map.npz, map.png, slices.png to {args.out}")
-    return 0
-
-
-def _cmd_stiffness(args: argparse.Namespace) -> int:
-    robot = _robot(args)
-    kw: dict[str, Any] = {"method": args.method}
-    if args.solver is not None and args.method == "msa":
-        kw["solver"] = args.solver
-    p = np.array([args.x, args.y, args.z], dtype=float)
-    k = np.asarray(robot.stiffness(p, **kw), dtype=float)
-    eig = np.linalg.eigvalsh(0.5 * (k + k.T))
-    cond = float(eig[-1] / eig[0]) if eig[0] > 0 else float("inf")
-    c = np.linalg.inv(k)
-    ctt = 0.5 * (c[:3, :3] + c[:3, :3].T)
-    worst = float(args.force * np.linalg.eigvalsh(ctt)[-1])
-    dist = leg_distances(p)[0]
-    if args.json:
-        print(
-            json.dumps(
-                _jsonable(
-                    {
-                        "point": p.tolist(),
-                        "method": args.method,
-                        "stiffness": k.tolist(),
-                        "eigenvalues": eig.tolist(),
-                        "condition_number": cond,
-                        "translational_compliance": ctt.tolist(),
-                        "worst_case_deflection_m": worst,
-                        "force_N": args.force,
-                        "leg_distances_m": dict(zip("XYZ", dist.tolist())),
-                    }
-                ),
-                indent=2,
-                allow_nan=False,
-            )
-        )
-        return 0
-    with np.printoptions(precision=6, linewidth=150, suppress=False):
-        print(
-            f"Cartesian stiffness K at ({p[0]:g}, {p[1]:g}, {p[2]:g}) m, method {args.method}"
-            + (f" ({args.solver})" if "solver" in kw else "")
-            + "; w = K t, order [x, y, z, rx, ry, rz] (N/m, N/rad; N*m/m, N*m/rad):"
-        )
-        print(k)
-        print("eigenvalues:", eig)
-        print(f"condition number: {cond:.6g}")
-        print("translational compliance C_tt (m/N):")
-        print(ctt)
-    print(f"worst-case deflection under {args.force:g} N: {worst:.6e} m ({worst * 1e3:.6g} mm)")
-    print(
-        "distance from the actuator lines (m): "
-        + ", ".join(f"{n} {d:.6g}" for n, d in zip("XYZ", dist))
-    )
-    return 0
-
-
-# --------------------------------------------------------------------------------------
 # entry point
 # --------------------------------------------------------------------------------------
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the CLI with ``argv`` (default ``sys.argv[1:]``); returns the exit code."""
     parser = _build_parser()
+    argv = join_negative_values(sys.argv[1:] if argv is None else list(argv), VALUE_OPTIONS)
     try:
         args = parser.parse_args(argv)
     except SystemExit as e:  # --help, --version, usage errors (code 2)
@@ -982,18 +883,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     if getattr(args, "func", None) is None:
         parser.print_help(sys.stderr)
         return 2
-    try:
-        import parastiff as ps
+    import parastiff as ps
 
-        errors: tuple[type[BaseException], ...] = (ps.ParastiffError, ValueError)
-    except Exception:  # pragma: no cover - broken install
-        errors = (ValueError,)
     try:
         return int(args.func(args))
-    except errors as e:
+    except (ps.ParastiffError, ValueError, OverflowError) as e:
+        # OverflowError: an integer too large for the core (--elements-per-link 1e20).
         msg = " ".join(str(e).split())
         print(f"parastiff: error: {msg}", file=sys.stderr)
         return 2
+    except MemoryError:
+        print("parastiff: error: out of memory (ask for fewer points)", file=sys.stderr)
+        return 1
     except BrokenPipeError:  # e.g. `parastiff stiffness ... | head`
         sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - silence the flush at exit
         return 1

@@ -116,7 +116,7 @@ class DeflectionMap:
         ``"ok"``, ``"singular"``, ``"unreachable"``, ``"invalid"`` or ``"failed"`` (the core's
         status of the point, see :mod:`parastiff.pose_status`).
     method, solver : str
-        How the stiffness was computed (``solver`` as passed; ``None`` for the default).
+        How the stiffness was computed (``solver`` ``None`` for VJM or the default).
     load : str
         Human-readable load, e.g. ``"F = 1000 N along +X"``.
     wrench : ndarray (6,) or None
@@ -329,10 +329,16 @@ def _chunks(n: int, chunk_size: int | None) -> list[slice]:
     return [slice(i, min(i + size, n)) for i in range(0, n, size)]
 
 
+def _takes_solver(method: str) -> bool:
+    return not method.startswith("vjm")
+
+
 def _method_kwargs(method: str, solver: str | None) -> dict[str, Any]:
-    # The solver is passed whenever given: the core decides which combinations are valid.
+    # VJM takes no solver and the maps document that they ignore it (so one solver can be
+    # given for a VJM and an MSA map alike); for every MSA method the solver is passed and
+    # the core rejects a conflicting one (msa-dense with solver="sparse").
     kw: dict[str, Any] = {"method": method}
-    if solver is not None:
+    if solver is not None and _takes_solver(method):
         kw["solver"] = solver
     return kw
 
@@ -394,8 +400,9 @@ def deflection_map(
     method : str
         Stiffness model (one of ``ps.METHODS``).
     solver : str, optional
-        MSA linear solver (one of ``ps.SOLVERS``); ``None`` uses the library default. The core
-        rejects a solver with a method that takes none.
+        MSA linear solver (one of ``ps.SOLVERS``); ``None`` uses the library default. Ignored
+        by the VJM methods; the core rejects one that conflicts with the method
+        (``"msa-dense"`` with ``"sparse"``).
     orientation : (3, 3), (N, 3, 3) or scipy Rotation, optional
         Platform orientation (models only); ``None`` is the robot's default.
     chunk_size : int, optional
@@ -440,7 +447,7 @@ def deflection_map(
         deflection=np.linalg.norm(twists[:, :3], axis=1),
         flags=_flag_names(codes),
         method=method,
-        solver=solver,
+        solver=solver if _takes_solver(method) else None,
         load=_describe_wrench(w),
         wrench=w,
         time_s=time.perf_counter() - t0,
@@ -524,7 +531,7 @@ def worst_case_map(
         deflection=defl,
         flags=_flag_names(codes),
         method=method,
-        solver=solver,
+        solver=solver if _takes_solver(method) else None,
         load=f"worst case of |F| = {force:g} N over all directions",
         force=force,
         directions=dirs,

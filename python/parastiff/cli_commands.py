@@ -1,0 +1,415 @@
+"""The ``map``, ``stiffness``, ``show`` and ``presets`` commands of the ``parastiff`` CLI.
+
+Each works with any robot: the built-in Tripteron (default) or ``--model PATH_OR_PRESET``.
+Every number printed or written is computed by the core (no linear algebra here), and every
+output records the robot (:func:`parastiff.model_source.load_robot`'s record).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .cli import (
+    Progress,
+    _add_grid_options,
+    _add_method_options,
+    _add_model_options,
+    _add_robot_options,
+    _chunk,
+    _fmt_point,
+    _mm,
+    grid_from_args,
+    tripteron_kwargs,
+)
+from .cli_args import finite, floats, out_path, positive_finite
+from .maps import DeflectionMap, deflection_map, worst_case_map
+from .model_source import load_robot, model_workspace, presets, rpy_matrix
+
+__all__ = [
+    "add_map_parser",
+    "add_presets_parser",
+    "add_show_parser",
+    "add_stiffness_parser",
+    "cmd_map",
+    "cmd_presets",
+    "cmd_show",
+    "cmd_stiffness",
+]
+
+#: The built-in Tripteron's region: the 1 m cube (SPEC §2).
+TRIPTERON_REGION = ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
+
+
+# --------------------------------------------------------------------------------------
+# parsers
+# --------------------------------------------------------------------------------------
+def add_map_parser(sub: Any) -> None:
+    """``parastiff map``."""
+    p = sub.add_parser(
+        "map",
+        help="one deflection map of any robot with any load, method, region and orientation",
+        description=(
+            "Computes one deflection map and prints its min/max. With --out DIR also writes "
+            "map.csv (x,y,z,dx,dy,dz,deflection in m, flag), map.npz, map.png (3-D scatter, "
+            "mm), slices.png and map.json (the robot's record, grid, load, summary). The load "
+            "is --wrench, --force or (default) --worst 1000. Exits 2 if no point of the map "
+            "could be computed."
+        ),
+    )
+    _add_model_options(p)
+    load = p.add_mutually_exclusive_group()
+    load.add_argument(
+        "--wrench",
+        type=floats(6, "--wrench"),
+        metavar="FX,FY,FZ,MX,MY,MZ",
+        help="wrench at the platform point: forces in N, moments in N*m, global frame",
+    )
+    load.add_argument(
+        "--force",
+        type=floats(3, "--force"),
+        metavar="FX,FY,FZ",
+        help="pure force at the platform point in N, global frame",
+    )
+    load.add_argument(
+        "--worst",
+        type=positive_finite("force in N"),
+        metavar="F",
+        help="worst case over all force directions of magnitude F > 0 in N (default 1000)",
+    )
+    _add_method_options(p)
+    _add_grid_options(p)
+    p.add_argument(
+        "--out", type=out_path, metavar="DIR", help="output directory for map.csv/.npz/.png/.json"
+    )
+    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
+    _add_robot_options(p)
+    p.set_defaults(func=cmd_map)
+
+
+def add_stiffness_parser(sub: Any) -> None:
+    """``parastiff stiffness``."""
+    p = sub.add_parser(
+        "stiffness",
+        help="print the 6x6 Cartesian stiffness matrix at a point",
+        description=(
+            "Prints, as the core computes them, the Cartesian stiffness matrix K (w = K t; "
+            "rows/columns [x,y,z,rx,ry,rz]; N/m, N/rad, N*m/m, N*m/rad), its eigenvalues, its "
+            "condition number, the compliance C = K^-1 (m/N, rad/(N*m)) and the worst-case "
+            "deflection under a force of --force N in any direction."
+        ),
+    )
+    for ax in "xyz":
+        p.add_argument(ax, type=finite, metavar=ax.upper(), help=f"platform {ax} coordinate in m")
+    _add_model_options(p)
+    _add_method_options(p)
+    p.add_argument(
+        "--force",
+        type=positive_finite("force in N"),
+        default=1000.0,
+        metavar="N",
+        help="force magnitude > 0 for the worst-case deflection line (default 1000)",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    _add_robot_options(p)
+    p.set_defaults(func=cmd_stiffness)
+
+
+def add_show_parser(sub: Any) -> None:
+    """``parastiff show``."""
+    p = sub.add_parser(
+        "show",
+        help="draw the posed mechanism (PNG)",
+        description=(
+            "Draws the mechanism posed at --at (legs, beams as thick lines, joints as markers "
+            "by kind, elastic joints filled, the platform through the attachment points; axes "
+            "in m). With --wrench, also the platform deflection, exaggerated by --scale (the "
+            "scale is in the legend)."
+        ),
+    )
+    _add_model_options(p)
+    p.add_argument(
+        "--at", type=floats(3, "--at"), required=True, metavar="X,Y,Z", help="platform point, m"
+    )
+    p.add_argument(
+        "--wrench",
+        type=floats(6, "--wrench"),
+        metavar="FX,FY,FZ,MX,MY,MZ",
+        help="draw the deflection under this wrench (N, N*m)",
+    )
+    p.add_argument(
+        "--scale",
+        type=positive_finite("scale"),
+        metavar="S",
+        help="exaggeration of the deflection (default: 20%% of the mechanism's size)",
+    )
+    _add_method_options(p)
+    p.add_argument("--out", type=out_path, required=True, metavar="PNG", help="output image")
+    _add_robot_options(p)
+    p.set_defaults(func=cmd_show)
+
+
+def add_presets_parser(sub: Any) -> None:
+    """``parastiff presets``."""
+    p = sub.add_parser(
+        "presets",
+        help="list the shipped model presets",
+        description="Lists the model presets usable as --model NAME, one line each.",
+    )
+    p.set_defaults(func=cmd_presets)
+
+
+# --------------------------------------------------------------------------------------
+# shared pieces
+# --------------------------------------------------------------------------------------
+def _load(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
+    return load_robot(args.model, tripteron_kwargs(args))
+
+
+def _orientation(args: argparse.Namespace, record: dict[str, Any]) -> np.ndarray | None:
+    rpy = getattr(args, "rpy", None)
+    if rpy is None:
+        return None  # the robot's default (a model's [workspace] rpy)
+    if record["source"] == "builtin":
+        raise ValueError("--rpy needs --model: the built-in Tripteron's platform only translates")
+    return rpy_matrix(rpy)
+
+
+def _method_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    # The solver is passed as given: the core rejects it with a method that takes none.
+    kw: dict[str, Any] = {"method": args.method}
+    if args.solver is not None:
+        kw["solver"] = args.solver
+    return kw
+
+
+def _region(robot: Any, record: dict[str, Any], args: argparse.Namespace) -> Any:
+    if record["source"] == "builtin":
+        return TRIPTERON_REGION
+    ws = model_workspace(robot)
+    if ws is not None:
+        return (ws["min"], ws["max"])
+    if args.box is None and not getattr(args, "paper_grid", False):
+        raise ValueError(
+            f"the model {record.get('name')!r} has no [workspace]: give the region with --box "
+            "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX (m)"
+        )
+    return TRIPTERON_REGION  # replaced by --box
+
+
+def _json_value(v: Any) -> Any:
+    """Strict JSON: arrays to lists, numpy scalars to numbers, NaN/inf to None."""
+    if isinstance(v, dict):
+        return {k: _json_value(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return [_json_value(x) for x in v]
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v) if np.isfinite(v) else None
+    return v
+
+
+def _dumps(v: Any, **kw: Any) -> str:
+    return json.dumps(_json_value(v), allow_nan=False, **kw)
+
+
+def _title(record: dict[str, Any]) -> str:
+    where = record.get("preset") or record.get("path") or record["source"]
+    return f"{record.get('name')} [{where}]"
+
+
+def _png_metadata(record: dict[str, Any]) -> dict[str, str]:
+    return {"Description": _dumps({"model": record}, sort_keys=True)}
+
+
+# --------------------------------------------------------------------------------------
+# parastiff map
+# --------------------------------------------------------------------------------------
+def _compute_map(
+    robot: Any, args: argparse.Namespace, g: Any, orientation: Any, prog: Progress
+) -> DeflectionMap:
+    common: dict[str, Any] = {
+        **_method_kwargs(args),
+        "orientation": orientation,
+        "chunk_size": _chunk(g.size),
+        "progress": prog,
+    }
+    if args.wrench is not None or args.force is not None:
+        w = np.array(args.wrench if args.wrench is not None else [*args.force, 0.0, 0.0, 0.0])
+        return deflection_map(robot, g, w, **common)
+    return worst_case_map(robot, g, 1000.0 if args.worst is None else args.worst, **common)
+
+
+def _write_map(m: DeflectionMap, out: Path, record: dict[str, Any]) -> list[str]:
+    out.mkdir(parents=True, exist_ok=True)
+    m.to_csv(out / "map.csv")
+    m.to_npz(out / "map.npz")
+    meta = _png_metadata(record)
+    m.plot(title=f"{m.load}, {m.method} — {_title(record)}").savefig(
+        out / "map.png", dpi=100, metadata=meta
+    )
+    m.plot_slices().savefig(out / "slices.png", dpi=100, metadata=meta)
+    files = ["map.csv", "map.npz", "map.png", "slices.png", "map.json"]
+    summary = {
+        **m.describe(),
+        "grid": m.grid.describe() if m.grid is not None else None,
+        "files": files,
+    }
+    (out / "map.json").write_text(
+        _dumps(summary, indent=2) + "\n", encoding="utf-8"
+    )
+    return files
+
+
+def _check_method(robot: Any, args: argparse.Namespace, orientation: Any) -> None:
+    """Lets the core reject the method, solver and orientation (a zero-row call) up front."""
+    kw = _method_kwargs(args)
+    if orientation is not None:
+        kw["orientation"] = orientation
+    robot.stiffness(np.empty((0, 3)), **kw)
+
+
+def cmd_map(args: argparse.Namespace) -> int:
+    """Runs ``parastiff map``."""
+    robot, record = _load(args)
+    orientation = _orientation(args, record)
+    _check_method(robot, args, orientation)
+    g = grid_from_args(args, _region(robot, record, args))
+    prog = Progress(g.size, enabled=not args.quiet)
+    m = _compute_map(robot, args, g, orientation, prog)
+    prog.close()
+    m.extra["model"] = record
+    if orientation is not None:
+        m.extra["rpy_rad"] = list(args.rpy)
+    c = m.counts
+    if not m.valid.any():
+        detail = ", ".join(f"{k} {v}" for k, v in c.items() if k != "ok")
+        raise ValueError(
+            f"no point was computed: all {m.flags.size} points of the map are flagged "
+            f"({detail}); nothing was written. Choose a region inside the workspace"
+        )
+    print(f"model: {_title(record)}")
+    print(f"load: {m.load}; method: {m.method}" + (f" ({m.solver})" if m.solver else ""))
+    print(
+        f"points: {m.flags.size} (" + ", ".join(f"{k} {v}" for k, v in c.items()) + "); "
+        f"time {m.time_s:.3f} s"
+    )
+    mn, mx = m.min(), m.max()
+    print(
+        f"deflection min {_mm(mn['value_m'])} at {_fmt_point(mn['at'])}, max "
+        f"{_mm(mx['value_m'])} at {_fmt_point(mx['at'])}"
+    )
+    if args.out is not None:
+        files = _write_map(m, args.out, record)
+        print(f"wrote {', '.join(files)} to {args.out}")
+    return 0
+
+
+# --------------------------------------------------------------------------------------
+# parastiff stiffness
+# --------------------------------------------------------------------------------------
+def _compliance(robot: Any, p: np.ndarray, kw: dict[str, Any]) -> np.ndarray:
+    """``C = K⁻¹`` from the core: ``robot.compliance``, else its solves ``t = C e_j``."""
+    if hasattr(robot, "compliance"):
+        return np.asarray(robot.compliance(p, **kw), dtype=float).reshape(6, 6)
+    cols = np.asarray(robot.deflection(np.tile(p, (6, 1)), np.eye(6), **kw), dtype=float)
+    return cols.reshape(6, 6).T  # row j is the twist under the unit wrench e_j: column j of C
+
+
+def _stiffness_report(robot: Any, p: np.ndarray, kw: dict[str, Any], force: float) -> dict:
+    k = np.asarray(robot.stiffness(p, **kw), dtype=float).reshape(6, 6)
+    eig = (
+        np.asarray(robot.eigenvalues(p, **kw), dtype=float).reshape(6)
+        if hasattr(robot, "eigenvalues")
+        else None
+    )
+    c = _compliance(robot, p, kw)
+    worst, direction = robot.worst_case(p, force, **kw)[:2]
+    return {
+        "stiffness": k,
+        "eigenvalues": eig,
+        "condition_number": float(np.asarray(robot.condition_number(p, **kw)).reshape(())),
+        "compliance": c,
+        "translational_compliance": c[:3, :3],
+        "worst_case_deflection_m": float(np.asarray(worst).reshape(())),
+        "worst_case_direction": np.asarray(direction, dtype=float).reshape(3),
+    }
+
+
+def cmd_stiffness(args: argparse.Namespace) -> int:
+    """Runs ``parastiff stiffness``."""
+    robot, record = _load(args)
+    orientation = _orientation(args, record)
+    kw = _method_kwargs(args)
+    if orientation is not None:
+        kw["orientation"] = orientation
+    p = np.array([args.x, args.y, args.z], dtype=float)
+    r = _stiffness_report(robot, p, kw, args.force)
+    head = {"point": p, "model": record, "method": args.method, "solver": args.solver}
+    if orientation is not None:
+        head["rpy_rad"] = list(args.rpy)
+    if args.json:
+        print(_dumps({**head, **r, "force_N": args.force}, indent=2))
+        return 0
+    with np.printoptions(precision=6, linewidth=150, suppress=False):
+        print(f"model: {_title(record)}")
+        print(
+            f"Cartesian stiffness K at ({p[0]:g}, {p[1]:g}, {p[2]:g}) m, method {args.method}"
+            + (f" ({args.solver})" if args.solver else "")
+            + "; w = K t, order [x, y, z, rx, ry, rz] (N/m, N/rad; N*m/m, N*m/rad):"
+        )
+        print(r["stiffness"])
+        if r["eigenvalues"] is not None:
+            print("eigenvalues:", r["eigenvalues"])
+        else:
+            print("eigenvalues: not provided by this build of the bindings")
+        print(f"condition number: {r['condition_number']:.6g}")
+        print("translational compliance C_tt (m/N):")
+        print(r["translational_compliance"])
+    w = r["worst_case_deflection_m"]
+    print(f"worst-case deflection under {args.force:g} N: {w:.6e} m ({w * 1e3:.6g} mm)")
+    return 0
+
+
+# --------------------------------------------------------------------------------------
+# parastiff show / presets
+# --------------------------------------------------------------------------------------
+def cmd_show(args: argparse.Namespace) -> int:
+    """Runs ``parastiff show``."""
+    from .show import plot_mechanism
+
+    robot, record = _load(args)
+    orientation = _orientation(args, record)
+    ax = plot_mechanism(
+        robot,
+        args.at,
+        orientation=orientation,
+        wrench=args.wrench,
+        scale=args.scale,
+        **_method_kwargs(args),
+    )
+    ax.set_title(f"{_title(record)} at {_fmt_point(args.at)} m")
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    ax.figure.savefig(args.out, dpi=110, metadata=_png_metadata(record))
+    print(f"wrote {args.out}", file=sys.stderr)
+    return 0
+
+
+def cmd_presets(args: argparse.Namespace) -> int:
+    """Runs ``parastiff presets``: one line per preset, ``NAME  (N legs: names) title``."""
+    import parastiff as ps
+
+    for name in presets():
+        m = ps.Model.preset(name)
+        legs = list(getattr(m, "legs", ()))
+        title = getattr(m, "name", None) or ""
+        print(f"{name}\t{len(legs)} legs\t{title}".rstrip())
+    return 0

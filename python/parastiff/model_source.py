@@ -1,0 +1,188 @@
+"""Where a robot comes from: ``--model PATH_OR_PRESET`` or the built-in Tripteron, and its record.
+
+Every output of the command line records the robot it was computed for (:func:`load_robot`'s
+record): its name, where it came from (``"builtin"``, ``"preset"`` or ``"file"`` with the
+file's path and SHA-256) and its parameters (the Tripteron's keywords, or the model file as
+the core re-writes it, ``model.to_toml()``), so results of different robots can be told apart.
+
+The adapters below are the only places that know the shape of ``ps.Model``'s API.
+
+Example
+-------
+>>> from parastiff.model_source import load_robot
+>>> robot, record = load_robot(None, {"actuator_stiffness": 2e6})
+>>> record["source"], record["parameters"]["actuator_stiffness"]
+('builtin', 2000000.0)
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._errors import InvalidParameterError
+
+__all__ = ["load_robot", "model_workspace", "presets", "rpy_matrix"]
+
+#: The built-in robot's name in records.
+BUILTIN_NAME = "tripteron (the paper's robot, built in)"
+
+
+def _invalid(name: str, value: Any, reason: str) -> InvalidParameterError:
+    return InvalidParameterError(
+        f"invalid parameter {name} = {value!r}: {reason}", name=name, value=value, reason=reason
+    )
+
+
+def _model_class() -> Any:
+    import parastiff as ps
+
+    model = getattr(ps, "Model", None)
+    if model is None:
+        raise _invalid("--model", None, "this build of parastiff has no Model (mechanism files)")
+    return model
+
+
+def presets() -> tuple[str, ...]:
+    """The names of the shipped model presets (``ps.Model.presets()``)."""
+    return tuple(_model_class().presets())
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with path.open("rb") as f:
+        for block in iter(lambda: f.read(1 << 16), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _plain(v: Any) -> Any:
+    """A parameter value as JSON (numbers, strings, lists of them)."""
+    if isinstance(v, (tuple, list, np.ndarray)):
+        return [_plain(a) for a in v]
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v) if math.isfinite(v) else None
+    if v is None or isinstance(v, str):
+        return v
+    return str(v)
+
+
+def _tripteron_parameters(robot: Any) -> dict[str, Any]:
+    params = getattr(robot, "params", None)
+    if isinstance(params, dict):
+        return {k: _plain(v) for k, v in params.items()}
+    return {}
+
+
+def _leg_name(leg: Any) -> Any:
+    if isinstance(leg, dict):
+        return leg.get("name")
+    return _plain(getattr(leg, "name", leg))
+
+
+def _model_record(model: Any, source: str, **where: Any) -> dict[str, Any]:
+    legs = getattr(model, "legs", ())
+    return {
+        "name": getattr(model, "name", None) or where.get("preset") or where.get("path"),
+        "source": source,
+        **where,
+        "legs": [_leg_name(leg) for leg in legs],
+        "parameters": {"toml": model.to_toml()},
+    }
+
+
+def load_robot(spec: str | None, tripteron_kwargs: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+    """The robot for ``--model spec`` and its record.
+
+    ``spec`` ``None`` is the built-in ``ps.Tripteron(**tripteron_kwargs)``; otherwise an
+    existing file is read with ``ps.Model.from_file`` (recording its path and SHA-256), and a
+    preset name with ``ps.Model.preset``. The Tripteron's keyword options apply to the
+    built-in robot only (a model file holds its own parameters). Raises
+    :class:`InvalidParameterError` for an unknown name, or ``InvalidModelError`` (from the
+    core, naming the key) for a bad file.
+    """
+    import parastiff as ps
+
+    if spec is None:
+        robot = ps.Tripteron(**tripteron_kwargs)
+        record = {
+            "name": BUILTIN_NAME,
+            "source": "builtin",
+            "parameters": _tripteron_parameters(robot),
+        }
+        return robot, record
+    if tripteron_kwargs:
+        keys = ", ".join("--" + k.replace("_", "-") for k in sorted(tripteron_kwargs))
+        raise _invalid(
+            "--model", spec, f"{keys} apply to the built-in Tripteron only; edit the model instead"
+        )
+    if not spec.strip():
+        raise _invalid("--model", spec, "must be a model file or a preset name")
+    model_cls = _model_class()
+    path = Path(spec)
+    if path.is_file():
+        robot = model_cls.from_file(str(path))
+        return robot, _model_record(robot, "file", path=str(path.resolve()), sha256=_sha256(path))
+    names = tuple(model_cls.presets())
+    if spec in names:
+        robot = model_cls.preset(spec)
+        return robot, _model_record(robot, "preset", preset=spec)
+    raise _invalid(
+        "--model", spec, f"no such model file, and not a preset (presets: {', '.join(names)})"
+    )
+
+
+def model_workspace(robot: Any) -> dict[str, list[float]] | None:
+    """The model's ``[workspace]`` box ``{"min", "max", "rpy"}`` (m, rad), or ``None``.
+
+    Accepts what the bindings expose as ``robot.workspace``: a dict with ``min``/``max``
+    (and optionally ``rpy``) or an object with those attributes; ``None`` if absent.
+    """
+    ws = getattr(robot, "workspace", None)
+    if callable(ws):
+        ws = ws()
+    if ws is None:
+        return None
+
+    def part(key: str) -> Any:
+        return ws.get(key) if isinstance(ws, dict) else getattr(ws, key, None)
+
+    lo, hi, rpy = part("min"), part("max"), part("rpy")
+    if lo is None or hi is None:
+        return None
+    return {
+        "min": [float(v) for v in lo],
+        "max": [float(v) for v in hi],
+        "rpy": [float(v) for v in (rpy if rpy is not None else (0.0, 0.0, 0.0))],
+    }
+
+
+def rpy_matrix(rpy: Any) -> np.ndarray:
+    """The rotation of URDF roll–pitch–yaw angles (rad): ``R = Rz(yaw) · Ry(pitch) · Rx(roll)``.
+
+    The same convention as the model file's ``rpy`` (nalgebra's ``from_euler_angles``).
+    """
+    r, p, y = (float(a) for a in rpy)
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(r),
+        math.sin(r),
+        math.cos(p),
+        math.sin(p),
+        math.cos(y),
+        math.sin(y),
+    )
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
