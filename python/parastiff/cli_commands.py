@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +43,10 @@ __all__ = [
     "cmd_stiffness",
 ]
 
+#: Maps of at least this many points print a time estimate first.
+LARGE_MAP = 1_000_000
+#: Points timed for that estimate.
+PROBE_POINTS = 256
 #: The built-in Tripteron's region: the 1 m cube (SPEC §2).
 TRIPTERON_REGION = ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
 
@@ -263,9 +268,7 @@ def _write_map(m: DeflectionMap, out: Path, record: dict[str, Any]) -> list[str]
         "grid": m.grid.describe() if m.grid is not None else None,
         "files": files,
     }
-    (out / "map.json").write_text(
-        _dumps(summary, indent=2) + "\n", encoding="utf-8"
-    )
+    (out / "map.json").write_text(_dumps(summary, indent=2) + "\n", encoding="utf-8")
     return files
 
 
@@ -277,12 +280,32 @@ def _check_method(robot: Any, args: argparse.Namespace, orientation: Any) -> Non
     robot.stiffness(np.empty((0, 3)), **kw)
 
 
+def _time_estimate(robot: Any, args: argparse.Namespace, g: Any, orientation: Any) -> str:
+    """The expected compute time of the map, from timing a sample of its points."""
+    rng = np.random.default_rng(0)
+    lo = np.array([g.x.min(), g.y.min(), g.z.min()])
+    hi = np.array([g.x.max(), g.y.max(), g.z.max()])
+    sample = lo + rng.random((PROBE_POINTS, 3)) * (hi - lo)
+    okw = {} if orientation is None else {"orientation": orientation}
+    t0 = time.perf_counter()
+    robot.deflection(sample, np.zeros(6), **_method_kwargs(args), on_error="nan", **okw)
+    per_point = (time.perf_counter() - t0) / PROBE_POINTS
+    # A worst-case map costs a worst case and a deflection per point.
+    factor = 1 if args.wrench is not None or args.force is not None else 2
+    return (
+        f"{g.size:.4g} points: about {factor * per_point * g.size:.3g} s to compute "
+        f"(timed on {PROBE_POINTS} points), more to write figures"
+    )
+
+
 def cmd_map(args: argparse.Namespace) -> int:
     """Runs ``parastiff map``."""
     robot, record = _load(args)
     orientation = _orientation(args, record)
     _check_method(robot, args, orientation)
     g = grid_from_args(args, _region(robot, record, args))
+    if g.size >= LARGE_MAP and not args.quiet:
+        print(f"parastiff: {_time_estimate(robot, args, g, orientation)}", file=sys.stderr)
     prog = Progress(g.size, enabled=not args.quiet)
     m = _compute_map(robot, args, g, orientation, prog)
     prog.close()

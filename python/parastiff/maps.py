@@ -73,10 +73,11 @@ CSV_HEADER = "x,y,z,dx,dy,dz,deflection,flag"
 #: The flags every map reports a count of; ``"invalid"`` and ``"failed"`` are counted when
 #: they occur.
 MAP_FLAGS: tuple[str, str, str] = ("ok", "singular", "unreachable")
-#: Peak memory of one map per grid point, bytes, measured (``parastiff map`` with ``--out``,
-#: 10⁶ points, peak RSS minus the idle interpreter) and rounded up: used to refuse grids
-#: that do not fit in memory before allocating them.
-BYTES_PER_POINT = 600
+#: Peak memory of one map per grid point, bytes, used to refuse grids that do not fit before
+#: allocating them. Measured with ``/usr/bin/time -v parastiff map --grid 100`` (10⁶ points,
+#: worst case): 0.31 GB peak without ``--out``, 0.87 GB with it (the 3-D scatter dominates);
+#: rounded up.
+BYTES_PER_POINT = 1000
 
 ProgressFn = Callable[[int], None]
 

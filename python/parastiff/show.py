@@ -131,7 +131,7 @@ def _ordered_polygon(pts: np.ndarray) -> np.ndarray:
     return np.vstack([ring, ring[:1]])
 
 
-def _draw_platform(ax: Any, attach: np.ndarray, point: np.ndarray, **style: Any) -> np.ndarray:
+def _draw_platform(ax: Any, attach: np.ndarray, **style: Any) -> np.ndarray:
     ring = _ordered_polygon(attach)
     if ring.shape[0] >= 2:
         ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], **{"color": "black", "lw": 2.0, **style})
@@ -155,7 +155,7 @@ def _draw_deflection(
     ax: Any,
     robot: Any,
     point: np.ndarray,
-    attach: np.ndarray,
+    ring: np.ndarray,
     wrench: np.ndarray,
     scale: float | None,
     size: float,
@@ -168,11 +168,12 @@ def _draw_deflection(
         scale = 0.2 * size / norm if norm > 0 else 1.0
     label = f"platform deflection ×{scale:.3g} (|d| = {norm * 1e3:.4g} mm)"
     ax.quiver(*point, *(scale * d), color=ELASTIC_COLOUR, lw=2.0, label=label)
-    moved = attach + scale * (d + np.cross(theta, attach - point))
-    _draw_platform(
-        ax,
-        moved,
-        point + scale * d,
+    # The attachment points under the small rigid motion (d, θ), in the platform ring's order.
+    moved = ring + scale * (d + np.cross(theta, ring - point))
+    ax.plot(
+        moved[:, 0],
+        moved[:, 1],
+        moved[:, 2],
         color=ELASTIC_COLOUR,
         lw=1.5,
         ls="--",
@@ -226,7 +227,7 @@ def plot_mechanism(
     _draw_segments(ax, legs)
     _draw_joints(ax, legs)
     attach = np.array([leg["elements"][-1]["end"] for leg in legs], dtype=float)
-    _draw_platform(ax, attach, p, label="platform")
+    ring = _draw_platform(ax, attach, label="platform")
     ax.plot(
         [p[0]], [p[1]], [p[2]], ls="none", marker="X", ms=10, color="black", label="platform point"
     )
@@ -236,7 +237,7 @@ def plot_mechanism(
         kw: dict[str, Any] = {"method": method, **okw}
         if solver is not None:
             kw["solver"] = solver
-        drawn = _draw_deflection(ax, robot, p, attach, w, scale, size, kw)
+        drawn = _draw_deflection(ax, robot, p, ring, w, scale, size, kw)
         lo, hi = np.minimum(lo, drawn.min(axis=0)), np.maximum(hi, drawn.max(axis=0))
     pad = 0.05 * size
     for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo - pad, hi + pad):
