@@ -888,8 +888,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.func(args))
     except (ps.ParastiffError, ValueError, OverflowError) as e:
-        # OverflowError: an integer too large for the core (--elements-per-link 1e20).
-        msg = " ".join(str(e).split())
+        # OverflowError: an integer too large for the core (--elements-per-link 1e20); its
+        # note names the parameter ("while processing 'elements_per_link'").
+        msg = " ".join(" ".join([str(e), *getattr(e, "__notes__", ())]).split())
         print(f"parastiff: error: {msg}", file=sys.stderr)
         return 2
     except MemoryError:

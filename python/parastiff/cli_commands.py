@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -28,7 +29,7 @@ from .cli import (
     grid_from_args,
     tripteron_kwargs,
 )
-from .cli_args import finite, floats, out_path, positive_finite
+from .cli_args import check_memory, finite, floats, out_path, positive_finite
 from .maps import DeflectionMap, deflection_map, worst_case_map
 from .model_source import load_robot, model_workspace, presets, rpy_matrix
 
@@ -172,7 +173,29 @@ def add_presets_parser(sub: Any) -> None:
 # --------------------------------------------------------------------------------------
 # shared pieces
 # --------------------------------------------------------------------------------------
+def _check_elements(args: argparse.Namespace) -> None:
+    """Refuses ``--elements-per-link`` whose dense MSA system does not fit in memory.
+
+    A leg of ``N = 2n + 7`` nodes (``n`` elements per link) has a ``12N × 12N`` dense system
+    (``crates/parastiff/src/msa/assembly.rs``), one per worker thread. The dense solver is
+    the one used by ``msa-dense`` and by ``msa`` without ``--solver``.
+    """
+    n = getattr(args, "elements_per_link", None)
+    method, solver = getattr(args, "method", "vjm"), getattr(args, "solver", None)
+    dense = method == "msa-dense" or (method == "msa" and solver in (None, "dense"))
+    if n is None or not dense:
+        return
+    size = 12 * (2 * n + 7)
+    check_memory(
+        f"--elements-per-link {n} with the dense MSA solver ({size:.3g}² system per leg and "
+        "thread)",
+        8.0 * size * size * (os.cpu_count() or 1),
+        "use --solver sparse or chain, or fewer elements",
+    )
+
+
 def _load(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
+    _check_elements(args)
     return load_robot(args.model, tripteron_kwargs(args))
 
 
