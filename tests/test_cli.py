@@ -275,15 +275,36 @@ def test_stiffness_json_matches_the_api():
     r = run("stiffness", "0.3", "0.6", "0.2", "--method", "msa", "--json")
     assert r.returncode == 0, r.stderr
     d = json.loads(r.stdout)
-    k = ps.Tripteron().stiffness([0.3, 0.6, 0.2], method="msa")
+    robot = ps.Tripteron()
+    p = [0.3, 0.6, 0.2]
+    k = robot.stiffness(p, method="msa")
     np.testing.assert_allclose(np.array(d["stiffness"]), k, rtol=1e-12, atol=1e-9 * np.abs(k).max())
-    np.testing.assert_allclose(d["eigenvalues"], np.linalg.eigvalsh(k), rtol=1e-9)
-    assert d["condition_number"] >= 1
+    # the compliance is the core's; numpy's inverse of K is the independent reference
+    c = np.array(d["compliance"])
+    np.testing.assert_allclose(c, np.linalg.inv(k), rtol=1e-9, atol=1e-12 * np.abs(c).max())
+    np.testing.assert_array_equal(np.array(d["translational_compliance"]), c[:3, :3])
+    assert d["condition_number"] == pytest.approx(robot.condition_number(p, method="msa"))
+    eig = np.linalg.eigvalsh(k)
+    assert d["condition_number"] == pytest.approx(eig[-1] / eig[0], rel=1e-9)
+    assert d["worst_case_deflection_m"] == pytest.approx(
+        robot.max_deflection(p, force=1000.0, method="msa"), rel=1e-12
+    )
+    assert d["worst_case_deflection_m"] == pytest.approx(
+        1000.0 * np.linalg.eigvalsh(np.linalg.inv(k)[:3, :3])[-1], rel=1e-9
+    )
+    assert np.linalg.norm(d["worst_case_direction"]) == pytest.approx(1.0)
+    if hasattr(robot, "eigenvalues"):
+        np.testing.assert_allclose(d["eigenvalues"], eig, rtol=1e-9)
+    else:
+        assert d["eigenvalues"] is None  # never recomputed in the CLI
+    assert d["model"]["source"] == "builtin"
+    assert d["model"]["parameters"]["link_lengths"] == [0.75, 0.75]
 
 
 def test_stiffness_text():
     r = run("stiffness", "0.5", "0.5", "0.5")
     assert r.returncode == 0, r.stderr
+    assert "model: tripteron" in r.stdout
     assert "eigenvalues" in r.stdout
     assert "condition number" in r.stdout
     assert "translational compliance" in r.stdout
@@ -291,6 +312,71 @@ def test_stiffness_text():
     np.testing.assert_allclose(
         np.diag(d["translational_compliance"]), 1.203e-6, rtol=1e-3
     )  # SPEC §5
+
+
+def test_cli_has_no_linear_algebra():
+    """The commands print what the core computes (issue 9): no numpy linear algebra."""
+    import inspect
+
+    from parastiff import cli_commands
+
+    for mod in (cli, cli_commands):
+        assert "linalg" not in inspect.getsource(mod), mod.__name__
+
+
+def test_map_records_the_robot(tmp_path):
+    r = run("map", "--grid", "3", "--actuator-stiffness", "2e6", "--quiet", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert "model: tripteron" in r.stdout
+    s = json.loads((tmp_path / "map.json").read_text())
+    assert s["model"]["source"] == "builtin"
+    assert s["model"]["parameters"]["actuator_stiffness"] == 2e6
+    assert s["grid"]["points"] == 27
+    assert s["files"] == ["map.csv", "map.npz", "map.png", "slices.png", "map.json"]
+    z = np.load(tmp_path / "map.npz", allow_pickle=False)
+    assert json.loads(str(z["metadata"]))["model"] == s["model"]
+    from PIL import Image
+
+    desc = json.loads(Image.open(tmp_path / "map.png").info["Description"])
+    assert desc["model"]["parameters"]["actuator_stiffness"] == 2e6
+
+
+def test_map_box_option(tmp_path):
+    r = run(
+        "map", "--box", "0.2,0.4,0.3,0.5,0.5,0.5", "--grid", "3", "--quiet", "--out", str(tmp_path)
+    )
+    assert r.returncode == 0, r.stderr
+    data, flags = read_csv(tmp_path / "map.csv")
+    assert data.shape == (9, 7)
+    assert np.all(flags == "ok")
+    np.testing.assert_allclose(np.unique(data[:, 0]), [0.2, 0.3, 0.4])
+    np.testing.assert_allclose(np.unique(data[:, 1]), [0.3, 0.4, 0.5])
+    np.testing.assert_allclose(np.unique(data[:, 2]), [0.5])
+    d = ps.Tripteron().max_deflection(data[:, :3], force=1000.0)
+    np.testing.assert_allclose(data[:, 6], d, rtol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["map", "--rpy", "0,0,0.1", "--grid", "2", "-q"], "--rpy needs --model"),
+        (["map", "--box", "0,1,0,1,1,0", "-q"], "zmin must be <= zmax"),
+        (["map", "--box", "0,1,0,1", "-q"], "6 comma-separated"),
+    ],
+)
+def test_model_options_bad_input(args, needle):
+    r = run(*args)
+    assert r.returncode == 2, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert needle in r.stderr
+
+
+@pytest.mark.skipif(hasattr(ps, "Model"), reason="this build has ps.Model")
+def test_model_options_without_model_support_exit_2():
+    for args in (["presets"], ["map", "--model", "gough-stewart", "-q"]):
+        r = run(*args)
+        assert r.returncode == 2
+        assert "has no Model" in r.stderr
 
 
 # ---------------------------------------------------------------- bad input: exit 2, one line
@@ -389,3 +475,217 @@ def test_progress_bar_only_on_a_terminal():
     pipe = io.StringIO()
     cli.Progress(100, stream=pipe)(100)
     assert pipe.getvalue() == ""
+
+
+# ---------------------------------------------------------------- --model (needs ps.Model)
+needs_model = pytest.mark.skipif(not hasattr(ps, "Model"), reason="needs ps.Model (bindings)")
+
+
+def _workspace_centre(robot) -> np.ndarray:
+    from parastiff.model_source import model_workspace
+
+    ws = model_workspace(robot)
+    if ws is None:
+        pytest.skip("this preset has no [workspace]")
+    return (np.array(ws["min"]) + np.array(ws["max"])) / 2
+
+
+def _rpy(r: float, p: float, y: float) -> np.ndarray:
+    """Rz(y) · Ry(p) · Rx(r), composed from the elementary rotations (an independent form)."""
+
+    def rot(axis: int, a: float) -> np.ndarray:
+        i, j = [k for k in range(3) if k != axis]
+        m = np.eye(3)
+        m[i, i] = m[j, j] = np.cos(a)
+        m[i, j], m[j, i] = -np.sin(a), np.sin(a)
+        return m if axis != 1 else m.T  # about y the sine signs swap
+
+    return rot(2, y) @ rot(1, p) @ rot(0, r)
+
+
+def _without_section(text: str, name: str) -> str:
+    out, skip = [], False
+    for line in text.splitlines():
+        if line.strip().startswith("["):
+            skip = line.strip() in (f"[{name}]",)
+        if not skip:
+            out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def test_robot_options_with_a_model_exit_2():
+    r = run("map", "--model", "tripteron", "--diameter", "0.1", "-q")
+    assert r.returncode == 2
+    assert "--diameter apply to the built-in Tripteron only" in r.stderr
+
+
+def test_rpy_matrix_is_urdf_roll_pitch_yaw():
+    from parastiff.model_source import rpy_matrix
+
+    for angles in ((0.1, 0, 0), (0, 0.2, 0), (0, 0, 0.3), (0.3, -0.4, 1.2)):
+        np.testing.assert_allclose(rpy_matrix(angles), _rpy(*angles), atol=1e-15)
+    # a positive yaw turns x towards y
+    np.testing.assert_allclose(rpy_matrix((0, 0, np.pi / 2)) @ [1, 0, 0], [0, 1, 0], atol=1e-15)
+
+
+@needs_model
+def test_presets_lists_one_line_each():
+    r = run("presets")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.strip().splitlines()
+    assert [ln.split("\t")[0] for ln in lines] == list(ps.Model.presets())
+    for ln, name in zip(lines, ps.Model.presets()):
+        assert f"{len(ps.Model.preset(name).legs)} legs" in ln
+
+
+@needs_model
+def test_map_gough_stewart_end_to_end(tmp_path):
+    from parastiff.model_source import model_workspace
+
+    robot = ps.Model.preset("gough-stewart")
+    ws = model_workspace(robot)
+    if ws is None:
+        pytest.skip("gough-stewart has no [workspace]")
+    r = run(
+        "map",
+        "--model",
+        "gough-stewart",
+        "--grid",
+        "3",
+        "--force",
+        "0,0,-1000",
+        "-q",
+        "--out",
+        str(tmp_path),
+    )
+    assert r.returncode == 0, r.stderr
+    data, flags = read_csv(tmp_path / "map.csv")
+    for k in range(3):
+        np.testing.assert_allclose(
+            np.unique(data[:, k]), np.linspace(ws["min"][k], ws["max"][k], 3)
+        )
+    ok = flags == "ok"
+    assert ok.any()
+    t = robot.deflection(data[ok, :3], [0, 0, -1000.0, 0, 0, 0])
+    np.testing.assert_allclose(data[ok, 3:6], t[:, :3], rtol=1e-12)
+    s = json.loads((tmp_path / "map.json").read_text())
+    assert s["model"]["source"] == "preset"
+    assert s["model"]["preset"] == "gough-stewart"
+    assert s["model"]["parameters"]["toml"] == robot.to_toml()
+
+
+@needs_model
+def test_map_with_a_model_file_records_its_hash_and_equals_the_builtin(tmp_path):
+    import hashlib
+
+    f = tmp_path / "my robot.toml"
+    f.write_text(ps.Model.preset("tripteron").to_toml())
+    box = ["--box", "0,1,0,1,0,1", "--grid", "4", "-q"]
+    r = run("map", "--model", str(f), *box, "--out", str(tmp_path / "a"))
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "a" / "map.json").read_text())
+    assert s["model"]["source"] == "file"
+    assert s["model"]["path"] == str(f.resolve())
+    assert s["model"]["sha256"] == hashlib.sha256(f.read_bytes()).hexdigest()
+    assert run("map", *box, "--out", str(tmp_path / "b")).returncode == 0
+    a, fa = read_csv(tmp_path / "a" / "map.csv")
+    b, fb = read_csv(tmp_path / "b" / "map.csv")
+    np.testing.assert_array_equal(fa, fb)
+    ok = fa == "ok"
+    np.testing.assert_allclose(a[ok], b[ok], rtol=1e-10, atol=1e-18)
+
+
+@needs_model
+def test_model_without_workspace_needs_a_box(tmp_path):
+    from parastiff.model_source import model_workspace
+
+    f = tmp_path / "bare.toml"
+    f.write_text(_without_section(ps.Model.preset("tripteron").to_toml(), "workspace"))
+    assert model_workspace(ps.Model.from_file(str(f))) is None
+    r = run("map", "--model", str(f), "--grid", "2", "-q")
+    assert r.returncode == 2
+    assert "--box" in r.stderr
+    r = run("map", "--model", str(f), "--grid", "2", "-q", "--box", "0.2,0.8,0.2,0.8,0.2,0.8")
+    assert r.returncode == 0, r.stderr
+    assert "ok 8" in r.stdout
+
+
+@needs_model
+def test_bad_model_file_exits_2_with_one_line_naming_the_key(tmp_path):
+    import re
+
+    text = ps.Model.preset("gough-stewart").to_toml()
+    m = re.search(r"^(\s*)([A-Za-z_][\w-]*)(\s*=\s*)-?[0-9.][^\n]*$", text, flags=re.M)
+    assert m is not None
+    key = m.group(2)
+    bad = text[: m.start()] + f'{m.group(1)}{key}{m.group(3)}"oops"' + text[m.end() :]
+    f = tmp_path / "bad.toml"
+    f.write_text(bad)
+    for cmd in (["stiffness", "0", "0", "1"], ["map", "-q"], ["show", "--at", "0,0,1"]):
+        out = ["--out", str(tmp_path / "x.png")] if cmd[0] == "show" else []
+        r = run(*cmd, "--model", str(f), *out)
+        assert r.returncode == 2, r.stderr
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1, r.stderr
+        assert "Traceback" not in r.stderr
+        assert key in lines[0]
+        assert "bad.toml" in lines[0]
+
+
+@needs_model
+def test_unknown_model_exits_2_listing_the_presets():
+    r = run("stiffness", ".5", ".5", ".5", "--model", "no-such-robot")
+    assert r.returncode == 2
+    assert "presets: " + ", ".join(ps.Model.presets()) in r.stderr
+
+
+@needs_model
+def test_stiffness_preset_tripteron_equals_the_builtin():
+    a = json.loads(run("stiffness", ".3", ".6", ".2", "--json").stdout)
+    b = json.loads(run("stiffness", ".3", ".6", ".2", "--json", "--model", "tripteron").stdout)
+    k = np.array(a["stiffness"])
+    np.testing.assert_allclose(b["stiffness"], k, rtol=1e-10, atol=1e-10 * np.abs(k).max())
+    assert b["model"]["preset"] == "tripteron"
+
+
+@needs_model
+def test_stiffness_with_rpy_matches_the_api():
+    robot = ps.Model.preset("gough-stewart")
+    p = _workspace_centre(robot)
+    rpy = (0.05, -0.03, 0.1)
+    r = run(
+        "stiffness",
+        *(f"{c!r}" for c in p),
+        "--model",
+        "gough-stewart",
+        "--rpy",
+        ",".join(map(str, rpy)),
+        "--json",
+    )
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    k = robot.stiffness(p, orientation=_rpy(*rpy))
+    np.testing.assert_allclose(d["stiffness"], k, rtol=1e-12, atol=1e-12 * np.abs(k).max())
+    assert d["rpy_rad"] == list(rpy)
+    k0 = robot.stiffness(p)
+    assert np.abs(k - k0).max() > 1e-6 * np.abs(k0).max()  # the orientation mattered
+
+
+@needs_model
+def test_show_gough_stewart_writes_a_png(tmp_path):
+    robot = ps.Model.preset("gough-stewart")
+    p = _workspace_centre(robot)
+    out = tmp_path / "gs.png"
+    r = run(
+        "show",
+        "--model",
+        "gough-stewart",
+        "--at",
+        ",".join(map(repr, p.tolist())),
+        "--wrench",
+        "0,0,-1000,0,0,0",
+        "--out",
+        str(out),
+    )
+    assert r.returncode == 0, r.stderr
+    assert_png(out)

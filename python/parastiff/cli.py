@@ -390,6 +390,8 @@ def grid_from_args(
     for k, ax in enumerate("xyz"):
         if hi[k] < lo[k]:
             raise ValueError(f"--box: {ax}min must be <= {ax}max, got {lo[k]:g},{hi[k]:g}")
+        if hi[k] == lo[k]:
+            ns[k] = 1  # a flat axis has one point, not N copies of it
     n = ns[0] * ns[1] * ns[2]
     check_memory(
         f"a grid of {ns[0]}x{ns[1]}x{ns[2]} = {n:.4g} points",
