@@ -308,3 +308,98 @@ def test_claim2_on_the_default_grid_is_one_step_off(robot):
     assert 0 <= c2["relative_gap"] < 1e-3
     assert c2["distance_worst_to_farthest_m"] <= 0.05 * np.sqrt(2) + 1e-12
     assert pose_flags(robot, [[1.0, 1.0, 0.0]]).tolist() == [1]
+
+
+# ---------------------------------------------------------------- any robot, any orientation
+class Oriented:
+    """A Tripteron that takes ``orientation=`` and checks it row by row.
+
+    Row ``i``'s orientation must be the rotation about z by the angle ``x_i`` (rad) of its
+    own point, so a map that slices the orientations wrongly (chunks, regular subsets, the
+    worst-case pass) fails loudly; the values are the Tripteron's.
+    """
+
+    def __init__(self):
+        self.r = ps.Tripteron()
+        self.seen = 0
+
+    @staticmethod
+    def rotation(angle):
+        c, s = np.cos(angle), np.sin(angle)
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    def _check(self, points, orientation):
+        p = np.atleast_2d(points)
+        o = np.asarray(orientation, dtype=float)
+        o = np.broadcast_to(o, (p.shape[0], 3, 3)) if o.ndim == 2 else o
+        assert o.shape == (p.shape[0], 3, 3)
+        for pi, oi in zip(p, o):
+            np.testing.assert_allclose(oi, self.rotation(pi[0]), atol=1e-15)
+        self.seen += p.shape[0]
+
+    def stiffness(self, points, method="vjm", *, orientation=None, **kw):
+        if np.size(points):
+            self._check(points, orientation)
+        return self.r.stiffness(points, method, **kw)
+
+    def inverse_kinematics(self, points, *, orientation=None, **kw):
+        self._check(points, orientation)
+        return self.r.inverse_kinematics(points, **kw)
+
+    def deflection(self, points, wrench, method="vjm", *, orientation=None, **kw):
+        self._check(points, orientation)
+        return self.r.deflection(points, wrench, method, **kw)
+
+    def worst_case(self, points, force=1000.0, method="vjm", *, orientation=None, **kw):
+        self._check(points, orientation)
+        return self.r.worst_case(points, force, method, **kw)
+
+
+def test_per_point_orientations_follow_their_points_through_chunks():
+    robot = Oriented()
+    g = ps.grid(5)
+    rots = np.array([Oriented.rotation(x) for x in g.points[:, 0]])
+    m = ps.deflection_map(robot, g, FX, orientation=rots, chunk_size=7)
+    ref = ps.deflection_map(ps.Tripteron(), g, FX)
+    np.testing.assert_array_equal(m.flags, ref.flags)
+    np.testing.assert_array_equal(m.twists, ref.twists)
+    np.testing.assert_array_equal(m.orientation, rots)
+    w = ps.worst_case_map(robot, g, orientation=rots, chunk_size=11)
+    np.testing.assert_array_equal(w.deflection, ps.worst_case_map(ps.Tripteron(), g).deflection)
+    assert robot.seen > 3 * g.size
+
+
+def test_one_orientation_for_every_point_and_rotation_objects():
+    class AsMatrix:
+        def as_matrix(self):
+            return Oriented.rotation(0.5)
+
+    robot = Oriented()
+    pts = np.column_stack([np.full(4, 0.5), np.linspace(0.2, 0.8, 4), np.full(4, 0.4)])
+    m = ps.deflection_map(robot, pts, FZ, orientation=AsMatrix())
+    np.testing.assert_array_equal(m.twists, ps.Tripteron().deflection(pts, FZ))
+    np.testing.assert_array_equal(m.orientation, Oriented.rotation(0.5))
+
+
+@pytest.mark.parametrize("bad", [np.eye(2), np.zeros((3, 3, 3)), "up"])
+def test_bad_orientation_shapes_raise(robot, bad):
+    with pytest.raises(ps.InvalidParameterError, match="orientation"):
+        ps.deflection_map(Oriented(), ps.grid(2), FX, orientation=bad)
+
+
+@pytest.mark.skipif(not hasattr(ps, "Model"), reason="needs ps.Model (bindings)")
+@pytest.mark.parametrize("preset", ["gough-stewart", "tripteron", "tripteron-platform"])
+def test_maps_of_every_preset_match_its_batch_api(preset):
+    from parastiff.model_source import model_workspace
+
+    robot = ps.Model.preset(preset)
+    ws = model_workspace(robot)
+    g = ps.grid(4, ws["min"], ws["max"]) if ws else ps.grid(4)
+    m = ps.deflection_map(robot, g, FZ, chunk_size=9)
+    status = np.asarray(robot.status(g.points))
+    np.testing.assert_array_equal(m.flags, status)
+    ok = m.valid
+    assert ok.any()
+    np.testing.assert_array_equal(m.twists[ok], robot.deflection(g.points[ok], FZ))
+    w = ps.worst_case_map(robot, g)
+    np.testing.assert_allclose(w.deflection[ok], robot.max_deflection(g.points[ok]), rtol=1e-12)
