@@ -148,3 +148,15 @@ def test_all_unreachable_map_exits_non_zero(tmp_path):
     assert_one_line_error(r, "no point was computed")
     assert "singular 3, unreachable 24" in r.stderr  # every point; the 3 on a rail fold
     assert not (tmp_path / "o").exists()
+
+
+def test_large_maps_print_a_time_estimate_first(monkeypatch, capsys):
+    from parastiff import cli, cli_commands
+
+    monkeypatch.setattr(cli_commands, "LARGE_MAP", 8)
+    assert cli.main(["map", "--grid", "2", "--force", "1,0,0"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert err[0].startswith("parastiff: 8 points: about ")
+    assert "s to compute (timed on 2048 points" in err[0]
+    assert cli.main(["map", "--grid", "2", "--force", "1,0,0", "--quiet"]) == 0
+    assert capsys.readouterr().err == ""

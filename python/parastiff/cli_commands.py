@@ -30,7 +30,7 @@ from .cli import (
     tripteron_kwargs,
 )
 from .cli_args import check_memory, finite, floats, out_path, positive_finite
-from .maps import DeflectionMap, deflection_map, worst_case_map
+from .maps import DeflectionMap, deflection_map, pose_flags, worst_case_map
 from .model_source import load_robot, model_workspace, presets, rpy_matrix
 
 __all__ = [
@@ -47,7 +47,7 @@ __all__ = [
 #: Maps of at least this many points print a time estimate first.
 LARGE_MAP = 1_000_000
 #: Points timed for that estimate.
-PROBE_POINTS = 256
+PROBE_POINTS = 2048
 #: The built-in Tripteron's region: the 1 m cube (SPEC §2).
 TRIPTERON_REGION = ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
 
@@ -311,13 +311,16 @@ def _time_estimate(robot: Any, args: argparse.Namespace, g: Any, orientation: An
     sample = lo + rng.random((PROBE_POINTS, 3)) * (hi - lo)
     okw = {} if orientation is None else {"orientation": orientation}
     t0 = time.perf_counter()
+    pose_flags(robot, sample, orientation)
+    t1 = time.perf_counter()
     robot.deflection(sample, np.zeros(6), **_method_kwargs(args), on_error="nan", **okw)
-    per_point = (time.perf_counter() - t0) / PROBE_POINTS
-    # A worst-case map costs a worst case and a deflection per point.
+    t2 = time.perf_counter()
+    # The status pass, then per point a deflection (a worst case and a deflection for --worst).
     factor = 1 if args.wrench is not None or args.force is not None else 2
+    seconds = g.size * ((t1 - t0) + factor * (t2 - t1)) / PROBE_POINTS
     return (
-        f"{g.size:.4g} points: about {factor * per_point * g.size:.3g} s to compute "
-        f"(timed on {PROBE_POINTS} points), more to write figures"
+        f"{g.size:.4g} points: about {seconds:.2g} s to compute (timed on {PROBE_POINTS} "
+        "points now; a busy machine takes longer), more to write figures"
     )
 
 
