@@ -338,6 +338,8 @@ class Oriented:
         self.seen += p.shape[0]
 
     def stiffness(self, points, method="vjm", *, orientation=None, **kw):
+        # the maps' zero-row argument check passes one (3, 3) orientation, as the core takes
+        assert np.size(points) or orientation is None or np.shape(orientation) == (3, 3)
         if np.size(points):
             self._check(points, orientation)
         return self.r.stiffness(points, method, **kw)

@@ -344,10 +344,15 @@ def _method_kwargs(method: str, solver: str | None) -> dict[str, Any]:
     return kw
 
 
-def _check_arguments(robot: Any, kw: dict[str, Any], orientation: Any) -> None:
-    """Lets the core reject the method, solver and orientation before any work (0 rows)."""
-    extra = {} if orientation is None else {"orientation": orientation}
-    robot.stiffness(np.empty((0, 3)), **kw, **extra)
+def _check_arguments(robot: Any, kw: dict[str, Any], orientation: np.ndarray | None) -> None:
+    """Lets the core reject the method, solver and orientation before any work (0 rows).
+
+    Per-point orientations are checked by the core with their points (a rejected one flags
+    its point ``"invalid"``); here the first stands for the argument's type.
+    """
+    if orientation is not None and orientation.ndim == 3:
+        orientation = orientation[0] if orientation.shape[0] else None
+    robot.stiffness(np.empty((0, 3)), **kw, **orientation_kwargs(orientation))
 
 
 def _describe_wrench(w: np.ndarray) -> str:
