@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 import pytest
@@ -689,3 +690,156 @@ def test_show_gough_stewart_writes_a_png(tmp_path):
     )
     assert r.returncode == 0, r.stderr
     assert_png(out)
+
+
+# ---------------------------------------------------------------- --model plumbing, stand-in Model
+class StandInModel:
+    """Stands in for ``ps.Model`` (until the bindings have it): the Tripteron behind the part of
+    the Model API the CLI uses (``presets``, ``preset``, ``from_file``, ``name``, ``legs``,
+    ``workspace``, ``to_toml`` and the batch methods)."""
+
+    BOX: ClassVar[dict] = {"min": [0.2, 0.3, 0.4], "max": [0.6, 0.7, 0.8], "rpy": [0.0] * 3}
+
+    def __init__(self, name, workspace, text):
+        self.name, self.workspace, self._text = name, workspace, text
+        self.legs = [{"name": n} for n in "XYZ"]
+        self._robot = ps.Tripteron()
+
+    @classmethod
+    def presets(cls):
+        return ("stand-in", "other")
+
+    @classmethod
+    def preset(cls, name):
+        assert name in cls.presets()
+        return cls(f"{name} robot", cls.BOX, f'name = "{name}"\n')
+
+    @classmethod
+    def from_file(cls, path):
+        text = Path(path).read_text()
+        if "oops" in text:
+            raise ps.ParastiffError(
+                f"invalid model {path}: legs[0].young_modulus (line 2): expected a number"
+            )
+        return cls("file robot", None if "bare" in text else cls.BOX, text)
+
+    def to_toml(self):
+        return self._text
+
+    def __getattr__(self, name):
+        return getattr(self._robot, name)
+
+
+@pytest.fixture
+def stand_in(monkeypatch):
+    monkeypatch.setattr(ps, "Model", StandInModel, raising=False)
+    return StandInModel
+
+
+def test_presets_command_one_line_each(stand_in, capsys):
+    assert cli.main(["presets"]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "stand-in\t3 legs\tstand-in robot",
+        "other\t3 legs\tother robot",
+    ]
+
+
+def test_map_of_a_preset_uses_its_workspace_and_records_it(stand_in, tmp_path, capsys):
+    code = cli.main(
+        [
+            "map",
+            "--model",
+            "stand-in",
+            "--grid",
+            "3",
+            "--force",
+            "0,0,-10",
+            "-q",
+            "--out",
+            str(tmp_path),
+        ]
+    )
+    assert code == 0, capsys.readouterr().err
+    assert "model: stand-in robot [stand-in]" in capsys.readouterr().out
+    data, flags = read_csv(tmp_path / "map.csv")
+    for k, (lo, hi) in enumerate(zip(StandInModel.BOX["min"], StandInModel.BOX["max"])):
+        np.testing.assert_allclose(np.unique(data[:, k]), np.linspace(lo, hi, 3))
+    assert np.all(flags == "ok")
+    t = ps.Tripteron().deflection(data[:, :3], [0, 0, -10.0, 0, 0, 0])
+    np.testing.assert_array_equal(data[:, 3:6], t[:, :3])
+    s = json.loads((tmp_path / "map.json").read_text())
+    assert s["model"] == {
+        "name": "stand-in robot",
+        "source": "preset",
+        "preset": "stand-in",
+        "legs": ["X", "Y", "Z"],
+        "parameters": {"toml": 'name = "stand-in"\n'},
+    }
+
+
+def test_map_of_a_model_file_records_path_and_hash(stand_in, tmp_path, capsys):
+    import hashlib
+
+    f = tmp_path / "robot.toml"
+    f.write_text('name = "mine"\n')
+    assert cli.main(["map", "--model", str(f), "--grid", "2", "-q", "--out", str(tmp_path)]) == 0
+    rec = json.loads((tmp_path / "map.json").read_text())["model"]
+    assert rec["source"] == "file"
+    assert rec["path"] == str(f.resolve())
+    assert rec["sha256"] == hashlib.sha256(f.read_bytes()).hexdigest()
+    assert rec["parameters"]["toml"] == 'name = "mine"\n'
+    capsys.readouterr()
+    assert cli.main(["stiffness", ".5", ".5", ".5", "--model", str(f), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["model"] == rec
+
+
+def test_a_model_without_workspace_needs_a_box(stand_in, tmp_path, capsys):
+    f = tmp_path / "bare.toml"
+    f.write_text("bare = true\n")
+    assert cli.main(["map", "--model", str(f), "--grid", "2", "-q"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--box" in err
+    assert (
+        cli.main(
+            ["map", "--model", str(f), "--grid", "2", "-q", "--box", "0.2,0.8,0.2,0.8,0.5,0.5"]
+        )
+        == 0
+    )
+    assert "points: 4 (ok 4" in capsys.readouterr().out
+
+
+def test_a_bad_model_file_is_one_line_naming_the_key(stand_in, tmp_path, capsys):
+    f = tmp_path / "bad.toml"
+    f.write_text("oops\n")
+    for cmd in (["map", "-q"], ["stiffness", ".5", ".5", ".5"]):
+        assert cli.main([*cmd, "--model", str(f)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1
+        assert "legs[0].young_modulus" in err and "bad.toml" in err
+
+
+def test_an_unknown_model_lists_the_presets(stand_in, capsys):
+    assert cli.main(["map", "--model", "nope", "-q"]) == 2
+    assert "presets: stand-in, other" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("ws", "expected"),
+    [
+        (None, None),
+        (
+            {"min": [0, 0, 0], "max": [1, 2, 3]},
+            {"min": [0, 0, 0], "max": [1, 2, 3], "rpy": [0, 0, 0]},
+        ),
+        (
+            type("W", (), {"min": (1, 1, 1), "max": (2, 2, 2), "rpy": (0.1, 0, 0)})(),
+            {"min": [1, 1, 1], "max": [2, 2, 2], "rpy": [0.1, 0, 0]},
+        ),
+    ],
+)
+def test_model_workspace_adapter(ws, expected):
+    from parastiff.model_source import model_workspace
+
+    robot = type("R", (), {"workspace": ws})()
+    assert model_workspace(robot) == expected
+    assert model_workspace(type("R", (), {"workspace": staticmethod(lambda: ws)})()) == expected
