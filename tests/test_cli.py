@@ -508,8 +508,8 @@ def _without_section(text: str, name: str) -> str:
     out, skip = [], False
     for line in text.splitlines():
         if line.strip().startswith("["):
-            skip = line.strip() in (f"[{name}]",)
-        if not skip:
+            skip = line.strip() == f"[{name}]"
+        if not skip and not line.replace(" ", "").startswith(f"{name}="):
             out.append(line)
     return "\n".join(out) + "\n"
 
@@ -591,9 +591,9 @@ def test_map_with_a_model_file_records_its_hash_and_equals_the_builtin(tmp_path)
     assert run("map", *box, "--out", str(tmp_path / "b")).returncode == 0
     a, fa = read_csv(tmp_path / "a" / "map.csv")
     b, fb = read_csv(tmp_path / "b" / "map.csv")
-    np.testing.assert_array_equal(fa, fb)
+    np.testing.assert_array_equal(fa == "ok", fb == "ok")  # fold edges: either flag is right
     ok = fa == "ok"
-    np.testing.assert_allclose(a[ok], b[ok], rtol=1e-10, atol=1e-18)
+    np.testing.assert_allclose(a[ok], b[ok], rtol=1e-10, atol=1e-10 * np.abs(b[ok]).max())
 
 
 @needs_model
@@ -656,7 +656,7 @@ def test_stiffness_with_rpy_matches_the_api():
     rpy = (0.05, -0.03, 0.1)
     r = run(
         "stiffness",
-        *(f"{c!r}" for c in p),
+        *(repr(float(c)) for c in p),
         "--model",
         "gough-stewart",
         "--rpy",

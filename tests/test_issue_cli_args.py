@@ -160,3 +160,14 @@ def test_large_maps_print_a_time_estimate_first(monkeypatch, capsys):
     assert "s to compute (timed on 2048 points" in err[0]
     assert cli.main(["map", "--grid", "2", "--force", "1,0,0", "--quiet"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_negative_numbers_with_exponents_are_positional_values():
+    r = run("stiffness", "-1e-3", ".5", ".5", "--json")
+    assert r.returncode == 0, r.stderr
+    import json
+
+    d = json.loads(r.stdout)
+    assert d["point"] == [-1e-3, 0.5, 0.5]
+    k = ps.Tripteron().stiffness([-1e-3, 0.5, 0.5])
+    np.testing.assert_allclose(d["stiffness"], k, rtol=1e-12, atol=1e-12 * np.abs(k).max())

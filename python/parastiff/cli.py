@@ -27,6 +27,7 @@ import json
 import math
 import os
 import platform
+import re
 import sys
 import time
 from collections.abc import Sequence
@@ -123,6 +124,9 @@ VALUE_OPTIONS: tuple[str, ...] = (
     "--elements-per-link",
 )
 
+#: A value that is a negative number or a list of numbers starting with one.
+NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|inf\b|nan\b)[\w.+\-,]*$", re.IGNORECASE)
+
 #: The paper command computes eight maps and their differences: memory per grid point.
 PAPER_BYTES_PER_POINT = 8 * BYTES_PER_POINT
 
@@ -131,7 +135,17 @@ PAPER_BYTES_PER_POINT = 8 * BYTES_PER_POINT
 # argparse plumbing
 # --------------------------------------------------------------------------------------
 class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one line: ``parastiff ...: error: ...``, exit code 2."""
+    """ArgumentParser whose errors are one line: ``parastiff ...: error: ...``, exit code 2.
+
+    Any negative number (``-1e-3``, ``-.5e-1``, ``-1,0,0``) is a value, never an option:
+    argparse's own pattern (``-5``, ``-0.5``) misses exponents, so ``stiffness -1e-3 0.5 0.5``
+    would fail. ``_negative_number_matcher`` is argparse's (private, unchanged since Python
+    3.2) hook for it; option values are also rewritten by :func:`join_negative_values`.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
