@@ -245,3 +245,52 @@ def _centre(robot) -> np.ndarray:
     if ws is None:
         return np.array([0.5, 0.5, 0.5])
     return (np.array(ws["min"]) + np.array(ws["max"])) / 2
+
+
+class Hexapod:
+    """Six straight legs whose attachment points, in leg order, zig-zag around a hexagon."""
+
+    ANGLES = np.radians([0, 180, 60, 240, 120, 300])
+
+    def posed_legs(self, point, orientation=None):
+        p = np.asarray(point, float)
+        legs = []
+        for k, a in enumerate(self.ANGLES):
+            attach = p + 0.2 * np.array([np.cos(a), np.sin(a), 0.0])
+            base = 0.5 * np.array([np.cos(a + 0.3), np.sin(a + 0.3), 0.0])
+            legs.append(
+                {
+                    "name": f"L{k}",
+                    "elements": [
+                        _joint("revolute", False, base),
+                        _segment("beam", base, attach),
+                        _joint("revolute", True, attach),
+                    ],
+                }
+            )
+        return legs
+
+
+def test_the_platform_polygon_goes_round_not_across():
+    ax = plot_mechanism(Hexapod(), [0.0, 0.0, 1.0])
+    ring = np.column_stack(_lines(ax, "platform")[0].get_data_3d())
+    assert ring.shape == (7, 3)
+    sides = np.linalg.norm(np.diff(ring, axis=0), axis=1)
+    np.testing.assert_allclose(sides, 0.2, rtol=1e-12)  # the hexagon's sides, never a diagonal
+    assert _lines(ax, "revolute joint (elastic)")[0].get_markerfacecolor() != "white"
+
+
+def test_a_point_platform_has_no_polygon():
+    class PointPlatform(FakeRobot):
+        def posed_legs(self, point, orientation=None):
+            legs = super().posed_legs(point, orientation)
+            for leg in legs:  # every leg ends at the platform point itself
+                leg["elements"][-1]["end"] = np.asarray(point, float)
+            return legs
+
+    ax = plot_mechanism(PointPlatform(), [0.5, 0.5, 0.5], wrench=[0, 0, 1, 0, 0, 0])
+    assert not _lines(ax, "platform")
+    np.testing.assert_allclose(
+        np.column_stack(_lines(ax, "platform point")[0].get_data_3d()), [[0.5, 0.5, 0.5]]
+    )
+    assert len(ax.collections) == 1
