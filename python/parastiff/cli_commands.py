@@ -31,7 +31,7 @@ from .cli import (
 )
 from .cli_args import check_memory, finite, floats, out_path, positive_finite
 from .maps import DeflectionMap, deflection_map, pose_flags, worst_case_map
-from .model_source import load_robot, model_workspace, presets, rpy_matrix
+from .model_source import load_robot, model_workspace, preset, presets, rpy_matrix
 
 __all__ = [
     "add_map_parser",
@@ -453,11 +453,9 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_presets(args: argparse.Namespace) -> int:
-    """Runs ``parastiff presets``: one line per preset, ``NAME  (N legs: names) title``."""
-    import parastiff as ps
-
+    """Runs ``parastiff presets``: one line per preset, ``NAME<TAB>N legs<TAB>title``."""
     for name in presets():
-        m = ps.Model.preset(name)
+        m = preset(name)
         legs = list(getattr(m, "legs", ()))
         title = getattr(m, "name", None) or ""
         print(f"{name}\t{len(legs)} legs\t{title}".rstrip())

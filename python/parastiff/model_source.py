@@ -26,7 +26,7 @@ import numpy as np
 
 from ._errors import InvalidParameterError
 
-__all__ = ["load_robot", "model_workspace", "presets", "rpy_matrix"]
+__all__ = ["load_robot", "model_workspace", "preset", "presets", "rpy_matrix"]
 
 #: The built-in robot's name in records.
 BUILTIN_NAME = "tripteron (the paper's robot, built in)"
@@ -50,6 +50,11 @@ def _model_class() -> Any:
 def presets() -> tuple[str, ...]:
     """The names of the shipped model presets (``ps.Model.presets()``)."""
     return tuple(_model_class().presets())
+
+
+def preset(name: str) -> Any:
+    """The shipped preset ``name`` (``ps.Model.preset``)."""
+    return _model_class().preset(name)
 
 
 def _sha256(path: Path) -> str:
