@@ -290,6 +290,7 @@ def test_a_point_platform_has_no_polygon():
 
     ax = plot_mechanism(PointPlatform(), [0.5, 0.5, 0.5], wrench=[0, 0, 1, 0, 0, 0])
     assert not _lines(ax, "platform")
+    assert not [ln for ln in ax.lines if ln.get_label().startswith("deflected platform")]
     np.testing.assert_allclose(
         np.column_stack(_lines(ax, "platform point")[0].get_data_3d()), [[0.5, 0.5, 0.5]]
     )

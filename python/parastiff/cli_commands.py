@@ -447,7 +447,7 @@ def cmd_show(args: argparse.Namespace) -> int:
     )
     ax.set_title(f"{_title(record)} at {_fmt_point(args.at)} m")
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    ax.figure.savefig(args.out, dpi=110, metadata=_png_metadata(record))
+    ax.figure.savefig(args.out, dpi=110, bbox_inches="tight", metadata=_png_metadata(record))
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
 

@@ -6,7 +6,7 @@ leg, its elements in chain order, each ``{"kind": "joint" | "beam" | "rigid", "j
 None}`` in the world frame, m — and nothing it computes itself:
 
 * beams as thick lines, one colour per leg (the legend names the legs);
-* rigid offsets as thin grey lines;
+* rigid offsets as thin grey lines (zero offsets are not drawn);
 * joints as markers by kind (revolute ``o``, prismatic ``s``) at the joint's end frame;
   elastic joints (actuators, compliant joints) filled red, passive ones hollow; a prismatic
   joint's travel (``start`` → ``end``) dotted;
@@ -85,7 +85,7 @@ def _draw_segments(ax: Any, legs: list[dict[str, Any]]) -> None:
                     label=beam_label,
                 )
                 beam_label = "_nolegend_"
-            elif e["kind"] == "rigid":
+            elif e["kind"] == "rigid" and np.any(s != t):  # a zero offset draws nothing
                 ax.plot(xs, ys, zs, color="0.45", lw=1.5, label=rigid_label)
                 rigid_label = "_nolegend_"
 
@@ -170,6 +170,8 @@ def _draw_deflection(
     ax.quiver(*point, *(scale * d), color=ELASTIC_COLOUR, lw=2.0, label=label)
     # The attachment points under the small rigid motion (d, θ), in the platform ring's order.
     moved = ring + scale * (d + np.cross(theta, ring - point))
+    if ring.shape[0] < 2:  # a point platform: the arrow says it all
+        return np.vstack([moved, point + scale * d])
     ax.plot(
         moved[:, 0],
         moved[:, 1],
