@@ -295,3 +295,26 @@ def test_a_point_platform_has_no_polygon():
         np.column_stack(_lines(ax, "platform point")[0].get_data_3d()), [[0.5, 0.5, 0.5]]
     )
     assert len(ax.collections) == 1
+
+
+@pytest.mark.skipif(
+    not hasattr(ps.Tripteron(), "posed_legs"), reason="needs Tripteron.posed_legs (bindings)"
+)
+def test_the_builtin_tripteron_draws_from_the_core(tmp_path):
+    robot = ps.Tripteron()
+    p = [0.5, 0.4, 0.6]
+    legs = robot.posed_legs(p)
+    ax = plot_mechanism(robot, p, wrench=[0, 0, -1000, 0, 0, 0])
+    beams = [ln for ln in ax.lines if ln.get_linewidth() >= 4]
+    assert len(beams) == sum(e["kind"] == "beam" for leg in legs for e in leg["elements"]) == 6
+    # the beams end where the core's posed legs say, the last one at the platform point
+    for leg in legs:
+        assert np.allclose([e for e in leg["elements"] if e["kind"] == "beam"][-1]["end"], p)
+    actuators = _lines(ax, "prismatic joint (elastic)")[0]
+    assert len(actuators.get_data_3d()[0]) == 3
+    d = np.linalg.norm(robot.deflection(p, [0, 0, -1000, 0, 0, 0])[:3])
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(f"(|d| = {d * 1e3:.4g} mm)" in t for t in legend)
+    out = tmp_path / "t.png"
+    assert cli.main(["show", "--at", "0.5,0.4,0.6", "--out", str(out)]) == 0
+    assert out.read_bytes()[:8] == PNG_SIGNATURE
