@@ -1,20 +1,24 @@
-"""The README's Python example: stiffness, VJM == MSA, deflections.
+"""The README's Python example: stiffness, VJM == MSA, deflections (runs in about a second).
 
-Run: ``python examples/quickstart.py`` (after ``pip install .``).
+Run: ``python examples/quickstart.py`` (after ``pip install .``). ``scripts/regen_docs.py``
+copies this code and its output into the README; ``tests/test_readme.py`` runs it there.
 """
 
 import numpy as np
 
 import parastiff as ps
 
-robot = ps.Tripteron()                                   # the paper's robot (SI units)
-K = robot.stiffness([0.5, 0.5, 0.5], method="vjm")       # (6, 6), global frame at the platform
-C_tt = np.linalg.inv(K)[:3, :3]
-print(np.diag(C_tt))                                     # m/N: equal at the cube centre
-points = np.random.default_rng(0).uniform(0.05, 0.95, (100_000, 3))
-K_msa = robot.stiffness(points, method="msa", solver="sparse")  # (100000, 6, 6)
-K_vjm = robot.stiffness(points, method="vjm")
-print(np.abs(K_msa - K_vjm).max() / np.abs(K_vjm).max())  # VJM == MSA
-t = robot.deflection(points, [1000.0, 0, 0, 0, 0, 0])     # (100000, 6) twists, m and rad
+robot = ps.Tripteron()  # the paper's robot (SI units)
+K = robot.stiffness([0.5, 0.5, 0.5], method="vjm")  # (6, 6): w = K t, global frame at the platform
+C_tt = np.linalg.inv(K)[:3, :3]  # translational compliance, m/N
+print(np.diag(C_tt))  # equal at the cube centre
+
+points = np.random.default_rng(0).uniform(0.05, 0.95, (100_000, 3))  # m
+K_vjm = robot.stiffness(points, method="vjm")  # (100000, 6, 6), in parallel in Rust
+K_msa = robot.stiffness(points, method="msa", solver="chain")  # the fast exact MSA path
+rel = np.abs(K_msa - K_vjm).max() / np.abs(K_vjm).max()
+print(rel < 1e-11)  # two independent models agree to round-off
+
+t = robot.deflection(points, [1000.0, 0, 0, 0, 0, 0])  # (100000, 6) twists (m, rad) under +X
 print(t[0, :3])
-print(robot.max_deflection([0.5, 0.5, 0.5], force=1000.0))  # m, worst force direction
+print(robot.max_deflection([0.5, 0.5, 0.5], force=1000.0))  # m, the worst direction of 1000 N
