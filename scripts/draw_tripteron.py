@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Draw the Tripteron of docs/conventions.md into ``docs/tripteron.png``.
 
-Run: ``.venv/bin/python scripts/draw_tripteron.py`` (needs the installed package). The leg
+Run: ``.venv/bin/python scripts/draw_tripteron.py [OUT.png]`` (needs the installed package;
+``scripts/regen_docs.py`` runs it). The leg
 frames are the ones of docs/conventions.md; the joint angles drawn are the library's own
 (``Tripteron.inverse_kinematics``), and the script stops if its geometry disagrees with them.
 """
@@ -111,13 +112,14 @@ def draw_branches(ax, robot: ps.Tripteron) -> None:
 
 
 def main() -> None:
+    out = Path(sys.argv[1]) if len(sys.argv) > 1 else OUT
     robot = ps.Tripteron()
     fig = plt.figure(figsize=(12, 5.5))
     draw_robot(fig.add_subplot(1, 2, 1, projection="3d"), robot)
     draw_branches(fig.add_subplot(1, 2, 2), robot)
     fig.tight_layout()
-    fig.savefig(OUT, dpi=110)
-    print(f"wrote {OUT}")
+    fig.savefig(out, dpi=110)
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

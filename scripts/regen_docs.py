@@ -16,10 +16,13 @@ Generated here:
   ``quickstart`` (the code of ``examples/quickstart.py`` and what it prints), ``rust-example``
   (copied from ``crates/parastiff/README.md``, the crate's doctested front page) and
   ``paper-results`` (numbers from ``docs/paper/summary.json``, never typed by hand);
+- ``docs/tripteron.png``, the drawing of docs/conventions.md, by ``scripts/draw_tripteron.py``
+  (``--check`` draws it into a temporary file: the script checks its geometry against the
+  library's inverse kinematics; the pixels are not compared);
 - with ``--benchmarks``, ``BENCHMARKS.md`` by ``benches/report.py --reuse`` (needs the criterion
   results of a previous ``cargo bench`` in ``target/criterion``).
 
-``--check`` reruns the computations into a temporary directory (no figures: ~15 s) and compares,
+``--check`` reruns the computations into a temporary directory (no figures: 15–30 s) and compares,
 allowing for what a rerun cannot reproduce: timing fields (keys naming a time, a speed, a rate or
 a ratio of times) and the environment are masked; physical values must agree to 1e-9 relative;
 round-off-level values (the VJM–MSA differences) to 5 % (they are deterministic on one machine
@@ -47,6 +50,7 @@ ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
 CRATE_README = ROOT / "crates" / "parastiff" / "README.md"
 QUICKSTART = ROOT / "examples" / "quickstart.py"
+DRAWING = ROOT / "scripts" / "draw_tripteron.py"
 PAPER_RUNS = {  # committed directory -> CLI arguments of `parastiff paper`
     "docs/paper": ["--compare-solvers"],
     "docs/paper-grid": ["--paper-grid", "--no-figures"],
@@ -289,6 +293,9 @@ def main() -> int:
                 problems += check_paper(ROOT / rel, fresh)
             else:
                 copy_kept(fresh, ROOT / rel)
+        drawing = Path(tmp) / "tripteron.png" if args.check else ROOT / "docs" / "tripteron.png"
+        log("$ python scripts/draw_tripteron.py")
+        subprocess.run([sys.executable, str(DRAWING), str(drawing)], cwd=ROOT, check=True)
     blocks = render_blocks(quickstart_output())
     if args.check:
         problems += check_readme(blocks)
