@@ -28,7 +28,8 @@ a ratio of times) and the environment are masked; physical values must agree to 
 round-off-level values (the VJM–MSA differences) to 5 % (they are deterministic on one machine
 and build, and change when the code does — a stale one is what this check exists to catch);
 ``summary.md`` must be exactly what the CLI renders from the committed ``summary.json``; the
-committed PNGs must exist (their pixels are not compared); the README's generated blocks must be
+committed PNGs and ``summary.md`` must exist and be the files the committed ``summary.json``
+records (SHA-256; a rerun's pixels are not compared); the README's generated blocks must be
 exactly what this script renders, the quickstart output allowing 1e-9 relative in its numbers.
 ``BENCHMARKS.md`` is all timings and is not checked.
 """
@@ -36,6 +37,7 @@ exactly what this script renders, the quickstart output allowing 1e-9 relative i
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import math
 import re
@@ -56,8 +58,9 @@ PAPER_RUNS = {  # committed directory -> CLI arguments of `parastiff paper`
     "docs/paper-grid": ["--paper-grid", "--no-figures"],
 }
 KEPT = ("summary.json", "summary.md", "*.png")  # what is committed of a paper run
-TIMING_KEY = re.compile(r"time|speed|per_s|ratio", re.IGNORECASE)
+TIMING_KEY = re.compile(r"time|speed|per_s|ratio|load", re.IGNORECASE)
 ENVIRONMENT_KEYS = {"python", "machine", "numpy", "platform", "date", "hostname"}
+RUN_KEYS = {"outputs"}  # sizes and SHA-256 of this run's files: checked against the committed files
 ROUNDOFF_KEY = re.compile(r"vjm_msa.*difference")
 PHYSICAL_RTOL, ROUNDOFF_RTOL, OUTPUT_RTOL = 1e-9, 0.05, 1e-9
 NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
@@ -86,7 +89,7 @@ def copy_kept(src: Path, dst: Path) -> None:
 
 
 def masked(key: str) -> bool:
-    return bool(TIMING_KEY.search(key)) or key in ENVIRONMENT_KEYS
+    return bool(TIMING_KEY.search(key)) or key in ENVIRONMENT_KEYS or key in RUN_KEYS
 
 
 def compare_json(old: Any, new: Any, path: str, roundoff: bool = False) -> list[str]:
@@ -129,9 +132,26 @@ def check_paper(committed: Path, fresh: Path) -> list[str]:
         json.loads((committed / "summary.json").read_text())
     ):
         problems.append(f"{committed.name}/summary.md is not the rendering of its summary.json")
-    for f in json.loads((committed / "summary.json").read_text()).get("files", []):
-        if f.endswith(".png") and not (committed / f).is_file():
+    problems += check_committed_files(committed)
+    return problems
+
+
+def check_committed_files(committed: Path) -> list[str]:
+    """The committed PNGs and summary.md are the files of the run that wrote summary.json."""
+    s = json.loads((committed / "summary.json").read_text())
+    recorded = s.get("outputs", {})
+    problems = []
+    for f in s.get("files", []):
+        path = committed / f
+        kept = any(path.match(pattern) for pattern in KEPT)
+        if not kept:
+            continue
+        if not path.is_file():
             problems.append(f"{committed.name}/{f} is listed in summary.json but missing")
+        elif f in recorded and hashlib.sha256(path.read_bytes()).hexdigest() != recorded[f].get(
+            "sha256"
+        ):
+            problems.append(f"{committed.name}/{f} is not the file its summary.json records")
     return problems
 
 
