@@ -198,6 +198,14 @@ def _point(p: list[float]) -> str:
     return "(" + ", ".join(f"{round(v, 9):g}" for v in p) + ")"
 
 
+def _load(s: dict[str, Any]) -> str:
+    load = s.get("machine_load") or {}
+    before, after = load.get("load_average_1min_before"), load.get("load_average_1min_after")
+    if before is None or after is None:
+        return ""
+    return f" (load average {before:.1f} before, {after:.1f} after)"
+
+
 def _cell(text: str) -> str:
     return text.replace("|", "\\|")  # a literal bar inside a Markdown table cell
 
@@ -221,7 +229,8 @@ def render_paper_results(s: dict[str, Any]) -> str:
         *rows,
         "",
         f"Four maps × {g['points']} points took {t['vjm']:.3f} s with VJM and {t['msa']:.3f} s "
-        f"with MSA ({s['solver']} solver), wall time on the shared 2-core development machine: "
+        f"with MSA ({s['solver']} solver), wall time on the shared 2-core development machine"
+        f"{_load(s)}: "
         f"MSA takes {t['msa'] / t['vjm']:.1f}× the time of VJM "
         "(the paper: 97 s for VJM and 4.5 s for MSA per map, in Python). "
         f"The largest VJM–MSA difference is {s['max_vjm_msa_difference_m']:.1e} m "
