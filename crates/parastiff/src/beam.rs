@@ -146,21 +146,102 @@ impl Beam {
     /// assert!((c * k22 - nalgebra::Matrix6::identity()).norm() < 1e-9);
     /// ```
     pub fn tip_compliance(&self) -> Matrix6<f64> {
+        self.tip_compliance_terms().matrix()
+    }
+
+    /// The entries of [`tip_compliance`](Self::tip_compliance) that are not structurally
+    /// zero, for kernels that apply it without a dense 6×6 product. The one place its closed
+    /// form is written.
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Beam, Material, Section};
+    /// let beam = Beam::new(0.75, &Section::default(), &Material::ALUMINIUM).unwrap();
+    /// let t = beam.tip_compliance_terms();
+    /// let x = [1.0, -2.0, 0.5, 0.3, -0.7, 2.0];
+    /// let dense = beam.tip_compliance() * nalgebra::Vector6::from(x);
+    /// let applied = t.apply(&x);
+    /// assert!((0..6).all(|i| (applied[i] - dense[i]).abs() <= 1e-15 * dense.amax()));
+    /// assert!(t.is_positive_definite());
+    /// ```
+    pub fn tip_compliance_terms(&self) -> TipCompliance {
         let Rigidity { ea, ei_y, ei_z, gj } = self.rigidity;
         let l = self.length;
         let (fy, fz) = (l / ei_y, l / ei_z); // θ/m of bending about y and z
+        TipCompliance {
+            axial: l / ea,
+            torsion: l / gj,
+            bend_z: [fz * l * l / 3.0, fz * l / 2.0, fz],
+            bend_y: [fy * l * l / 3.0, -fy * l / 2.0, fy],
+        }
+    }
+}
+
+/// The cantilever tip compliance `K₂₂⁻¹` of a beam by its non-zero entries (local frame,
+/// order `[u, v, w, θx, θy, θz]`): `u` and `θx` are uncoupled, bending in the `xy` plane
+/// couples `(v, θz)` and bending in the `xz` plane couples `(w, θy)`:
+///
+/// ```text
+/// C = [[a, 0,   0,   0, 0,   0  ],
+///      [0, z₀,  0,   0, 0,   z₁ ],
+///      [0, 0,   y₀,  0, y₁,  0  ],
+///      [0, 0,   0,   t, 0,   0  ],
+///      [0, 0,   y₁,  0, y₂,  0  ],
+///      [0, z₁,  0,   0, 0,   z₂ ]]
+/// ```
+///
+/// Applying it costs 10 multiplications instead of 36.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipCompliance {
+    /// `a = u/f_x = L/EA`, m/N.
+    pub axial: f64,
+    /// `t = θx/m_x = L/GJ`, rad/(N·m).
+    pub torsion: f64,
+    /// `[z₀, z₁, z₂] = [L³/3EI_z, L²/2EI_z, L/EI_z]`: the `(v, θz)` block.
+    pub bend_z: [f64; 3],
+    /// `[y₀, y₁, y₂] = [L³/3EI_y, −L²/2EI_y, L/EI_y]`: the `(w, θy)` block.
+    pub bend_y: [f64; 3],
+}
+
+impl TipCompliance {
+    /// `C x` for a local wrench `x = [f; m]`.
+    pub fn apply(&self, x: &[f64; 6]) -> [f64; 6] {
+        let ([z0, z1, z2], [y0, y1, y2]) = (self.bend_z, self.bend_y);
+        [
+            self.axial * x[0],
+            z0 * x[1] + z1 * x[5],
+            y0 * x[2] + y1 * x[4],
+            self.torsion * x[3],
+            y1 * x[2] + y2 * x[4],
+            z1 * x[1] + z2 * x[5],
+        ]
+    }
+
+    /// The dense 6×6 matrix.
+    pub fn matrix(&self) -> Matrix6<f64> {
+        let ([z0, z1, z2], [y0, y1, y2]) = (self.bend_z, self.bend_y);
         let mut c = Matrix6::zeros();
-        c[(0, 0)] = l / ea;
-        c[(1, 1)] = fz * l * l / 3.0;
-        c[(2, 2)] = fy * l * l / 3.0;
-        c[(3, 3)] = l / gj;
-        c[(4, 4)] = fy;
-        c[(5, 5)] = fz;
-        c[(1, 5)] = fz * l / 2.0;
-        c[(5, 1)] = c[(1, 5)];
-        c[(2, 4)] = -fy * l / 2.0;
-        c[(4, 2)] = c[(2, 4)];
+        c[(0, 0)] = self.axial;
+        c[(1, 1)] = z0;
+        c[(2, 2)] = y0;
+        c[(3, 3)] = self.torsion;
+        c[(4, 4)] = y2;
+        c[(5, 5)] = z2;
+        c[(1, 5)] = z1;
+        c[(5, 1)] = z1;
+        c[(2, 4)] = y1;
+        c[(4, 2)] = y1;
         c
+    }
+
+    /// Whether `C` is finite and positive definite (its 1×1 and 2×2 diagonal blocks are);
+    /// false for a beam built with a zero, negative or non-finite rigidity or length.
+    pub fn is_positive_definite(&self) -> bool {
+        let block = |[d0, d1, d2]: [f64; 3]| {
+            d0 > 0.0 && d2 > 0.0 && d0 * d2 - d1 * d1 > 0.0 && d0.is_finite() && d2.is_finite()
+        };
+        let scalar = |d: f64| d > 0.0 && d.is_finite();
+        scalar(self.axial) && scalar(self.torsion) && block(self.bend_z) && block(self.bend_y)
     }
 }
 
@@ -188,5 +269,71 @@ impl PosedBeam {
         self.beam
             .local_blocks()
             .map(|row| row.map(|k| r6 * k * r6.transpose()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic stream in `[lo, hi)` (LCG), for random beams.
+    fn lcg(state: &mut u64, lo: f64, hi: f64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((*state >> 11) as f64 / (1u64 << 53) as f64)
+    }
+
+    /// The closed form `K₂₂⁻¹` the chain condensation uses against the Cholesky inverse of the
+    /// element block it replaced, at random lengths and rigidities spanning several decades.
+    #[test]
+    fn tip_compliance_equals_cholesky_inverse_of_k22() {
+        let mut s = 7u64;
+        for _ in 0..500 {
+            let mut decade = |lo: f64, hi: f64| 10f64.powf(lcg(&mut s, lo, hi));
+            let beam = Beam {
+                length: decade(-3.0, 1.0),
+                rigidity: Rigidity {
+                    ea: decade(3.0, 9.0),
+                    ei_y: decade(-1.0, 5.0),
+                    ei_z: decade(-1.0, 5.0),
+                    gj: decade(-1.0, 5.0),
+                },
+            };
+            let reference = beam.local_blocks()[1][1]
+                .cholesky()
+                .expect("K22 is positive definite")
+                .inverse();
+            let closed = beam.tip_compliance_terms();
+            assert!(closed.is_positive_definite());
+            let c = closed.matrix();
+            for i in 0..6 {
+                for j in 0..6 {
+                    // Relative to the entry's row/column scale (the matrix mixes units).
+                    let scale = (reference[(i, i)] * reference[(j, j)]).sqrt();
+                    let err = (c[(i, j)] - reference[(i, j)]).abs() / scale;
+                    assert!(err <= 1e-13, "entry ({i},{j}): {err:e} for {beam:?}");
+                }
+            }
+            assert_eq!(c, beam.tip_compliance());
+        }
+    }
+
+    #[test]
+    fn non_positive_rigidity_is_not_positive_definite() {
+        let mut beam = Beam {
+            length: 0.5,
+            rigidity: Rigidity {
+                ea: 1e6,
+                ei_y: 10.0,
+                ei_z: 10.0,
+                gj: 5.0,
+            },
+        };
+        assert!(beam.tip_compliance_terms().is_positive_definite());
+        beam.rigidity.ei_y = 0.0;
+        assert!(!beam.tip_compliance_terms().is_positive_definite());
+        beam.rigidity.ei_y = -1.0;
+        assert!(!beam.tip_compliance_terms().is_positive_definite());
     }
 }

@@ -19,6 +19,7 @@
 
 use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
 
+use crate::beam::TipCompliance;
 use crate::error::{Error, Result};
 use crate::leg::{Element, PosedLeg};
 use crate::spatial::{rotate6, twist_transport};
@@ -201,9 +202,11 @@ pub fn eliminate_passive(
 }
 
 /// `K_c = N G⁻¹ Nᵀ` for the `m` orthonormal wrench directions `n` and `G = Nᵀ C N` (its
-/// leading `m×m` block), as `Z Zᵀ` with `Z = N L⁻ᵀ`, `G = L Lᵀ` (Cholesky).
-fn stiffness_from_restricted_compliance(
-    n: &[Vector6<f64>],
+/// leading `m×m` block), as `Z Zᵀ` with `Z = N L⁻ᵀ`, `G = L Lᵀ` (Cholesky); only the lower
+/// triangle of `K_c` is summed, then mirrored.
+#[inline(always)]
+fn stiffness_from_restricted_compliance<V: std::ops::Index<usize, Output = f64>>(
+    n: &[V],
     g: &Matrix6<f64>,
 ) -> Result<Matrix6<f64>> {
     let m = n.len();
@@ -214,7 +217,7 @@ fn stiffness_from_restricted_compliance(
             let dot: f64 = li[..j].iter().zip(&lj[..j]).map(|(a, b)| a * b).sum();
             let v = g[(i, j)] - dot;
             if i == j {
-                if v.is_nan() || v <= 0.0 {
+                if v.is_nan() || v <= 0.0 || v.is_infinite() {
                     return Err(Error::SingularSystem {
                         method: "vjm",
                         detail: "leg compliance is not positive definite on the transmitted wrenches",
@@ -226,19 +229,28 @@ fn stiffness_from_restricted_compliance(
             }
         }
     }
-    let mut z = [Vector6::zeros(); 6];
+    let mut z = [[0.0f64; 6]; 6];
     for i in 0..m {
-        let mut v = n[i];
+        let inv = 1.0 / l[i][i];
+        let mut v: [f64; 6] = std::array::from_fn(|r| n[i][r]);
         for (zk, lik) in z[..i].iter().zip(&l[i][..i]) {
-            v -= zk * *lik;
+            for r in 0..6 {
+                v[r] -= zk[r] * lik;
+            }
         }
-        z[i] = v / l[i][i];
+        z[i] = v.map(|x| x * inv);
     }
-    let mut k = Matrix6::zeros();
+    let mut k = [[0.0f64; 6]; 6];
     for zi in &z[..m] {
-        k.ger(1.0, zi, zi, 1.0);
+        for r in 0..6 {
+            for c in 0..=r {
+                k[r][c] += zi[r] * zi[c];
+            }
+        }
     }
-    Ok(k)
+    Ok(Matrix6::from_fn(
+        |r, c| if c <= r { k[r][c] } else { k[c][r] },
+    ))
 }
 
 /// An orthonormal basis `N` (first `m` entries) of the complement of the span of the
@@ -324,23 +336,31 @@ fn reflect(x: &mut [f64; 6], v: &[f64; 6], beta: f64) {
 /// spring compliances `Σ J_k K_k⁻¹ J_kᵀ` directly, on the stack.
 pub fn leg_stiffness(leg: &PosedLeg, jacobians: Jacobians) -> Result<Matrix6<f64>> {
     match jacobians {
-        Jacobians::Analytic => condense_serial(leg, |b| Ok((b.beam.tip_compliance(), 1))),
+        Jacobians::Analytic => condense_serial(leg, |b| Ok((b.beam.tip_compliance_terms(), 1))),
         Jacobians::FiniteDifference => VjmLeg::new(leg, jacobians).stiffness(leg),
     }
 }
 
-/// The stiffness of a serial leg, `K_c = N (Nᵀ C N)⁻¹ Nᵀ`, accumulating `Nᵀ C N` element by
-/// element without forming the 6×6 compliance `C` at the platform point `P`.
+/// The stiffness of a serial leg, `K_c = N (Nᵀ C N)⁻¹ Nᵀ`, accumulating `G = Nᵀ C N` element
+/// by element without forming the 6×6 compliance `C` at the platform point `P`.
 ///
 /// `N` (6×m) spans the wrenches the passive joints transmit ([`eliminate_passive`]). An
-/// elastic joint adds `(Nᵀs)(Nᵀs)ᵀ/k`. `beam(b)` gives a local compliance `c` and a count
-/// `pieces`: the beam contributes `c` at each of the points `start + (end − start)·k/pieces`,
-/// `k = 1…pieces`, i.e. `Yᵀ c Y` with `Y` the columns of `N` moved to that point and rotated
-/// into the beam's frame (`[Rᵀf; Rᵀ(m + (P − point) × f)]`). Analytic VJM passes the
-/// cantilever tip compliance once; MSA's chain condensation passes each element's `K₂₂⁻¹`.
+/// elastic joint adds `(Nᵀs)(Nᵀs)ᵀ/k`. `beam(b)` gives a local cantilever compliance `c` and
+/// a count `pieces`: the beam contributes `c` at each of the points
+/// `start + (end − start)·k/pieces`, `k = 1…pieces`, i.e. `Yᵀ c Y` with `Y` the columns of
+/// `N` moved to that point and rotated into the beam's frame,
+///
+/// ```text
+/// y = [Rᵀf; Rᵀ(m + (P − start − k·h) × f)] = [f_l; u_l − k (h_l × f_l)],
+/// f_l = Rᵀf,  u_l = Rᵀ(m + (P − start) × f),  h_l = Rᵀ(end − start)/pieces
+/// ```
+///
+/// (a rotation preserves cross products), so each piece costs one cross product per column and
+/// `c` is applied by its non-zero entries. Analytic VJM passes the cantilever tip compliance
+/// once; MSA's chain condensation passes each element's `K₂₂⁻¹`.
 pub(crate) fn condense_serial(
     leg: &PosedLeg,
-    beam: impl Fn(&crate::beam::PosedBeam) -> Result<(Matrix6<f64>, usize)>,
+    beam: impl Fn(&crate::beam::PosedBeam) -> Result<(TipCompliance, usize)>,
 ) -> Result<Matrix6<f64>> {
     let p = leg.platform();
     let mut passive = [Vector6::zeros(); 6];
@@ -350,50 +370,122 @@ pub(crate) fn condense_serial(
         nq += 1;
     }
     let (n, m) = transmitted_wrenches(&passive[..nq]);
-    let mut g = Matrix6::zeros();
-    let mut y = [Vector6::zeros(); 6];
+    let n: [[f64; 6]; 6] = n.map(|v| std::array::from_fn(|i| v[i]));
+    // The count `m` as a constant, so that the loops over the columns of `N` unroll.
+    match m {
+        0 => condense_columns::<0>(leg, &n, &beam),
+        1 => condense_columns::<1>(leg, &n, &beam),
+        2 => condense_columns::<2>(leg, &n, &beam),
+        3 => condense_columns::<3>(leg, &n, &beam),
+        4 => condense_columns::<4>(leg, &n, &beam),
+        5 => condense_columns::<5>(leg, &n, &beam),
+        _ => condense_columns::<6>(leg, &n, &beam),
+    }
+}
+
+/// [`condense_serial`] once `N` is known, with its `M` columns the first of `n`.
+fn condense_columns<const M: usize>(
+    leg: &PosedLeg,
+    n: &[[f64; 6]; 6],
+    beam: &impl Fn(&crate::beam::PosedBeam) -> Result<(TipCompliance, usize)>,
+) -> Result<Matrix6<f64>> {
+    let p = leg.platform();
+    let m = M;
+    // Lower triangle of G; mirrored at the end.
+    let mut g = [[0.0f64; 6]; 6];
     for e in &leg.elements {
         match e {
             Element::Joint(j) => {
                 if let Some(k) = j.stiffness {
                     let s = j.twist_at(&p);
-                    let ns: [f64; 6] =
-                        std::array::from_fn(|i| if i < m { n[i].dot(&s) } else { 0.0 });
+                    let ns: [f64; 6] = std::array::from_fn(|a| dot6(&n[a], s.as_slice()));
                     for a in 0..m {
-                        for b in 0..m {
-                            g[(a, b)] += ns[a] * ns[b] / k;
+                        let w = ns[a] / k;
+                        for b in 0..=a {
+                            g[a][b] += w * ns[b];
                         }
                     }
                 }
             }
             Element::Beam(b) => {
                 let (c, pieces) = beam(b)?;
-                let rt = b.rotation.inverse();
-                let step = (b.end - b.start) / pieces as f64;
-                for k in 1..=pieces {
-                    let arm = p - (b.start + step * k as f64);
-                    for (yi, ni) in y.iter_mut().zip(&n[..m]) {
-                        let f = ni.fixed_rows::<3>(0).into_owned();
-                        let mo = ni.fixed_rows::<3>(3) + arm.cross(&f);
-                        let (fl, ml) = (rt * f, rt * mo);
-                        *yi = Vector6::new(fl.x, fl.y, fl.z, ml.x, ml.y, ml.z);
-                    }
-                    for a in 0..m {
-                        let cy = c * y[a];
-                        for bb in 0..=a {
-                            let v = y[bb].dot(&cy);
-                            g[(a, bb)] += v;
-                            if bb != a {
-                                g[(bb, a)] += v;
-                            }
-                        }
-                    }
-                }
+                add_beam(&mut g, &n[..m], b, &c, pieces, &p.coords);
             }
             Element::Rigid { .. } => {}
         }
     }
+    let g = Matrix6::from_fn(|i, j| if j <= i { g[i][j] } else { g[j][i] });
     stiffness_from_restricted_compliance(&n[..m], &g)
+}
+
+/// `G += Σ_k Y_kᵀ c Y_k` over the `pieces` points of beam `b` (lower triangle; see
+/// [`condense_serial`]).
+#[inline(always)]
+fn add_beam(
+    g: &mut [[f64; 6]; 6],
+    n: &[[f64; 6]],
+    b: &crate::beam::PosedBeam,
+    c: &TipCompliance,
+    pieces: usize,
+    p: &nalgebra::Vector3<f64>,
+) {
+    let r = b.rotation.matrix();
+    // Rᵀx: the dot products of x with the columns of R.
+    let rt = |x: [f64; 3]| -> [f64; 3] {
+        std::array::from_fn(|k| r[(0, k)] * x[0] + r[(1, k)] * x[1] + r[(2, k)] * x[2])
+    };
+    let arm = [p.x - b.start.x, p.y - b.start.y, p.z - b.start.z];
+    let inv = 1.0 / pieces as f64;
+    let h = rt([
+        (b.end.x - b.start.x) * inv,
+        (b.end.y - b.start.y) * inv,
+        (b.end.z - b.start.z) * inv,
+    ]);
+    let mut f = [[0.0f64; 3]; 6];
+    let mut u = [[0.0f64; 3]; 6];
+    let mut d = [[0.0f64; 3]; 6];
+    for (a, na) in n.iter().enumerate() {
+        let fa = [na[0], na[1], na[2]];
+        let am = cross(&arm, &fa);
+        f[a] = rt(fa);
+        u[a] = rt([na[3] + am[0], na[4] + am[1], na[5] + am[2]]);
+        d[a] = cross(&h, &f[a]);
+    }
+    let m = n.len();
+    let mut y = [[0.0f64; 6]; 6];
+    let mut cy = [[0.0f64; 6]; 6];
+    for k in 1..=pieces {
+        let kf = k as f64;
+        for a in 0..m {
+            let (fa, ua, da) = (f[a], u[a], d[a]);
+            y[a] = [
+                fa[0],
+                fa[1],
+                fa[2],
+                ua[0] - kf * da[0],
+                ua[1] - kf * da[1],
+                ua[2] - kf * da[2],
+            ];
+            cy[a] = c.apply(&y[a]);
+            for bb in 0..=a {
+                g[a][bb] += dot6(&y[bb], &cy[a]);
+            }
+        }
+    }
+}
+
+/// `a · b` of two 6-vectors.
+fn dot6(a: &[f64; 6], b: &[f64]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+}
+
+/// `a × b`.
+fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// The mechanism's VJM Cartesian stiffness `K = Σ K_c` (6×6) from its posed legs.

@@ -19,7 +19,7 @@
 
 use nalgebra::Matrix6;
 
-use crate::beam::PosedBeam;
+use crate::beam::{PosedBeam, TipCompliance};
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
 use crate::vjm::condense_serial;
@@ -32,15 +32,19 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
     })
 }
 
-/// `K₂₂⁻¹` (local) of one of the beam's elements, taken from the element matrix itself, and
-/// the number of elements: each contributes it at its distal node.
-fn beam_compliance(b: &PosedBeam) -> Result<(Matrix6<f64>, usize)> {
+/// `K₂₂⁻¹` (local) of one of the beam's elements and the number of elements: each contributes
+/// it at its distal node. `K₂₂⁻¹` of an element of length `L/n` is exactly its cantilever tip
+/// compliance, taken in closed form ([`crate::beam::Beam::tip_compliance_terms`]; tested equal
+/// to the Cholesky inverse of `K₂₂` at random beams).
+fn beam_compliance(b: &PosedBeam) -> Result<(TipCompliance, usize)> {
     let parts = b.elements.max(1);
     let piece = b.beam.with_length(b.beam.length / parts as f64);
-    let k22 = piece.local_blocks()[1][1];
-    let local = k22.cholesky().ok_or(Error::SingularSystem {
-        method: "msa-chain",
-        detail: "beam element block K22 is not positive definite",
-    })?;
-    Ok((local.inverse(), parts))
+    let c = piece.tip_compliance_terms();
+    if !c.is_positive_definite() {
+        return Err(Error::SingularSystem {
+            method: "msa-chain",
+            detail: "beam element block K22 is not positive definite",
+        });
+    }
+    Ok((c, parts))
 }
