@@ -262,7 +262,7 @@ fn transmitted_wrenches(passive: &[Vector6<f64>]) -> ([Vector6<f64>; 6], usize) 
     let count = passive.len().min(6);
     let mut cols = [[0.0f64; 6]; 6];
     for (c, p) in cols.iter_mut().zip(passive) {
-        c.copy_from_slice(p.as_slice());
+        *c = std::array::from_fn(|i| p[i]);
     }
     // Full-length loops (rows above k masked or multiplied by zeros) so they unroll.
     let tail2 = |c: &[f64; 6], k: usize| {
@@ -277,10 +277,10 @@ fn transmitted_wrenches(passive: &[Vector6<f64>]) -> ([Vector6<f64>; 6], usize) 
         .map(|c| tail2(c, 0))
         .fold(0.0, f64::max);
     let tol2 = RANK_TOLERANCE * RANK_TOLERANCE * scale2;
+    // Each reflector `v` with its factor `2/β` (`β = vᵀv`).
     let mut reflectors = [([0.0f64; 6], 0.0f64); 6];
     let mut rank = 0;
-    while rank < count {
-        let k = rank;
+    for k in 0..count {
         let (p, best2) =
             (k..count)
                 .map(|j| (j, tail2(&cols[j], k)))
@@ -298,33 +298,33 @@ fn transmitted_wrenches(passive: &[Vector6<f64>]) -> ([Vector6<f64>; 6], usize) 
             *vi = 0.0;
         }
         v[k] -= if v[k] > 0.0 { -norm } else { norm };
-        let beta = tail2(&v, k);
+        let tau = 2.0 / tail2(&v, k);
         for c in &mut cols[k + 1..count] {
-            reflect(c, &v, beta);
+            reflect(c, &v, tau);
         }
-        reflectors[k] = (v, beta);
+        reflectors[k] = (v, tau);
         rank += 1;
     }
     let mut n = [Vector6::zeros(); 6];
     for (i, q) in n.iter_mut().enumerate().take(6 - rank) {
         let mut e = [0.0f64; 6];
         e[rank + i] = 1.0;
-        for (v, beta) in reflectors[..rank].iter().rev() {
-            reflect(&mut e, v, *beta);
+        for (v, tau) in reflectors[..rank].iter().rev() {
+            reflect(&mut e, v, *tau);
         }
         *q = Vector6::from(e);
     }
     (n, 6 - rank)
 }
 
-/// Applies the Householder reflector `I − 2 v vᵀ / β` to `x` (`v` is zero above its pivot
-/// row, so the full-length loops touch only the rows below it).
-fn reflect(x: &mut [f64; 6], v: &[f64; 6], beta: f64) {
+/// Applies the Householder reflector `I − τ v vᵀ` (`τ = 2 / vᵀv`) to `x` (`v` is zero above its
+/// pivot row, so the full-length loops touch only the rows below it).
+fn reflect(x: &mut [f64; 6], v: &[f64; 6], tau: f64) {
     let mut d = 0.0;
     for (a, b) in v.iter().zip(x.iter()) {
         d += a * b;
     }
-    let d = 2.0 * d / beta;
+    let d = tau * d;
     for (xi, vi) in x.iter_mut().zip(v) {
         *xi -= d * vi;
     }
@@ -490,7 +490,9 @@ fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
 
 /// The mechanism's VJM Cartesian stiffness `K = Σ K_c` (6×6) from its posed legs.
 pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>> {
-    legs.iter().try_fold(Matrix6::zeros(), |k, leg| {
-        Ok(k + leg_stiffness(leg, jacobians)?)
-    })
+    let mut k = Matrix6::zeros();
+    for leg in legs {
+        k += leg_stiffness(leg, jacobians)?;
+    }
+    Ok(k)
 }
