@@ -258,6 +258,7 @@ fn stiffness_from_restricted_compliance<V: std::ops::Index<usize, Output = f64>>
 /// column pivoting: a column whose remainder falls below `RANK_TOLERANCE` × the largest
 /// column norm counts as dependent (rank-revealing). `N` is the trailing `6 − rank` columns
 /// of the orthogonal factor `Q = H₀ H₁ ⋯`.
+#[inline(always)]
 fn transmitted_wrenches(passive: &[Vector6<f64>]) -> ([Vector6<f64>; 6], usize) {
     let count = passive.len().min(6);
     let mut cols = [[0.0f64; 6]; 6];
@@ -358,9 +359,38 @@ pub fn leg_stiffness(leg: &PosedLeg, jacobians: Jacobians) -> Result<Matrix6<f64
 /// (a rotation preserves cross products), so each piece costs one cross product per column and
 /// `c` is applied by its non-zero entries. Analytic VJM passes the cantilever tip compliance
 /// once; MSA's chain condensation passes each element's `K₂₂⁻¹`.
+///
+/// The same code is compiled for baseline x86-64 and for x86-64-v3 (AVX2 + FMA), and the
+/// CPU's features pick one at run time ([`pulp::Arch`]; the detection is cached).
 pub(crate) fn condense_serial(
     leg: &PosedLeg,
     beam: impl Fn(&crate::beam::PosedBeam) -> Result<(TipCompliance, usize)>,
+) -> Result<Matrix6<f64>> {
+    pulp::Arch::new().dispatch(Condense { leg, beam: &beam })
+}
+
+/// [`condense_serial`]'s arguments, for [`pulp`]'s run-time dispatch.
+struct Condense<'a, F> {
+    leg: &'a PosedLeg,
+    beam: &'a F,
+}
+
+impl<F: Fn(&crate::beam::PosedBeam) -> Result<(TipCompliance, usize)>> pulp::WithSimd
+    for Condense<'_, F>
+{
+    type Output = Result<Matrix6<f64>>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        condense_serial_body(self.leg, self.beam)
+    }
+}
+
+/// The body of [`condense_serial`], inlined into each of its compiled variants.
+#[inline(always)]
+fn condense_serial_body(
+    leg: &PosedLeg,
+    beam: &impl Fn(&crate::beam::PosedBeam) -> Result<(TipCompliance, usize)>,
 ) -> Result<Matrix6<f64>> {
     let p = leg.platform();
     let mut passive = [Vector6::zeros(); 6];
@@ -373,17 +403,18 @@ pub(crate) fn condense_serial(
     let n: [[f64; 6]; 6] = n.map(|v| std::array::from_fn(|i| v[i]));
     // The count `m` as a constant, so that the loops over the columns of `N` unroll.
     match m {
-        0 => condense_columns::<0>(leg, &n, &beam),
-        1 => condense_columns::<1>(leg, &n, &beam),
-        2 => condense_columns::<2>(leg, &n, &beam),
-        3 => condense_columns::<3>(leg, &n, &beam),
-        4 => condense_columns::<4>(leg, &n, &beam),
-        5 => condense_columns::<5>(leg, &n, &beam),
-        _ => condense_columns::<6>(leg, &n, &beam),
+        0 => condense_columns::<0>(leg, &n, beam),
+        1 => condense_columns::<1>(leg, &n, beam),
+        2 => condense_columns::<2>(leg, &n, beam),
+        3 => condense_columns::<3>(leg, &n, beam),
+        4 => condense_columns::<4>(leg, &n, beam),
+        5 => condense_columns::<5>(leg, &n, beam),
+        _ => condense_columns::<6>(leg, &n, beam),
     }
 }
 
 /// [`condense_serial`] once `N` is known, with its `M` columns the first of `n`.
+#[inline(always)]
 fn condense_columns<const M: usize>(
     leg: &PosedLeg,
     n: &[[f64; 6]; 6],
