@@ -273,22 +273,24 @@ fn transmitted_wrenches(passive: &[Vector6<f64>]) -> ([Vector6<f64>; 6], usize) 
         }
         s
     };
-    let scale2 = cols[..count]
-        .iter()
-        .map(|c| tail2(c, 0))
-        .fold(0.0, f64::max);
+    let mut scale2 = 0.0f64;
+    for c in &cols[..count] {
+        scale2 = scale2.max(tail2(c, 0));
+    }
     let tol2 = RANK_TOLERANCE * RANK_TOLERANCE * scale2;
     // Each reflector `v` with its factor `2/β` (`β = vᵀv`).
     let mut reflectors = [([0.0f64; 6], 0.0f64); 6];
     let mut rank = 0;
     for k in 0..count {
-        let (p, best2) =
-            (k..count)
-                .map(|j| (j, tail2(&cols[j], k)))
-                .fold(
-                    (k, -1.0),
-                    |best, cur| if cur.1 > best.1 { cur } else { best },
-                );
+        // Plain loops (no iterator adaptors), so that all of it inlines into the dispatched
+        // kernel.
+        let (mut p, mut best2) = (k, -1.0);
+        for (j, c) in cols.iter().enumerate().take(count).skip(k) {
+            let t = tail2(c, k);
+            if t > best2 {
+                (p, best2) = (j, t);
+            }
+        }
         if best2 <= tol2 || best2 == 0.0 {
             break;
         }
@@ -400,7 +402,11 @@ fn condense_serial_body(
         nq += 1;
     }
     let (n, m) = transmitted_wrenches(&passive[..nq]);
-    let n: [[f64; 6]; 6] = n.map(|v| std::array::from_fn(|i| v[i]));
+    let mut rows = [[0.0f64; 6]; 6];
+    for (r, v) in rows.iter_mut().zip(&n) {
+        r.copy_from_slice(v.as_slice());
+    }
+    let n = rows;
     // The count `m` as a constant, so that the loops over the columns of `N` unroll.
     match m {
         0 => condense_columns::<0>(leg, &n, beam),
