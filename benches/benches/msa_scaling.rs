@@ -28,7 +28,11 @@ fn msa_scaling(c: &mut Criterion) {
     let p = Point3::new(0.5, 0.5, 0.5);
     let mut group = c.benchmark_group("msa_scaling");
     let mut dense_stopped: Option<(usize, f64)> = None;
-    for n in ELEMENTS {
+    // Subdivisions beyond the core's cap are refused at construction.
+    for n in ELEMENTS
+        .into_iter()
+        .filter(|n| *n <= parastiff::msa::MAX_ELEMENTS_PER_LINK)
+    {
         let robot = robot_with_elements(n);
         let system = parastiff::msa::system_size(&robot.posed_legs(p).unwrap()[0]);
         eprintln!("msa_scaling: n = {n}, per-leg system size m = {system}");

@@ -22,7 +22,8 @@ pub enum Method {
 }
 
 impl Method {
-    /// A short stable name: `"vjm"`, `"vjm-fd"`, `"msa-dense"`, `"msa-sparse"`, `"msa-chain"`.
+    /// A short stable name: `"vjm"`, `"vjm-fd"`, `"msa"` (the automatic solver),
+    /// `"msa-dense"`, `"msa-sparse"`, `"msa-chain"`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Vjm => "vjm",
@@ -30,21 +31,28 @@ impl Method {
             Method::Msa(MsaSolver::Dense) => "msa-dense",
             Method::Msa(MsaSolver::Sparse) => "msa-sparse",
             Method::Msa(MsaSolver::Chain) => "msa-chain",
+            Method::Msa(_) => "msa",
         }
     }
 }
 
-/// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs.
+/// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs, verified before it is
+/// returned ([`crate::verify::stiffness`]: finite, symmetric, positive definite, and for the
+/// LU paths an a-posteriori error bound within [`crate::verify::ACCURACY_BOUND`]).
 pub fn stiffness_of_legs(
     legs: &[PosedLeg],
     method: Method,
     cache: &SymbolicCache,
 ) -> Result<Matrix6<f64>> {
-    match method {
-        Method::Vjm => vjm::stiffness(legs, Jacobians::Analytic),
-        Method::VjmFiniteDifference => vjm::stiffness(legs, Jacobians::FiniteDifference),
-        Method::Msa(solver) => msa::stiffness(legs, solver, cache),
-    }
+    let (k, error) = match method {
+        Method::Vjm => (vjm::stiffness(legs, Jacobians::Analytic)?, 0.0),
+        Method::VjmFiniteDifference => (vjm::stiffness(legs, Jacobians::FiniteDifference)?, 0.0),
+        Method::Msa(solver) => {
+            let e = msa::stiffness_estimated(legs, solver, cache)?;
+            (e.k, e.error)
+        }
+    };
+    crate::verify::stiffness(k, error, method.name())
 }
 
 /// The Cartesian stiffness (6×6) of `mechanism` at platform point `p` (m).

@@ -6,7 +6,16 @@
 
 use nalgebra::{Matrix6, Point3, Rotation3, SMatrix};
 
-use crate::error::{Result, positive};
+use crate::error::{Error, Result, positive};
+
+/// The error of an input whose derived rigidities or compliances overflow or underflow.
+fn out_of_range(name: &'static str, value: f64) -> Error {
+    Error::InvalidParameter {
+        name,
+        value,
+        reason: "gives beam rigidities or compliances that are not finite positive numbers",
+    }
+}
 use crate::material::Material;
 use crate::section::Section;
 use crate::spatial::rotate6;
@@ -50,15 +59,42 @@ pub struct Beam {
 }
 
 impl Beam {
-    /// A beam of `length` m with `section` and `material`; errors on non-positive inputs.
+    /// A beam of `length` m with `section` and `material`; errors on non-positive inputs and
+    /// on inputs whose rigidities (`EA`, `EI`, `GJ`), element stiffness (`12EI/L³`, …) or tip
+    /// compliance (`L³/3EI`, …) are not finite positive numbers (overflow or underflow).
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Beam, Error, Material, Section};
+    /// // E A = 1e307 × 314 m² overflows.
+    /// let hard = Material { young_modulus: 1e307, shear_modulus: 1e307 };
+    /// let e = Beam::new(0.75, &Section::SolidCircle { diameter: 20.0 }, &hard).unwrap_err();
+    /// assert!(matches!(e, Error::InvalidParameter { name: "young_modulus", .. }));
+    /// ```
     pub fn new(length: f64, section: &Section, material: &Material) -> Result<Self> {
         positive("length", length)?;
         section.validate()?;
         material.validate()?;
-        Ok(Beam {
+        let beam = Beam {
             length,
             rigidity: Rigidity::new(section, material),
-        })
+        };
+        let Rigidity { ea, ei_y, ei_z, gj } = beam.rigidity;
+        let finite_positive = |v: &f64| v.is_finite() && *v > 0.0;
+        if ![ea, ei_y, ei_z].iter().all(finite_positive) {
+            return Err(out_of_range("young_modulus", material.young_modulus));
+        }
+        if !finite_positive(&gj) {
+            return Err(out_of_range("shear_modulus", material.shear_modulus));
+        }
+        let c = beam.tip_compliance();
+        let k = beam.local_blocks()[1][1];
+        if !(c.diagonal().iter().all(finite_positive) && k.diagonal().iter().all(finite_positive))
+            || !(c.iter().chain(k.iter()).all(|v| v.is_finite()))
+        {
+            return Err(out_of_range("length", length));
+        }
+        Ok(beam)
     }
 
     /// The same beam cut to a new length (for splitting a link into sub-elements).

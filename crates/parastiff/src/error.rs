@@ -38,7 +38,7 @@ pub enum Error {
         tolerance: f64,
     },
     /// A parameter or input is NaN, infinite, non-positive or otherwise out of its domain.
-    #[error("invalid parameter {name} = {value}: {reason}")]
+    #[error("invalid parameter {name} = {}: {reason}", crate::error::number(*value))]
     InvalidParameter {
         /// The parameter's name (as in the API).
         name: &'static str,
@@ -56,6 +56,22 @@ pub enum Error {
         /// What was singular.
         detail: &'static str,
     },
+    /// A result failed its verification ([`crate::verify`]): its estimated relative error (or
+    /// asymmetry) exceeds the bound. The system is too ill-conditioned for the method, e.g.
+    /// the LU paths of MSA near a folded leg; the chain path or VJM is accurate there.
+    #[error(
+        "{method}: ill-conditioned, the estimated relative error {} of the result exceeds {}; use the chain solver or VJM",
+        crate::error::number(*estimate),
+        crate::error::number(*bound)
+    )]
+    IllConditioned {
+        /// The method that produced the result.
+        method: &'static str,
+        /// The a-posteriori estimate of `max |δK| / max |K|` (or the relative asymmetry).
+        estimate: f64,
+        /// The bound it exceeds.
+        bound: f64,
+    },
     /// A model description (file or parts) is invalid: unknown or missing key, wrong type,
     /// zero-length link, non-unit axis, unknown material, NaN, …
     #[error("{}", invalid_model_message(source_name, path, *line, reason))]
@@ -70,6 +86,17 @@ pub enum Error {
         /// What is wrong, in words.
         reason: String,
     },
+}
+
+/// A number in `%g` style for messages: plain when it reads well (`0.15`, `8000`), otherwise
+/// in scientific notation (`1e308`, `1.2345e-9`), never hundreds of digits.
+pub(crate) fn number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || ((1e-4..1e6).contains(&a) && format!("{v}").len() <= 12) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// `Result` with parastiff's [`Error`].

@@ -44,6 +44,7 @@ pub mod model;
 pub mod msa;
 pub mod section;
 pub mod spatial;
+pub mod verify;
 pub mod vjm;
 pub mod workspace;
 

@@ -49,8 +49,59 @@ impl Default for Section {
 }
 
 impl Section {
-    /// Checks the dimensions: finite, positive, and `inner < outer` for a tube.
+    /// Checks the dimensions: finite, positive, and `inner < outer` for a tube; and that the
+    /// derived `A, I_y, I_z, J` are finite and positive (no overflow or underflow, e.g. for a
+    /// diameter of 1e308 or 1e-308), naming the dimension responsible.
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Error, Section};
+    /// let Err(Error::InvalidParameter { name, .. }) = Section::SolidCircle { diameter: 1e-308 }.validate() else {
+    ///     panic!()
+    /// };
+    /// assert_eq!(name, "diameter");
+    /// ```
     pub fn validate(&self) -> Result<()> {
+        self.validate_dimensions()?;
+        let p = self.properties();
+        if [p.area, p.i_y, p.i_z, p.j]
+            .iter()
+            .all(|v| v.is_finite() && *v > 0.0)
+        {
+            return Ok(());
+        }
+        let (name, value) = self.extreme_dimension();
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "gives a section area or second moment that is not a finite positive number",
+        })
+    }
+
+    /// The dimension farthest from 1 m on a log scale, (for a tube whose wall is too thin,
+    /// the inner diameter): the one to blame for an overflow or underflow.
+    fn extreme_dimension(&self) -> (&'static str, f64) {
+        let far = |v: f64| v.ln().abs();
+        match *self {
+            Section::SolidCircle { diameter } => ("diameter", diameter),
+            Section::HollowCircle { outer, inner } => {
+                if far(outer) > 300.0 {
+                    ("outer_diameter", outer)
+                } else {
+                    ("inner_diameter", inner)
+                }
+            }
+            Section::Rectangle { width, height } => {
+                if far(width) >= far(height) {
+                    ("width", width)
+                } else {
+                    ("height", height)
+                }
+            }
+        }
+    }
+
+    fn validate_dimensions(&self) -> Result<()> {
         match *self {
             Section::SolidCircle { diameter } => positive("diameter", diameter).map(|_| ()),
             Section::HollowCircle { outer, inner } => {

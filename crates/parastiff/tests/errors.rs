@@ -194,22 +194,18 @@ fn batch_reports_failures_in_place_without_aborting() {
 }
 
 #[test]
-fn oversized_dense_systems_are_refused_not_aborted() {
-    let robot = Tripteron::new(TripteronParams {
+fn oversized_subdivisions_are_refused_not_aborted() {
+    // Beyond MAX_ELEMENTS_PER_LINK the construction itself is refused (it used to build the
+    // robot and refuse only the dense solve).
+    let params = TripteronParams {
         elements_per_link: 1000,
         ..Default::default()
-    })
-    .unwrap();
+    };
     assert!(matches!(
-        robot.stiffness([0.5; 3], Method::Msa(MsaSolver::Dense)),
+        Tripteron::new(params),
         Err(Error::InvalidParameter {
             name: "elements_per_link",
             ..
         })
     ));
-    assert!(
-        robot
-            .stiffness([0.5; 3], Method::Msa(MsaSolver::Chain))
-            .is_ok()
-    );
 }

@@ -58,12 +58,17 @@ pub enum TwoLinkReach {
 /// Solves `x = l₁ cos q₁ + l₂ cos(q₁+q₂)`, `y = l₁ sin q₁ + l₂ sin(q₁+q₂)` on the chosen branch:
 ///
 /// ```text
-/// cos q₂ = (x² + y² − l₁² − l₂²) / (2 l₁ l₂),   sin q₂ = ±√(1 − cos² q₂)
-/// q₁ = atan2(y, x) − atan2(l₂ sin q₂, l₁ + l₂ cos q₂)
+/// cos q₂ = (r² − l₁² − l₂²) / (2 l₁ l₂)
+/// sin q₂ = ±√([(l₁+l₂)² − r²] · [r² − (l₁−l₂)²]) / (2 l₁ l₂)
+/// q₁ = atan2(y, x) − atan2(b, a),  a = (r² + l₁² − l₂²) / (2 l₁) = l₁ + l₂ cos q₂,  b = l₂ sin q₂
 /// ```
 ///
-/// `q₁` is returned through its cosine and sine, `(x a + y b, y a − x b) / r²` with
-/// `a = l₁ + l₂ cos q₂`, `b = l₂ sin q₂` (the same angle, without trigonometric calls).
+/// with `r² = x² + y²`. Near a folded or stretched chain `√(1 − cos² q₂)` would lose half the
+/// digits (its relative error grows like `ε / sin² q₂`), so the two factored differences, and
+/// `a`, are evaluated in double-double arithmetic from the inputs: `sin q₂`, `a` and `b` keep a
+/// relative error of a few ulps down to the fold. `q₁` is returned through its cosine and
+/// sine, `(x a + y b, y a − x b) / (|(x, y)| |(a, b)|)` (the same angle, without trigonometric
+/// calls; `|(a, b)| = r` exactly in real arithmetic).
 ///
 /// # Example
 /// ```
@@ -73,20 +78,92 @@ pub enum TwoLinkReach {
 /// };
 /// let x = 0.75 * s.q1().cos() + 0.75 * (s.q1() + s.q2()).cos();
 /// assert!((x - 0.5).abs() < 1e-12 && s.sin_q2 > 0.0);
+/// // 1e-9 m inside the stretched boundary: sin q₂ to full precision (40-digit reference
+/// // 7.30296772944151906e-5; √(1 − cos² q₂) is off by 8e-10 relative here).
+/// const REF: f64 = 7.302967729441519e-5;
+/// let TwoLinkReach::Reached(s) = solve_two_link(1.5 - 1e-9, 0.0, 0.75, 0.75, Elbow::Positive) else {
+///     panic!()
+/// };
+/// assert!((s.sin_q2 / REF - 1.0).abs() < 1e-15);
 /// ```
 pub fn solve_two_link(x: f64, y: f64, l1: f64, l2: f64, elbow: Elbow) -> TwoLinkReach {
-    let r2 = x * x + y * y;
-    let r = r2.sqrt();
-    if r > l1 + l2 || r < (l1 - l2).abs() {
+    let r2 = DoubleDouble::square(x).add(DoubleDouble::square(y));
+    let outer = DoubleDouble::square_of_sum(l1, l2).sub(r2); // (l₁+l₂)² − r²
+    let inner = r2.sub(DoubleDouble::square_of_sum(l1, -l2)); // r² − (l₁−l₂)²
+    if !(outer.value() >= 0.0 && inner.value() >= 0.0) {
         return TwoLinkReach::OutOfReach;
     }
-    let c2 = ((r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-    let s2 = elbow.sign() * (1.0 - c2 * c2).max(0.0).sqrt();
-    let (a, b) = (l1 + l2 * c2, l2 * s2);
+    let two_l1l2 = 2.0 * l1 * l2;
+    let cos_q2 = (r2
+        .sub(DoubleDouble::square(l1))
+        .sub(DoubleDouble::square(l2))
+        .value()
+        / two_l1l2)
+        .clamp(-1.0, 1.0);
+    let sin_q2 = elbow.sign() * (outer.value().sqrt() * inner.value().sqrt() / two_l1l2);
+    let a = r2
+        .add(DoubleDouble::square(l1))
+        .sub(DoubleDouble::square(l2))
+        .value()
+        / (2.0 * l1);
+    let b = l2 * sin_q2;
+    let norm = x.hypot(y) * a.hypot(b);
     TwoLinkReach::Reached(TwoLinkSolution {
-        cos_q1: (x * a + y * b) / r2,
-        sin_q1: (y * a - x * b) / r2,
-        cos_q2: c2,
-        sin_q2: s2,
+        cos_q1: (x * a + y * b) / norm,
+        sin_q1: (y * a - x * b) / norm,
+        cos_q2,
+        sin_q2,
     })
+}
+
+/// An unevaluated sum `hi + lo` (|lo| ≤ ulp(hi)/2): about 32 significant digits, enough to
+/// form differences of squares that cancel all but a few of the leading digits.
+#[derive(Debug, Clone, Copy)]
+struct DoubleDouble {
+    hi: f64,
+    lo: f64,
+}
+
+impl DoubleDouble {
+    /// `v²`, exactly.
+    fn square(v: f64) -> Self {
+        let (hi, lo) = crate::msa::refine::two_product(v, v);
+        DoubleDouble { hi, lo }
+    }
+
+    /// `(u + v)²` to double-double accuracy (`u + v` itself carried exactly).
+    fn square_of_sum(u: f64, v: f64) -> Self {
+        let (s, e) = crate::msa::refine::two_sum(u, v);
+        // (s + e)² = s² + 2se + e², the last term below the double-double precision.
+        DoubleDouble::square(s).add_f64(2.0 * s * e)
+    }
+
+    fn add_f64(self, v: f64) -> Self {
+        let (s, e) = crate::msa::refine::two_sum(self.hi, v);
+        DoubleDouble::normalised(s, e + self.lo)
+    }
+
+    fn add(self, other: Self) -> Self {
+        let (s, e) = crate::msa::refine::two_sum(self.hi, other.hi);
+        DoubleDouble::normalised(s, e + self.lo + other.lo)
+    }
+
+    fn sub(self, other: Self) -> Self {
+        self.add(DoubleDouble {
+            hi: -other.hi,
+            lo: -other.lo,
+        })
+    }
+
+    fn normalised(hi: f64, lo: f64) -> Self {
+        let s = hi + lo;
+        DoubleDouble {
+            hi: s,
+            lo: lo - (s - hi),
+        }
+    }
+
+    fn value(self) -> f64 {
+        self.hi + self.lo
+    }
 }

@@ -108,8 +108,10 @@ impl Default for TripteronParams {
 }
 
 impl TripteronParams {
-    /// Checks every parameter: finite and positive lengths, section, moduli and stiffness;
-    /// `elements_per_link ≥ 1`; `0 ≤ singularity_tolerance < 1`.
+    /// Checks every parameter: finite and positive lengths, section, moduli and stiffness,
+    /// and finite positive rigidities and beam compliances derived from them;
+    /// `1 ≤ elements_per_link ≤` [`MAX_ELEMENTS_PER_LINK`](crate::msa::MAX_ELEMENTS_PER_LINK);
+    /// `0 ≤ singularity_tolerance < 1`.
     pub fn validate(&self) -> Result<()> {
         positive("link_length_1", self.link_lengths[0])?;
         positive("link_length_2", self.link_lengths[1])?;
@@ -122,6 +124,23 @@ impl TripteronParams {
                 value: 0.0,
                 reason: "must be >= 1",
             });
+        }
+        if self.elements_per_link > crate::msa::MAX_ELEMENTS_PER_LINK {
+            return Err(Error::InvalidParameter {
+                name: "elements_per_link",
+                value: self.elements_per_link as f64,
+                reason: "must be <= MAX_ELEMENTS_PER_LINK (30), beyond which the MSA solvers are not known to be accurate",
+            });
+        }
+        for l in self.link_lengths {
+            // The link and each of its MSA elements must have finite positive rigidities,
+            // stiffnesses and compliances.
+            Beam::new(l, &self.section, &self.material)?;
+            Beam::new(
+                l / self.elements_per_link as f64,
+                &self.section,
+                &self.material,
+            )?;
         }
         let tol = finite("singularity_tolerance", self.singularity_tolerance)?;
         if !(0.0..1.0).contains(&tol) {

@@ -36,6 +36,7 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
     }
     let mut full = Mat::<f64>::zeros(n, n);
     assemble(leg, &mut DenseSink(&mut full), balancing_wrench_unit(leg));
+    equilibrate(&mut full, m);
     let a0 = full.as_ref().submatrix(0, 0, m, m);
     let b = full.as_ref().submatrix(0, m, m, 6);
     let mut a = a0.to_owned();
@@ -65,9 +66,49 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
         .filter(|e| e.2 != 0.0);
     let mut r = super::refine::residual(entries, x.as_ref(), b);
     solve::solve_in_place(a.as_ref(), a.as_ref(), perm, r.as_mut(), Par::Seq, stack);
-    x += r;
+    x += &r;
     let c = full.as_ref().submatrix(m, 0, 6, m);
     let d = full.as_ref().submatrix(m, m, 6, 6);
     let k = d - c * &x;
     super::finite_or_singular(to_matrix6(k.as_ref()), "msa-dense")
+}
+
+/// Ruiz equilibration of the block `A` (leading `m×m`) of the full system, in place: rows
+/// `0..m` (of `A` and `B`) and columns `0..m` (of `A` and `C`) are scaled by powers of two
+/// until every row and column of `A` has its largest entry within a factor 2 of 1. Exact in
+/// binary arithmetic, and `K = D − (C S)(R A S)⁻¹(R B)` is unchanged; the LU then pivots on a
+/// balanced matrix (without it, `E = 7e20`, `k_a = 1e16` gave a zero pivot; with it the
+/// result is within 6e-14 of the chain path).
+fn equilibrate(full: &mut Mat<f64>, m: usize) {
+    for _ in 0..8 {
+        let (mut row, mut col) = (vec![0.0f64; m], vec![0.0f64; m]);
+        for j in 0..m {
+            for i in 0..m {
+                let a = full[(i, j)].abs();
+                row[i] = row[i].max(a);
+                col[j] = col[j].max(a);
+            }
+        }
+        let rs: Vec<f64> = row.into_iter().map(inverse_sqrt_power_of_two).collect();
+        let cs: Vec<f64> = col.into_iter().map(inverse_sqrt_power_of_two).collect();
+        if rs.iter().chain(&cs).all(|s| *s == 1.0) {
+            break;
+        }
+        let n = full.nrows();
+        for j in 0..n {
+            let c = cs.get(j).copied().unwrap_or(1.0);
+            for i in 0..n {
+                full[(i, j)] *= rs.get(i).copied().unwrap_or(1.0) * c;
+            }
+        }
+    }
+}
+
+/// The power of two nearest to `1/√v` (1 for zero or non-finite `v`).
+fn inverse_sqrt_power_of_two(v: f64) -> f64 {
+    if v > 0.0 && v.is_finite() {
+        (-(v.log2() / 2.0).round()).exp2()
+    } else {
+        1.0
+    }
 }

@@ -30,7 +30,7 @@ pub(crate) fn residual(
 
 /// Dekker's error-free product: `a · b = p + e` exactly (barring overflow), with Veltkamp's
 /// splitting instead of `fma`, which is a library call on baseline x86-64.
-fn two_product(a: f64, b: f64) -> (f64, f64) {
+pub(crate) fn two_product(a: f64, b: f64) -> (f64, f64) {
     const SPLIT: f64 = 134_217_729.0; // 2²⁷ + 1
     let split = |v: f64| {
         let c = SPLIT * v;
@@ -43,7 +43,7 @@ fn two_product(a: f64, b: f64) -> (f64, f64) {
 }
 
 /// Knuth's error-free sum: `a + b = s + e` exactly.
-fn two_sum(a: f64, b: f64) -> (f64, f64) {
+pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
     let bb = s - a;
     (s, (a - (s - bb)) + (b - bb))
