@@ -89,9 +89,12 @@ impl Beam {
         }
         let c = beam.tip_compliance();
         let k = beam.local_blocks()[1][1];
-        if !(c.diagonal().iter().all(finite_positive) && k.diagonal().iter().all(finite_positive))
-            || !(c.iter().chain(k.iter()).all(|v| v.is_finite()))
-        {
+        let diagonals = c
+            .diagonal()
+            .iter()
+            .chain(k.diagonal().iter())
+            .all(finite_positive);
+        if !(diagonals && c.iter().chain(k.iter()).all(|v| v.is_finite())) {
             return Err(out_of_range("length", length));
         }
         Ok(beam)

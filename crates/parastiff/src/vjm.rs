@@ -35,7 +35,9 @@ pub enum Jacobians {
 }
 
 /// Relative threshold below which a passive direction counts as lost (rank deficiency).
-const RANK_TOLERANCE: f64 = 1e-10;
+/// 1e-14, a few ulps: with 1e-10 a leg 1e-10 m from its fold (reachable with
+/// `singularity_tolerance = 0`) lost a passive direction and returned a K 385 times off.
+const RANK_TOLERANCE: f64 = 1e-14;
 /// Step of the central finite differences, m or rad.
 const FD_STEP: f64 = 1e-6;
 
