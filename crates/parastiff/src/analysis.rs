@@ -121,7 +121,16 @@ pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> 
 }
 
 /// The 2-norm condition number `λ_max / λ_min` of a symmetric `K` (∞ if not positive
-/// definite): a measure of how close a pose is to a singularity.
+/// definite).
+///
+/// It measures the spread of `K`'s eigenvalues, i.e. how anisotropic the stiffness is, in
+/// the units `K` happens to mix (N/m for translations, N·m/rad for rotations, N/rad for the
+/// coupling): rescaling lengths changes it, so it is no dimensionless measure of
+/// closeness to a singularity. In particular it does **not** grow near a folded or
+/// stretched leg of the Tripteron: that is a singularity of the leg's passive kinematics,
+/// not of the mechanism's stiffness, and the condition number stays between about 4 and 6
+/// there (tested in `tests/issue_solver_accuracy.rs`). Use the IK's `|sin q₂|`
+/// ([`crate::Error::Singular`]) to detect folds.
 pub fn condition_number(k: &Matrix6<f64>) -> f64 {
     let eig = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
     let (lo, hi) = (eig.min(), eig.max());

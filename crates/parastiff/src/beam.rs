@@ -80,13 +80,15 @@ impl Beam {
             rigidity: Rigidity::new(section, material),
         };
         let Rigidity { ea, ei_y, ei_z, gj } = beam.rigidity;
-        let finite_positive = |v: &f64| v.is_finite() && *v > 0.0;
-        if ![ea, ei_y, ei_z].iter().all(finite_positive) {
+        // Normal (not subnormal) rigidities, so that their reciprocals stay finite.
+        let normal = |v: &f64| v.is_finite() && *v >= f64::MIN_POSITIVE;
+        if ![ea, ei_y, ei_z].iter().all(normal) {
             return Err(out_of_range("young_modulus", material.young_modulus));
         }
-        if !finite_positive(&gj) {
+        if !normal(&gj) {
             return Err(out_of_range("shear_modulus", material.shear_modulus));
         }
+        let finite_positive = |v: &f64| v.is_finite() && *v > 0.0;
         let c = beam.tip_compliance();
         let k = beam.local_blocks()[1][1];
         let diagonals = c
@@ -95,7 +97,13 @@ impl Beam {
             .chain(k.diagonal().iter())
             .all(finite_positive);
         if !(diagonals && c.iter().chain(k.iter()).all(|v| v.is_finite())) {
-            return Err(out_of_range("length", length));
+            // `L³/3EI` or `12EI/L³` over- or underflowed: blame an extreme length, else
+            // the modulus.
+            return Err(if (1e-3..1e3).contains(&length) {
+                out_of_range("young_modulus", material.young_modulus)
+            } else {
+                out_of_range("length", length)
+            });
         }
         Ok(beam)
     }

@@ -64,9 +64,10 @@ impl Section {
     pub fn validate(&self) -> Result<()> {
         self.validate_dimensions()?;
         let p = self.properties();
+        // Normal (not subnormal) values, so that rigidities and compliances stay finite.
         if [p.area, p.i_y, p.i_z, p.j]
             .iter()
-            .all(|v| v.is_finite() && *v > 0.0)
+            .all(|v| v.is_finite() && *v >= f64::MIN_POSITIVE)
         {
             return Ok(());
         }

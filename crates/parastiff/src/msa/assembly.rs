@@ -59,21 +59,22 @@ pub(crate) trait Sink {
     fn add(&mut self, row: usize, col: usize, value: f64);
 }
 
-/// Number of nodes of `leg` once its beams are split.
+/// Number of nodes of `leg` once its beams are split (saturating at `usize::MAX` for absurd
+/// subdivisions, which the solvers refuse before sizing anything).
 pub fn node_count(leg: &PosedLeg) -> usize {
-    1 + leg
-        .elements
+    leg.elements
         .iter()
         .map(|e| match e {
             Element::Beam(b) => b.elements.max(1),
             _ => 1,
         })
-        .sum::<usize>()
+        .fold(1usize, usize::saturating_add)
 }
 
-/// The size `12N − 6` of the paper's block `A` for `leg` (102 for a Tripteron leg).
+/// The size `12N − 6` of the paper's block `A` for `leg` (102 for a Tripteron leg);
+/// saturating, like [`node_count`].
 pub fn system_size(leg: &PosedLeg) -> usize {
-    12 * node_count(leg) - 6
+    node_count(leg).saturating_mul(12).saturating_sub(6)
 }
 
 /// Writes the full system `[[A, B], [C, D]]` (`12N × 12N`) of `leg` into `sink`.
