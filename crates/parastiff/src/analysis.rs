@@ -38,7 +38,7 @@ impl Method {
 
 /// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs, verified before it is
 /// returned ([`crate::verify::stiffness`]: finite, symmetric, positive definite, and for the
-/// LU paths an a-posteriori error bound within [`crate::verify::ACCURACY_BOUND`]).
+/// LU paths and finite differences an a-posteriori error estimate within the bound).
 pub fn stiffness_of_legs(
     legs: &[PosedLeg],
     method: Method,
@@ -46,13 +46,13 @@ pub fn stiffness_of_legs(
 ) -> Result<Matrix6<f64>> {
     let (k, error) = match method {
         Method::Vjm => (vjm::stiffness(legs, Jacobians::Analytic)?, 0.0),
-        Method::VjmFiniteDifference => (vjm::stiffness(legs, Jacobians::FiniteDifference)?, 0.0),
+        Method::VjmFiniteDifference => vjm::finite_difference_stiffness_estimated(legs)?,
         Method::Msa(solver) => {
             let e = msa::stiffness_estimated(legs, solver, cache)?;
             (e.k, e.error)
         }
     };
-    crate::verify::stiffness(k, error, method.name())
+    crate::verify::stiffness(k, error, method)
 }
 
 /// The Cartesian stiffness (6×6) of `mechanism` at platform point `p` (m).
@@ -86,7 +86,20 @@ pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64
         finite("wrench", *v)?;
     }
     let chol = k.cholesky().ok_or_else(not_positive_definite)?;
-    Ok(chol.solve(wrench))
+    let t = chol.solve(wrench);
+    if !t.iter().all(|v| v.is_finite()) {
+        return Err(overflow("wrench", wrench.amax()));
+    }
+    Ok(t)
+}
+
+/// A load so large that the deflection overflows.
+fn overflow(name: &'static str, value: f64) -> Error {
+    Error::InvalidParameter {
+        name,
+        value,
+        reason: "makes the deflection overflow",
+    }
 }
 
 /// The translational compliance block `C_tt` (3×3, m/N) of `C = K⁻¹`, by a Cholesky solve of
@@ -114,6 +127,9 @@ pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> 
     let c = translational_compliance(k)?;
     let eig = SymmetricEigen::new(0.5 * (c + c.transpose()));
     let i = eig.eigenvalues.imax();
+    if !(force * eig.eigenvalues[i]).is_finite() {
+        return Err(overflow("force", force));
+    }
     Ok(WorstCase {
         deflection: force * eig.eigenvalues[i],
         direction: eig.eigenvectors.column(i).into_owned(),

@@ -38,6 +38,9 @@ pub enum Jacobians {
 /// 1e-14, a few ulps: with 1e-10 a leg 1e-10 m from its fold (reachable with
 /// `singularity_tolerance = 0`) lost a passive direction and returned a K 385 times off.
 const RANK_TOLERANCE: f64 = 1e-14;
+/// The relative rounding assumed in the restricted compliance `G = Nᵀ C N`: a sum of a few
+/// dozen transported element compliances, `16ε`.
+const RESTRICTED_ROUNDING: f64 = 16.0 * f64::EPSILON;
 /// Step of the central finite differences, m or rad.
 const FD_STEP: f64 = 1e-6;
 
@@ -228,6 +231,22 @@ fn stiffness_from_restricted_compliance(
             }
         }
     }
+    // A-posteriori check: the rounding of `G`'s entries (relative to `√(g_ii g_jj)`, the
+    // scale Cholesky is invariant to) is amplified by the condition of the unit-diagonal
+    // `Ĝ = D^{-1/2} G D^{-1/2}`, estimated by its smallest pivot `l_ii² / g_ii` (≥ λmin(Ĝ)).
+    // Hostile parameters (k_a = 1e-39 N/m, G = 4 Pa for E = 7e10) made it ~1e14 and VJM
+    // off by 1e-8…1e-3 without a word.
+    let smallest_pivot = (0..m)
+        .map(|i| l[i][i] * l[i][i] / g[(i, i)])
+        .fold(1.0f64, f64::min);
+    let estimate = RESTRICTED_ROUNDING / smallest_pivot;
+    if estimate > crate::verify::ACCURACY_BOUND {
+        return Err(Error::IllConditioned {
+            method: "vjm",
+            estimate,
+            bound: crate::verify::ACCURACY_BOUND,
+        });
+    }
     let mut z = [Vector6::zeros(); 6];
     for i in 0..m {
         let mut v = n[i];
@@ -403,4 +422,12 @@ pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>
     legs.iter().try_fold(Matrix6::zeros(), |k, leg| {
         Ok(k + leg_stiffness(leg, jacobians)?)
     })
+}
+
+/// Finite-difference VJM `K` with its a-posteriori error estimate: its distance (largest
+/// entry) to the analytic VJM of the same legs, which costs a fraction of the differences.
+pub fn finite_difference_stiffness_estimated(legs: &[PosedLeg]) -> Result<(Matrix6<f64>, f64)> {
+    let k = stiffness(legs, Jacobians::FiniteDifference)?;
+    let reference = stiffness(legs, Jacobians::Analytic)?;
+    Ok((k, (k - reference).amax()))
 }

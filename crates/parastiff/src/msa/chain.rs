@@ -26,9 +26,18 @@ use crate::vjm::condense_serial;
 
 /// One leg's stiffness by node-by-node condensation.
 pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
-    condense_serial(leg, beam_compliance).map_err(|_| Error::SingularSystem {
-        method: "msa-chain",
-        detail: "condensed leg compliance is not positive definite",
+    condense_serial(leg, beam_compliance).map_err(|e| match e {
+        Error::IllConditioned {
+            estimate, bound, ..
+        } => Error::IllConditioned {
+            method: "msa-chain",
+            estimate,
+            bound,
+        },
+        _ => Error::SingularSystem {
+            method: "msa-chain",
+            detail: "condensed leg compliance is not positive definite",
+        },
     })
 }
 

@@ -170,6 +170,7 @@ pub fn leg_stiffness(
         e.k.amax(),
         e.error,
         crate::analysis::Method::Msa(solver).name(),
+        crate::verify::ACCURACY_BOUND,
     )?;
     Ok(e.k)
 }
@@ -204,7 +205,7 @@ pub fn stiffness(
     cache: &SymbolicCache,
 ) -> Result<Matrix6<f64>> {
     let e = stiffness_estimated(legs, solver, cache)?;
-    crate::verify::stiffness(e.k, e.error, crate::analysis::Method::Msa(solver).name())
+    crate::verify::stiffness(e.k, e.error, crate::analysis::Method::Msa(solver))
 }
 
 /// The blocks `(A, B, C, D)` of a leg's aggregated system (eq. 38), for inspection:
