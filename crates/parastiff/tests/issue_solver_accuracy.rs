@@ -174,10 +174,10 @@ fn condition_number_does_not_flag_the_fold() {
     for delta in [1e-2, 1e-4, 1e-6, 1e-8] {
         for p in near_folds(delta) {
             let c = analysis::condition_number(&robot.stiffness(p, Method::Vjm).unwrap());
-            assert!((1.0..10.0).contains(&c), "{p:?}: condition number {c}");
+            assert!((3.0..7.0).contains(&c), "{p:?}: condition number {c}");
         }
     }
-    assert!((1.0..10.0).contains(&centre));
+    assert!((3.0..7.0).contains(&centre));
     // It is infinite for an indefinite matrix.
     assert_eq!(
         analysis::condition_number(&-Matrix6::identity()),

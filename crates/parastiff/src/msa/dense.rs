@@ -24,7 +24,11 @@ impl Sink for DenseSink<'_> {
 
 /// `K = D − C A⁻¹ B` of one leg by a dense LU of `A` (sequential: parallelism belongs to the
 /// batch over poses).
-pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
+///
+/// `equilibrated` balances `A` first ([`equilibrate`]): more robust for extreme stiffness
+/// ratios, but it doubles the cost of a pose, so the caller retries with it only when the
+/// plain solve fails its check.
+pub(crate) fn leg_stiffness(leg: &PosedLeg, equilibrated: bool) -> Result<Matrix6<f64>> {
     let n = 12 * node_count(leg);
     let m = n - 6;
     if m > DENSE_LIMIT {
@@ -36,7 +40,9 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
     }
     let mut full = Mat::<f64>::zeros(n, n);
     assemble(leg, &mut DenseSink(&mut full), balancing_wrench_unit(leg));
-    equilibrate(&mut full, m);
+    if equilibrated {
+        equilibrate(&mut full, m);
+    }
     let a0 = full.as_ref().submatrix(0, 0, m, m);
     let b = full.as_ref().submatrix(0, m, m, 6);
     let mut a = a0.to_owned();
@@ -80,29 +86,40 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
 /// balanced matrix (without it, `E = 7e20`, `k_a = 1e16` gave a zero pivot; with it the
 /// result is within 6e-14 of the chain path).
 fn equilibrate(full: &mut Mat<f64>, m: usize) {
-    for _ in 0..8 {
-        let (mut row, mut col) = (vec![0.0f64; m], vec![0.0f64; m]);
-        for j in 0..m {
-            for i in 0..m {
-                let a = full[(i, j)].abs();
-                row[i] = row[i].max(a);
-                col[j] = col[j].max(a);
+    let n = full.nrows();
+    let (mut row, mut col) = (vec![0.0f64; m], vec![0.0f64; m]);
+    for _ in 0..EQUILIBRATION_PASSES {
+        row.fill(0.0);
+        for (j, c) in col.iter_mut().enumerate() {
+            let column = &full.col_as_slice(j)[..m];
+            *c = column.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for (r, v) in row.iter_mut().zip(column) {
+                *r = r.max(v.abs());
             }
         }
-        let rs: Vec<f64> = row.into_iter().map(inverse_sqrt_power_of_two).collect();
-        let cs: Vec<f64> = col.into_iter().map(inverse_sqrt_power_of_two).collect();
-        if rs.iter().chain(&cs).all(|s| *s == 1.0) {
+        row.iter_mut()
+            .for_each(|v| *v = inverse_sqrt_power_of_two(*v));
+        col.iter_mut()
+            .for_each(|v| *v = inverse_sqrt_power_of_two(*v));
+        if row.iter().chain(&col).all(|s| *s == 1.0) {
             break;
         }
-        let n = full.nrows();
         for j in 0..n {
-            let c = cs.get(j).copied().unwrap_or(1.0);
-            for i in 0..n {
-                full[(i, j)] *= rs.get(i).copied().unwrap_or(1.0) * c;
+            let c = col.get(j).copied().unwrap_or(1.0);
+            let column = full.col_as_slice_mut(j);
+            for (v, r) in column[..m].iter_mut().zip(&row) {
+                *v *= r * c;
+            }
+            for v in &mut column[m..] {
+                *v *= c;
             }
         }
     }
 }
+
+/// Ruiz passes: each halves the logarithmic spread of the row and column norms; a few
+/// suffice to balance the mix of unit, stiffness and wrench-unit entries.
+const EQUILIBRATION_PASSES: usize = 4;
 
 /// The power of two nearest to `1/√v` (1 for zero or non-finite `v`).
 fn inverse_sqrt_power_of_two(v: f64) -> f64 {

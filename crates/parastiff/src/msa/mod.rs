@@ -138,23 +138,32 @@ pub fn leg_stiffness_estimated(
     cache: &SymbolicCache,
 ) -> Result<Estimated> {
     check_subdivision(leg)?;
-    let k = match solver.resolved() {
-        MsaSolver::Dense => dense::leg_stiffness(leg)?,
-        MsaSolver::Sparse => sparse::leg_stiffness(leg, cache)?,
-        _ => {
-            return Ok(Estimated {
-                k: chain::leg_stiffness(leg)?,
-                error: 0.0,
-            });
-        }
-    };
+    if solver.resolved() == MsaSolver::Chain {
+        return Ok(Estimated {
+            k: chain::leg_stiffness(leg)?,
+            error: 0.0,
+        });
+    }
     // The a-posteriori check of an LU result: its distance to the serial condensation of
     // the same leg, which is round-off accurate and costs O(N) next to the LU's O(m^1.5..3).
     let reference = chain::leg_stiffness(leg)?;
-    Ok(Estimated {
+    let check = |k: Matrix6<f64>| Estimated {
         k,
         error: (k - reference).amax(),
-    })
+    };
+    let accurate = |e: &Estimated| e.error <= crate::verify::ACCURACY_BOUND * e.k.amax();
+    match solver.resolved() {
+        MsaSolver::Sparse => Ok(check(sparse::leg_stiffness(leg, cache)?)),
+        _ => match dense::leg_stiffness(leg, false).map(check) {
+            Ok(e) if accurate(&e) => Ok(e),
+            // Retry on a balanced matrix; keep the better of the two (or the first error).
+            first => match (first, dense::leg_stiffness(leg, true).map(check)) {
+                (Ok(a), Ok(b)) => Ok(if b.error < a.error { b } else { a }),
+                (Err(_), Ok(b)) => Ok(b),
+                (a, Err(_)) => a,
+            },
+        },
+    }
 }
 
 /// One leg's MSA Cartesian stiffness `K_leg` (6×6), rejected with
