@@ -22,7 +22,8 @@ pub enum Method {
 }
 
 impl Method {
-    /// A short stable name: `"vjm"`, `"vjm-fd"`, `"msa-dense"`, `"msa-sparse"`, `"msa-chain"`.
+    /// A short stable name: `"vjm"`, `"vjm-fd"`, `"msa"` (the automatic solver),
+    /// `"msa-dense"`, `"msa-sparse"`, `"msa-chain"`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Vjm => "vjm",
@@ -30,21 +31,28 @@ impl Method {
             Method::Msa(MsaSolver::Dense) => "msa-dense",
             Method::Msa(MsaSolver::Sparse) => "msa-sparse",
             Method::Msa(MsaSolver::Chain) => "msa-chain",
+            Method::Msa(_) => "msa",
         }
     }
 }
 
-/// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs.
+/// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs, verified before it is
+/// returned ([`crate::verify::stiffness`]: finite, symmetric, positive definite, and for the
+/// LU paths and finite differences an a-posteriori error estimate within the bound).
 pub fn stiffness_of_legs(
     legs: &[PosedLeg],
     method: Method,
     cache: &SymbolicCache,
 ) -> Result<Matrix6<f64>> {
-    match method {
-        Method::Vjm => vjm::stiffness(legs, Jacobians::Analytic),
-        Method::VjmFiniteDifference => vjm::stiffness(legs, Jacobians::FiniteDifference),
-        Method::Msa(solver) => msa::stiffness(legs, solver, cache),
-    }
+    let (k, error) = match method {
+        Method::Vjm => (vjm::stiffness(legs, Jacobians::Analytic)?, 0.0),
+        Method::VjmFiniteDifference => vjm::finite_difference_stiffness_estimated(legs)?,
+        Method::Msa(solver) => {
+            let e = msa::stiffness_estimated(legs, solver, cache)?;
+            (e.k, e.error)
+        }
+    };
+    crate::verify::stiffness(k, error, method)
 }
 
 /// The Cartesian stiffness (6×6) of `mechanism` at platform point `p` (m).
@@ -78,7 +86,20 @@ pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64
         finite("wrench", *v)?;
     }
     let chol = k.cholesky().ok_or_else(not_positive_definite)?;
-    Ok(chol.solve(wrench))
+    let t = chol.solve(wrench);
+    if !t.iter().all(|v| v.is_finite()) {
+        return Err(overflow("wrench", wrench.amax()));
+    }
+    Ok(t)
+}
+
+/// A load so large that the deflection overflows.
+fn overflow(name: &'static str, value: f64) -> Error {
+    Error::InvalidParameter {
+        name,
+        value,
+        reason: "makes the deflection overflow",
+    }
 }
 
 /// The translational compliance block `C_tt` (3×3, m/N) of `C = K⁻¹`, by a Cholesky solve of
@@ -106,6 +127,9 @@ pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> 
     let c = translational_compliance(k)?;
     let eig = SymmetricEigen::new(0.5 * (c + c.transpose()));
     let i = eig.eigenvalues.imax();
+    if !(force * eig.eigenvalues[i]).is_finite() {
+        return Err(overflow("force", force));
+    }
     Ok(WorstCase {
         deflection: force * eig.eigenvalues[i],
         direction: eig.eigenvectors.column(i).into_owned(),
@@ -113,7 +137,16 @@ pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> 
 }
 
 /// The 2-norm condition number `λ_max / λ_min` of a symmetric `K` (∞ if not positive
-/// definite): a measure of how close a pose is to a singularity.
+/// definite).
+///
+/// It measures the spread of `K`'s eigenvalues, i.e. how anisotropic the stiffness is, in
+/// the units `K` happens to mix (N/m for translations, N·m/rad for rotations, N/rad for the
+/// coupling): rescaling lengths changes it, so it is no dimensionless measure of
+/// closeness to a singularity. In particular it does **not** grow near a folded or
+/// stretched leg of the Tripteron: that is a singularity of the leg's passive kinematics,
+/// not of the mechanism's stiffness, and the condition number stays between about 4 and 6
+/// there (tested in `tests/issue_solver_accuracy.rs`). Use the IK's `|sin q₂|`
+/// ([`crate::Error::Singular`]) to detect folds.
 pub fn condition_number(k: &Matrix6<f64>) -> f64 {
     let eig = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
     let (lo, hi) = (eig.min(), eig.max());
