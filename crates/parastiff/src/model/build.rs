@@ -14,8 +14,7 @@ use super::{ChainItem, IkSettings, LegModel, Model, WorkspaceBox};
 use crate::material::Material;
 use crate::section::Section;
 
-/// The most beam elements one link may be split into (MSA cost grows linearly with it).
-pub const MAX_ELEMENTS_PER_LINK: usize = 1000;
+pub use crate::msa::MAX_ELEMENTS_PER_LINK;
 
 /// How far an axis's norm may be from 1 before it is an error (it is never normalised
 /// silently beyond this rounding).
