@@ -5,6 +5,7 @@ One command, from the repository root::
 
     .venv/bin/python benches/report.py            # runs every bench (~6-10 min on 2 cores)
     .venv/bin/python benches/report.py --reuse    # reuse target/criterion, rerun the rest
+    .venv/bin/python benches/report.py --quick    # smoke test: criterion --quick, tiny inputs
 
 Steps: machine description; ``cargo bench -p parastiff-benches`` (criterion groups
 ``stiffness_per_pose``, ``workspace_map``, ``paper_grid``, ``msa_scaling``; their old results
@@ -16,6 +17,21 @@ for the peak RSS) and ``op_count`` (instructions per pose under
 the Python-binding figures ``benches/python/py_bindings.py`` (skipped with a note when
 ``parastiff`` is not importable); a log-log fit and plot of ``msa_scaling``. Nothing is
 copied from a previous report.
+
+The "limit" section: ``peak_fma`` (the f64 peak per core with the benches' build flags, plus
+the same source compiled by ``rustc -C target-cpu=native`` for the hardware's peak), the flops
+per pose counted by ``benches/python/flop_count.py`` (callgrind instruction counts × objdump
+mnemonics) and the fraction of peak reached. The side-by-side: ``benches/python/side_by_side.py``
+(parastiff vs NumPy VJM, same 10⁵ poses, one core, one process). Every bench ID found under
+the criterion groups is shown, grouped by its first component (new cases such as
+``stiffness_per_pose/model-tripteron/...`` appear without changing this script); generic
+``Model`` Tripteron cases are compared with the closed form ("X takes N× the time of Y").
+Table rendering and parsing live in ``benches/python/bench_tables.py`` and ``limit.py``
+(tested by ``python -m pytest benches/python``).
+
+``--quick``: criterion's ``--quick`` mode, 10⁴-pose big maps, 2,000-pose Python runs; for a
+smoke test of the machinery, not for numbers. ``--profile P``: the cargo profile of the bench
+run and the helper binaries (default ``bench``, whose binaries land in ``target/release``).
 """
 
 from __future__ import annotations
@@ -34,12 +50,21 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "benches" / "python"))
+
+import bench_tables  # noqa: E402  (benches/python, put on the path above)
+import flop_count  # noqa: E402
+import limit  # noqa: E402
+
 TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 CRITERION = Path(os.environ.get("CRITERION_HOME", TARGET / "criterion"))
 GROUPS = ["stiffness_per_pose", "workspace_map", "paper_grid", "msa_scaling"]
 PNG = ROOT / "benches" / "msa_scaling.png"
 OUT = ROOT / "BENCHMARKS.md"
 PY = sys.executable
+PROFILE_DIR = "release"  # set from --profile in main(); `bench` builds land in target/release
+#: Bench-ID rows of `stiffness_per_pose` shown first (the closed-form Tripteron's methods).
+CLOSED_FORM_ROWS = ["vjm", "vjm-fd", "msa-dense", "msa-sparse", "msa-chain", "kinematics"]
 
 POSES = ["centre", "off-centre", "near-corner"]
 METHODS = ["vjm", "vjm-fd", "msa-dense", "msa-sparse", "msa-chain"]
@@ -111,26 +136,74 @@ def machine() -> dict:
 # Criterion
 
 
-def run_benches(reuse: bool) -> None:
+def run_benches(reuse: bool, quick: bool, profile: str) -> None:
     if not reuse:
         for g in GROUPS:
             shutil.rmtree(CRITERION / g, ignore_errors=True)
-        run(["cargo", "bench", "-p", "parastiff-benches", "--benches"])
-    run(["cargo", "build", "--release", "-p", "parastiff-benches", "--bins"])
+        run(["cargo", "bench", "--profile", profile, "-p", "parastiff-benches", "--benches",
+             *(["--", "--quick"] if quick else [])])
+    run(["cargo", "build", "--profile", profile, "-p", "parastiff-benches", "--bins"])
 
 
 def criterion_results() -> dict[str, dict]:
     """full_id -> {median, lo, hi} (ns), from every ``new/`` directory under CRITERION."""
-    out = {}
-    for bench in CRITERION.glob("**/new/benchmark.json"):
-        meta = json.loads(bench.read_text())
-        est = json.loads((bench.parent / "estimates.json").read_text())["median"]
-        out[meta["full_id"]] = {
-            "median": est["point_estimate"],
-            "lo": est["confidence_interval"]["lower_bound"],
-            "hi": est["confidence_interval"]["upper_bound"],
-        }
-    return out
+    return bench_tables.read_criterion(CRITERION)
+
+
+# ---------------------------------------------------------------------------------------------
+# Limit: peak rate, target features
+
+
+def rustc_cfg_features() -> list[str]:
+    """Target features of this build (`rustc --print cfg` with the current RUSTFLAGS)."""
+    flags = os.environ.get("RUSTFLAGS", "").split()
+    out = capture(["rustc", *flags, "--print", "cfg"])
+    return re.findall(r'^target_feature="([^"]+)"', out, re.M)
+
+
+def peak_native(seconds: float) -> dict | None:
+    """``peak_fma.rs`` compiled alone (it uses only std) for the native CPU, and run."""
+    if not shutil.which("rustc"):
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        exe = Path(tmp) / "peak_fma_native"
+        p = run(["rustc", "--edition", "2024", "-C", "opt-level=3", "-C", "target-cpu=native",
+                 str(ROOT / "benches" / "src" / "bin" / "peak_fma.rs"), "-o", str(exe)],
+                capture_output=True, check=False)
+        if p.returncode != 0:
+            log(f"native peak_fma did not build: {p.stderr[-400:]}")
+            return None
+        return run_json([str(exe), "--seconds", str(seconds)])
+
+
+def side_by_side_command(n: int, repeats: int) -> tuple[list[str], dict, str]:
+    """The per-core side-by-side: argv, environment, and the command as shown in the report.
+
+    One thread for rayon and every BLAS; OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE are unset in
+    this command alone (the machine sets them for old OpenBLAS builds; they slow a current
+    NumPy), as the env README says; threadpoolctl's report of the kernel is recorded."""
+    one = {"RAYON_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
+           "MKL_NUM_THREADS": "1"}
+    argv = [PY, "benches/python/side_by_side.py", "--n", str(n), "--repeats", str(repeats)]
+    shown = ("env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "
+             + " ".join(f"{k}={v}" for k, v in one.items())
+             + f" .venv/bin/python benches/python/side_by_side.py --n {n} --repeats {repeats}")
+    return argv, one, shown
+
+
+def run_side_by_side(n: int, repeats: int) -> tuple[dict | None, str]:
+    argv, one, shown = side_by_side_command(n, repeats)
+    env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")}
+    env.update(one)
+    log("$ " + shown)
+    p = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
+    if p.returncode != 0:
+        log(f"side_by_side failed: {p.stderr[-800:]}")
+        return None, shown
+    try:
+        return json.loads(p.stdout.strip().splitlines()[-1]), shown
+    except (json.JSONDecodeError, IndexError):
+        return None, shown
 
 
 # ---------------------------------------------------------------------------------------------
@@ -138,7 +211,7 @@ def criterion_results() -> dict[str, dict]:
 
 
 def bin_path(name: str) -> str:
-    return str(TARGET / "release" / name)
+    return str(TARGET / PROFILE_DIR / name)
 
 
 def big_map(poses: float, chunk: float, threads: int | None = None, timed: bool = False) -> dict:
@@ -321,12 +394,20 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reuse", action="store_true", help="reuse criterion results in target/criterion")
     ap.add_argument("--no-callgrind", action="store_true", help="skip the instruction counts")
+    ap.add_argument("--quick", action="store_true",
+                    help="smoke test: criterion --quick, tiny maps and Python runs (numbers meaningless)")
+    ap.add_argument("--profile", default="bench",
+                    help="cargo profile of the benches and helper bins (default: bench = target/release)")
     args = ap.parse_args()
+    global PROFILE_DIR
+    PROFILE_DIR = "release" if args.profile in ("bench", "release") else args.profile
+    q = args.quick
 
     mach = machine()
     load_before = os.getloadavg()
-    run_benches(args.reuse)
+    run_benches(args.reuse, q, args.profile)
     res = criterion_results()
+    medians = {k: v["median"] for k, v in res.items()}
 
     def med(fid: str) -> float | None:
         r = res.get(fid)
@@ -334,7 +415,6 @@ def main() -> None:
 
     # --- per pose -----------------------------------------------------------------------------
     per_pose = {m: {p: med(f"stiffness_per_pose/{m}/{p}") for p in POSES} for m in METHODS}
-    kin = {p: med(f"stiffness_per_pose/kinematics/{p}") for p in POSES}
     def median3(vals: list[float | None]) -> float | None:
         vals = sorted(v for v in vals if v)
         return vals[len(vals) // 2] if vals else None
@@ -395,9 +475,10 @@ def main() -> None:
         png_note = f"(plot not written: {exc})"
 
     # --- big maps -----------------------------------------------------------------------------
-    m6 = big_map(1e6, 1e6)
-    m6_1 = big_map(1e6, 1e6, threads=1)
-    m7 = big_map(1e7, 1e5, timed=True)
+    big, big_chunk = (1e4, 1e3) if q else (1e6, 1e5)
+    m6 = big_map(big, big)
+    m6_1 = big_map(big, big, threads=1)
+    m7 = big_map(big * 10, big_chunk, timed=True)
 
     # --- instruction counts -------------------------------------------------------------------
     instr = {}
@@ -411,13 +492,24 @@ def main() -> None:
         for m in ("vjm", FASTEST_MSA):
             profiles[m] = callgrind_profile(m)
 
+    # --- limit: peak rate and flops per pose ---------------------------------------------------
+    peak_s = 0.1 if q else 1.0
+    peak = run_json([bin_path("peak_fma"), "--seconds", str(peak_s)])
+    native = peak_native(peak_s)
+    counted = {}
+    if not args.no_callgrind:
+        for m in ("vjm", FASTEST_MSA):
+            counted[m] = flop_count.measure(bin_path("op_count"), m, 20 if q else 100, 120 if q else 600)
+
     # --- Python -------------------------------------------------------------------------------
-    numpy_1e5 = run_json([PY, "benches/python/vjm_numpy.py", "--n", "100000", "--repeats", "3"])
+    n_py = "2000" if q else "100000"
+    numpy_1e5 = run_json([PY, "benches/python/vjm_numpy.py", "--n", n_py, "--repeats", "3"])
     numpy_grid = run_json([PY, "benches/python/vjm_numpy.py", "--n", "729", "--repeats", "7"])
-    py_default = run_json([PY, "benches/python/py_bindings.py", "--n", "100000"])
+    py_default = run_json([PY, "benches/python/py_bindings.py", "--n", n_py])
     py_one = None
     if py_default and py_default.get("available"):
-        py_one = run_json([PY, "benches/python/py_bindings.py", "--n", "100000"], env={"RAYON_NUM_THREADS": "1"})
+        py_one = run_json([PY, "benches/python/py_bindings.py", "--n", n_py], env={"RAYON_NUM_THREADS": "1"})
+    sbs, sbs_cmd = run_side_by_side(int(n_py), 3 if q else 7)
 
     load_after = os.getloadavg()
     # =========================================================================================
@@ -438,9 +530,14 @@ def main() -> None:
     w(f"- Load average (1/5/15 min) at the start of the run: "
       f"{' / '.join(f'{x:.2f}' for x in load_before)}; at the end: {' / '.join(f'{x:.2f}' for x in load_after)} "
       f"(2 cores: anything above ~0 means other processes competed with the benches).")
-    w("- Build: `cargo bench` profile (= release, codegen-units 4), no `target-cpu=native`. "
+    w(f"- Build: `cargo bench --profile {args.profile}` (bench = release, codegen-units 4), "
+      f"RUSTFLAGS={os.environ.get('RUSTFLAGS') or '(unset)'}, no `target-cpu=native`. "
       "Other processes (compilers) may have shared the 2 cores; medians are robust to that, "
       "but treat ±10 % as noise.")
+    if q:
+        w("- **`--quick` run**: criterion quick mode, big maps of 10⁴/10⁵ poses instead of 10⁶/10⁷, "
+          "Python runs on 2,000 poses. A smoke test of the machinery: **the numbers below are "
+          "not benchmarks** and the map-size labels do not match the sizes run.")
     w("")
 
     # ---- targets
@@ -450,15 +547,15 @@ def main() -> None:
     ratio_fast = chain_pose / vjm_pose if chain_pose and vjm_pose else None
     k_sparse = fits.get(("msa-sparse", "n>=8"))
     rss_mib = m7["max_rss_kib"] / 1024 if m7.get("max_rss_kib") else None
-    w("## Targets (issue 5)")
+    w("## Targets (issues 5, 8, 11)")
     w("")
     w("| target | measured | verdict |")
     w("|---|---|---|")
     w(f"| VJM ≤ 1 µs per pose, one core | {fmt_time(vjm_pose)} per stiffness (median of the 3 fixed poses); "
       f"{fmt_time(seq_vjm_1e5 / 1e5 if seq_vjm_1e5 else None)} per pose in the sequential 10⁵ deflection map | "
       f"{verdict(vjm_pose <= 1000 if vjm_pose else None)} |")
-    w(f"| fastest MSA ({FASTEST_MSA}) within 3× of VJM | {fmt_time(chain_pose)} = "
-      f"{ratio_fast:.2f}× VJM | {verdict(ratio_fast <= 3 if ratio_fast else None)} |")
+    w(f"| fastest MSA ({FASTEST_MSA}) within 3× of VJM | {fmt_time(chain_pose)}: "
+      f"{bench_tables.takes(FASTEST_MSA, ratio_fast, 'VJM')} | {verdict(ratio_fast <= 3 if ratio_fast else None)} |")
     w(f"| 10⁶-pose VJM deflection map ≤ 1 s wall, 2 cores | {m6['map_s']:.3f} s ({m6['threads']} threads; "
       f"{m6_1['map_s']:.3f} s on 1 thread) | {verdict(m6['map_s'] <= 1.0)} |")
     w(f"| 10⁷-pose map, peak memory < 1 GiB | {rss_mib:.1f} MiB max RSS ({m7['rss_source']}), chunks of "
@@ -477,27 +574,54 @@ def main() -> None:
           + (f"{k_big:.2f} for n ≥ 64" if k_big is not None else "–") + f") | {v} |")
     else:
         w("| sparse MSA cost ~ linear in n | not measured | – |")
+    # issue 11 (speed, round 2) and issue 8 (generic models)
+    w(f"| VJM ≤ 0.5 µs per pose, one core (issue 11) | {fmt_time(vjm_pose)} | "
+      f"{verdict(vjm_pose <= 500 if vjm_pose else None)} |")
+    w(f"| {FASTEST_MSA} ≤ 2× VJM (issue 11) | {bench_tables.takes(FASTEST_MSA, ratio_fast, 'VJM')} | "
+      f"{verdict(ratio_fast <= 2 if ratio_fast else None)} |")
+    w(f"| 10⁶-pose VJM deflection map ≤ 0.3 s, 2 cores (issue 11) | {m6['map_s']:.3f} s | "
+      f"{verdict(m6['map_s'] <= 0.3)} |")
+    pairs = [pr for pr in bench_tables.model_pairs(medians) if pr[0].startswith("stiffness_per_pose/")]
+    if pairs:
+        worst = max(pairs, key=lambda pr: pr[2])
+        w(f"| `tripteron` model within 3× of the closed form per pose (issues 8, 11) | worst of "
+          f"{len(pairs)}: {bench_tables.takes(f'`{worst[0]}`', worst[2], f'`{worst[1]}`')} | "
+          f"{verdict(worst[2] <= 3)} |")
+    else:
+        w("| `tripteron` model within 3× of the closed form per pose (issues 8, 11) | no model bench IDs found | – |")
+    if sbs and sbs.get("available"):
+        w(f"| parastiff ≥ {limit.NUMPY_TARGET:g}× NumPy per core, from Python (issue 11) | "
+          f"{bench_tables.takes('NumPy', sbs['speedup'], 'parastiff')} | "
+          f"{verdict(sbs['speedup'] >= limit.NUMPY_TARGET)} |")
+    else:
+        w(f"| parastiff ≥ {limit.NUMPY_TARGET:g}× NumPy per core, from Python (issue 11) | not measured | – |")
     w("")
 
     # ---- per pose
     w("## One stiffness per pose (`stiffness_per_pose`)")
     w("")
     w("The public call `Tripteron::stiffness(p, method)`: inverse kinematics, posing the legs and "
-      "the 6×6 stiffness. `kinematics` is posing the three legs alone (into reused buffers).")
+      "the 6×6 stiffness. `kinematics` is posing the three legs alone (into reused buffers). "
+      "Every bench ID of the group is listed: the closed-form Tripteron's methods first, then "
+      "one table per other prefix (e.g. the generic `Model` presets); the last column says how "
+      "many times the time of closed-form VJM (median of its poses) each case takes.")
     w("")
-    w("| method | " + " | ".join(POSES) + " | median | ÷ VJM |")
-    w("|---|" + "---|" * (len(POSES) + 2))
-    for m in METHODS:
-        cells = [fmt_time(per_pose[m][p]) for p in POSES]
-        r = per_pose_med[m] / vjm_pose if per_pose_med[m] and vjm_pose else None
-        w(f"| {m} | " + " | ".join(cells) + f" | {fmt_time(per_pose_med[m])} | {r:.2f}× |" if r else
-          f"| {m} | " + " | ".join(cells) + " | – | – |")
-    w("| kinematics | " + " | ".join(fmt_time(kin[p]) for p in POSES) + " | | |")
+    for line in bench_tables.group_markdown(medians, "stiffness_per_pose", CLOSED_FORM_ROWS, "vjm",
+                                            col_order=POSES):
+        w(line)
     w("")
-    w("VJM/MSA speed ratios (how many times faster VJM is; < 1 means MSA is faster): "
-      + "; ".join(f"VJM/{m} = {per_pose_med[m] / vjm_pose:.2f}" if per_pose_med[m] else f"{m}: –" for m in MSA)
-      + f"; analytic VJM vs FD VJM (the paper's way): {per_pose_med['vjm-fd'] / vjm_pose:.0f}× faster.")
+    w("Ratios: " + "; ".join(bench_tables.takes(m, per_pose_med[m] / vjm_pose if per_pose_med[m] and vjm_pose
+                                                else None, "vjm") for m in MSA)
+      + "; " + bench_tables.takes("vjm-fd (the paper's finite differences)", per_pose_med["vjm-fd"] / vjm_pose
+                                  if per_pose_med["vjm-fd"] and vjm_pose else None, "analytic vjm") + ".")
     w("")
+    pose_pairs = [pr for pr in bench_tables.model_pairs(medians) if pr[0].startswith("stiffness_per_pose/")]
+    if pose_pairs:
+        w("Generic `Model` (`tripteron` preset) against the closed-form `Tripteron`, pose by pose "
+          "(target: within 3×): " + "; ".join(
+              bench_tables.takes(f"`{a.split('/', 1)[1]}`", r, f"`{b.split('/', 1)[1]}`")
+              for a, b, r in pose_pairs) + ".")
+        w("")
 
     # ---- maps
     w("## Workspace maps (`workspace_map`)")
@@ -519,9 +643,24 @@ def main() -> None:
           for m in ("vjm", FASTEST_MSA) if maps[(m, "sequential", 100000)] and maps[(m, "parallel", 100000)]]
     if sp:
         w("")
-        w(f"Parallel speed-up at 10⁵ poses: VJM {sp[0]:.2f}×" + (f", {FASTEST_MSA} {sp[1]:.2f}×" if len(sp) > 1 else "")
-          + f" on {m6['threads']} threads.")
+        w(f"At 10⁵ poses, on {m6['threads']} threads: "
+          + "; ".join(bench_tables.takes(f"{m} sequential", r, "parallel")
+                      for m, r in zip(("vjm", FASTEST_MSA), sp)) + ".")
     w("")
+    known = {"vjm", FASTEST_MSA}
+    extra = {k: v for k, v in medians.items()
+             if k.startswith("workspace_map/") and k.split("/")[1] not in known}
+    if extra:
+        w("Other `workspace_map` cases (every bench ID found; time per map, median):")
+        for line in bench_tables.group_markdown(extra, "workspace_map", [], None):
+            w(line)
+        w("")
+        map_pairs = [pr for pr in bench_tables.model_pairs(medians) if pr[0].startswith("workspace_map/")]
+        if map_pairs:
+            w("Generic `Model` (`tripteron` preset) maps against the closed form: " + "; ".join(
+                bench_tables.takes(f"`{a.split('/', 1)[1]}`", r, f"`{b.split('/', 1)[1]}`")
+                for a, b, r in map_pairs) + ".")
+            w("")
     w(f"Large maps (`benches/src/bin/big_map.rs`, VJM, wall time of the `deflection_map` calls): "
       f"10⁶ poses in one call: **{m6['map_s']:.3f} s** ({fmt_rate(m6['poses_per_s'])}) on {m6['threads']} threads, "
       f"{m6_1['map_s']:.3f} s on 1; 10⁷ poses in chunks of {m7['chunk']:,}: {m7['map_s']:.2f} s "
@@ -594,9 +733,8 @@ def main() -> None:
       "the native instruction count. nalgebra's fixed-size code is compiled for baseline x86-64 "
       "and is counted as it runs.")
     w("")
-    w("For scale: one core of this CPU peaks at a few tens of GFLOP/s (AVX-512 FMA); fixed 6×6 "
-      "kernels with dependent Cholesky/Gram–Schmidt steps reach a small fraction of it, so "
-      "these rates are latency-bound rather than throughput-bound.")
+    w("The analytic estimate counts dense 6×6 kernels; the *counted* flops of the next section "
+      "are what the code executes, and are the ones compared with the machine's peak.")
     w("")
 
     if any(profiles.values()):
@@ -608,6 +746,13 @@ def main() -> None:
             w(f"**{m}**: " + "; ".join(f"{share:.1f} % {name}" for share, name in rows) + ".")
             w("")
 
+    # ---- limit and side by side
+    for line in limit.limit_markdown(peak, native, os.environ.get("RUSTFLAGS", ""), rustc_cfg_features(),
+                                     counted, {m: per_pose_med.get(m) for m in counted}):
+        w(line)
+    for line in limit.side_by_side_markdown(sbs, sbs_cmd):
+        w(line)
+
     # ---- paper & numpy
     w("## Against the paper and a NumPy baseline")
     w("")
@@ -615,21 +760,21 @@ def main() -> None:
       f"grid is not stated. **Assumption:** its interior grid 0.1, 0.2, …, 0.9 on each axis, "
       f"9³ = {PAPER_POINTS} points (bench group `paper_grid`, sequential, one core, the same grid).")
     w("")
-    w("| method | this map | paper | speed-up vs paper |")
+    w("| method | this map | paper | the paper takes N× the time of this map |")
     w("|---|---|---|---|")
     for m in METHODS:
         t = grid[m]
         paper = PAPER_VJM_S if m.startswith("vjm") else PAPER_MSA_S
-        w(f"| {m} | {fmt_time(t)} | {paper:g} s | " + (f"{paper / (t / 1e9):,.0f}×" if t else "–") + " |")
+        w(f"| {m} | {fmt_time(t)} | {paper:g} s | " + bench_tables.fmt_ratio(paper / (t / 1e9) if t else None) + " |")
     if numpy_grid:
         w(f"| NumPy VJM baseline (stiffness only, vectorised) | {numpy_grid['median_s'] * 1e3:.3g} ms | 97 s | "
-          f"{PAPER_VJM_S / numpy_grid['median_s']:,.0f}× |")
+          f"{bench_tables.fmt_ratio(PAPER_VJM_S / numpy_grid['median_s'])} |")
     w("")
     if grid["vjm"] and grid[FASTEST_MSA]:
-        w(f"The paper found MSA {PAPER_VJM_S / PAPER_MSA_S:.1f}× faster than VJM; here "
-          f"{FASTEST_MSA} takes {grid[FASTEST_MSA] / grid['vjm']:.2f}× the time of analytic VJM, and "
-          f"the paper-style pair (vjm-fd vs msa-dense) is {grid['msa-dense'] / grid['vjm-fd']:.2f}× "
-          "(MSA÷VJM time): the paper's "
+        pair = grid["msa-dense"] / grid["vjm-fd"] if grid["msa-dense"] and grid["vjm-fd"] else None
+        w(f"In the paper {bench_tables.takes('VJM', PAPER_VJM_S / PAPER_MSA_S, 'MSA')}; here "
+          f"{bench_tables.takes(FASTEST_MSA, grid[FASTEST_MSA] / grid['vjm'], 'analytic VJM')}, and in "
+          f"the paper-style pair {bench_tables.takes('msa-dense', pair, 'vjm-fd')}: the paper's "
           "gap came from its implementations, not from the methods, which are algebraically the "
           "same condensation (see `crates/parastiff/src/msa/chain.rs`).")
         w("")
@@ -637,10 +782,12 @@ def main() -> None:
         rust_seq = 1e9 / vjm_pose if vjm_pose else None
         rust_par = 1e5 / maps[("vjm", "parallel", 100000)] * 1e9 if maps[("vjm", "parallel", 100000)] else None
         w(f"NumPy baseline `benches/python/vjm_numpy.py` (same model, vectorised over poses, "
-          f"stiffness only), timed in this run at 10⁵ poses: **{fmt_rate(numpy_1e5['poses_per_s'])}** "
+          f"stiffness only), timed in this run at {numpy_1e5['n']:,} poses: **{fmt_rate(numpy_1e5['poses_per_s'])}** "
           f"({numpy_1e5['median_s']:.3f} s). Rust VJM: {fmt_rate(rust_seq)} per core (stiffness), "
-          + (f"{fmt_rate(rust_par)} for the parallel deflection map — "
-             f"{rust_par / numpy_1e5['poses_per_s']:.1f}× NumPy." if rust_par else "."))
+          + (f"{fmt_rate(rust_par)} for the parallel deflection map: "
+             + bench_tables.takes("NumPy", rust_par / numpy_1e5["poses_per_s"], "the parallel Rust map")
+             + ". The per-core comparison from Python is the side-by-side table above."
+             if rust_par else "."))
         w("")
 
     # ---- python

@@ -118,7 +118,9 @@ def parse_objdump(text: str) -> dict[int, tuple[str, str]]:
     return out
 
 
-def flops_by_object(counts: dict[str, dict[int, int]], disasm: dict[str, dict[int, tuple[str, str]]]) -> dict:
+def flops_by_object(
+    counts: dict[str, dict[int, int]], disasm: dict[str, dict[int, tuple[str, str]]]
+) -> dict:
     """Per object: f64 and f32 flops executed, and how many instructions were FP arithmetic."""
     out = {}
     for obj, per_addr in counts.items():
@@ -133,8 +135,12 @@ def flops_by_object(counts: dict[str, dict[int, int]], disasm: dict[str, dict[in
                     f64 += n * c[1]
                 else:
                     f32 += n * c[1]
-        out[obj] = {"f64_flops": f64, "f32_flops": f32, "fp_instructions": fp_instr,
-                    "instructions": sum(per_addr.values())}
+        out[obj] = {
+            "f64_flops": f64,
+            "f32_flops": f32,
+            "fp_instructions": fp_instr,
+            "instructions": sum(per_addr.values()),
+        }
     return out
 
 
@@ -154,9 +160,20 @@ def measure(binary: str, method: str, n1: int, n2: int, n_max: int = 2000) -> di
         for n in (n1, n2):
             outf = Path(tmp) / f"cg.{n}"
             p = subprocess.run(
-                ["valgrind", "--tool=callgrind", "--dump-instr=yes", "--dump-line=no", "--compress-strings=no",
-                 f"--callgrind-out-file={outf}", binary, method, str(n), str(n_max)],
-                capture_output=True, text=True,
+                [
+                    "valgrind",
+                    "--tool=callgrind",
+                    "--dump-instr=yes",
+                    "--dump-line=no",
+                    "--compress-strings=no",
+                    f"--callgrind-out-file={outf}",
+                    binary,
+                    method,
+                    str(n),
+                    str(n_max),
+                ],
+                capture_output=True,
+                text=True,
             )
             if p.returncode != 0 or not outf.exists():
                 return {"available": False, "reason": f"callgrind failed: {p.stderr[-300:]}"}
@@ -168,9 +185,19 @@ def measure(binary: str, method: str, n1: int, n2: int, n_max: int = 2000) -> di
         d = {k: (b[obj][k] - a.get(obj, {}).get(k, 0)) / (n2 - n1) for k in b[obj]}
         if d["instructions"] > 0:
             per_obj[Path(obj).name] = d
-    total = {k: sum(d[k] for d in per_obj.values()) for k in ("f64_flops", "f32_flops", "fp_instructions", "instructions")}
-    return {"available": True, "method": method, "n1": n1, "n2": n2, "per_pose": total, "per_object": per_obj,
-            "source": "callgrind --dump-instr=yes + objdump (instrumentation)"}
+    total = {
+        k: sum(d[k] for d in per_obj.values())
+        for k in ("f64_flops", "f32_flops", "fp_instructions", "instructions")
+    }
+    return {
+        "available": True,
+        "method": method,
+        "n1": n1,
+        "n2": n2,
+        "per_pose": total,
+        "per_object": per_obj,
+        "source": "callgrind --dump-instr=yes + objdump (instrumentation)",
+    }
 
 
 def main() -> None:

@@ -1,0 +1,343 @@
+"""Tests of the report's pure functions: criterion parsing, grouping and pairing of bench IDs,
+table rendering, the ratio wording, the flop classification and callgrind/objdump parsing, the
+limit and side-by-side sections. Run with ``python -m pytest benches/python``.
+
+References are hand-computed from the inputs written here (and, for the flop counter, a tiny
+program whose flop count is known by construction), never the functions' earlier output.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bench_tables as bt  # noqa: E402
+import flop_count as fc  # noqa: E402
+import limit  # noqa: E402
+import side_by_side as sbs  # noqa: E402
+
+MEDIANS = {
+    "stiffness_per_pose/vjm/centre": 1000.0,
+    "stiffness_per_pose/vjm/off-centre": 1200.0,
+    "stiffness_per_pose/vjm/near-corner": 1100.0,
+    "stiffness_per_pose/msa-chain/centre": 3000.0,
+    "stiffness_per_pose/model-tripteron/vjm/centre": 2500.0,
+    "stiffness_per_pose/model-tripteron/vjm/off-centre": 4000.0,
+    "stiffness_per_pose/gough-stewart/vjm/home": 9000.0,
+    "workspace_map/vjm/parallel/1000": 5e5,
+    "workspace_map/vjm/parallel/100000": 5e7,
+    "workspace_map/vjm/parallel/10000": 5e6,
+}
+
+
+# ---------------------------------------------------------------------------------------------
+# bench_tables
+
+
+def test_read_criterion_reads_full_id_and_median(tmp_path):
+    d = tmp_path / "stiffness_per_pose" / "vjm" / "centre" / "new"
+    d.mkdir(parents=True)
+    (d / "benchmark.json").write_text(json.dumps({"full_id": "stiffness_per_pose/vjm/centre"}))
+    est = {"point_estimate": 1780.5, "confidence_interval": {"lower_bound": 1770, "upper_bound": 1790}}
+    (d / "estimates.json").write_text(json.dumps({"median": est, "mean": {}}))
+    # a `base/` copy (criterion's previous run) must not be read
+    b = d.parent / "base"
+    b.mkdir()
+    (b / "benchmark.json").write_text(json.dumps({"full_id": "stiffness_per_pose/vjm/centre"}))
+    (b / "estimates.json").write_text(json.dumps({"median": {**est, "point_estimate": 9.0}}))
+    assert bt.read_criterion(tmp_path) == {
+        "stiffness_per_pose/vjm/centre": {"median": 1780.5, "lo": 1770, "hi": 1790}
+    }
+
+
+def test_group_table_rows_columns_and_cells():
+    rows, cols, cells = bt.group_table(MEDIANS, "stiffness_per_pose", ["centre", "off-centre"])
+    assert rows == ["gough-stewart/vjm", "model-tripteron/vjm", "msa-chain", "vjm"]
+    assert cols == ["centre", "off-centre", "home", "near-corner"]
+    assert cells[("model-tripteron/vjm", "off-centre")] == 4000.0
+    assert ("gough-stewart/vjm", "centre") not in cells
+
+
+def test_numeric_columns_sort_by_value():
+    _, cols, _ = bt.group_table(MEDIANS, "workspace_map")
+    assert cols == ["1000", "10000", "100000"]
+
+
+def test_grouped_rows_puts_closed_form_first_then_prefixes():
+    rows, _, _ = bt.group_table(MEDIANS, "stiffness_per_pose")
+    g = bt.grouped_rows(rows, ["vjm", "msa-chain"])
+    assert list(g) == ["", "gough-stewart", "model-tripteron"]
+    assert g[""] == ["vjm", "msa-chain"]
+
+
+@pytest.mark.parametrize(
+    ("fid", "twin"),
+    [
+        ("stiffness_per_pose/model-tripteron/vjm/centre", "stiffness_per_pose/vjm/centre"),
+        ("stiffness_per_pose/tripteron-model/msa-chain/centre", "stiffness_per_pose/msa-chain/centre"),
+        ("stiffness_per_pose/model/tripteron/vjm/centre", "stiffness_per_pose/vjm/centre"),
+        ("workspace_map/model-tripteron/vjm/parallel/1000", "workspace_map/vjm/parallel/1000"),
+        ("stiffness_per_pose/model-tripteron-platform/vjm/centre", None),
+        ("stiffness_per_pose/gough-stewart/vjm/home", None),
+        ("stiffness_per_pose/vjm/centre", None),
+    ],
+)
+def test_closed_form_twin(fid, twin):
+    assert bt.closed_form_twin(fid) == twin
+
+
+def test_model_pairs_ratio_is_model_over_closed_form():
+    pairs = bt.model_pairs(MEDIANS)
+    assert pairs == [
+        ("stiffness_per_pose/model-tripteron/vjm/centre", "stiffness_per_pose/vjm/centre", 2.5),
+        (
+            "stiffness_per_pose/model-tripteron/vjm/off-centre",
+            "stiffness_per_pose/vjm/off-centre",
+            4000.0 / 1200.0,
+        ),
+    ]
+
+
+def test_takes_wording():
+    assert bt.takes("msa-chain", 2.394, "VJM") == "msa-chain takes 2.39× the time of VJM"
+    assert bt.takes("msa-dense", 224.2, "VJM") == "msa-dense takes 224× the time of VJM"
+    assert bt.takes("a", None, "b") == "a vs b: –"
+    assert bt.takes("a", float("nan"), "b") == "a vs b: –"
+
+
+def test_fmt_time_units():
+    assert bt.fmt_time(1780.0) == "1.78 µs"
+    assert bt.fmt_time(400.0) == "400 ns"
+    assert bt.fmt_time(2.5e6) == "2.5 ms"
+    assert bt.fmt_time(1.009e9) == "1.01 s"
+    assert bt.fmt_time(None) == "–"
+
+
+def test_markdown_table_shape():
+    lines = bt.markdown_table(["a", "b"], [["1", "2"], ["3", "4"]])
+    assert lines == ["| a | b |", "|---|---|", "| 1 | 2 |", "| 3 | 4 |"]
+
+
+def test_median_of_ignores_missing():
+    assert bt.median_of([3.0, None, 1.0, 2.0]) == 2.0
+    assert bt.median_of([4.0, 1.0]) == 1.0  # lower middle
+    assert bt.median_of([None]) is None
+
+
+def test_group_markdown_lists_every_case_with_ratio_to_vjm():
+    text = "\n".join(
+        bt.group_markdown(
+            MEDIANS, "stiffness_per_pose", ["vjm", "msa-chain"], "vjm", col_order=["centre"]
+        )
+    )
+    # VJM's median over its three poses is 1100 ns; msa-chain 3000 ns takes 2.73x that.
+    assert "| vjm | 1 µs | – | 1.1 µs | 1.2 µs | 1.1 µs | 1× |" in text
+    assert "| msa-chain | 3 µs | – | – | – | 3 µs | 2.73× |" in text
+    assert "**model-tripteron**" in text and "**gough-stewart**" in text
+    # model-tripteron/vjm: median of 2500 and 4000 (lower middle) = 2500 -> 2.27x
+    assert "| model-tripteron/vjm | 2.5 µs | – | – | 4 µs | 2.5 µs | 2.27× |" in text
+
+
+def test_group_markdown_without_results():
+    assert bt.group_markdown({}, "paper_grid", [], None) == ["*No results for group `paper_grid`.*"]
+
+
+# ---------------------------------------------------------------------------------------------
+# flop_count
+
+
+@pytest.mark.parametrize(
+    ("mnemonic", "operands", "expected"),
+    [
+        ("mulsd", "%xmm1,%xmm0", ("f64", 1)),
+        ("addpd", "%xmm1,%xmm0", ("f64", 2)),
+        ("subpd", "0x10(%rsp),%xmm3", ("f64", 2)),
+        ("vmulpd", "%ymm1,%ymm2,%ymm0", ("f64", 4)),
+        ("vaddpd", "%zmm1,%zmm2,%zmm0", ("f64", 8)),
+        ("vfmadd231pd", "%zmm1,%zmm2,%zmm0", ("f64", 16)),
+        ("vfmadd213sd", "%xmm1,%xmm2,%xmm0", ("f64", 2)),
+        ("vfnmadd231pd", "%ymm1,%ymm2,%ymm0", ("f64", 8)),
+        ("sqrtsd", "%xmm1,%xmm0", ("f64", 1)),
+        ("divsd", "%xmm1,%xmm0", ("f64", 1)),
+        ("addss", "%xmm1,%xmm0", ("f32", 1)),
+        ("mulps", "%xmm1,%xmm0", ("f32", 4)),
+        ("xorpd", "%xmm1,%xmm0", None),
+        ("maxsd", "%xmm1,%xmm0", None),
+        ("ucomisd", "%xmm1,%xmm0", None),
+        ("cvtsi2sd", "%rax,%xmm0", None),
+        ("movapd", "%xmm1,%xmm0", None),
+        ("add", "$0x1,%rax", None),
+    ],
+)
+def test_classify(mnemonic, operands, expected):
+    assert fc.classify(mnemonic, operands) == expected
+
+
+CALLGRIND = """# callgrind format
+version: 1
+positions: instr
+events: Ir
+summary: 100
+
+ob=(1) /bin/prog
+fl=(1) x.rs
+fn=(1) main
+0x1000 10
++4 10
+calls=3 0x2000
++3 999
+* 5
+-7 2
+cob=(2) /lib/libm.so
+cfn=(2) sin
+calls=1 0x500
++1 50
+ob=(2)
+fn=(2)
+0x500 7
+"""
+
+
+def test_parse_callgrind_relative_positions_and_calls():
+    counts = fc.parse_callgrind(CALLGRIND)
+    # 0x1000: 10, 0x1004: 10, call line at 0x1007 skipped, `*` = 0x1007 again: 5,
+    # -7 -> 0x1000: +2; the call's inclusive line at 0x1001 skipped; libm at 0x500: 7.
+    assert counts == {"/bin/prog": {0x1000: 12, 0x1004: 10, 0x1007: 5}, "/lib/libm.so": {0x500: 7}}
+
+
+OBJDUMP = """
+/bin/prog:     file format elf64-x86-64
+
+Disassembly of section .text:
+
+0000000000001000 <main>:
+    1000:	mulsd  %xmm1,%xmm0
+    1004:	addpd  %xmm2,%xmm3
+    1007:	ret
+"""
+
+
+def test_parse_objdump_and_flops_by_object():
+    dis = fc.parse_objdump(OBJDUMP)
+    assert dis[0x1000] == ("mulsd", "%xmm1,%xmm0")
+    assert dis[0x1007][0] == "ret"
+    out = fc.flops_by_object({"/bin/prog": {0x1000: 12, 0x1004: 10, 0x1007: 5}}, {"/bin/prog": dis})
+    assert out["/bin/prog"] == {
+        "f64_flops": 12 * 1 + 10 * 2,
+        "f32_flops": 0,
+        "fp_instructions": 22,
+        "instructions": 27,
+    }
+
+
+KNOWN_FLOPS = """
+use std::hint::black_box;
+fn main() {
+    // argv: METHOD N N_MAX, like op_count; N iterations of exactly one multiply and one add.
+    let n: usize = std::env::args().nth(2).unwrap().parse().unwrap();
+    let mut acc = 1.0f64;
+    for _ in 0..n {
+        acc = black_box(acc * black_box(0.999) + black_box(1e-3));
+    }
+    println!("{acc}");
+}
+"""
+
+
+@pytest.mark.skipif(
+    not all(shutil.which(t) for t in ("valgrind", "objdump", "rustc")),
+    reason="needs valgrind, objdump and rustc",
+)
+def test_measure_counts_a_program_with_known_flops(tmp_path):
+    src = tmp_path / "known.rs"
+    src.write_text(KNOWN_FLOPS)
+    exe = tmp_path / "known"
+    subprocess.run(["rustc", "-O", str(src), "-o", str(exe)], check=True)
+    res = fc.measure(str(exe), "x", 1000, 3000)
+    assert res["available"], res
+    assert res["per_pose"]["f64_flops"] == pytest.approx(2.0, abs=1e-9)
+    assert res["per_pose"]["f32_flops"] == 0
+
+
+# ---------------------------------------------------------------------------------------------
+# limit and side by side
+
+
+def test_fraction_of_peak():
+    # 1000 flops in 100 ns = 10 GFLOP/s, against a 40 GFLOP/s peak: 25 %.
+    assert limit.fraction_of_peak(1000, 100, 40.0) == pytest.approx(0.25)
+    assert limit.fraction_of_peak(None, 100, 40.0) is None
+    assert limit.fraction_of_peak(1000, 100, None) is None
+
+
+PEAK = {
+    "target_features": ["sse2"],
+    "simd_width_f64": 2,
+    "fused_fma": False,
+    "chains": 12,
+    "scalar_gflops": 5.0,
+    "simd_gflops": 18.0,
+}
+NATIVE = {**PEAK, "simd_width_f64": 8, "fused_fma": True, "simd_gflops": 100.0}
+
+
+def test_limit_markdown_table():
+    counted = {"vjm": {"available": True, "per_pose": {"f64_flops": 5400.0, "instructions": 15000.0}}}
+    text = "\n".join(limit.limit_markdown(PEAK, NATIVE, "", ["sse2"], counted, {"vjm": 1800.0}))
+    # 5400 flops / 1800 ns = 3 GFLOP/s: 16.7 % of 18, 3 % of 100.
+    assert "| vjm | 5,400 | 15,000 | 1.8 µs | 3 | 16.7 % | 3 % |" in text
+    assert "RUSTFLAGS=(unset)" in text and "`sse2`" in text
+    assert "**18 GFLOP/s**" in text and "**100 GFLOP/s**" in text
+
+
+def test_limit_markdown_without_measurements():
+    text = "\n".join(limit.limit_markdown(None, None, "", [], {"vjm": None}, {"vjm": None}))
+    assert "*Peak not measured*" in text
+    assert "| vjm | – | – | – | – | – | – |" in text
+
+
+def _sbs(speedup: float) -> dict:
+    return {
+        "available": True,
+        "n": 100000,
+        "repeats": 7,
+        "parastiff_s": 0.05,
+        "numpy_s": 0.05 * speedup,
+        "parastiff_us_per_pose": 0.5,
+        "numpy_us_per_pose": 0.5 * speedup,
+        "speedup": speedup,
+        "max_rel_diff": 3.2e-14,
+        "blas": [{"internal_api": "openblas", "version": "0.3.29", "architecture": "SkylakeX",
+                  "num_threads": 1}],
+        "env": {"RAYON_NUM_THREADS": "1", "OPENBLAS_CORETYPE": None},
+    }
+
+
+def test_side_by_side_verdicts():
+    met = "\n".join(limit.side_by_side_markdown(_sbs(30.0), "cmd"))
+    assert "NumPy takes 30× the time of parastiff (target: ≥ 25×: **met**)" in met
+    assert "3.20e-14" in met and "SkylakeX kernel, 1 thread(s)" in met
+    assert "RAYON_NUM_THREADS=1" in met and "OPENBLAS_CORETYPE" not in met
+    missed = "\n".join(limit.side_by_side_markdown(_sbs(6.0), "cmd"))
+    assert "**not met**" in missed
+    skipped = "\n".join(limit.side_by_side_markdown({"available": False, "reason": "no module"}, "c"))
+    assert "*Skipped*: no module." in skipped
+
+
+def test_max_relative_difference():
+    np = pytest.importorskip("numpy")
+    b = np.zeros((2, 6, 6))
+    b[0, 0, 0], b[1, 1, 1] = 10.0, 4.0
+    a = b.copy()
+    a[0, 2, 3] = 1e-3  # 1e-4 of pose 0's largest entry
+    a[1, 1, 1] = 4.0 + 4e-3  # 1e-3 of pose 1's
+    assert sbs.max_relative_difference(a, b) == pytest.approx(1e-3)
+    assert sbs.median([3.0, 1.0, 2.0]) == 2.0
+    assert sbs.median([1.0, 2.0, 3.0, 10.0]) == 2.5
