@@ -823,6 +823,8 @@ def main() -> None:
     w("")
     w("```sh")
     w(".venv/bin/python benches/report.py          # everything, from scratch (~10 min)")
+    w(".venv/bin/python benches/report.py --quick  # smoke test of the machinery (numbers meaningless)")
+    w(".venv/bin/python -m pytest benches/python   # tests of the report's parsing and tables")
     w("cargo bench -p parastiff-benches            # the criterion groups only")
     w("cargo bench -p parastiff-benches --bench msa_scaling   # one group")
     w("```")

@@ -64,7 +64,10 @@ def limit_markdown(
             f"repeat, one core): scalar f64 **{gflops(peak.get('scalar_gflops'))} GFLOP/s**; "
             f"{peak.get('simd_width_f64')}-lane f64 SIMD (the widest the build enables) "
             f"**{gflops(peak.get('simd_gflops'))} GFLOP/s**. The scalar kernel stores each step "
-            "through `black_box` to stop the compiler packing it, so it is a lower bound."
+            "through `black_box` to stop the compiler packing it, so it is a lower bound. "
+            "Target features `peak_fma` was compiled with (its own `cfg!`): "
+            + (", ".join(f"`{f}`" for f in peak.get("target_features", [])) or "none")
+            + "."
         )
         if native:
             w.append("")

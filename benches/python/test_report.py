@@ -18,10 +18,10 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import bench_tables as bt  # noqa: E402
-import flop_count as fc  # noqa: E402
-import limit  # noqa: E402
-import side_by_side as sbs  # noqa: E402
+import bench_tables as bt
+import flop_count as fc
+import limit
+import side_by_side as sbs
 
 MEDIANS = {
     "stiffness_per_pose/vjm/centre": 1000.0,
@@ -45,7 +45,10 @@ def test_read_criterion_reads_full_id_and_median(tmp_path):
     d = tmp_path / "stiffness_per_pose" / "vjm" / "centre" / "new"
     d.mkdir(parents=True)
     (d / "benchmark.json").write_text(json.dumps({"full_id": "stiffness_per_pose/vjm/centre"}))
-    est = {"point_estimate": 1780.5, "confidence_interval": {"lower_bound": 1770, "upper_bound": 1790}}
+    est = {
+        "point_estimate": 1780.5,
+        "confidence_interval": {"lower_bound": 1770, "upper_bound": 1790},
+    }
     (d / "estimates.json").write_text(json.dumps({"median": est, "mean": {}}))
     # a `base/` copy (criterion's previous run) must not be read
     b = d.parent / "base"
@@ -81,7 +84,10 @@ def test_grouped_rows_puts_closed_form_first_then_prefixes():
     ("fid", "twin"),
     [
         ("stiffness_per_pose/model-tripteron/vjm/centre", "stiffness_per_pose/vjm/centre"),
-        ("stiffness_per_pose/tripteron-model/msa-chain/centre", "stiffness_per_pose/msa-chain/centre"),
+        (
+            "stiffness_per_pose/tripteron-model/msa-chain/centre",
+            "stiffness_per_pose/msa-chain/centre",
+        ),
         ("stiffness_per_pose/model/tripteron/vjm/centre", "stiffness_per_pose/vjm/centre"),
         ("workspace_map/model-tripteron/vjm/parallel/1000", "workspace_map/vjm/parallel/1000"),
         ("stiffness_per_pose/model-tripteron-platform/vjm/centre", None),
@@ -289,7 +295,9 @@ NATIVE = {**PEAK, "simd_width_f64": 8, "fused_fma": True, "simd_gflops": 100.0}
 
 
 def test_limit_markdown_table():
-    counted = {"vjm": {"available": True, "per_pose": {"f64_flops": 5400.0, "instructions": 15000.0}}}
+    counted = {
+        "vjm": {"available": True, "per_pose": {"f64_flops": 5400.0, "instructions": 15000.0}}
+    }
     text = "\n".join(limit.limit_markdown(PEAK, NATIVE, "", ["sse2"], counted, {"vjm": 1800.0}))
     # 5400 flops / 1800 ns = 3 GFLOP/s: 16.7 % of 18, 3 % of 100.
     assert "| vjm | 5,400 | 15,000 | 1.8 µs | 3 | 16.7 % | 3 % |" in text
@@ -314,8 +322,14 @@ def _sbs(speedup: float) -> dict:
         "numpy_us_per_pose": 0.5 * speedup,
         "speedup": speedup,
         "max_rel_diff": 3.2e-14,
-        "blas": [{"internal_api": "openblas", "version": "0.3.29", "architecture": "SkylakeX",
-                  "num_threads": 1}],
+        "blas": [
+            {
+                "internal_api": "openblas",
+                "version": "0.3.29",
+                "architecture": "SkylakeX",
+                "num_threads": 1,
+            }
+        ],
         "env": {"RAYON_NUM_THREADS": "1", "OPENBLAS_CORETYPE": None},
     }
 
@@ -327,7 +341,9 @@ def test_side_by_side_verdicts():
     assert "RAYON_NUM_THREADS=1" in met and "OPENBLAS_CORETYPE" not in met
     missed = "\n".join(limit.side_by_side_markdown(_sbs(6.0), "cmd"))
     assert "**not met**" in missed
-    skipped = "\n".join(limit.side_by_side_markdown({"available": False, "reason": "no module"}, "c"))
+    skipped = "\n".join(
+        limit.side_by_side_markdown({"available": False, "reason": "no module"}, "c")
+    )
     assert "*Skipped*: no module." in skipped
 
 
