@@ -15,6 +15,9 @@ from bench_tables import fmt_ratio, fmt_time, markdown_table, takes
 
 #: Issue 11's target for the side-by-side: parastiff at least this many times faster than NumPy.
 NUMPY_TARGET = 25.0
+#: Largest relative difference of K accepted as "the same": both are exact formulations of the
+#: same model in f64; the gap is rounding (measured ~1e-13).
+SAME_K_TOL = 1e-10
 
 
 def fraction_of_peak(
@@ -123,6 +126,13 @@ def limit_markdown(
     return w
 
 
+def same_k_sentence(max_rel_diff: float) -> str:
+    """Whether the two agree: within ``SAME_K_TOL``, or a loud warning (never a silent claim)."""
+    if max_rel_diff <= SAME_K_TOL:
+        return f"Same K (≤ {SAME_K_TOL:g})."
+    return f"**K differs** (more than {SAME_K_TOL:g}): the timings compare different results."
+
+
 def side_by_side_markdown(sbs: dict | None, command: str) -> list[str]:
     """The parastiff-vs-NumPy table (one run, same poses, per core) with the target."""
     w = ["## Side by side: parastiff vs the vectorised NumPy VJM (from Python, one core)", ""]
@@ -155,8 +165,9 @@ def side_by_side_markdown(sbs: dict | None, command: str) -> list[str]:
     verdict = "**met**" if ratio >= NUMPY_TARGET else "**not met**"
     w.append(
         f"{takes('NumPy', ratio, 'parastiff')} (target: ≥ {NUMPY_TARGET:g}×: {verdict}). "
-        f"Same K: largest relative difference {sbs['max_rel_diff']:.2e} "
-        "(per pose, largest entry difference ÷ largest entry of NumPy's K)."
+        f"{same_k_sentence(sbs['max_rel_diff'])} Largest relative difference "
+        f"{sbs['max_rel_diff']:.2e} (per pose, largest entry difference ÷ largest entry of "
+        "NumPy's K)."
     )
     w.append("")
     blas = sbs.get("blas")

@@ -341,6 +341,9 @@ def test_side_by_side_verdicts():
     assert "RAYON_NUM_THREADS=1" in met and "OPENBLAS_CORETYPE" not in met
     missed = "\n".join(limit.side_by_side_markdown(_sbs(6.0), "cmd"))
     assert "**not met**" in missed
+    assert "Same K (≤ 1e-10)." in met
+    differs = "\n".join(limit.side_by_side_markdown({**_sbs(30.0), "max_rel_diff": 1e-6}, "cmd"))
+    assert "**K differs**" in differs
     skipped = "\n".join(
         limit.side_by_side_markdown({"available": False, "reason": "no module"}, "c")
     )
