@@ -48,7 +48,11 @@ const FUSED: bool = cfg!(target_feature = "fma");
 
 #[inline(always)]
 fn madd(acc: f64, a: f64, b: f64) -> f64 {
-    if FUSED { acc.mul_add(a, b) } else { acc * a + b }
+    if FUSED {
+        acc.mul_add(a, b)
+    } else {
+        acc * a + b
+    }
 }
 
 /// `ITERS` updates of `CHAINS` vector chains of `W` lanes; the result escapes via `black_box`.
