@@ -140,9 +140,18 @@ def run_benches(reuse: bool, quick: bool, profile: str) -> None:
     if not reuse:
         for g in GROUPS:
             shutil.rmtree(CRITERION / g, ignore_errors=True)
-        run(["cargo", "bench", "--profile", profile, "-p", "parastiff-benches", "--benches",
+        # Each criterion target named: `--benches` also runs the lib's libtest harness, which
+        # rejects criterion's `--quick`.
+        targets = [a for b in bench_targets() for a in ("--bench", b)]
+        run(["cargo", "bench", "--profile", profile, "-p", "parastiff-benches", *targets,
              *(["--", "--quick"] if quick else [])])
     run(["cargo", "build", "--profile", profile, "-p", "parastiff-benches", "--bins"])
+
+
+def bench_targets() -> list[str]:
+    """The `[[bench]]` targets of benches/Cargo.toml, in file order."""
+    text = (ROOT / "benches" / "Cargo.toml").read_text()
+    return re.findall(r'^\[\[bench\]\]\s*\nname\s*=\s*"([^"]+)"', text, re.M)
 
 
 def criterion_results() -> dict[str, dict]:
