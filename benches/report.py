@@ -391,7 +391,12 @@ def geomean(xs: list[float]) -> float:
     return math.exp(sum(math.log(x) for x in xs) / len(xs)) if xs else float("nan")
 
 
+QUICK = False  # set from --quick in main(): a smoke test gives no verdicts
+
+
 def verdict(ok: bool | None) -> str:
+    if QUICK:
+        return "– (`--quick` run: no verdict)"
     return "–" if ok is None else ("**met**" if ok else "**not met**")
 
 
@@ -408,9 +413,9 @@ def main() -> None:
     ap.add_argument("--profile", default="bench",
                     help="cargo profile of the benches and helper bins (default: bench = target/release)")
     args = ap.parse_args()
-    global PROFILE_DIR
+    global PROFILE_DIR, QUICK
     PROFILE_DIR = "release" if args.profile in ("bench", "release") else args.profile
-    q = args.quick
+    q = QUICK = args.quick
 
     mach = machine()
     load_before = os.getloadavg()
@@ -759,7 +764,7 @@ def main() -> None:
     for line in limit.limit_markdown(peak, native, os.environ.get("RUSTFLAGS", ""), rustc_cfg_features(),
                                      counted, {m: per_pose_med.get(m) for m in counted}):
         w(line)
-    for line in limit.side_by_side_markdown(sbs, sbs_cmd):
+    for line in limit.side_by_side_markdown(sbs, sbs_cmd, quick=q):
         w(line)
 
     # ---- paper & numpy

@@ -133,7 +133,7 @@ def same_k_sentence(max_rel_diff: float) -> str:
     return f"**K differs** (more than {SAME_K_TOL:g}): the timings compare different results."
 
 
-def side_by_side_markdown(sbs: dict | None, command: str) -> list[str]:
+def side_by_side_markdown(sbs: dict | None, command: str, quick: bool = False) -> list[str]:
     """The parastiff-vs-NumPy table (one run, same poses, per core) with the target."""
     w = ["## Side by side: parastiff vs the vectorised NumPy VJM (from Python, one core)", ""]
     if not sbs or not sbs.get("available"):
@@ -163,6 +163,8 @@ def side_by_side_markdown(sbs: dict | None, command: str) -> list[str]:
     )
     w.append("")
     verdict = "**met**" if ratio >= NUMPY_TARGET else "**not met**"
+    if quick:
+        verdict = "no verdict in a `--quick` run"
     w.append(
         f"{takes('NumPy', ratio, 'parastiff')} (target: ≥ {NUMPY_TARGET:g}×: {verdict}). "
         f"{same_k_sentence(sbs['max_rel_diff'])} Largest relative difference "

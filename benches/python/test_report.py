@@ -344,6 +344,8 @@ def test_side_by_side_verdicts():
     assert "Same K (≤ 1e-10)." in met
     differs = "\n".join(limit.side_by_side_markdown({**_sbs(30.0), "max_rel_diff": 1e-6}, "cmd"))
     assert "**K differs**" in differs
+    quick = "\n".join(limit.side_by_side_markdown(_sbs(30.0), "cmd", quick=True))
+    assert "**met**" not in quick and "no verdict in a `--quick` run" in quick
     skipped = "\n".join(
         limit.side_by_side_markdown({"available": False, "reason": "no module"}, "c")
     )
