@@ -43,22 +43,28 @@ class ParastiffError(ValueError):
 
 
 class UnreachablePoseError(ParastiffError):
-    """The platform point is out of reach of a leg.
+    """The platform pose is out of reach of a leg: its closure residual stays above the
+    tolerance.
 
-    A leg reaches the distances ``[inner_reach, reach]`` (m) from its actuator line, with
-    ``reach = l1 + l2`` and ``inner_reach = |l1 - l2|``.
+    For the closed-form Tripteron a leg reaches the distances ``[inner_reach, reach]`` (m)
+    from its actuator line, with ``reach = l1 + l2`` and ``inner_reach = |l1 - l2|``.
 
     Attributes
     ----------
     leg : str
-        ``"X"``, ``"Y"`` or ``"Z"``.
+        The leg's name (``"X"``, ``"Y"`` or ``"Z"`` for the Tripteron).
+    residual, tolerance : float
+        The least-squares closure residual (translation over the model size plus rotation
+        in rad) and the residual accepted as zero.
     distance : float
-        Distance of the platform point from the leg's actuator line, m.
+        Distance of the platform point from the leg's actuator line, m (Tripteron only).
     inner_reach, reach : float
-        The reachable interval, m.
+        The reachable interval, m (Tripteron only).
     """
 
     leg: str | None
+    residual: float | None
+    tolerance: float | None
     distance: float | None
     inner_reach: float | None
     reach: float | None
@@ -68,6 +74,8 @@ class UnreachablePoseError(ParastiffError):
         message: str,
         *,
         leg: str | None = None,
+        residual: float | None = None,
+        tolerance: float | None = None,
         distance: float | None = None,
         inner_reach: float | None = None,
         reach: float | None = None,
@@ -76,6 +84,8 @@ class UnreachablePoseError(ParastiffError):
     ) -> None:
         super().__init__(message, index=index, failed=failed)
         self.leg = leg
+        self.residual = residual
+        self.tolerance = tolerance
         self.distance = distance
         self.inner_reach = inner_reach
         self.reach = reach
@@ -91,16 +101,20 @@ class SingularPoseError(ParastiffError):
     Attributes
     ----------
     leg : str
-        ``"X"``, ``"Y"`` or ``"Z"``.
+        The leg's name (``"X"``, ``"Y"`` or ``"Z"`` for the Tripteron).
+    measure : float
+        The scale-free rank measure of the leg's joint twists (``|sin q2|`` for the
+        closed-form Tripteron).
     distance : float
-        Distance of the platform point from the leg's actuator line, m.
+        Distance of the platform point from the leg's actuator line, m (Tripteron only).
     sin_q2 : float
-        The elbow sine found by the inverse kinematics.
+        The elbow sine found by the inverse kinematics (Tripteron only).
     tolerance : float
-        The robot's ``singularity_tolerance``.
+        The ``singularity_tolerance``.
     """
 
     leg: str | None
+    measure: float | None
     distance: float | None
     sin_q2: float | None
     tolerance: float | None
@@ -110,6 +124,7 @@ class SingularPoseError(ParastiffError):
         message: str,
         *,
         leg: str | None = None,
+        measure: float | None = None,
         distance: float | None = None,
         sin_q2: float | None = None,
         tolerance: float | None = None,
@@ -118,6 +133,7 @@ class SingularPoseError(ParastiffError):
     ) -> None:
         super().__init__(message, index=index, failed=failed)
         self.leg = leg
+        self.measure = measure
         self.distance = distance
         self.sin_q2 = sin_q2
         self.tolerance = tolerance

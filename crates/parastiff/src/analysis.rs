@@ -1,11 +1,17 @@
 //! Stiffness, deflection and worst-case deflection at one pose.
 
-use nalgebra::{Matrix3, Matrix6, Point3, SymmetricEigen, Vector3, Vector6};
+//!
+//! The functions taking a mechanism and a pose are written once for every [`Mechanism`]
+//! (the closed-form [`Tripteron`](crate::Tripteron) and any [`Model`](crate::Model)); a pose is
+//! anything [`IntoPose`] (a full [`Isometry3`](nalgebra::Isometry3), or a point with the
+//! mechanism's default orientation).
+
+use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
 
 use crate::error::{Error, Result, finite, positive};
-use crate::kinematics::Mechanism;
+use crate::kinematics::{IntoPose, Mechanism, pose_of};
 use crate::leg::PosedLeg;
-use crate::msa::{self, MsaSolver, SymbolicCache};
+use crate::msa::{self, MsaSolver};
 use crate::vjm::{self, Jacobians};
 
 /// Which stiffness model to evaluate.
@@ -35,26 +41,54 @@ impl Method {
 }
 
 /// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs.
-pub fn stiffness_of_legs(
-    legs: &[PosedLeg],
-    method: Method,
-    cache: &SymbolicCache,
-) -> Result<Matrix6<f64>> {
+pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f64>> {
     match method {
         Method::Vjm => vjm::stiffness(legs, Jacobians::Analytic),
         Method::VjmFiniteDifference => vjm::stiffness(legs, Jacobians::FiniteDifference),
-        Method::Msa(solver) => msa::stiffness(legs, solver, cache),
+        Method::Msa(solver) => msa::stiffness(legs, solver),
     }
 }
 
-/// The Cartesian stiffness (6×6) of `mechanism` at platform point `p` (m).
+/// The Cartesian stiffness `K` (6×6, global frame at the platform point) of `mechanism` at
+/// `pose` (a pose, or a platform point in m with the default orientation).
 pub fn stiffness<M: Mechanism + ?Sized>(
     mechanism: &M,
-    p: &Point3<f64>,
+    pose: impl IntoPose,
     method: Method,
 ) -> Result<Matrix6<f64>> {
-    let legs = mechanism.pose_legs(p)?;
-    stiffness_of_legs(&legs, method, mechanism.symbolic_cache())
+    let legs = mechanism.pose_legs(&pose_of(mechanism, pose))?;
+    stiffness_of_legs(&legs, method)
+}
+
+/// The platform twist `t = K⁻¹ w` (m, rad) of `mechanism` under the wrench `w` (N, N·m) at
+/// `pose`, by a Cholesky solve.
+pub fn deflection_at<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    wrench: &Vector6<f64>,
+    method: Method,
+) -> Result<Vector6<f64>> {
+    deflection(&stiffness(mechanism, pose, method)?, wrench)
+}
+
+/// The worst translational deflection of `mechanism` at `pose` over force directions of
+/// magnitude `force` (N): see [`worst_case_deflection`].
+pub fn worst_case_at<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    force: f64,
+    method: Method,
+) -> Result<WorstCase> {
+    worst_case_deflection(&stiffness(mechanism, pose, method)?, force)
+}
+
+/// The condition number of `mechanism`'s stiffness at `pose`: see [`condition_number`].
+pub fn condition_number_at<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    method: Method,
+) -> Result<f64> {
+    Ok(condition_number(&stiffness(mechanism, pose, method)?))
 }
 
 fn not_positive_definite() -> Error {

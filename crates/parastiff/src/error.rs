@@ -7,35 +7,45 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// The platform point is outside the annulus a leg can reach:
-    /// `distance ∉ [inner_reach, reach]`, with `reach = l₁ + l₂` and `inner_reach = |l₁ − l₂|`.
+    /// No closure exists for a leg: the least-squares residual of its closure
+    /// `base · chain(q) = T(p, R) · attach` stays above the tolerance.
+    ///
+    /// `residual = ‖Δp‖ / size + ‖Δθ‖` (dimensionless: the translation error in m over the
+    /// model's length scale plus the rotation error in rad). The closed-form Tripteron fills
+    /// `detail` with its planar numbers.
     #[error(
-        "pose unreachable by leg {leg}: distance {distance:.6} m from its actuator line is outside [{inner_reach:.6}, {reach:.6}] m"
+        "pose unreachable by leg {leg}: closure residual {residual:.3e} > tolerance {tolerance:.3e}{}",
+        reach_detail(detail)
     )]
     Unreachable {
         /// Name of the leg (`"X"`, `"Y"`, `"Z"` for the Tripteron).
-        leg: &'static str,
-        /// Distance of the platform point from the leg's actuator line, m.
-        distance: f64,
-        /// Smallest reachable distance `|l₁ − l₂|`, m.
-        inner_reach: f64,
-        /// Largest reachable distance `l₁ + l₂`, m.
-        reach: f64,
+        leg: String,
+        /// The smallest closure residual found (dimensionless, see above).
+        residual: f64,
+        /// The residual accepted as zero.
+        tolerance: f64,
+        /// The planar two-link numbers, for the closed-form Tripteron.
+        detail: Option<TwoLinkDetail>,
     },
-    /// A leg is folded or fully stretched (`|sin q₂| ≤ tolerance`): its passive joints lose
-    /// rank and the pose alone does not determine its configuration.
+    /// A closed leg is singular: its joint twists lose rank, so the pose alone does not
+    /// determine its configuration (a folded or fully stretched Tripteron leg).
+    ///
+    /// `measure` is scale-free: the smallest over the largest singular value of the leg's
+    /// joint twists, translations divided by the model's size (for the closed-form
+    /// Tripteron, `|sin q₂|`).
     #[error(
-        "singular pose for leg {leg}: |sin q2| = {sin_q2:.3e} <= tolerance {tolerance:.3e} (distance {distance:.6} m from its actuator line)"
+        "singular pose for leg {leg}: rank measure {measure:.3e} <= tolerance {tolerance:.3e}{}",
+        reach_detail(detail)
     )]
     Singular {
         /// Name of the leg.
-        leg: &'static str,
-        /// Distance of the platform point from the leg's actuator line, m.
-        distance: f64,
-        /// The elbow sine `sin q₂` found by the inverse kinematics.
-        sin_q2: f64,
-        /// The tolerance on `|sin q₂|` that declared the leg singular.
+        leg: String,
+        /// The rank measure of the closed leg's joint twists.
+        measure: f64,
+        /// The tolerance on `measure` that declared the leg singular.
         tolerance: f64,
+        /// The planar two-link numbers, for the closed-form Tripteron.
+        detail: Option<TwoLinkDetail>,
     },
     /// A parameter or input is NaN, infinite, non-positive or otherwise out of its domain.
     #[error("invalid parameter {name} = {value}: {reason}")]
@@ -70,6 +80,31 @@ pub enum Error {
         /// What is wrong, in words.
         reason: String,
     },
+}
+
+/// The numbers of a planar two-link (2R) leg, as the closed-form Tripteron reports them in
+/// [`Error::Unreachable`] and [`Error::Singular`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwoLinkDetail {
+    /// Distance of the platform point from the leg's actuator line, m.
+    pub distance: f64,
+    /// Smallest reachable distance `|l₁ − l₂|`, m.
+    pub inner_reach: f64,
+    /// Largest reachable distance `l₁ + l₂`, m.
+    pub reach: f64,
+    /// The elbow sine `sin q₂` (NaN when the point is out of reach).
+    pub sin_q2: f64,
+}
+
+/// `" (distance D m from its actuator line, reach [I, R] m, sin q2 S)"` or nothing.
+fn reach_detail(detail: &Option<TwoLinkDetail>) -> String {
+    match detail {
+        None => String::new(),
+        Some(d) => format!(
+            " (distance {:.6} m from its actuator line, reachable [{:.6}, {:.6}] m, sin q2 = {:.3e})",
+            d.distance, d.inner_reach, d.reach, d.sin_q2
+        ),
+    }
 }
 
 /// `Result` with parastiff's [`Error`].

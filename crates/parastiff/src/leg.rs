@@ -4,9 +4,18 @@
 //! already placed in the global frame at the pose under study. [`crate::vjm`] and
 //! [`crate::msa`] only ever see posed legs, never the mechanism that produced them.
 
-use nalgebra::{Isometry3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+use std::sync::Arc;
+
+use nalgebra::{
+    Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
+};
 
 use crate::beam::PosedBeam;
+use crate::error::{Error, Result};
+
+/// The tolerance of [`PosedLeg::validate`]: relative on lengths and node positions (to the
+/// leg's extent, at least 1 m), absolute on rotations and axes.
+pub const POSED_TOLERANCE: f64 = 1e-9;
 
 /// The kind of a one-degree-of-freedom joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -108,8 +117,8 @@ impl Element {
 /// point (the last element's end node, where the load acts), placed in the global frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PosedLeg {
-    /// The leg's name, used in errors.
-    pub name: &'static str,
+    /// The leg's name, used in errors (shared: re-posing a leg does not copy it).
+    pub name: Arc<str>,
     /// The elements in chain order.
     pub elements: Vec<Element>,
 }
@@ -124,6 +133,73 @@ impl PosedLeg {
             .last()
             .expect("a posed leg has elements")
             .end()
+    }
+
+    /// Checks the leg once when it is posed (cheap, no allocation unless it fails): at least
+    /// one element; each element starts where the previous one ends; every beam's length
+    /// `beam.length = |end − start|`, its rotation orthonormal (`‖RᵀR − I‖∞`, `|det R − 1|`)
+    /// with the first column `(end − start)/L`, and at least one element; every joint axis a
+    /// unit vector; every number finite. Tolerance [`POSED_TOLERANCE`] (relative to the leg's
+    /// extent, at least 1 m, for positions and lengths).
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Element, PosedLeg};
+    /// use nalgebra::Point3;
+    /// let gap = PosedLeg {
+    ///     name: "A".into(),
+    ///     elements: vec![
+    ///         Element::Rigid { from: Point3::origin(), to: Point3::new(1.0, 0.0, 0.0) },
+    ///         Element::Rigid { from: Point3::new(1.1, 0.0, 0.0), to: Point3::new(2.0, 0.0, 0.0) },
+    ///     ],
+    /// };
+    /// assert!(gap.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<()> {
+        let Some(first) = self.elements.first() else {
+            return Err(self.invalid(0, "a posed leg needs at least one element"));
+        };
+        let scale = self
+            .elements
+            .iter()
+            .map(|e| e.end().coords.amax())
+            .fold(first.start().coords.amax(), f64::max)
+            .max(1.0);
+        let tol = POSED_TOLERANCE * scale;
+        let mut previous = first.start();
+        for (i, e) in self.elements.iter().enumerate() {
+            let (start, end) = (e.start(), e.end());
+            if !(start.coords.iter().chain(end.coords.iter())).all(|v| v.is_finite()) {
+                return Err(self.invalid(i, "non-finite node"));
+            }
+            if (start - previous).amax() > tol {
+                return Err(self.invalid(i, "does not start where the previous element ends"));
+            }
+            match e {
+                Element::Joint(j) => {
+                    let n = j.axis.norm();
+                    if !((n - 1.0).abs() <= POSED_TOLERANCE) {
+                        return Err(self.invalid(i, "joint axis is not a unit vector"));
+                    }
+                    if j.stiffness.is_some_and(|k| !(k.is_finite() && k > 0.0)) {
+                        return Err(self.invalid(i, "joint stiffness must be finite and > 0"));
+                    }
+                }
+                Element::Beam(b) => check_beam(b, tol).map_err(|why| self.invalid(i, why))?,
+                Element::Rigid { .. } => {}
+            }
+            previous = end;
+        }
+        Ok(())
+    }
+
+    fn invalid(&self, element: usize, reason: &str) -> Error {
+        Error::InvalidModel {
+            source_name: String::new(),
+            path: format!("posed leg {}, element {element}", self.name),
+            line: None,
+            reason: reason.to_owned(),
+        }
     }
 
     /// Number of virtual-joint coordinates `θ` of VJM: one per elastic joint, six per beam.
@@ -186,6 +262,30 @@ impl PosedLeg {
         }
         pose * Isometry3::translation(self.platform().x, self.platform().y, self.platform().z)
     }
+}
+
+/// The checks of [`PosedLeg::validate`] on one beam.
+fn check_beam(b: &PosedBeam, tol: f64) -> std::result::Result<(), &'static str> {
+    let r: &Matrix3<f64> = b.rotation.matrix();
+    if !r.iter().all(|v| v.is_finite()) {
+        return Err("non-finite beam rotation");
+    }
+    if (r.transpose() * r - Matrix3::identity()).amax() > POSED_TOLERANCE
+        || (r.determinant() - 1.0).abs() > POSED_TOLERANCE
+    {
+        return Err("beam rotation is not orthonormal");
+    }
+    let chord = b.end - b.start;
+    if !(b.beam.length > 0.0) || (chord.norm() - b.beam.length).abs() > tol {
+        return Err("beam length differs from the distance between its end points");
+    }
+    if (r.column(0) * b.beam.length - chord).amax() > tol {
+        return Err("beam local x is not along the beam");
+    }
+    if b.elements == 0 {
+        return Err("a beam needs at least one element");
+    }
+    Ok(())
 }
 
 /// A rotation `r` about point `p`: `T(p) r T(−p)`.

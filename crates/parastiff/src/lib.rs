@@ -49,10 +49,10 @@ pub mod workspace;
 
 pub use analysis::{Method, WorstCase};
 pub use beam::{Beam, PosedBeam, Rigidity};
-pub use error::{Error, Result};
-pub use kinematics::Mechanism;
+pub use error::{Error, Result, TwoLinkDetail};
 pub use kinematics::planar::Elbow;
 pub use kinematics::tripteron::{LegJoints, Tripteron, TripteronLeg, TripteronParams};
+pub use kinematics::{IntoPose, Mechanism};
 pub use leg::{Element, Joint, JointKind, PosedLeg};
 pub use material::Material;
 pub use model::{ChainItem, ChainJoint, IkSettings, LegModel, Model, WorkspaceBox};

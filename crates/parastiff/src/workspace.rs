@@ -4,35 +4,32 @@
 //! pose yields its error in place and never aborts the batch. Each worker reuses its own leg
 //! buffers, so the per-pose loop does not reallocate them.
 
+//!
+//! The maps take poses ([`Isometry3`](nalgebra::Isometry3)) or points (`[f64; 3]`,
+//! [`Point3`], with the mechanism's default orientation): anything [`IntoPose`].
+
 use nalgebra::{Matrix6, Point3, Vector6};
 use rayon::prelude::*;
 
 use crate::analysis::{self, Method, WorstCase, stiffness_of_legs};
 use crate::error::Result;
-use crate::kinematics::Mechanism;
+use crate::kinematics::{IntoPose, Mechanism};
 use crate::leg::PosedLeg;
 
-/// Evaluates `f(K)` at every point, in parallel; `K` is the stiffness by `method`.
-pub fn map_stiffness<M, T, F>(
-    mechanism: &M,
-    points: &[Point3<f64>],
-    method: Method,
-    f: F,
-) -> Vec<Result<T>>
+/// Evaluates `f(K)` at every pose, in parallel; `K` is the stiffness by `method`.
+pub fn map_stiffness<M, P, T, F>(mechanism: &M, poses: &[P], method: Method, f: F) -> Vec<Result<T>>
 where
     M: Mechanism + ?Sized,
+    P: IntoPose + Copy + Sync,
     T: Send,
     F: Fn(&Matrix6<f64>) -> Result<T> + Sync,
 {
-    points
+    let orientation = mechanism.default_orientation();
+    poses
         .par_iter()
         .map_init(Vec::<PosedLeg>::new, |legs, p| {
-            mechanism.pose_legs_into(p, legs)?;
-            f(&stiffness_of_legs(
-                legs,
-                method,
-                mechanism.symbolic_cache(),
-            )?)
+            mechanism.pose_legs_into(&p.into_pose(&orientation), legs)?;
+            f(&stiffness_of_legs(legs, method)?)
         })
         .collect()
 }
@@ -51,19 +48,20 @@ where
 ///
 /// # Panics
 /// If `points` and `wrenches` differ in length.
-pub fn deflection_rows<M: Mechanism + ?Sized>(
+pub fn deflection_rows<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
     mechanism: &M,
-    points: &[Point3<f64>],
+    points: &[P],
     wrenches: &[Vector6<f64>],
     method: Method,
 ) -> Vec<Result<Vector6<f64>>> {
     assert_eq!(points.len(), wrenches.len(), "one wrench per point");
+    let orientation = mechanism.default_orientation();
     points
         .par_iter()
         .zip(wrenches)
         .map_init(Vec::<PosedLeg>::new, |legs, (p, w)| {
-            mechanism.pose_legs_into(p, legs)?;
-            let k = stiffness_of_legs(legs, method, mechanism.symbolic_cache())?;
+            mechanism.pose_legs_into(&p.into_pose(&orientation), legs)?;
+            let k = stiffness_of_legs(legs, method)?;
             analysis::deflection(&k, w)
         })
         .collect()
@@ -75,23 +73,23 @@ pub fn deflection_rows<M: Mechanism + ?Sized>(
 /// ```
 /// use parastiff::{workspace, Error, Method, Tripteron};
 /// let robot = Tripteron::default();
-/// let points = [[0.5, 0.5, 0.5].into(), [0.0, 0.0, 0.3].into()];
+/// let points = [[0.5, 0.5, 0.5], [0.0, 0.0, 0.3]];
 /// let ks = workspace::stiffness_map(&robot, &points, Method::Vjm);
 /// assert!(ks[0].is_ok());
-/// assert!(matches!(ks[1], Err(Error::Singular { leg: "Z", .. })));
+/// assert!(matches!(&ks[1], Err(Error::Singular { leg, .. }) if leg == "Z"));
 /// ```
-pub fn stiffness_map<M: Mechanism + ?Sized>(
+pub fn stiffness_map<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
     mechanism: &M,
-    points: &[Point3<f64>],
+    points: &[P],
     method: Method,
 ) -> Vec<Result<Matrix6<f64>>> {
     map_stiffness(mechanism, points, method, |k| Ok(*k))
 }
 
 /// Deflection twists (6) under one wrench `w` (N, N·m) at every point.
-pub fn deflection_map<M: Mechanism + ?Sized>(
+pub fn deflection_map<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
     mechanism: &M,
-    points: &[Point3<f64>],
+    points: &[P],
     wrench: &Vector6<f64>,
     method: Method,
 ) -> Vec<Result<Vector6<f64>>> {
@@ -100,10 +98,22 @@ pub fn deflection_map<M: Mechanism + ?Sized>(
     })
 }
 
-/// Worst-case translational deflection over force directions of magnitude `force` (N).
-pub fn worst_case_map<M: Mechanism + ?Sized>(
+/// The condition number of the stiffness at every pose (see
+/// [`analysis::condition_number`]).
+pub fn condition_map<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
     mechanism: &M,
-    points: &[Point3<f64>],
+    points: &[P],
+    method: Method,
+) -> Vec<Result<f64>> {
+    map_stiffness(mechanism, points, method, |k| {
+        Ok(analysis::condition_number(k))
+    })
+}
+
+/// Worst-case translational deflection over force directions of magnitude `force` (N).
+pub fn worst_case_map<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
+    mechanism: &M,
+    points: &[P],
     force: f64,
     method: Method,
 ) -> Vec<Result<WorstCase>> {

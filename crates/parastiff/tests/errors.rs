@@ -2,7 +2,8 @@
 
 use nalgebra::Vector6;
 use parastiff::{
-    Error, Material, Method, MsaSolver, Section, Tripteron, TripteronParams, workspace,
+    Error, Material, Method, MsaSolver, Section, Tripteron, TripteronParams, TwoLinkDetail,
+    workspace,
 };
 
 #[test]
@@ -22,9 +23,12 @@ fn folded_legs_on_the_actuator_lines_are_singular() {
             match robot.stiffness(p, method) {
                 Err(Error::Singular {
                     leg: l,
-                    distance,
-                    sin_q2,
                     tolerance,
+                    detail:
+                        Some(TwoLinkDetail {
+                            distance, sin_q2, ..
+                        }),
+                    ..
                 }) => {
                     assert_eq!(l, leg);
                     assert!(distance < 1e-12 && sin_q2.abs() <= tolerance);
@@ -46,7 +50,7 @@ fn singularity_tolerance_is_honoured() {
     .unwrap();
     assert!(matches!(
         strict.stiffness(p, Method::Vjm),
-        Err(Error::Singular { leg: "Z", .. })
+        Err(Error::Singular { leg, .. }) if leg == "Z"
     ));
 }
 
@@ -60,8 +64,9 @@ fn poses_out_of_reach_are_unreachable() {
     match short.stiffness([0.75, 0.75, 0.5], Method::Vjm) {
         Err(Error::Unreachable {
             leg,
-            distance,
-            reach,
+            detail: Some(TwoLinkDetail {
+                distance, reach, ..
+            }),
             ..
         }) => {
             assert_eq!(leg, "Z");
@@ -76,7 +81,8 @@ fn poses_out_of_reach_are_unreachable() {
     .unwrap();
     assert!(matches!(
         unequal.stiffness([0.1, 0.1, 0.5], Method::Vjm),
-        Err(Error::Unreachable { leg: "Z", inner_reach, .. }) if (inner_reach - 0.3).abs() < 1e-12
+        Err(Error::Unreachable { leg, detail: Some(TwoLinkDetail { inner_reach, .. }), .. })
+            if leg == "Z" && (inner_reach - 0.3).abs() < 1e-12
     ));
     let msg = short
         .stiffness([0.75, 0.75, 0.5], Method::Vjm)
@@ -182,14 +188,14 @@ fn non_finite_poses_and_wrenches_are_rejected() {
 fn batch_reports_failures_in_place_without_aborting() {
     let robot = Tripteron::default();
     let points = [
-        [0.5, 0.5, 0.5].into(),
-        [0.0, 0.0, 0.2].into(),
-        [f64::NAN, 0.0, 0.0].into(),
-        [0.2, 0.4, 0.6].into(),
+        [0.5, 0.5, 0.5],
+        [0.0, 0.0, 0.2],
+        [f64::NAN, 0.0, 0.0],
+        [0.2, 0.4, 0.6],
     ];
     let out = workspace::stiffness_map(&robot, &points, Method::Msa(MsaSolver::Sparse));
     assert!(out[0].is_ok() && out[3].is_ok());
-    assert!(matches!(out[1], Err(Error::Singular { leg: "Z", .. })));
+    assert!(matches!(&out[1], Err(Error::Singular { leg, .. }) if leg == "Z"));
     assert!(matches!(out[2], Err(Error::InvalidParameter { .. })));
 }
 

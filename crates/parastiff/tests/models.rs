@@ -5,7 +5,7 @@ mod common;
 
 use common::{Lcg, parameter_sets, rel};
 use nalgebra::{Matrix6, Point3};
-use parastiff::msa::{self, SymbolicCache};
+use parastiff::msa;
 use parastiff::vjm::{self, Jacobians, VjmLeg};
 use parastiff::{Mechanism, Method, MsaSolver, Tripteron, TripteronParams};
 
@@ -86,12 +86,11 @@ fn stiffness_is_symmetric_and_positive_definite() {
 #[test]
 fn leg_stiffness_annihilates_passive_motions() {
     let robot = Tripteron::default();
-    let cache = SymbolicCache::new();
     at_regular_poses(&robot, 5, 30, |p| {
-        for leg in robot.pose_legs(&p).unwrap() {
+        for leg in robot.posed_legs(p).unwrap() {
             let j_q = VjmLeg::new(&leg, Jacobians::Analytic).j_q;
             let kv = vjm::leg_stiffness(&leg, Jacobians::Analytic).unwrap();
-            let kd = msa::leg_stiffness(&leg, MsaSolver::Dense, &cache).unwrap();
+            let kd = msa::leg_stiffness(&leg, MsaSolver::Dense).unwrap();
             for k in [kv, kd] {
                 let scale = k.amax() * j_q.amax();
                 assert!((k * &j_q).amax() < 1e-10 * scale, "K_c J_q != 0 at {p}");
@@ -198,7 +197,7 @@ fn stiffness_stays_finite_near_a_folded_leg() {
     // 1e-5 m from leg Z's actuator line: |sin q₂| ≈ 1.3e-5, above the 1e-6 tolerance.
     let robot = Tripteron::default();
     let p = Point3::new(1e-5, 0.0, 0.5);
-    let legs = robot.pose_legs(&p).unwrap();
+    let legs = robot.posed_legs(p).unwrap();
     let k = robot.stiffness(p, Method::Vjm).unwrap();
     assert!(k.iter().all(|v| v.is_finite()));
     assert!(k.cholesky().is_some());
@@ -218,7 +217,8 @@ fn symbolic_analysis_is_done_once_per_structure() {
     for p in points {
         robot.stiffness(p, Method::Msa(MsaSolver::Sparse)).unwrap();
     }
-    assert_eq!(robot.symbolic_cache().len(), 1);
+    let leg = &robot.posed_legs(points[0]).unwrap()[0];
+    assert_eq!(msa::symbolic_analyses(&msa::Signature::of(leg)), 1);
 }
 
 mod property {

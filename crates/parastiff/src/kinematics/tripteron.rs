@@ -1,19 +1,20 @@
 //! The Tripteron of the paper: three orthogonal P-R-R-R legs (SPEC §2, paper eqs. 1–7, 9–10).
 
 use std::f64::consts::FRAC_PI_2;
+use std::sync::Arc;
 
 use nalgebra::{
     Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3, Vector6,
 };
 
-use super::Mechanism;
 use super::planar::{Elbow, TwoLinkReach, TwoLinkSolution, solve_two_link};
+use super::{IntoPose, Mechanism, checked_pose};
 use crate::analysis::{self, Method, WorstCase};
 use crate::beam::{Beam, PosedBeam};
-use crate::error::{Error, Result, finite, positive};
+use crate::error::{Error, Result, TwoLinkDetail, finite, positive};
 use crate::leg::{Element, Joint, JointKind, PosedLeg};
 use crate::material::Material;
-use crate::msa::SymbolicCache;
+use crate::model::{ChainItem, ChainJoint, IkSettings, LegModel, Model};
 use crate::section::Section;
 
 /// One of the Tripteron's legs, named after its actuator axis.
@@ -154,7 +155,6 @@ pub struct Tripteron {
     params: TripteronParams,
     /// Links 1 and 2 (lengths and rigidities), computed once from the parameters.
     links: [Beam; 2],
-    cache: SymbolicCache,
 }
 
 impl Default for Tripteron {
@@ -185,7 +185,6 @@ impl Tripteron {
         Ok(Tripteron {
             links: [link(params.link_lengths[0])?, link(params.link_lengths[1])?],
             params,
-            cache: SymbolicCache::new(),
         })
     }
 
@@ -224,24 +223,33 @@ impl Tripteron {
         let local = leg.base().inverse_transform_point(p);
         let [l1, l2] = self.params.link_lengths;
         let distance = (local.x * local.x + local.y * local.y).sqrt();
+        let detail = |sin_q2| TwoLinkDetail {
+            distance,
+            inner_reach: (l1 - l2).abs(),
+            reach: l1 + l2,
+            sin_q2,
+        };
         let solution = match solve_two_link(local.x, local.y, l1, l2, self.params.elbow) {
             TwoLinkReach::Reached(s) => s,
             TwoLinkReach::OutOfReach => {
+                // The least-squares residual of the closure: how far outside the annulus,
+                // over the length scale of the equivalent model.
+                let excess = (distance - (l1 + l2)).max((l1 - l2).abs() - distance);
                 return Err(Error::Unreachable {
-                    leg: leg.name(),
-                    distance,
-                    inner_reach: (l1 - l2).abs(),
-                    reach: l1 + l2,
+                    leg: leg.name().to_owned(),
+                    residual: excess / self.size(),
+                    tolerance: IkSettings::default().tolerance,
+                    detail: Some(detail(f64::NAN)),
                 });
             }
         };
         let tolerance = self.params.singularity_tolerance;
         if solution.sin_q2.abs() <= tolerance {
             return Err(Error::Singular {
-                leg: leg.name(),
-                distance,
-                sin_q2: solution.sin_q2,
+                leg: leg.name().to_owned(),
+                measure: solution.sin_q2.abs(),
                 tolerance,
+                detail: Some(detail(solution.sin_q2)),
             });
         }
         Ok((local.z, solution))
@@ -286,9 +294,86 @@ impl Tripteron {
             * tool
     }
 
-    /// The three legs placed in the global frame at platform point `p` (order X, Y, Z).
-    pub fn posed_legs(&self, p: impl Into<Point3<f64>>) -> Result<Vec<PosedLeg>> {
-        self.pose_legs(&p.into())
+    /// The three legs placed in the global frame at platform pose `pose` (order X, Y, Z).
+    pub fn posed_legs(&self, pose: impl IntoPose) -> Result<Vec<PosedLeg>> {
+        self.pose_legs(&super::pose_of(self, pose))
+    }
+
+    /// The length scale of the equivalent [`Model`] (`1 + l₁ + l₂`, m: the largest base
+    /// offset plus the links), for relative residuals.
+    fn size(&self) -> f64 {
+        1.0 + self.params.link_lengths[0] + self.params.link_lengths[1]
+    }
+
+    /// The equivalent [`Model`]: legs X, Y, Z with [`TripteronLeg::base`], each the chain
+    /// `P(z, elastic k_a) R(z) link[l₁,0,0] R(z) link[l₂,0,0] R(z)` with the attachment
+    /// rotation equal to the base rotation at the platform point, seeds on the elbow branch of
+    /// `params.elbow` (the closed-form solution at the cube centre when it is reachable), the
+    /// section, material and elements of the parameters, and the singularity tolerance
+    /// carried over.
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::{Method, Tripteron};
+    /// let robot = Tripteron::default();
+    /// let model = robot.to_model();
+    /// let (a, b) = (robot.stiffness([0.3, 0.6, 0.4], Method::Vjm)?, model.stiffness([0.3, 0.6, 0.4], Method::Vjm)?);
+    /// assert!((a - b).amax() <= 1e-10 * a.amax());
+    /// # Ok::<(), parastiff::Error>(())
+    /// ```
+    pub fn to_model(&self) -> Model {
+        let [l1, l2] = self.params.link_lengths;
+        let z = Vector3::z_axis();
+        let joint = |kind, stiffness| {
+            ChainItem::Joint(ChainJoint {
+                kind,
+                axis: z,
+                stiffness,
+            })
+        };
+        let link = |beam: Beam| ChainItem::Link {
+            to: Vector3::new(beam.length, 0.0, 0.0),
+            beam,
+            elements: self.params.elements_per_link,
+            local: Rotation3::identity(),
+        };
+        let legs = TripteronLeg::ALL
+            .into_iter()
+            .map(|leg| LegModel {
+                name: leg.name().to_owned(),
+                base: leg.base(),
+                attach: Isometry3::from_parts(Translation3::identity(), leg.base().rotation),
+                seed: self.seed(leg),
+                chain: vec![
+                    joint(JointKind::Prismatic, Some(self.params.actuator_stiffness)),
+                    joint(JointKind::Revolute, None),
+                    link(self.links[0]),
+                    joint(JointKind::Revolute, None),
+                    link(self.links[1]),
+                    joint(JointKind::Revolute, None),
+                ],
+            })
+            .collect();
+        let ik = IkSettings {
+            singularity_tolerance: self.params.singularity_tolerance,
+            ..IkSettings::default()
+        };
+        let name = format!("Tripteron (links {l1} m, {l2} m)");
+        Model::from_parts(Some(name), legs, None, ik)
+            .expect("a validated Tripteron gives a valid model")
+    }
+
+    /// The seed of one leg of [`to_model`](Self::to_model): its closed-form joints at the
+    /// cube centre, or a bent elbow (`q₂ = ±π/2`) on the chosen branch when the centre is out
+    /// of reach or singular.
+    fn seed(&self, leg: TripteronLeg) -> Vec<f64> {
+        match self.leg_inverse_kinematics(leg, &Point3::new(0.5, 0.5, 0.5)) {
+            Ok(j) => vec![j.d, j.q[0], j.q[1], j.q[2]],
+            Err(_) => {
+                let q2 = self.params.elbow.sign() * FRAC_PI_2;
+                vec![0.5, -q2 / 2.0, q2, -q2 / 2.0]
+            }
+        }
     }
 
     fn pose_leg(&self, leg: TripteronLeg, p: &Point3<f64>, out: &mut PosedLeg) -> Result<()> {
@@ -325,7 +410,9 @@ impl Tripteron {
                 elements: self.params.elements_per_link,
             })
         };
-        out.name = leg.name();
+        if *out.name != *leg.name() {
+            out.name = Arc::from(leg.name());
+        }
         out.elements.clear();
         out.elements.extend([
             joint(carriage, Some(self.params.actuator_stiffness)),
@@ -340,57 +427,68 @@ impl Tripteron {
             joint(*p, None),
             Element::Rigid { from: *p, to: *p },
         ]);
-        Ok(())
+        out.validate()
     }
 
     /// The Cartesian stiffness `K` (6×6, N/m, N/rad, N·m/rad; global frame at the platform
     /// point) at platform point `p` (m), by `method`.
-    pub fn stiffness(
-        &self,
-        p: impl Into<Point3<f64>>,
-        method: Method,
-    ) -> Result<nalgebra::Matrix6<f64>> {
-        analysis::stiffness(self, &p.into(), method)
+    pub fn stiffness(&self, pose: impl IntoPose, method: Method) -> Result<nalgebra::Matrix6<f64>> {
+        analysis::stiffness(self, pose, method)
     }
 
     /// The platform twist `t = K⁻¹ w` (m, rad) under the wrench `w` (N, N·m) at `p`, by a
     /// Cholesky solve.
     pub fn deflection(
         &self,
-        p: impl Into<Point3<f64>>,
+        pose: impl IntoPose,
         wrench: Vector6<f64>,
         method: Method,
     ) -> Result<Vector6<f64>> {
-        analysis::deflection(&self.stiffness(p, method)?, &wrench)
+        analysis::deflection_at(self, pose, &wrench, method)
     }
 
     /// The worst translational deflection (m) over all force directions of magnitude `force`
     /// (N) at `p`: `force · λ_max(C_tt)` (SPEC §2), with the direction that attains it.
     pub fn max_deflection(
         &self,
-        p: impl Into<Point3<f64>>,
+        pose: impl IntoPose,
         force: f64,
         method: Method,
     ) -> Result<WorstCase> {
-        analysis::worst_case_deflection(&self.stiffness(p, method)?, force)
+        analysis::worst_case_at(self, pose, force, method)
+    }
+
+    /// The condition number of the stiffness at `pose` (see
+    /// [`analysis::condition_number`]).
+    pub fn condition_number(&self, pose: impl IntoPose, method: Method) -> Result<f64> {
+        analysis::condition_number_at(self, pose, method)
     }
 }
 
 impl Mechanism for Tripteron {
-    fn pose_legs_into(&self, p: &Point3<f64>, legs: &mut Vec<PosedLeg>) -> Result<()> {
-        let p = checked_point(*p)?;
+    /// The closed-form posing. The platform only translates: a pose whose orientation is not
+    /// the identity (beyond the IK tolerance, in rad) is unreachable for leg X.
+    fn pose_legs_into(&self, pose: &Isometry3<f64>, legs: &mut Vec<PosedLeg>) -> Result<()> {
+        checked_pose(pose)?;
+        let tolerance = IkSettings::default().tolerance;
+        let angle = pose.rotation.angle();
+        if angle > tolerance {
+            return Err(Error::Unreachable {
+                leg: TripteronLeg::X.name().to_owned(),
+                residual: angle,
+                tolerance,
+                detail: None,
+            });
+        }
+        let p = Point3::from(pose.translation.vector);
         legs.resize_with(3, || PosedLeg {
-            name: "",
+            name: Arc::from(""),
             elements: Vec::with_capacity(8),
         });
         for (out, leg) in legs.iter_mut().zip(TripteronLeg::ALL) {
             self.pose_leg(leg, &p, out)?;
         }
         Ok(())
-    }
-
-    fn symbolic_cache(&self) -> &SymbolicCache {
-        &self.cache
     }
 }
 

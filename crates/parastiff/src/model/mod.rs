@@ -20,6 +20,8 @@
 //! SKELETON: the types below are the contract between the format side and the kinematics
 //! side; bodies are filled in by those two pieces of work.
 
+mod pose;
+
 use nalgebra::{Isometry3, Rotation3, Unit, Vector3};
 
 use crate::beam::Beam;

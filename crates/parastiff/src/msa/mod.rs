@@ -23,7 +23,6 @@ mod sparse;
 use nalgebra::{DMatrix, Matrix6};
 
 pub use assembly::{Signature, node_count, system_size};
-pub use sparse::SymbolicCache;
 
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
@@ -44,28 +43,33 @@ pub enum MsaSolver {
 
 /// One leg's MSA Cartesian stiffness `K_leg` (6×6).
 ///
-/// `cache` holds the sparse symbolic analyses; it is unused by [`MsaSolver::Dense`].
-pub fn leg_stiffness(
-    leg: &PosedLeg,
-    solver: MsaSolver,
-    cache: &SymbolicCache,
-) -> Result<Matrix6<f64>> {
+/// [`MsaSolver::Sparse`] reuses a process-wide symbolic analysis per leg structure
+/// ([`Signature`]; see [`cached_structures`]).
+pub fn leg_stiffness(leg: &PosedLeg, solver: MsaSolver) -> Result<Matrix6<f64>> {
     match solver {
         MsaSolver::Dense => dense::leg_stiffness(leg),
-        MsaSolver::Sparse => sparse::leg_stiffness(leg, cache),
+        MsaSolver::Sparse => sparse::leg_stiffness(leg),
         MsaSolver::Chain => chain::leg_stiffness(leg),
     }
 }
 
 /// The mechanism's MSA Cartesian stiffness `K = Σ K_leg` (6×6).
-pub fn stiffness(
-    legs: &[PosedLeg],
-    solver: MsaSolver,
-    cache: &SymbolicCache,
-) -> Result<Matrix6<f64>> {
+pub fn stiffness(legs: &[PosedLeg], solver: MsaSolver) -> Result<Matrix6<f64>> {
     legs.iter().try_fold(Matrix6::zeros(), |k, leg| {
-        Ok(k + leg_stiffness(leg, solver, cache)?)
+        Ok(k + leg_stiffness(leg, solver)?)
     })
+}
+
+/// Number of sparse symbolic analyses held by the process-wide cache: one per distinct leg
+/// structure ([`Signature`]) solved by [`MsaSolver::Sparse`] so far.
+pub fn cached_structures() -> usize {
+    sparse::cached_structures()
+}
+
+/// Number of sparse symbolic analyses done for the leg structure `signature` in this process
+/// (0 before its first sparse solve, then 1: later solves reuse it).
+pub fn symbolic_analyses(signature: &Signature) -> usize {
+    sparse::analyses_of(signature)
 }
 
 /// The blocks `(A, B, C, D)` of a leg's aggregated system (eq. 38), for inspection:

@@ -1,8 +1,9 @@
 //! MSA with a sparse faer LU of the aggregated system; the symbolic analysis is done once per
 //! leg structure ([`Signature`]) and reused across poses.
 
+use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, RwLock};
+use std::sync::{Arc, LazyLock, RwLock};
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::lu::{NumericLu, SymbolicLu, factorize_symbolic_lu};
@@ -19,57 +20,60 @@ use crate::leg::PosedLeg;
 struct Structure {
     /// Unique over the process, so per-thread numeric state can tell structures apart.
     id: u64,
-    signature: Signature,
+    /// How many times this structure was analysed (1: the cache is what reuses it).
+    analyses: usize,
     pattern: SymbolicSparseColMat<usize>,
     argsort: Argsort<usize>,
     lu: SymbolicLu<usize>,
 }
 
-/// A cache of symbolic sparse LU analyses, one per leg [`Signature`]; shared (cheaply
-/// cloned) between threads and copies of a mechanism.
-#[derive(Clone, Default)]
-pub struct SymbolicCache {
-    entries: Arc<RwLock<Vec<Arc<Structure>>>>,
+/// The process-wide cache of symbolic analyses, one per leg [`Signature`]: solver data, kept
+/// apart from the mechanisms (pinocchio's model/data split), shared by every thread.
+static CACHE: LazyLock<RwLock<HashMap<Signature, Arc<Structure>>>> =
+    LazyLock::new(|| RwLock::new(HashMap::new()));
+
+/// Number of symbolic analyses held by the process-wide cache (one per distinct leg
+/// structure solved so far).
+pub(crate) fn cached_structures() -> usize {
+    CACHE.read().map_or(0, |c| c.len())
 }
 
-impl std::fmt::Debug for SymbolicCache {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let n = self.entries.read().map_or(0, |e| e.len());
-        write!(f, "SymbolicCache({n} structures)")
-    }
+fn cached(signature: &Signature) -> Option<Arc<Structure>> {
+    CACHE.read().ok()?.get(signature).cloned()
 }
 
-impl SymbolicCache {
-    /// An empty cache.
-    pub fn new() -> Self {
-        Self::default()
-    }
+/// Number of symbolic analyses done for `signature` (0 or 1 while the cache works).
+pub(crate) fn analyses_of(signature: &Signature) -> usize {
+    CACHE
+        .read()
+        .ok()
+        .and_then(|c| c.get(signature).map(|s| s.analyses))
+        .unwrap_or(0)
+}
 
-    /// Number of symbolic analyses held (one per distinct leg structure seen).
-    pub fn len(&self) -> usize {
-        self.entries.read().map_or(0, |e| e.len())
+/// The symbolic analysis of a structure not seen before, done under the cache's write lock
+/// (so concurrent first uses of one structure analyse it once) and cached.
+fn analyse(signature: Signature, m: usize, pairs: &[Pair<usize, usize>]) -> Result<Arc<Structure>> {
+    let mut cache = CACHE
+        .write()
+        .map_err(|_| singular("the symbolic cache is poisoned"))?;
+    if let Some(s) = cache.get(&signature) {
+        return Ok(s.clone());
     }
-
-    /// Whether no analysis has been done yet.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    fn get(&self, signature: &Signature) -> Option<Arc<Structure>> {
-        let entries = self.entries.read().ok()?;
-        entries.iter().find(|s| &s.signature == signature).cloned()
-    }
-
-    fn insert(&self, structure: Structure) -> Arc<Structure> {
-        let structure = Arc::new(structure);
-        if let Ok(mut entries) = self.entries.write() {
-            if let Some(existing) = entries.iter().find(|s| s.signature == structure.signature) {
-                return existing.clone();
-            }
-            entries.push(structure.clone());
-        }
-        structure
-    }
+    let (pattern, argsort) = SymbolicSparseColMat::try_new_from_indices(m, m, pairs)
+        .map_err(|_| singular("could not build the sparsity pattern"))?;
+    let lu = factorize_symbolic_lu(pattern.as_ref(), Default::default())
+        .map_err(|_| singular("symbolic LU failed"))?;
+    static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+    let structure = Arc::new(Structure {
+        id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+        analyses: 1,
+        pattern,
+        argsort,
+        lu,
+    });
+    cache.insert(signature, structure.clone());
+    Ok(structure)
 }
 
 /// Splits the full system into the triplets of `A` and dense `B`, `C`, `D`.
@@ -122,11 +126,12 @@ fn singular(detail: &'static str) -> Error {
     }
 }
 
-/// `K = D − C A⁻¹ B` of one leg by a sparse LU of `A`, reusing `cache`'s symbolic analysis.
-pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Matrix6<f64>> {
+/// `K = D − C A⁻¹ B` of one leg by a sparse LU of `A`, reusing the cached symbolic analysis
+/// of its structure.
+pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
     let m = 12 * node_count(leg) - 6;
     let signature = Signature::of(leg);
-    let cached = cache.get(&signature);
+    let cached = cached(&signature);
     let mut sink = SplitSink {
         m,
         // The pattern is only needed to analyse a structure not seen before.
@@ -138,21 +143,7 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, cache: &SymbolicCache) -> Result<Mat
     assemble(leg, &mut sink, balancing_wrench_unit(leg));
     let structure = match cached {
         Some(s) => s,
-        None => {
-            let pairs = sink.pairs.as_deref().unwrap_or_default();
-            let (pattern, argsort) = SymbolicSparseColMat::try_new_from_indices(m, m, pairs)
-                .map_err(|_| singular("could not build the sparsity pattern"))?;
-            let lu = factorize_symbolic_lu(pattern.as_ref(), Default::default())
-                .map_err(|_| singular("symbolic LU failed"))?;
-            static NEXT_ID: AtomicU64 = AtomicU64::new(1);
-            cache.insert(Structure {
-                id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
-                signature,
-                pattern,
-                argsort,
-                lu,
-            })
-        }
+        None => analyse(signature, m, sink.pairs.as_deref().unwrap_or_default())?,
     };
     let a =
         SparseColMat::new_from_argsort(structure.pattern.clone(), &structure.argsort, &sink.values)

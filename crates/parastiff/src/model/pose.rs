@@ -1,0 +1,164 @@
+//! Posing a [`Model`]: numerical inverse kinematics per leg ([`crate::kinematics::ik`]), then
+//! every joint, beam and rigid offset placed in the global frame ([`PosedLeg`]).
+//!
+//! Each posed leg ends with a rigid element from its attachment point `F(q).t` to the
+//! platform point `p`, where loads act and `K` is expressed. The stiffness methods see only
+//! the posed legs, so `stiffness`, `deflection`, the worst case and the workspace maps are
+//! the generic ones of [`crate::analysis`] and [`crate::workspace`].
+
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Matrix6, Point3, UnitQuaternion, Vector6};
+
+use super::{ChainItem, LegModel, Model};
+use crate::analysis::{self, Method, WorstCase};
+use crate::beam::PosedBeam;
+use crate::error::Result;
+use crate::kinematics::chain::joint_motion;
+use crate::kinematics::{IntoPose, Mechanism, checked_pose, ik, pose_of};
+use crate::leg::{Element, Joint, PosedLeg};
+
+impl Mechanism for Model {
+    /// Solves every leg's closure on its seed's branch and places it (legs in model order).
+    fn pose_legs_into(&self, pose: &Isometry3<f64>, legs: &mut Vec<PosedLeg>) -> Result<()> {
+        checked_pose(pose)?;
+        legs.resize_with(self.legs.len(), || PosedLeg {
+            name: Arc::from(""),
+            elements: Vec::new(),
+        });
+        for (out, leg) in legs.iter_mut().zip(&self.legs) {
+            let solution = ik::solve_leg(leg, pose, self.size, &self.ik)?;
+            place_leg(leg, solution.joints(), pose, out)?;
+        }
+        Ok(())
+    }
+
+    /// The `[workspace] rpy` orientation of the model, or the identity.
+    fn default_orientation(&self) -> UnitQuaternion<f64> {
+        self.workspace
+            .map(|w| UnitQuaternion::from_euler_angles(w.rpy[0], w.rpy[1], w.rpy[2]))
+            .unwrap_or_else(UnitQuaternion::identity)
+    }
+}
+
+/// Places `leg` at joint values `q` (its IK solution for platform pose `pose`) into `out`:
+/// joints (world axis and origin), beams (end points, local frame `R_F · local`, elements),
+/// rigid offsets, then the rigid element from the attachment point to the platform point;
+/// validated ([`PosedLeg::validate`]).
+fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLeg) -> Result<()> {
+    if *out.name != *leg.name {
+        out.name = Arc::from(leg.name.as_str());
+    }
+    out.elements.clear();
+    let mut f = leg.base;
+    let mut i = 0;
+    for item in &leg.chain {
+        let here = Point3::from(f.translation.vector);
+        match item {
+            ChainItem::Joint(j) => {
+                // The joint's (zero-length) node is where its motion leaves the frame: the
+                // carriage of a prismatic joint; a revolute joint keeps the origin and axis.
+                f *= joint_motion(j, q[i]);
+                i += 1;
+                out.elements.push(Element::Joint(Joint {
+                    kind: j.kind,
+                    axis: f.rotation * j.axis,
+                    point: Point3::from(f.translation.vector),
+                    stiffness: j.stiffness,
+                }));
+            }
+            ChainItem::Link {
+                to,
+                beam,
+                elements,
+                local,
+            } => {
+                let end = here + f.rotation * to;
+                out.elements.push(Element::Beam(PosedBeam {
+                    start: here,
+                    end,
+                    rotation: f.rotation.to_rotation_matrix() * local,
+                    beam: *beam,
+                    elements: *elements,
+                }));
+                f.translation.vector = end.coords;
+            }
+            ChainItem::Rigid(g) => {
+                f *= g;
+                out.elements.push(Element::Rigid {
+                    from: here,
+                    to: Point3::from(f.translation.vector),
+                });
+            }
+        }
+    }
+    out.elements.push(Element::Rigid {
+        from: Point3::from(f.translation.vector),
+        to: Point3::from(pose.translation.vector),
+    });
+    out.validate()
+}
+
+impl Model {
+    /// The joint values of every leg (model order; one value per joint DOF, m or rad) at
+    /// platform pose `pose` (a pose, or a point with the default orientation), on each seed's
+    /// branch.
+    ///
+    /// # Example
+    /// ```
+    /// use parastiff::Tripteron;
+    /// let robot = Tripteron::default();
+    /// let q = robot.to_model().inverse_kinematics([0.3, 0.6, 0.4])?;
+    /// let closed = robot.inverse_kinematics([0.3, 0.6, 0.4])?;
+    /// assert!((q[2][0] - closed[2].d).abs() < 1e-12 && (q[2][2] - closed[2].q[1]).abs() < 1e-9);
+    /// # Ok::<(), parastiff::Error>(())
+    /// ```
+    pub fn inverse_kinematics(&self, pose: impl IntoPose) -> Result<Vec<Vec<f64>>> {
+        let pose = pose_of(self, pose);
+        checked_pose(&pose)?;
+        self.legs
+            .iter()
+            .map(|leg| {
+                Ok(ik::solve_leg(leg, &pose, self.size, &self.ik)?
+                    .joints()
+                    .to_vec())
+            })
+            .collect()
+    }
+
+    /// The legs placed in the global frame at `pose` (model order).
+    pub fn posed_legs(&self, pose: impl IntoPose) -> Result<Vec<PosedLeg>> {
+        self.pose_legs(&pose_of(self, pose))
+    }
+
+    /// The Cartesian stiffness `K` (6×6, global frame at the platform point) at `pose`.
+    pub fn stiffness(&self, pose: impl IntoPose, method: Method) -> Result<Matrix6<f64>> {
+        analysis::stiffness(self, pose, method)
+    }
+
+    /// The platform twist `t = K⁻¹ w` (m, rad) under the wrench `w` (N, N·m) at `pose`.
+    pub fn deflection(
+        &self,
+        pose: impl IntoPose,
+        wrench: Vector6<f64>,
+        method: Method,
+    ) -> Result<Vector6<f64>> {
+        analysis::deflection_at(self, pose, &wrench, method)
+    }
+
+    /// The worst translational deflection (m) over force directions of magnitude `force`
+    /// (N) at `pose`, with its direction.
+    pub fn max_deflection(
+        &self,
+        pose: impl IntoPose,
+        force: f64,
+        method: Method,
+    ) -> Result<WorstCase> {
+        analysis::worst_case_at(self, pose, force, method)
+    }
+
+    /// The condition number of the stiffness at `pose`.
+    pub fn condition_number(&self, pose: impl IntoPose, method: Method) -> Result<f64> {
+        analysis::condition_number_at(self, pose, method)
+    }
+}
