@@ -99,27 +99,34 @@ fn core_error(py: Python<'_>, error: &Error, row: Option<Row>) -> PyErr {
     };
     match *error {
         Error::Unreachable {
-            leg,
-            distance,
-            inner_reach,
-            reach,
+            ref leg,
+            residual,
+            tolerance,
+            detail,
         } => make_error(py, "UnreachablePoseError", message, |kw| {
             kw.set_item("leg", leg)?;
-            kw.set_item("distance", distance)?;
-            kw.set_item("inner_reach", inner_reach)?;
-            kw.set_item("reach", reach)?;
+            kw.set_item("residual", residual)?;
+            kw.set_item("tolerance", tolerance)?;
+            if let Some(d) = detail {
+                kw.set_item("distance", d.distance)?;
+                kw.set_item("inner_reach", d.inner_reach)?;
+                kw.set_item("reach", d.reach)?;
+            }
             position(kw)
         }),
         Error::Singular {
-            leg,
-            distance,
-            sin_q2,
+            ref leg,
+            measure,
             tolerance,
+            detail,
         } => make_error(py, "SingularPoseError", message, |kw| {
             kw.set_item("leg", leg)?;
-            kw.set_item("distance", distance)?;
-            kw.set_item("sin_q2", sin_q2)?;
+            kw.set_item("measure", measure)?;
             kw.set_item("tolerance", tolerance)?;
+            if let Some(d) = detail {
+                kw.set_item("distance", d.distance)?;
+                kw.set_item("sin_q2", d.sin_q2)?;
+            }
             position(kw)
         }),
         Error::InvalidParameter {

@@ -7,7 +7,7 @@
 //!
 //! checked at 50 random poses with orientations, VJM and every MSA solver, ≤ 1e-10 relative.
 //! The reference (`strut_stiffness`) reads the geometry from any `&Model` of that shape, so it
-//! applies to the `gough-stewart` preset too. Also: FK(IK(pose)) == pose to 1e-12.
+//! applies to the `gough-stewart` preset too. Also: FK(IK(pose)) == pose to 1e-12 (‖Δp‖/size + ‖Δθ‖).
 
 mod common;
 

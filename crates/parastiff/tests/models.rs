@@ -7,7 +7,7 @@ use common::{Lcg, parameter_sets, rel};
 use nalgebra::{Matrix6, Point3};
 use parastiff::msa;
 use parastiff::vjm::{self, Jacobians, VjmLeg};
-use parastiff::{Mechanism, Method, MsaSolver, Tripteron, TripteronParams};
+use parastiff::{Method, MsaSolver, Tripteron, TripteronParams};
 
 const ALL_MSA: [MsaSolver; 3] = [MsaSolver::Dense, MsaSolver::Sparse, MsaSolver::Chain];
 

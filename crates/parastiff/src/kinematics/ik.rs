@@ -31,7 +31,7 @@
 
 use nalgebra::{Isometry3, Matrix6, Point3, SMatrix, Translation3, Vector3, Vector6};
 
-use super::chain::{PlacedJoint, forward_placing, platform_of};
+use super::chain::{PlacedJoint, forward, forward_placing, platform_of};
 use crate::error::{Error, Result};
 use crate::leg::JointKind;
 use crate::model::{IkSettings, LegModel};
@@ -54,7 +54,7 @@ const INTERMEDIATE_TOLERANCE: f64 = 1e-8;
 const DAMPING: f64 = 1e-14;
 
 /// The IK solution of one leg: its joint values (the first `dof` entries of `q`), with the
-/// final residual and singularity measure.
+/// final residual; the leg is regular (its rank measure exceeds the singularity tolerance).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegSolution {
     /// Joint values (m or rad), chain order; entries past `dof` are zero.
@@ -63,8 +63,6 @@ pub struct LegSolution {
     pub dof: usize,
     /// Closure residual `‖e_t‖ + ‖e_r‖` at the solution (dimensionless).
     pub residual: f64,
-    /// `σ_min / σ_max` of the closed leg's scaled joint twists.
-    pub measure: f64,
 }
 
 impl LegSolution {
@@ -143,13 +141,13 @@ impl Closure<'_> {
         q: &[f64; MAX_DOF],
         goal: &Isometry3<f64>,
         tolerance: f64,
-    ) -> Option<[f64; MAX_DOF]> {
+    ) -> Option<([f64; MAX_DOF], Linearisation)> {
         let mut q = *q;
         let mut lin = self.linearise(&q, goal, true);
         let mut norm = lin.e.norm();
         for _ in 0..CORRECTOR_ITERATIONS {
             if residual_of(&lin.e) <= tolerance {
-                return Some(q);
+                return Some((q, lin));
             }
             let dq = self.step(&lin, 0.0)?;
             let mut next = q;
@@ -160,11 +158,11 @@ impl Closure<'_> {
             let next_norm = next_lin.e.norm();
             if !(next_norm <= CONTRACTION * norm) {
                 // Not contracting; accept only a final step that already closes the loop.
-                return (residual_of(&next_lin.e) <= tolerance).then_some(next);
+                return (residual_of(&next_lin.e) <= tolerance).then_some((next, next_lin));
             }
             (q, lin, norm) = (next, next_lin, next_norm);
         }
-        (residual_of(&lin.e) <= tolerance).then_some(q)
+        (residual_of(&lin.e) <= tolerance).then_some((q, lin))
     }
 
     /// Levenberg–Marquardt descent of `‖e‖²` from `q` at `goal` (the least-squares fallback
@@ -174,7 +172,7 @@ impl Closure<'_> {
         q: &[f64; MAX_DOF],
         goal: &Isometry3<f64>,
         tolerance: f64,
-    ) -> ([f64; MAX_DOF], Vector6<f64>) {
+    ) -> ([f64; MAX_DOF], Linearisation) {
         let mut q = *q;
         let mut lin = self.linearise(&q, goal, true);
         let mut mu = 1e-6;
@@ -198,13 +196,7 @@ impl Closure<'_> {
                 mu *= 10.0;
             }
         }
-        (q, lin.e)
-    }
-
-    /// `σ_min / σ_max` of the scaled joint twists at `q` (closed leg).
-    fn measure(&self, q: &[f64], goal: &Isometry3<f64>) -> f64 {
-        let lin = self.linearise(q, goal, true);
-        rank_measure(&lin.jac[..self.dof])
+        (q, lin)
     }
 }
 
@@ -216,6 +208,15 @@ fn residual_of(e: &Vector6<f64>) -> f64 {
 /// Solves `A x = b` in place for the symmetric positive definite leading `n×n` block of `a`
 /// (lower triangle used) by Cholesky; `false` if `A` is not positive definite.
 fn cholesky_solve(a: &mut [[f64; MAX_DOF]; MAX_DOF], b: &mut [f64; MAX_DOF], n: usize) -> bool {
+    if !cholesky_factor(a, n) {
+        return false;
+    }
+    cholesky_substitute(a, b, n);
+    true
+}
+
+/// `A = L Lᵀ` in place (lower triangle of the leading `n×n` block).
+fn cholesky_factor(a: &mut [[f64; MAX_DOF]; MAX_DOF], n: usize) -> bool {
     for j in 0..n {
         let mut d = a[j][j];
         for k in 0..j {
@@ -234,21 +235,25 @@ fn cholesky_solve(a: &mut [[f64; MAX_DOF]; MAX_DOF], b: &mut [f64; MAX_DOF], n: 
             a[i][j] = s / d;
         }
     }
+    true
+}
+
+/// `b ← (L Lᵀ)⁻¹ b` with the factor of [`cholesky_factor`].
+fn cholesky_substitute(l: &[[f64; MAX_DOF]; MAX_DOF], b: &mut [f64; MAX_DOF], n: usize) {
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
-            s -= a[i][k] * b[k];
+            s -= l[i][k] * b[k];
         }
-        b[i] = s / a[i][i];
+        b[i] = s / l[i][i];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
         for k in i + 1..n {
-            s -= a[k][i] * b[k];
+            s -= l[k][i] * b[k];
         }
-        b[i] = s / a[i][i];
+        b[i] = s / l[i][i];
     }
-    true
 }
 
 /// The scale-free rank measure `σ_min / σ_max` of the 6×n matrix with columns `cols`, over
@@ -341,14 +346,10 @@ pub fn solve_leg(
     let tolerance = settings.tolerance;
     let mut q = [0.0; MAX_DOF];
     q[..dof].copy_from_slice(&leg.seed);
-    let mut placed = [PlacedJoint {
-        kind: JointKind::Revolute,
-        axis: Vector3::z(),
-        point: Point3::origin(),
-    }; MAX_DOF];
-    let start = platform_of(leg, &forward_placing(leg, &q, &mut placed));
+    let start = platform_of(leg, &forward(leg, &q));
     let goal_at = |sigma: f64| interpolate(&start, target, sigma) * leg.attach;
     let (mut sigma, mut h) = (0.0, 1.0);
+    let mut last = None;
     while sigma < 1.0 && h >= MIN_STEP {
         let next = (sigma + h).min(1.0);
         // Intermediate points only guide the branch: a looser closure is enough there.
@@ -358,43 +359,82 @@ pub fn solve_leg(
             tolerance
         };
         match closure.correct(&q, &goal_at(next), tol) {
-            Some(solved) => {
+            Some((solved, lin)) => {
                 (q, sigma) = (solved, next);
+                last = Some(lin);
                 h *= 2.0;
             }
             None => h *= 0.5,
         }
     }
-    let goal = leg_goal(target, leg);
-    if sigma < 1.0 {
-        let (best, e) = closure.descend(&q, &goal, tolerance);
-        let residual = residual_of(&e);
-        if !(residual <= tolerance) {
-            return Err(Error::Unreachable {
+    let lin = match last {
+        Some(lin) if sigma >= 1.0 => lin,
+        _ => {
+            let (best, lin) = closure.descend(&q, &leg_goal(target, leg), tolerance);
+            let residual = residual_of(&lin.e);
+            if !(residual <= tolerance) {
+                return Err(Error::Unreachable {
+                    leg: leg.name.clone(),
+                    residual,
+                    tolerance,
+                    detail: None,
+                });
+            }
+            q = best;
+            lin
+        }
+    };
+    let jac = &lin.jac[..dof];
+    if !clearly_regular(jac, settings.singularity_tolerance) {
+        let measure = rank_measure(jac);
+        if !(measure > settings.singularity_tolerance) {
+            return Err(Error::Singular {
                 leg: leg.name.clone(),
-                residual,
-                tolerance,
+                measure,
+                tolerance: settings.singularity_tolerance,
                 detail: None,
             });
         }
-        q = best;
-    }
-    let residual = residual_of(&closure.linearise(&q, &goal, false).e);
-    let measure = closure.measure(&q[..dof], &goal);
-    if !(measure > settings.singularity_tolerance) {
-        return Err(Error::Singular {
-            leg: leg.name.clone(),
-            measure,
-            tolerance: settings.singularity_tolerance,
-            detail: None,
-        });
     }
     Ok(LegSolution {
         q,
         dof,
-        residual,
-        measure,
+        residual: residual_of(&lin.e),
     })
+}
+
+/// A cheap sufficient test of `σ_min/σ_max > tolerance` for `n ≤ 6` columns:
+/// `λ_min(G) ≥ 1/‖G⁻¹‖_F` and `λ_max(G) ≤ ‖G‖_F` for the Gram matrix `G = JᵀJ`, so
+/// `1/(‖G‖_F ‖G⁻¹‖_F) > tolerance²` proves regularity without an eigen-decomposition
+/// (`false` means "compute the measure", not "singular").
+fn clearly_regular(cols: &[Vector6<f64>], tolerance: f64) -> bool {
+    let n = cols.len();
+    if n == 0 || n > 6 {
+        return false;
+    }
+    let mut g = [[0.0; MAX_DOF]; MAX_DOF];
+    let mut norm_g = 0.0;
+    for i in 0..n {
+        for j in 0..n {
+            g[i][j] = cols[i].dot(&cols[j]);
+            norm_g += g[i][j] * g[i][j];
+        }
+    }
+    // ‖G⁻¹‖_F² column by column: G x = e_k.
+    let mut chol = g;
+    let mut norm_inv = 0.0;
+    let mut unit = [0.0; MAX_DOF];
+    if !cholesky_factor(&mut chol, n) {
+        return false;
+    }
+    for k in 0..n {
+        unit.iter_mut().for_each(|u| *u = 0.0);
+        unit[k] = 1.0;
+        cholesky_substitute(&chol, &mut unit, n);
+        norm_inv += unit[..n].iter().map(|u| u * u).sum::<f64>();
+    }
+    let bound_sq = 1.0 / (norm_g.sqrt() * norm_inv.sqrt());
+    bound_sq.is_finite() && bound_sq > 4.0 * tolerance * tolerance
 }
 
 /// The end frame the leg must reach for platform pose `target`: `T(p, R) · attach`.

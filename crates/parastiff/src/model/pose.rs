@@ -16,7 +16,7 @@ use crate::beam::PosedBeam;
 use crate::error::Result;
 use crate::kinematics::chain::joint_motion;
 use crate::kinematics::{IntoPose, Mechanism, checked_pose, ik, pose_of};
-use crate::leg::{Element, Joint, PosedLeg};
+use crate::leg::{Element, Joint, JointKind, PosedLeg};
 
 impl Mechanism for Model {
     /// Solves every leg's closure on its seed's branch and places it (legs in model order).
@@ -42,7 +42,8 @@ impl Mechanism for Model {
 }
 
 /// Places `leg` at joint values `q` (its IK solution for platform pose `pose`) into `out`:
-/// joints (world axis and origin), beams (end points, local frame `R_F · local`, elements),
+/// joints (world axis and origin; a prismatic joint followed by a rigid element over its
+/// displacement), beams (end points, local frame `R_F · local`, elements),
 /// rigid offsets, then the rigid element from the attachment point to the platform point;
 /// validated ([`PosedLeg::validate`]).
 fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLeg) -> Result<()> {
@@ -56,16 +57,24 @@ fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLe
         let here = Point3::from(f.translation.vector);
         match item {
             ChainItem::Joint(j) => {
-                // The joint's (zero-length) node is where its motion leaves the frame: the
-                // carriage of a prismatic joint; a revolute joint keeps the origin and axis.
-                f *= joint_motion(j, q[i]);
-                i += 1;
+                // A joint element has zero length: a prismatic joint sits at its proximal
+                // point and a rigid element carries its displacement `q a` (a translation
+                // compliance does not depend on where it acts); a revolute joint keeps the
+                // origin and its axis.
                 out.elements.push(Element::Joint(Joint {
                     kind: j.kind,
                     axis: f.rotation * j.axis,
-                    point: Point3::from(f.translation.vector),
+                    point: here,
                     stiffness: j.stiffness,
                 }));
+                f *= joint_motion(j, q[i]);
+                i += 1;
+                if j.kind == JointKind::Prismatic {
+                    out.elements.push(Element::Rigid {
+                        from: here,
+                        to: Point3::from(f.translation.vector),
+                    });
+                }
             }
             ChainItem::Link {
                 to,
