@@ -98,3 +98,93 @@ pub fn method_by_name(name: &str) -> Option<Method> {
         .find(|(n, _)| *n == name)
         .map(|(_, m)| m)
 }
+
+/// A 6-UPS Gough–Stewart hexapod built from parts (the geometry of the core's
+/// `model_gough_stewart` test, until the `gough-stewart` preset lands): base points on a
+/// 0.5 m circle, platform points on a 0.25 m circle, home height 0.6 m; each leg
+/// `U(x, y) · cylinder 0.3 m · P(z, 1e7 N/m) · piston 0.25 m · S(x, y, z)`, steel rods of
+/// 30 mm.
+pub fn gough_stewart() -> parastiff::Model {
+    use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+    use parastiff::{Beam, ChainItem, ChainJoint, IkSettings, JointKind, LegModel, Material};
+    let link = |length: f64| {
+        // Local x along the link (the current z), local z the current y made orthogonal.
+        let local = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+            Vector3::z(),
+            Vector3::x(),
+            Vector3::y(),
+        ]));
+        let section = parastiff::Section::SolidCircle { diameter: 0.03 };
+        ChainItem::Link {
+            to: Vector3::new(0.0, 0.0, length),
+            beam: Beam::new(length, &section, &Material::STEEL).expect("valid beam"),
+            elements: 1,
+            local,
+        }
+    };
+    let joint = |kind, axis: Vector3<f64>, stiffness| {
+        ChainItem::Joint(ChainJoint {
+            kind,
+            axis: Unit::new_normalize(axis),
+            stiffness,
+        })
+    };
+    let r = |axis| joint(JointKind::Revolute, axis, None);
+    let legs = (0..6)
+        .map(|i| {
+            let k = (i / 2) as f64;
+            let side = if i % 2 == 0 { -1.0 } else { 1.0 };
+            let (tb, tp) = (
+                (120.0 * k + 15.0 * side).to_radians(),
+                (120.0 * k + 60.0 * side).to_radians(),
+            );
+            let b = Vector3::new(0.5 * tb.cos(), 0.5 * tb.sin(), 0.0);
+            let a = Vector3::new(0.25 * tp.cos(), 0.25 * tp.sin(), 0.0);
+            let strut = a + Vector3::new(0.0, 0.0, 0.6) - b;
+            let n = strut.normalize();
+            LegModel {
+                name: format!("S{}", i + 1),
+                base: Isometry3::from_parts(Translation3::from(b), UnitQuaternion::identity()),
+                attach: Isometry3::from_parts(Translation3::from(a), UnitQuaternion::identity()),
+                seed: vec![
+                    (-n.y).atan2(n.z),
+                    n.x.asin(),
+                    strut.norm() - 0.55,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                chain: vec![
+                    r(Vector3::x()),
+                    r(Vector3::y()),
+                    link(0.3),
+                    joint(JointKind::Prismatic, Vector3::z(), Some(1e7)),
+                    link(0.25),
+                    r(Vector3::x()),
+                    r(Vector3::y()),
+                    r(Vector3::z()),
+                ],
+            }
+        })
+        .collect();
+    parastiff::Model::from_parts(Some("6-UPS".into()), legs, None, IkSettings::default())
+        .expect("a valid model")
+}
+
+/// `n` random Gough–Stewart poses around home: ±5 cm, up to 0.2 rad about a random axis.
+pub fn random_hexapod_poses(n: usize, seed: u64) -> Vec<nalgebra::Isometry3<f64>> {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    let mut rng = Lcg::new(seed);
+    (0..n)
+        .map(|_| {
+            let mut c = |s: f64| s * (2.0 * rng.next_f64() - 1.0);
+            let t = Vector3::new(c(0.05), c(0.05), 0.6 + c(0.05));
+            let axis = Vector3::new(c(1.0), c(1.0), c(1.0));
+            let angle = c(0.2);
+            Isometry3::from_parts(
+                Translation3::from(t),
+                UnitQuaternion::from_scaled_axis(axis.normalize() * angle),
+            )
+        })
+        .collect()
+}

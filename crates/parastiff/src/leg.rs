@@ -178,7 +178,7 @@ impl PosedLeg {
             match e {
                 Element::Joint(j) => {
                     let n = j.axis.norm();
-                    if !((n - 1.0).abs() <= POSED_TOLERANCE) {
+                    if n.is_nan() || (n - 1.0).abs() > POSED_TOLERANCE {
                         return Err(self.invalid(i, "joint axis is not a unit vector"));
                     }
                     if j.stiffness.is_some_and(|k| !(k.is_finite() && k > 0.0)) {
@@ -276,7 +276,8 @@ fn check_beam(b: &PosedBeam, tol: f64) -> std::result::Result<(), &'static str> 
         return Err("beam rotation is not orthonormal");
     }
     let chord = b.end - b.start;
-    if !(b.beam.length > 0.0) || (chord.norm() - b.beam.length).abs() > tol {
+    if b.beam.length.is_nan() || b.beam.length <= 0.0 || (chord.norm() - b.beam.length).abs() > tol
+    {
         return Err("beam length differs from the distance between its end points");
     }
     if (r.column(0) * b.beam.length - chord).amax() > tol {

@@ -7,6 +7,7 @@ mod common;
 
 use common::{Lcg, rel};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+use parastiff::analysis::stiffness_of_legs;
 use parastiff::{Elbow, Error, Method, MsaSolver, Tripteron, TripteronParams, workspace};
 
 const METHODS: [Method; 4] = [
@@ -62,20 +63,32 @@ fn model_equals_closed_form_on_the_whole_grid() {
     let grid = workspace::grid([0.0; 3], [1.0; 3], 21);
     for robot in robots() {
         let model = robot.to_model();
-        for method in METHODS {
-            let closed = workspace::stiffness_map(&robot, &grid, method);
-            let numeric = workspace::stiffness_map(&model, &grid, method);
-            let mut regular = 0;
-            for ((p, a), b) in grid.iter().zip(&closed).zip(&numeric) {
-                assert!(same_verdict(a, b), "{p:?} {method:?}: {a:?} vs {b:?}");
-                if let (Ok(a), Ok(b)) = (a, b) {
-                    assert!(rel(a, b) <= 1e-10, "{p:?} {method:?}: {:e}", rel(a, b));
-                    regular += 1;
-                }
+        // Each point is posed once per mechanism (in parallel); every method then runs on
+        // the same posed legs, exactly what `stiffness(p, method)` does.
+        let verdicts = workspace::map_points(&grid, |p| {
+            let closed = robot.posed_legs(*p);
+            let numeric = model.posed_legs(*p);
+            assert!(
+                same_verdict(&closed, &numeric),
+                "{p:?}: {closed:?} vs {numeric:?}"
+            );
+            let (Ok(closed), Ok(numeric)) = (closed, numeric) else {
+                return Ok(false);
+            };
+            for method in METHODS {
+                let a = stiffness_of_legs(&closed, method)?;
+                let b = stiffness_of_legs(&numeric, method)?;
+                assert!(rel(&a, &b) <= 1e-10, "{p:?} {method:?}: {:e}", rel(&a, &b));
             }
-            // The three folded edges (x = y = 0, x = 0 ∧ z = 1, y = 1 ∧ z = 0) are singular.
-            assert_eq!(regular, 21 * 21 * 21 - 62, "{method:?}");
-        }
+            Ok(true)
+        });
+        let regular = verdicts
+            .into_iter()
+            .filter(|v| *v.as_ref().unwrap())
+            .count();
+        // The three folded edges (x = y = 0, x = 0 ∧ z = 1, y = 1 ∧ z = 0; 62 points) are
+        // singular for both.
+        assert_eq!(regular, 21 * 21 * 21 - 62);
     }
 }
 

@@ -115,6 +115,7 @@ impl Closure<'_> {
 
     /// The (damped) Gauss–Newton step `(JᵀJ + λ(μ + DAMPING)·I) Δq = Jᵀe`, `μ` an extra
     /// Levenberg–Marquardt damping relative to `max diag(JᵀJ)`.
+    #[allow(clippy::needless_range_loop)] // index form of a small dense kernel
     fn step(&self, lin: &Linearisation, mu: f64) -> Option<[f64; MAX_DOF]> {
         let n = self.dof;
         let mut a = [[0.0; MAX_DOF]; MAX_DOF];
@@ -156,7 +157,7 @@ impl Closure<'_> {
             }
             let next_lin = self.linearise(&next, goal, true);
             let next_norm = next_lin.e.norm();
-            if !(next_norm <= CONTRACTION * norm) {
+            if next_norm.is_nan() || next_norm > CONTRACTION * norm {
                 // Not contracting; accept only a final step that already closes the loop.
                 return (residual_of(&next_lin.e) <= tolerance).then_some((next, next_lin));
             }
@@ -216,13 +217,14 @@ fn cholesky_solve(a: &mut [[f64; MAX_DOF]; MAX_DOF], b: &mut [f64; MAX_DOF], n: 
 }
 
 /// `A = L Lᵀ` in place (lower triangle of the leading `n×n` block).
+#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
 fn cholesky_factor(a: &mut [[f64; MAX_DOF]; MAX_DOF], n: usize) -> bool {
     for j in 0..n {
         let mut d = a[j][j];
         for k in 0..j {
             d -= a[j][k] * a[j][k];
         }
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return false;
         }
         let d = d.sqrt();
@@ -239,6 +241,7 @@ fn cholesky_factor(a: &mut [[f64; MAX_DOF]; MAX_DOF], n: usize) -> bool {
 }
 
 /// `b ← (L Lᵀ)⁻¹ b` with the factor of [`cholesky_factor`].
+#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
 fn cholesky_substitute(l: &[[f64; MAX_DOF]; MAX_DOF], b: &mut [f64; MAX_DOF], n: usize) {
     for i in 0..n {
         let mut s = b[i];
@@ -372,7 +375,7 @@ pub fn solve_leg(
         _ => {
             let (best, lin) = closure.descend(&q, &leg_goal(target, leg), tolerance);
             let residual = residual_of(&lin.e);
-            if !(residual <= tolerance) {
+            if residual.is_nan() || residual > tolerance {
                 return Err(Error::Unreachable {
                     leg: leg.name.clone(),
                     residual,
@@ -387,7 +390,7 @@ pub fn solve_leg(
     let jac = &lin.jac[..dof];
     if !clearly_regular(jac, settings.singularity_tolerance) {
         let measure = rank_measure(jac);
-        if !(measure > settings.singularity_tolerance) {
+        if measure.is_nan() || measure <= settings.singularity_tolerance {
             return Err(Error::Singular {
                 leg: leg.name.clone(),
                 measure,
@@ -407,6 +410,7 @@ pub fn solve_leg(
 /// `λ_min(G) ≥ 1/‖G⁻¹‖_F` and `λ_max(G) ≤ ‖G‖_F` for the Gram matrix `G = JᵀJ`, so
 /// `1/(‖G‖_F ‖G⁻¹‖_F) > tolerance²` proves regularity without an eigen-decomposition
 /// (`false` means "compute the measure", not "singular").
+#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
 fn clearly_regular(cols: &[Vector6<f64>], tolerance: f64) -> bool {
     let n = cols.len();
     if n == 0 || n > 6 {
