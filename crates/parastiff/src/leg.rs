@@ -13,9 +13,14 @@ use nalgebra::{
 use crate::beam::PosedBeam;
 use crate::error::{Error, Result};
 
-/// The tolerance of [`PosedLeg::validate`]: relative on lengths and node positions (to the
-/// leg's extent, at least 1 m), absolute on rotations and axes.
+/// The tolerance of [`PosedLeg::validate`] on rotations (orthonormality) and joint axes
+/// (unit length).
 pub const POSED_TOLERANCE: f64 = 1e-9;
+
+/// The tolerance of [`PosedLeg::validate`] on node positions and beam lengths, relative to
+/// the leg's extent (at least 1 m). Looser than [`POSED_TOLERANCE`] because a closed-form
+/// planar IK 1e-4 m from a fold places its elbow only to ~1e-8 m (`1 − cos² q₂` cancels).
+pub const POSED_LENGTH_TOLERANCE: f64 = 1e-7;
 
 /// The kind of a one-degree-of-freedom joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -139,8 +144,9 @@ impl PosedLeg {
     /// one element; each element starts where the previous one ends; every beam's length
     /// `beam.length = |end − start|`, its rotation orthonormal (`‖RᵀR − I‖∞`, `|det R − 1|`)
     /// with the first column `(end − start)/L`, and at least one element; every joint axis a
-    /// unit vector; every number finite. Tolerance [`POSED_TOLERANCE`] (relative to the leg's
-    /// extent, at least 1 m, for positions and lengths).
+    /// unit vector; every number finite. Tolerances [`POSED_TOLERANCE`] (rotations, axes) and
+    /// [`POSED_LENGTH_TOLERANCE`] (positions and lengths, relative to the leg's extent, at
+    /// least 1 m).
     ///
     /// # Example
     /// ```
@@ -165,7 +171,7 @@ impl PosedLeg {
             .map(|e| e.end().coords.amax())
             .fold(first.start().coords.amax(), f64::max)
             .max(1.0);
-        let tol = POSED_TOLERANCE * scale;
+        let tol = POSED_LENGTH_TOLERANCE * scale;
         let mut previous = first.start();
         for (i, e) in self.elements.iter().enumerate() {
             let (start, end) = (e.start(), e.end());

@@ -396,7 +396,9 @@ impl Tripteron {
             })
         };
         let link = |start: Point3<f64>, end: Point3<f64>, beam: Beam| {
-            let x = (end - start) / beam.length;
+            // Along the actual chord, so the frame is orthonormal even where the planar IK
+            // places the elbow only to ~1e-8 m (near a fold).
+            let x = (end - start).normalize();
             let y = axis.cross(&x);
             Element::Beam(PosedBeam {
                 start,
