@@ -50,7 +50,6 @@ use nalgebra::{DMatrix, Matrix6};
 use crate::leg::Element;
 
 pub use assembly::{Signature, node_count, system_size};
-pub use sparse::SymbolicCache;
 
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
@@ -129,14 +128,10 @@ pub(crate) fn check_subdivision(leg: &PosedLeg) -> Result<()> {
 
 /// One leg's MSA Cartesian stiffness `K_leg` (6×6) with its error bound.
 ///
-/// `cache` holds the sparse symbolic analyses; it is unused by the other solvers. Errors
-/// with [`Error::InvalidParameter`] if a beam is split into more than
+/// [`MsaSolver::Sparse`] reuses a process-wide symbolic analysis per leg structure
+/// ([`Signature`]; see [`cached_structures`]). Errors with [`Error::InvalidParameter`] if a beam is split into more than
 /// [`MAX_ELEMENTS_PER_LINK`] elements.
-pub fn leg_stiffness_estimated(
-    leg: &PosedLeg,
-    solver: MsaSolver,
-    cache: &SymbolicCache,
-) -> Result<Estimated> {
+pub fn leg_stiffness_estimated(leg: &PosedLeg, solver: MsaSolver) -> Result<Estimated> {
     check_subdivision(leg)?;
     if solver.resolved() == MsaSolver::Chain {
         return Ok(Estimated {
@@ -153,7 +148,7 @@ pub fn leg_stiffness_estimated(
     };
     let accurate = |e: &Estimated| e.error <= crate::verify::ACCURACY_BOUND * e.k.amax();
     match solver.resolved() {
-        MsaSolver::Sparse => Ok(check(sparse::leg_stiffness(leg, cache)?)),
+        MsaSolver::Sparse => Ok(check(sparse::leg_stiffness(leg)?)),
         _ => match dense::leg_stiffness(leg, false).map(check) {
             Ok(e) if accurate(&e) => Ok(e),
             // Retry on a balanced matrix; keep the better of the two (or the first error).
@@ -169,12 +164,8 @@ pub fn leg_stiffness_estimated(
 /// One leg's MSA Cartesian stiffness `K_leg` (6×6), rejected with
 /// [`Error::IllConditioned`] when its error bound exceeds [`crate::verify::ACCURACY_BOUND`]
 /// relative to its largest entry (a leg's `K` is only semi-definite, so no Cholesky here).
-pub fn leg_stiffness(
-    leg: &PosedLeg,
-    solver: MsaSolver,
-    cache: &SymbolicCache,
-) -> Result<Matrix6<f64>> {
-    let e = leg_stiffness_estimated(leg, solver, cache)?;
+pub fn leg_stiffness(leg: &PosedLeg, solver: MsaSolver) -> Result<Matrix6<f64>> {
+    let e = leg_stiffness_estimated(leg, solver)?;
     crate::verify::accuracy(
         e.k.amax(),
         e.error,
@@ -186,18 +177,14 @@ pub fn leg_stiffness(
 
 /// The mechanism's MSA Cartesian stiffness `K = Σ K_leg` (6×6) with the sum of the legs'
 /// error bounds, unverified ([`stiffness`] verifies it).
-pub fn stiffness_estimated(
-    legs: &[PosedLeg],
-    solver: MsaSolver,
-    cache: &SymbolicCache,
-) -> Result<Estimated> {
+pub fn stiffness_estimated(legs: &[PosedLeg], solver: MsaSolver) -> Result<Estimated> {
     legs.iter().try_fold(
         Estimated {
             k: Matrix6::zeros(),
             error: 0.0,
         },
         |sum, leg| {
-            let e = leg_stiffness_estimated(leg, solver, cache)?;
+            let e = leg_stiffness_estimated(leg, solver)?;
             Ok(Estimated {
                 k: sum.k + e.k,
                 error: sum.error + e.error,
@@ -208,13 +195,21 @@ pub fn stiffness_estimated(
 
 /// The mechanism's MSA Cartesian stiffness `K = Σ K_leg` (6×6), verified
 /// ([`crate::verify::stiffness`]).
-pub fn stiffness(
-    legs: &[PosedLeg],
-    solver: MsaSolver,
-    cache: &SymbolicCache,
-) -> Result<Matrix6<f64>> {
-    let e = stiffness_estimated(legs, solver, cache)?;
+pub fn stiffness(legs: &[PosedLeg], solver: MsaSolver) -> Result<Matrix6<f64>> {
+    let e = stiffness_estimated(legs, solver)?;
     crate::verify::stiffness(e.k, e.error, crate::analysis::Method::Msa(solver))
+}
+
+/// Number of sparse symbolic analyses held by the process-wide cache: one per distinct leg
+/// structure ([`Signature`]) solved by [`MsaSolver::Sparse`] so far.
+pub fn cached_structures() -> usize {
+    sparse::cached_structures()
+}
+
+/// Number of sparse symbolic analyses done for the leg structure `signature` in this process
+/// (0 before its first sparse solve, then 1: later solves reuse it).
+pub fn symbolic_analyses(signature: &Signature) -> usize {
+    sparse::analyses_of(signature)
 }
 
 /// The blocks `(A, B, C, D)` of a leg's aggregated system (eq. 38), for inspection:
