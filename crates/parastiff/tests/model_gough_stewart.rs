@@ -7,7 +7,7 @@
 //!
 //! checked at 50 random poses with orientations, VJM and every MSA solver, ≤ 1e-10 relative.
 //! The reference (`strut_stiffness`) reads the geometry from any `&Model` of that shape, so it
-//! applies to the `gough-stewart` preset too. Also: FK(IK(pose)) == pose to 1e-12 (‖Δp‖/size + ‖Δθ‖).
+//! applies to the `gough-stewart` preset too (checked over its `[workspace]` with rotations). Also: FK(IK(pose)) == pose to 1e-12 (‖Δp‖/size + ‖Δθ‖).
 
 mod common;
 
@@ -181,6 +181,48 @@ fn forward_of_inverse_kinematics_is_the_pose() {
     let mut rng = Lcg(0xF0_1C);
     for _ in 0..50 {
         let pose = random_pose(&mut rng);
+        let q = model.inverse_kinematics(pose).unwrap();
+        for (leg, q) in model.legs().iter().zip(&q) {
+            let closed = chain::platform_of(leg, &chain::forward(leg, q));
+            let dt = (closed.translation.vector - pose.translation.vector).norm();
+            let dr = (closed.rotation * pose.rotation.inverse()).angle();
+            assert!(
+                dt <= 1e-12 && dr <= 1e-12,
+                "{}: {dt:e} m, {dr:e} rad",
+                leg.name
+            );
+        }
+    }
+}
+
+/// A random pose of the `gough-stewart` preset's `[workspace]` (±0.1 m about home, 0.8 m
+/// high) turned by up to 0.2 rad about a random axis.
+fn random_preset_pose(rng: &mut Lcg) -> Isometry3<f64> {
+    let mut c = |s: f64| s * (2.0 * rng.next_f64() - 1.0);
+    let t = Vector3::new(c(0.1), c(0.1), 0.8 + c(0.1));
+    let axis = Vector3::new(c(1.0), c(1.0), c(1.0));
+    let angle = c(0.2);
+    Isometry3::from_parts(
+        Translation3::from(t),
+        UnitQuaternion::from_scaled_axis(axis.normalize() * angle),
+    )
+}
+
+#[test]
+fn the_preset_is_gosselins_strut_mapping_with_orientations() {
+    let model = Model::preset("gough-stewart").unwrap();
+    let mut rng = Lcg(0x6_5EED);
+    for _ in 0..50 {
+        let pose = random_preset_pose(&mut rng);
+        let expected = strut_stiffness(&model, &pose);
+        for method in METHODS {
+            let k = model.stiffness(pose, method).unwrap();
+            assert!(
+                rel(&expected, &k) <= 1e-10,
+                "{pose:?} {method:?}: {:e}",
+                rel(&expected, &k)
+            );
+        }
         let q = model.inverse_kinematics(pose).unwrap();
         for (leg, q) in model.legs().iter().zip(&q) {
             let closed = chain::platform_of(leg, &chain::forward(leg, q));

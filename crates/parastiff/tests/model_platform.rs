@@ -3,7 +3,8 @@
 //! VJM equals every MSA solver (≤ 1e-10 relative) at random poses; with the attachments at
 //! the platform point it reduces to the closed-form Tripteron with `link_lengths [1, 1]`
 //! (≤ 1e-10); FK(IK(pose)) == pose to 1e-12 (‖Δp‖/size + ‖Δθ‖); a platform rotation it cannot reach gives
-//! `Unreachable` (each leg only lets the platform turn about its own actuator axis).
+//! `Unreachable` (each leg only lets the platform turn about its own actuator axis). The
+//! shipped `tripteron-platform` preset passes the same checks over its `[workspace]`.
 
 mod common;
 
@@ -169,4 +170,42 @@ fn a_platform_rotation_is_unreachable() {
         ),
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn the_preset_agrees_with_itself_and_refuses_rotations() {
+    let model = Model::preset("tripteron-platform").unwrap();
+    let ws = *model.workspace().unwrap();
+    let mut rng = Lcg(0x9_7E5E);
+    for _ in 0..40 {
+        let p = rng.point(ws.min[0], ws.max[0]);
+        let kv = model.stiffness(p, Method::Vjm).unwrap();
+        for solver in MSA {
+            let km = model.stiffness(p, Method::Msa(solver)).unwrap();
+            assert!(
+                rel(&kv, &km) <= 1e-10,
+                "{p:?} {solver:?}: {:e}",
+                rel(&kv, &km)
+            );
+        }
+        let pose = Isometry3::from(p.coords);
+        let q = model.inverse_kinematics(pose).unwrap();
+        for (leg, q) in model.legs().iter().zip(&q) {
+            let closed = chain::platform_of(leg, &chain::forward(leg, q));
+            let dt = (closed.translation.vector - pose.translation.vector).norm();
+            assert!(
+                dt / model.size() + closed.rotation.angle() <= 1e-12,
+                "{}",
+                leg.name
+            );
+        }
+    }
+    let turned = Isometry3::from_parts(
+        Translation3::new(0.5, 0.5, 0.5),
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.1),
+    );
+    assert!(matches!(
+        model.stiffness(turned, Method::Vjm),
+        Err(Error::Unreachable { .. })
+    ));
 }

@@ -2,13 +2,14 @@
 //! closed-form `Tripteron`: the stiffness at ≥ 200 random regular poses and on the whole 21³
 //! grid of [0, 1]³, both elbow branches, VJM and every MSA solver, ≤ 1e-10 relative; and the
 //! singular / unreachable verdicts agree point by point on the grid (same kind, same leg).
+//! The shipped `tripteron` preset (a model file) equals the closed form too.
 
 mod common;
 
 use common::{Lcg, rel};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use parastiff::analysis::stiffness_of_legs;
-use parastiff::{Elbow, Error, Method, MsaSolver, Tripteron, TripteronParams, workspace};
+use parastiff::{Elbow, Error, Method, Model, MsaSolver, Tripteron, TripteronParams, workspace};
 
 const METHODS: [Method; 4] = [
     Method::Vjm,
@@ -134,5 +135,27 @@ fn a_rotated_platform_is_unreachable_for_both() {
             ..
         }) => assert!(leg == "X" && residual > 1e3 * tolerance),
         other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_preset_equals_the_closed_form() {
+    let robot = Tripteron::default();
+    let model = Model::preset("tripteron").unwrap();
+    let mut rng = Lcg(0x9_2E5E7);
+    for i in 0..200 {
+        let p = rng.point(0.03, 0.97);
+        // The LU paths are slow in debug builds: every tenth pose for them.
+        let fast = [Method::Vjm, Method::Msa(MsaSolver::Chain)];
+        let methods: &[Method] = if i % 10 == 0 { &METHODS } else { &fast };
+        for &method in methods {
+            let k = robot.stiffness(p, method).unwrap();
+            let km = model.stiffness(p, method).unwrap();
+            assert!(
+                rel(&k, &km) <= 1e-10,
+                "{p:?} {method:?}: {:e}",
+                rel(&k, &km)
+            );
+        }
     }
 }
