@@ -119,3 +119,52 @@ pub fn condition_number(k: &Matrix6<f64>) -> f64 {
     let (lo, hi) = (eig.min(), eig.max());
     if lo > 0.0 { hi / lo } else { f64::INFINITY }
 }
+
+/// The compliance `C = K⁻¹` (6×6; m/N, rad/N·m …) of a symmetric positive definite `K`, by
+/// a Cholesky factorisation `K = L Lᵀ` and `C = L⁻ᵀ L⁻¹` (no LU, no explicit pivoting).
+///
+/// `C` is returned exactly symmetric (`½(C + Cᵀ)`). Errors with
+/// [`Error::SingularSystem`] when the Cholesky factorisation fails (`K` not positive
+/// definite) or `K` has a non-finite entry.
+///
+/// # Example
+/// ```
+/// use nalgebra::Matrix6;
+/// let k = Matrix6::from_diagonal(&nalgebra::Vector6::new(1.0, 2.0, 4.0, 8.0, 16.0, 32.0));
+/// let c = parastiff::analysis::compliance(&k)?;
+/// assert!((c * k - Matrix6::identity()).amax() < 1e-15);
+/// assert!(parastiff::analysis::compliance(&(-k)).is_err());
+/// # Ok::<(), parastiff::Error>(())
+/// ```
+pub fn compliance(k: &Matrix6<f64>) -> Result<Matrix6<f64>> {
+    if !k.iter().all(|v| v.is_finite()) {
+        return Err(not_positive_definite());
+    }
+    let c = k.cholesky().ok_or_else(not_positive_definite)?.inverse();
+    Ok(0.5 * (c + c.transpose()))
+}
+
+/// The eigenvalues `λ₁ ≤ … ≤ λ₆` of a symmetric positive definite `K`, ascending.
+///
+/// `K` is first checked by a Cholesky factorisation (so every returned `λᵢ > 0`, and an
+/// indefinite `K` is an [`Error::SingularSystem`] rather than a negative eigenvalue); the
+/// values are those of its symmetric part `½(K + Kᵀ)` (symmetric QR iteration). Units are
+/// mixed (N/m and N·m/rad blocks), so they depend on the unit of length.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix6, Vector6};
+/// let k = Matrix6::from_diagonal(&Vector6::new(3.0, 1.0, 2.0, 6.0, 5.0, 4.0));
+/// let l = parastiff::analysis::eigenvalues(&k)?;
+/// assert_eq!(l.as_slice(), &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+/// # Ok::<(), parastiff::Error>(())
+/// ```
+pub fn eigenvalues(k: &Matrix6<f64>) -> Result<Vector6<f64>> {
+    if !k.iter().all(|v| v.is_finite()) {
+        return Err(not_positive_definite());
+    }
+    k.cholesky().ok_or_else(not_positive_definite)?;
+    let mut l = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
+    l.as_mut_slice().sort_by(f64::total_cmp);
+    Ok(l)
+}

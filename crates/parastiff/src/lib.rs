@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod batch;
 pub mod beam;
 pub mod error;
 mod interop;
@@ -42,6 +43,7 @@ pub mod leg;
 pub mod material;
 pub mod model;
 pub mod msa;
+pub mod names;
 pub mod section;
 pub mod spatial;
 pub mod vjm;

@@ -1,0 +1,538 @@
+//! Batch evaluation for any [`Mechanism`], written straight into caller-owned buffers.
+//!
+//! A batch is `N` rows (platform points, one wrench per row or one for all). Each quantity
+//! (stiffness, compliance, deflection, …) writes its rows into caller-provided `&mut [f64]`
+//! columns (e.g. a NumPy array's buffer), so no intermediate `Vec<Result<_>>` of the batch is
+//! ever built. Per row, a [`RowStatus`] code records what happened; a failing row is NaN in
+//! every column, and the first error (lowest row) is kept with the count of failing rows.
+//!
+//! Rows are evaluated in parallel (rayon) in chunks of [`CHUNK_ROWS`]; chunks run in groups
+//! whose size adapts so that one group takes about [`GROUP_TARGET`]. Between groups, on the
+//! calling thread, the `cancel` hook is asked whether to stop (the Python bindings check for
+//! Ctrl-C there); a cancelled batch returns [`Outcome::Cancelled`] and its buffers must be
+//! discarded.
+//!
+//! # Example
+//! ```
+//! use parastiff::{Method, Tripteron, batch::{self, Outcome, RowStatus}};
+//! let robot = Tripteron::default();
+//! let points = [[0.5, 0.5, 0.5], [0.0, 0.0, 0.3]];
+//! let mut k = vec![0.0; 36 * points.len()];
+//! let mut status = vec![0u8; points.len()];
+//! let outcome = batch::stiffness(&robot, &points, Method::Vjm, &mut k, &mut status, &mut || false)?;
+//! let Outcome::Finished(summary) = outcome else { unreachable!() };
+//! assert_eq!(status, [RowStatus::Ok as u8, RowStatus::Singular as u8]);
+//! assert_eq!((summary.failed, summary.first_error.unwrap().0), (1, 1));
+//! assert!(k[0] > 0.0 && k[36].is_nan());
+//! # Ok::<(), parastiff::Error>(())
+//! ```
+
+use std::time::{Duration, Instant};
+
+use nalgebra::{Matrix6, Point3, Vector6};
+use rayon::prelude::*;
+
+use crate::analysis::{self, Method, stiffness_of_legs};
+use crate::error::{Error, Result};
+use crate::kinematics::Mechanism;
+use crate::leg::PosedLeg;
+
+/// Rows per parallel work item.
+pub const CHUNK_ROWS: usize = 64;
+
+/// The wall time one group of chunks aims at: the longest wait before `cancel` is asked.
+pub const GROUP_TARGET: Duration = Duration::from_millis(50);
+
+/// What happened to one row of a batch, as stored in the status buffer (`as u8`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum RowStatus {
+    /// The row's values are valid.
+    Ok = 0,
+    /// A leg cannot reach the pose ([`Error::Unreachable`]).
+    Unreachable = 1,
+    /// A leg is singular at the pose ([`Error::Singular`]).
+    Singular = 2,
+    /// The row's input is invalid: non-finite coordinate or wrench ([`Error::InvalidParameter`]).
+    Invalid = 3,
+    /// The computation failed at a regular pose (singular or ill-conditioned system, …).
+    Failed = 4,
+}
+
+impl RowStatus {
+    /// Every status, in code order (`ALL[code]`).
+    pub const ALL: [RowStatus; 5] = [
+        RowStatus::Ok,
+        RowStatus::Unreachable,
+        RowStatus::Singular,
+        RowStatus::Invalid,
+        RowStatus::Failed,
+    ];
+
+    /// The status of a row that failed with `error`.
+    pub fn of(error: &Error) -> RowStatus {
+        match error {
+            Error::Unreachable { .. } => RowStatus::Unreachable,
+            Error::Singular { .. } => RowStatus::Singular,
+            Error::InvalidParameter { .. } => RowStatus::Invalid,
+            _ => RowStatus::Failed,
+        }
+    }
+
+    /// Its name: `"ok"`, `"unreachable"`, `"singular"`, `"invalid"` or `"failed"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RowStatus::Ok => "ok",
+            RowStatus::Unreachable => "unreachable",
+            RowStatus::Singular => "singular",
+            RowStatus::Invalid => "invalid",
+            RowStatus::Failed => "failed",
+        }
+    }
+
+    /// The status stored as `code`, if it is one.
+    pub fn from_code(code: u8) -> Option<RowStatus> {
+        RowStatus::ALL.get(usize::from(code)).copied()
+    }
+}
+
+/// The failures of a finished batch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// How many rows failed.
+    pub failed: usize,
+    /// The lowest failing row and its error.
+    pub first_error: Option<(usize, Error)>,
+}
+
+/// How a batch ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Every row was evaluated (some may have failed; see their status).
+    Finished(Summary),
+    /// `cancel` returned `true`; the buffers hold a partial result and must be discarded.
+    Cancelled,
+}
+
+/// One output of a batch: `rows × width` values, row-major.
+#[derive(Debug)]
+pub struct Column<'a> {
+    data: &'a mut [f64],
+    width: usize,
+}
+
+impl<'a> Column<'a> {
+    /// A column of rows of `width` values over `data`.
+    pub fn new(data: &'a mut [f64], width: usize) -> Self {
+        Column { data, width }
+    }
+}
+
+/// The output rows of one batch row, one slice per column, as given to the row function.
+pub struct RowOut<'c, 'a> {
+    parts: &'c mut [(&'a mut [f64], usize)],
+    row: usize,
+}
+
+impl RowOut<'_, '_> {
+    /// Column `k`'s values of this row (length its width).
+    ///
+    /// # Panics
+    /// If `k` is not a column of the batch.
+    pub fn column(&mut self, k: usize) -> &mut [f64] {
+        let (data, width) = &mut self.parts[k];
+        &mut data[self.row * *width..(self.row + 1) * *width]
+    }
+
+    fn fill_nan(&mut self) {
+        for k in 0..self.parts.len() {
+            self.column(k).fill(f64::NAN);
+        }
+    }
+}
+
+/// A chunk of consecutive rows with its parts of every column and its own failure record.
+struct Chunk<'a> {
+    start: usize,
+    status: &'a mut [u8],
+    parts: Vec<(&'a mut [f64], usize)>,
+    failed: usize,
+    first_error: Option<(usize, Error)>,
+}
+
+impl Chunk<'_> {
+    fn evaluate<F>(&mut self, legs: &mut Vec<PosedLeg>, row: &F)
+    where
+        F: Fn(usize, &mut Vec<PosedLeg>, &mut RowOut<'_, '_>) -> Result<()>,
+    {
+        for r in 0..self.status.len() {
+            let mut out = RowOut {
+                parts: &mut self.parts,
+                row: r,
+            };
+            match row(self.start + r, legs, &mut out) {
+                Ok(()) => self.status[r] = RowStatus::Ok as u8,
+                Err(e) => {
+                    out.fill_nan();
+                    self.status[r] = RowStatus::of(&e) as u8;
+                    self.failed += 1;
+                    self.first_error.get_or_insert((self.start + r, e));
+                }
+            }
+        }
+    }
+}
+
+fn wrong_buffer(name: &'static str, len: usize) -> Error {
+    Error::InvalidParameter {
+        name,
+        value: len as f64,
+        reason: "buffer length must be the number of rows times the row width",
+    }
+}
+
+/// Splits the buffers into chunks of [`CHUNK_ROWS`] rows.
+fn chunks<'a>(
+    rows: usize,
+    columns: &'a mut [Column<'_>],
+    status: &'a mut [u8],
+) -> Result<Vec<Chunk<'a>>> {
+    if status.len() != rows {
+        return Err(wrong_buffer("status", status.len()));
+    }
+    let mut splits = Vec::with_capacity(columns.len());
+    for c in columns.iter_mut() {
+        if c.width == 0 || Some(c.data.len()) != rows.checked_mul(c.width) {
+            return Err(wrong_buffer("output", c.data.len()));
+        }
+        splits.push((c.data.chunks_mut(CHUNK_ROWS * c.width), c.width));
+    }
+    let mut out = Vec::with_capacity(rows.div_ceil(CHUNK_ROWS));
+    for (i, st) in status.chunks_mut(CHUNK_ROWS).enumerate() {
+        let parts = splits
+            .iter_mut()
+            .filter_map(|(it, w)| it.next().map(|d| (d, *w)))
+            .collect();
+        out.push(Chunk {
+            start: i * CHUNK_ROWS,
+            status: st,
+            parts,
+            failed: 0,
+            first_error: None,
+        });
+    }
+    Ok(out)
+}
+
+/// Evaluates `row(i, scratch, out)` for every row `i < rows`, in parallel, writing each
+/// row's values into `out.column(k)` and its [`RowStatus`] into `status[i]`.
+///
+/// The machinery under every quantity of this module; use it for per-row work of a specific
+/// mechanism (e.g. its inverse kinematics). `scratch` is a per-thread leg buffer.
+/// Errors only if a buffer's length is not `rows × width` (`status`: `rows`).
+pub fn run<F>(
+    rows: usize,
+    columns: &mut [Column<'_>],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+    row: F,
+) -> Result<Outcome>
+where
+    F: Fn(usize, &mut Vec<PosedLeg>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
+{
+    let mut chunks = chunks(rows, columns, status)?;
+    let mut group = rayon::current_num_threads().max(1);
+    let mut at = 0;
+    while at < chunks.len() {
+        if cancel() {
+            return Ok(Outcome::Cancelled);
+        }
+        let end = chunks.len().min(at + group);
+        let started = Instant::now();
+        chunks[at..end]
+            .par_iter_mut()
+            .for_each_init(Vec::new, |legs, c| c.evaluate(legs, &row));
+        group = next_group(group, started.elapsed());
+        at = end;
+    }
+    let mut summary = Summary {
+        failed: 0,
+        first_error: None,
+    };
+    for c in chunks {
+        summary.failed += c.failed;
+        if summary.first_error.is_none() {
+            summary.first_error = c.first_error;
+        }
+    }
+    Ok(Outcome::Finished(summary))
+}
+
+/// Doubles a quick group, halves a slow one, so a group takes about [`GROUP_TARGET`].
+fn next_group(group: usize, took: Duration) -> usize {
+    if took < GROUP_TARGET / 2 {
+        group.saturating_mul(2)
+    } else if took > GROUP_TARGET * 2 {
+        (group / 2).max(1)
+    } else {
+        group
+    }
+}
+
+/// Poses the legs of row `i` (the one place that turns a batch row into a mechanism pose).
+fn pose<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    i: usize,
+    legs: &mut Vec<PosedLeg>,
+) -> Result<()> {
+    mechanism.pose_legs_into(&Point3::from(points[i]), legs)
+}
+
+/// Row `i`'s stiffness.
+fn stiffness_row<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    method: Method,
+    i: usize,
+    legs: &mut Vec<PosedLeg>,
+) -> Result<Matrix6<f64>> {
+    pose(mechanism, points, i, legs)?;
+    stiffness_of_legs(legs, method, mechanism.symbolic_cache())
+}
+
+/// Writes a 6×6 matrix row-major.
+fn write_matrix(m: &Matrix6<f64>, out: &mut [f64]) {
+    for (r, row) in out.chunks_exact_mut(6).enumerate() {
+        for (c, v) in row.iter_mut().enumerate() {
+            *v = m[(r, c)];
+        }
+    }
+}
+
+/// A per-row 6×6 quantity `f(K)` into `out` (36 values per row, row-major).
+fn matrix_map<M, F>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    method: Method,
+    out: &mut [f64],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+    f: F,
+) -> Result<Outcome>
+where
+    M: Mechanism + ?Sized,
+    F: Fn(&Matrix6<f64>) -> Result<Matrix6<f64>> + Sync,
+{
+    let mut cols = [Column::new(out, 36)];
+    run(points.len(), &mut cols, status, cancel, |i, legs, o| {
+        let k = stiffness_row(mechanism, points, method, i, legs)?;
+        write_matrix(&f(&k)?, o.column(0));
+        Ok(())
+    })
+}
+
+/// The stiffness `K` (6×6, row-major, 36 values per row) at every point.
+pub fn stiffness<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    method: Method,
+    out: &mut [f64],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    matrix_map(mechanism, points, method, out, status, cancel, |k| Ok(*k))
+}
+
+/// The compliance `C = K⁻¹` ([`analysis::compliance`], 36 values per row) at every point.
+pub fn compliance<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    method: Method,
+    out: &mut [f64],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    matrix_map(
+        mechanism,
+        points,
+        method,
+        out,
+        status,
+        cancel,
+        analysis::compliance,
+    )
+}
+
+/// A per-row quantity of `width` values `f(K, out)`.
+fn stiffness_rows<M, F>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    method: Method,
+    columns: &mut [Column<'_>],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+    f: F,
+) -> Result<Outcome>
+where
+    M: Mechanism + ?Sized,
+    F: Fn(usize, &Matrix6<f64>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
+{
+    run(points.len(), columns, status, cancel, |i, legs, o| {
+        f(i, &stiffness_row(mechanism, points, method, i, legs)?, o)
+    })
+}
+
+/// The eigenvalues of `K`, ascending ([`analysis::eigenvalues`], 6 values per row).
+pub fn eigenvalues<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    method: Method,
+    out: &mut [f64],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    let mut cols = [Column::new(out, 6)];
+    stiffness_rows(
+        mechanism,
+        points,
+        method,
+        &mut cols,
+        status,
+        cancel,
+        |_, k, o| {
+            o.column(0)
+                .copy_from_slice(analysis::eigenvalues(k)?.as_slice());
+            Ok(())
+        },
+    )
+}
+
+/// The condition number `λ_max / λ_min` of `K` ([`analysis::condition_number`], 1 value
+/// per row).
+pub fn condition_number<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    method: Method,
+    out: &mut [f64],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    let mut cols = [Column::new(out, 1)];
+    stiffness_rows(
+        mechanism,
+        points,
+        method,
+        &mut cols,
+        status,
+        cancel,
+        |_, k, o| {
+            o.column(0)[0] = analysis::condition_number(k);
+            Ok(())
+        },
+    )
+}
+
+/// The worst-case translational deflection `force · λ_max(C_tt)`
+/// ([`analysis::worst_case_deflection`]) into `deflection` (1 value per row) and, if given,
+/// its unit force direction into `direction` (3 values per row).
+pub fn worst_case<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    force: f64,
+    method: Method,
+    deflection: &mut [f64],
+    direction: Option<&mut [f64]>,
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    let mut cols = vec![Column::new(deflection, 1)];
+    if let Some(d) = direction {
+        cols.push(Column::new(d, 3));
+    }
+    let with_direction = cols.len() == 2;
+    stiffness_rows(
+        mechanism,
+        points,
+        method,
+        &mut cols,
+        status,
+        cancel,
+        |_, k, o| {
+            let w = analysis::worst_case_deflection(k, force)?;
+            o.column(0)[0] = w.deflection;
+            if with_direction {
+                o.column(1).copy_from_slice(w.direction.as_slice());
+            }
+            Ok(())
+        },
+    )
+}
+
+/// The wrenches of a deflection batch.
+#[derive(Debug, Clone, Copy)]
+pub enum Wrenches<'a> {
+    /// One wrench `[fx, fy, fz, mx, my, mz]` (N, N·m) for every row.
+    One([f64; 6]),
+    /// One wrench per row.
+    PerRow(&'a [[f64; 6]]),
+}
+
+/// Deflection twists `t = K⁻¹ w` ([`analysis::deflection`], 6 values per row).
+///
+/// Rows: one per point; with one point and [`Wrenches::PerRow`], one per wrench (the
+/// stiffness is then computed once). Errors if both have several rows of different counts.
+pub fn deflection<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    wrenches: Wrenches<'_>,
+    method: Method,
+    out: &mut [f64],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    let wrench = |i: usize| match wrenches {
+        Wrenches::One(w) => Vector6::from(w),
+        Wrenches::PerRow(ws) => Vector6::from(ws[i]),
+    };
+    let mut cols = [Column::new(out, 6)];
+    match wrenches {
+        Wrenches::PerRow(ws) if points.len() == 1 => {
+            // One pose, many wrenches: one stiffness, one Cholesky solve per wrench.
+            let k = stiffness_row(mechanism, points, method, 0, &mut Vec::new());
+            run(ws.len(), &mut cols, status, cancel, |i, _, o| {
+                let k = k.as_ref().map_err(Clone::clone)?;
+                o.column(0)
+                    .copy_from_slice(analysis::deflection(k, &wrench(i))?.as_slice());
+                Ok(())
+            })
+        }
+        Wrenches::PerRow(ws) if ws.len() != points.len() => Err(wrong_buffer("wrenches", ws.len())),
+        _ => stiffness_rows(
+            mechanism,
+            points,
+            method,
+            &mut cols,
+            status,
+            cancel,
+            |i, k, o| {
+                o.column(0)
+                    .copy_from_slice(analysis::deflection(k, &wrench(i))?.as_slice());
+                Ok(())
+            },
+        ),
+    }
+}
+
+/// The status of every pose alone (posing the legs, no stiffness): `ok`, `unreachable`,
+/// `singular` or `invalid` (non-finite coordinates).
+pub fn status<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    points: &[[f64; 3]],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    run(points.len(), &mut [], status, cancel, |i, legs, _| {
+        pose(mechanism, points, i, legs)
+    })
+}

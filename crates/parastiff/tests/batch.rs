@@ -1,0 +1,213 @@
+//! The batch machinery against the per-pose core API and closed properties.
+
+use nalgebra::{Matrix6, Vector6};
+use parastiff::batch::{self, Outcome, RowStatus, Summary, Wrenches};
+use parastiff::{Error, Method, MsaSolver, Tripteron, TripteronParams, analysis};
+
+fn points(n: usize) -> Vec<[f64; 3]> {
+    // A deterministic spread over the interior of the cube, plus the failing kinds of rows.
+    let mut p: Vec<[f64; 3]> = (0..n)
+        .map(|i| {
+            let t = i as f64 + 0.5;
+            [
+                0.05 + 0.9 * (t * 0.618_034).fract(),
+                0.05 + 0.9 * (t * 0.414_214).fract(),
+                0.05 + 0.9 * (t * 0.732_051).fract(),
+            ]
+        })
+        .collect();
+    p.extend([[0.0, 0.0, 0.3], [f64::NAN, 0.5, 0.5], [3.0, 3.0, 3.0]]);
+    p
+}
+
+fn finished(o: Outcome) -> Summary {
+    match o {
+        Outcome::Finished(s) => s,
+        Outcome::Cancelled => panic!("not cancelled"),
+    }
+}
+
+fn matrix(row: &[f64]) -> Matrix6<f64> {
+    Matrix6::from_row_slice(row)
+}
+
+#[test]
+fn stiffness_rows_equal_the_per_pose_api_and_status_names_the_failure() {
+    let robot = Tripteron::default();
+    let pts = points(300);
+    for method in [Method::Vjm, Method::Msa(MsaSolver::Chain)] {
+        let mut out = vec![0.0; 36 * pts.len()];
+        let mut status = vec![9; pts.len()];
+        let s = finished(
+            batch::stiffness(&robot, &pts, method, &mut out, &mut status, &mut || false).unwrap(),
+        );
+        for (i, p) in pts.iter().enumerate() {
+            let row = &out[36 * i..36 * (i + 1)];
+            match robot.stiffness(*p, method) {
+                Ok(k) => {
+                    assert_eq!(status[i], RowStatus::Ok as u8);
+                    assert_eq!(matrix(row), k, "row {i}");
+                }
+                Err(e) => {
+                    assert_eq!(RowStatus::from_code(status[i]), Some(RowStatus::of(&e)));
+                    assert!(row.iter().all(|v| v.is_nan()));
+                }
+            }
+        }
+        let n = pts.len();
+        assert_eq!(
+            &status[n - 3..],
+            &[2, 3, 1],
+            "singular, invalid, unreachable"
+        );
+        assert_eq!(s.failed, 3);
+        assert!(matches!(s.first_error, Some((i, Error::Singular { .. })) if i == n - 3));
+    }
+}
+
+#[test]
+fn compliance_inverts_and_eigenvalues_are_the_spectrum() {
+    let robot = Tripteron::default();
+    let pts = points(40);
+    let n = pts.len();
+    let (mut k, mut c, mut l) = (vec![0.0; 36 * n], vec![0.0; 36 * n], vec![0.0; 6 * n]);
+    let mut st = vec![0; n];
+    let m = Method::Vjm;
+    finished(batch::stiffness(&robot, &pts, m, &mut k, &mut st, &mut || false).unwrap());
+    finished(batch::compliance(&robot, &pts, m, &mut c, &mut st, &mut || false).unwrap());
+    finished(batch::eigenvalues(&robot, &pts, m, &mut l, &mut st, &mut || false).unwrap());
+    for i in 0..n - 3 {
+        let (k, c) = (matrix(&k[36 * i..][..36]), matrix(&c[36 * i..][..36]));
+        assert!((c * k - Matrix6::identity()).amax() < 1e-9, "row {i}");
+        let lam = &l[6 * i..6 * (i + 1)];
+        assert!(lam.windows(2).all(|w| w[0] <= w[1]));
+        // Trace and determinant are independent of the eigen-solver.
+        let trace: f64 = lam.iter().sum();
+        assert!((trace - k.trace()).abs() < 1e-12 * trace);
+        let det: f64 = lam.iter().product();
+        assert!((det / k.determinant() - 1.0).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn deflection_one_pose_many_wrenches_solves_k() {
+    let robot = Tripteron::default();
+    let p = [[0.4, 0.6, 0.5]];
+    let ws: Vec<[f64; 6]> = (0..100)
+        .map(|i| std::array::from_fn(|j| ((i * 6 + j) as f64).sin() * 1e3))
+        .collect();
+    let mut t = vec![0.0; 6 * ws.len()];
+    let mut st = vec![0; ws.len()];
+    let s = finished(
+        batch::deflection(
+            &robot,
+            &p,
+            Wrenches::PerRow(&ws),
+            Method::Vjm,
+            &mut t,
+            &mut st,
+            &mut || false,
+        )
+        .unwrap(),
+    );
+    assert_eq!(s.failed, 0);
+    let k = robot.stiffness(p[0], Method::Vjm).unwrap();
+    for (w, t) in ws.iter().zip(t.chunks(6)) {
+        let r = k * Vector6::from_column_slice(t) - Vector6::from(*w);
+        assert!(r.amax() < 1e-9 * Vector6::from(*w).amax());
+    }
+    // Mismatched row counts are an error, not a panic.
+    let two = [[0.5; 3], [0.4; 3]];
+    let r = batch::deflection(
+        &robot,
+        &two,
+        Wrenches::PerRow(&ws),
+        Method::Vjm,
+        &mut t,
+        &mut st,
+        &mut || false,
+    );
+    assert!(matches!(r, Err(Error::InvalidParameter { .. })));
+}
+
+#[test]
+fn worst_case_matches_the_analysis_of_each_k() {
+    let robot = Tripteron::default();
+    let pts = points(50);
+    let n = pts.len();
+    let (mut d, mut dir, mut st) = (vec![0.0; n], vec![0.0; 3 * n], vec![0; n]);
+    finished(
+        batch::worst_case(
+            &robot,
+            &pts,
+            1000.0,
+            Method::Vjm,
+            &mut d,
+            Some(&mut dir),
+            &mut st,
+            &mut || false,
+        )
+        .unwrap(),
+    );
+    for i in 0..n - 3 {
+        let k = robot.stiffness(pts[i], Method::Vjm).unwrap();
+        let c = analysis::compliance(&k).unwrap();
+        let ctt = c.fixed_view::<3, 3>(0, 0);
+        let u = nalgebra::Vector3::from_column_slice(&dir[3 * i..3 * i + 3]);
+        // The direction is a unit eigenvector of C_tt for the deflection / force.
+        assert!((u.norm() - 1.0).abs() < 1e-12);
+        assert!((ctt * u * 1000.0 - u * d[i]).amax() < 1e-9 * d[i]);
+    }
+}
+
+#[test]
+fn cancel_stops_between_groups_and_is_asked() {
+    let robot = Tripteron::default();
+    let pts = points(20_000);
+    let n = pts.len();
+    let (mut out, mut st) = (vec![0.0; 36 * n], vec![0; n]);
+    let mut asked = 0;
+    let o = batch::stiffness(&robot, &pts, Method::Vjm, &mut out, &mut st, &mut || {
+        asked += 1;
+        asked > 1
+    })
+    .unwrap();
+    assert_eq!(o, Outcome::Cancelled);
+    assert_eq!(asked, 2);
+}
+
+#[test]
+fn status_poses_only_and_wrong_buffers_are_errors() {
+    let robot = Tripteron::new(TripteronParams::default()).unwrap();
+    let pts = points(10);
+    let mut st = vec![0; pts.len()];
+    finished(batch::status(&robot, &pts, &mut st, &mut || false).unwrap());
+    assert_eq!(&st[..10], &[0; 10]);
+    assert_eq!(&st[10..], &[2, 3, 1]);
+    let mut short = vec![0.0; 35];
+    let r = batch::stiffness(
+        &robot,
+        &pts[..1],
+        Method::Vjm,
+        &mut short,
+        &mut st[..1],
+        &mut || false,
+    );
+    assert!(matches!(
+        r,
+        Err(Error::InvalidParameter { name: "output", .. })
+    ));
+    assert_eq!(
+        RowStatus::ALL.map(RowStatus::name),
+        ["ok", "unreachable", "singular", "invalid", "failed"]
+    );
+}
+
+#[test]
+fn empty_batch_is_finished() {
+    let robot = Tripteron::default();
+    let s = finished(
+        batch::stiffness(&robot, &[], Method::Vjm, &mut [], &mut [], &mut || true).unwrap(),
+    );
+    assert_eq!(s.failed, 0);
+}
