@@ -88,7 +88,8 @@ def test_batch_error_names_the_first_bad_row(robot: ps.Tripteron) -> None:
     with pytest.raises(ps.UnreachablePoseError) as info2:
         robot.max_deflection(pts)
     assert info2.value.index == 7 and info2.value.failed == 1
-    assert str(info2.value).startswith("row 7 of 10: ")
+    assert str(info2.value).startswith("row 7 of 10 (unreachable): ")
+    assert (e.status, info2.value.status) == ("singular", "unreachable")
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])

@@ -28,20 +28,23 @@ Examples
 [True, False]
 
 Errors derive from :class:`ParastiffError` (a :class:`ValueError`):
-:class:`UnreachablePoseError`, :class:`SingularPoseError`, :class:`InvalidParameterError`
-and :class:`SingularSystemError`.
+:class:`UnreachablePoseError`, :class:`SingularPoseError`, :class:`InvalidParameterError`,
+:class:`SingularSystemError` and :class:`InternalError` (a bug; please report it).
+``METHODS``, ``SOLVERS`` (accepted ``method=`` / ``solver=`` names) and ``STATUSES`` (per-row
+status names) come from the core's tables.
 """
 
 from __future__ import annotations
 
 from ._errors import (
+    InternalError,
     InvalidParameterError,
     ParastiffError,
     SingularPoseError,
     SingularSystemError,
     UnreachablePoseError,
 )
-from ._parastiff import Tripteron, __version__
+from ._parastiff import METHODS, SOLVERS, STATUSES, Tripteron, __version__
 from .maps import (
     DeflectionMap,
     Grid,
@@ -56,17 +59,15 @@ from .maps import (
 
 #: The legs of the Tripteron, in the order of ``inverse_kinematics`` rows.
 LEGS: tuple[str, str, str] = ("X", "Y", "Z")
-#: Accepted ``method=`` names.
-METHODS: tuple[str, ...] = ("vjm", "msa", "vjm-fd", "msa-dense", "msa-sparse", "msa-chain")
-#: Accepted ``solver=`` names (with ``method="msa"``).
-SOLVERS: tuple[str, ...] = ("dense", "sparse", "chain")
 
 __all__ = [
     "LEGS",
     "METHODS",
     "SOLVERS",
+    "STATUSES",
     "DeflectionMap",
     "Grid",
+    "InternalError",
     "InvalidParameterError",
     "ParastiffError",
     "SingularPoseError",

@@ -3,12 +3,15 @@
 Every exception parastiff raises on bad input or an impossible pose derives from
 :class:`ParastiffError`, itself a :class:`ValueError`, so ``except ValueError`` keeps working.
 The numbers that explain an error are attributes as well as part of the message; for a batch
-call, ``index`` is the row of the first failing pose (``None`` for a single pose).
+call, ``index`` is the row of the first failing pose (``None`` for a single pose) and
+``status`` its per-row status (``"unreachable"``, ``"singular"``, ``"invalid"`` or
+``"failed"``, as :meth:`Tripteron.status` reports it).
 """
 
 from __future__ import annotations
 
 __all__ = [
+    "InternalError",
     "InvalidParameterError",
     "ParastiffError",
     "SingularPoseError",
@@ -29,17 +32,33 @@ class ParastiffError(ValueError):
         error that is not about a pose.
     failed : int, optional
         Number of failing rows of the batch (``None`` for a single pose).
+    status : str, optional
+        The first failing row's status (``None`` for a single pose).
     """
 
     index: int | None
     failed: int | None
+    status: str | None
 
     def __init__(
-        self, message: str, *, index: int | None = None, failed: int | None = None
+        self,
+        message: str,
+        *,
+        index: int | None = None,
+        failed: int | None = None,
+        status: str | None = None,
     ) -> None:
         super().__init__(message)
         self.index = index
         self.failed = failed
+        self.status = status
+
+
+class InternalError(ParastiffError):
+    """A bug in parastiff (a Rust panic caught at the boundary); please report it.
+
+    It never stands for bad input: bad input raises one of the other classes.
+    """
 
 
 class UnreachablePoseError(ParastiffError):
@@ -73,8 +92,9 @@ class UnreachablePoseError(ParastiffError):
         reach: float | None = None,
         index: int | None = None,
         failed: int | None = None,
+        status: str | None = None,
     ) -> None:
-        super().__init__(message, index=index, failed=failed)
+        super().__init__(message, index=index, failed=failed, status=status)
         self.leg = leg
         self.distance = distance
         self.inner_reach = inner_reach
@@ -115,8 +135,9 @@ class SingularPoseError(ParastiffError):
         tolerance: float | None = None,
         index: int | None = None,
         failed: int | None = None,
+        status: str | None = None,
     ) -> None:
-        super().__init__(message, index=index, failed=failed)
+        super().__init__(message, index=index, failed=failed, status=status)
         self.leg = leg
         self.distance = distance
         self.sin_q2 = sin_q2
@@ -149,8 +170,9 @@ class InvalidParameterError(ParastiffError):
         reason: str | None = None,
         index: int | None = None,
         failed: int | None = None,
+        status: str | None = None,
     ) -> None:
-        super().__init__(message, index=index, failed=failed)
+        super().__init__(message, index=index, failed=failed, status=status)
         self.name = name
         self.value = value
         self.reason = reason
@@ -178,7 +200,8 @@ class SingularSystemError(ParastiffError):
         detail: str | None = None,
         index: int | None = None,
         failed: int | None = None,
+        status: str | None = None,
     ) -> None:
-        super().__init__(message, index=index, failed=failed)
+        super().__init__(message, index=index, failed=failed, status=status)
         self.method = method
         self.detail = detail

@@ -433,21 +433,28 @@ pub fn condition_number<M: Mechanism + ?Sized>(
     )
 }
 
+/// The outputs of [`worst_case`].
+#[derive(Debug)]
+pub struct WorstCaseOut<'a> {
+    /// The deflection, m (1 value per row).
+    pub deflection: &'a mut [f64],
+    /// If given, the unit force direction that attains it (3 values per row).
+    pub direction: Option<&'a mut [f64]>,
+}
+
 /// The worst-case translational deflection `force · λ_max(C_tt)`
-/// ([`analysis::worst_case_deflection`]) into `deflection` (1 value per row) and, if given,
-/// its unit force direction into `direction` (3 values per row).
+/// ([`analysis::worst_case_deflection`]) and, if asked, its unit force direction.
 pub fn worst_case<M: Mechanism + ?Sized>(
     mechanism: &M,
     points: &[[f64; 3]],
     force: f64,
     method: Method,
-    deflection: &mut [f64],
-    direction: Option<&mut [f64]>,
+    out: WorstCaseOut<'_>,
     status: &mut [u8],
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
-    let mut cols = vec![Column::new(deflection, 1)];
-    if let Some(d) = direction {
+    let mut cols = vec![Column::new(out.deflection, 1)];
+    if let Some(d) = out.direction {
         cols.push(Column::new(d, 3));
     }
     let with_direction = cols.len() == 2;

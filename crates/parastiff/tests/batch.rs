@@ -142,8 +142,10 @@ fn worst_case_matches_the_analysis_of_each_k() {
             &pts,
             1000.0,
             Method::Vjm,
-            &mut d,
-            Some(&mut dir),
+            batch::WorstCaseOut {
+                deflection: &mut d,
+                direction: Some(&mut dir),
+            },
             &mut st,
             &mut || false,
         )

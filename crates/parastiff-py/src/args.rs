@@ -1,0 +1,190 @@
+//! Python arguments into core inputs: names, policies, integers, and array-likes read in place.
+
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use parastiff::Method;
+use parastiff::names;
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyInt, PyTuple};
+
+use crate::errors::{invalid, name_error};
+
+/// What a batch does with a failing row.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum OnError {
+    /// Raise the first failing row's error (the default).
+    Raise,
+    /// Fill failing rows with NaN and return a validity mask next to the values.
+    Nan,
+}
+
+/// `on_error=`.
+pub fn on_error_arg(py: Python<'_>, on_error: &str) -> PyResult<OnError> {
+    match on_error {
+        "raise" => Ok(OnError::Raise),
+        "nan" => Ok(OnError::Nan),
+        other => Err(invalid(
+            py,
+            "on_error",
+            other,
+            "must be \"raise\" or \"nan\"",
+        )),
+    }
+}
+
+/// `method=` and `solver=`, through the core's name table.
+pub fn method_arg(py: Python<'_>, method: &str, solver: Option<&str>) -> PyResult<Method> {
+    names::method_from_names(method, solver).map_err(|e| name_error(py, e))
+}
+
+/// `force=`: finite and > 0.
+pub fn force_arg(py: Python<'_>, force: f64) -> PyResult<f64> {
+    if force.is_finite() && force > 0.0 {
+        Ok(force)
+    } else {
+        Err(invalid(py, "force", force, "must be finite and > 0"))
+    }
+}
+
+/// A Python `int` of any size (a bool, float or string is a `TypeError`); checked against
+/// its range by [`Int::in_range`], so `10**30` is an `InvalidParameterError`, not an
+/// `OverflowError`.
+pub struct Int {
+    /// The value, if it fits in an `i64`.
+    value: Option<i64>,
+    /// Its `repr`, for the message when it does not.
+    repr: String,
+}
+
+impl From<i64> for Int {
+    fn from(v: i64) -> Self {
+        Int {
+            value: Some(v),
+            repr: v.to_string(),
+        }
+    }
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Int {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if !obj.is_instance_of::<PyInt>() || obj.is_instance_of::<PyBool>() {
+            let type_name = obj.get_type().name()?;
+            return Err(PyTypeError::new_err(format!(
+                "expected an int, not {type_name}"
+            )));
+        }
+        Ok(Int {
+            value: obj.extract::<i64>().ok(),
+            repr: obj.repr()?.to_string(),
+        })
+    }
+}
+
+impl Int {
+    /// The value if it is in `lo..=hi`, else `InvalidParameterError(name, reason)`.
+    pub fn in_range(
+        &self,
+        py: Python<'_>,
+        name: &str,
+        lo: i64,
+        hi: i64,
+        reason: &str,
+    ) -> PyResult<i64> {
+        match self.value {
+            Some(v) if (lo..=hi).contains(&v) => Ok(v),
+            Some(v) => Err(invalid(py, name, v, reason)),
+            None => Err(invalid(py, name, self.repr.as_str(), reason)),
+        }
+    }
+}
+
+/// A C-contiguous float64 array of rows of width `W`, borrowed (not copied) when the argument
+/// already is one, and its rows as `&[[f64; W]]`.
+pub struct RowsArg<'py> {
+    array: PyReadonlyArrayDyn<'py, f64>,
+    /// The argument had shape `(W,)`: one row, and results drop the batch axis.
+    pub single: bool,
+}
+
+impl RowsArg<'_> {
+    /// The rows, straight from the array's buffer.
+    pub fn rows<const W: usize>(&self) -> PyResult<&[[f64; W]]> {
+        let flat = self
+            .array
+            .as_slice()
+            .map_err(|e| PyTypeError::new_err(format!("internal: {e}")))?;
+        Ok(flat.as_chunks::<W>().0)
+    }
+}
+
+/// Converts any array-like of real numbers to a C-contiguous float64 array: no copy if it
+/// already is one, else one copy by numpy.
+fn float_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>()
+        && a.is_c_contiguous()
+    {
+        return Ok(a.clone());
+    }
+    let py = obj.py();
+    let np = py.import("numpy")?;
+    let not_real = |detail: String| {
+        let type_name = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_else(|_| "?".to_owned());
+        invalid(
+            py,
+            name,
+            type_name,
+            &format!("must be an array-like of real numbers ({detail})"),
+        )
+    };
+    if obj.is_none() {
+        return Err(not_real("got None".to_owned()));
+    }
+    let array = np
+        .call_method1("asarray", (obj,))
+        .map_err(|e| not_real(e.to_string()))?;
+    let kind: String = array.getattr("dtype")?.getattr("kind")?.extract()?;
+    if !matches!(kind.as_str(), "f" | "i" | "u") {
+        let dtype = array.getattr("dtype")?.str()?.to_string();
+        return Err(not_real(format!("got dtype {dtype}")));
+    }
+    np.call_method1("ascontiguousarray", (array, "float64"))?
+        .cast_into::<PyArrayDyn<f64>>()
+        .map_err(|_| not_real("not convertible to float64".to_owned()))
+}
+
+/// Rows of width `W` from an array of shape `(W,)` (one row) or `(N, W)`.
+pub fn rows_arg<'py, const W: usize>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<RowsArg<'py>> {
+    let py = obj.py();
+    let array = float_array(obj, name)?;
+    let single = match *array.shape() {
+        [w] if w == W => true,
+        [_, w] if w == W => false,
+        ref shape => {
+            let shape = PyTuple::new(py, shape)?;
+            return Err(invalid(
+                py,
+                name,
+                shape,
+                &format!("must have shape ({W},) or (N, {W})"),
+            ));
+        }
+    };
+    let array = array
+        .try_readonly()
+        .map_err(|e| PyTypeError::new_err(format!("{name}: {e}")))?;
+    Ok(RowsArg { array, single })
+}
+
+/// `points`: shape `(3,)` or `(N, 3)`.
+pub fn points_arg<'py>(obj: &Bound<'py, PyAny>) -> PyResult<RowsArg<'py>> {
+    rows_arg::<3>(obj, "points")
+}

@@ -1,0 +1,189 @@
+//! The one batch path of every class: fallible output allocation, the core batch run with
+//! the GIL released and Ctrl-C checked between chunk groups, then the `on_error` policy.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn};
+use parastiff::batch::{Outcome, RowStatus, Summary};
+use pyo3::exceptions::{PyMemoryError, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyTuple};
+
+use crate::args::OnError;
+use crate::errors::{Row, core_error, internal};
+
+/// One output array of a batch, allocated by numpy (so a failed allocation is a
+/// `MemoryError`, not an abort) and written in place by the core.
+pub struct Output<'py> {
+    array: Bound<'py, PyArrayDyn<f64>>,
+    /// One value per row, returned as a Python float for a single row.
+    scalar: bool,
+}
+
+impl<'py> Output<'py> {
+    /// An uninitialised float64 array of shape `(n, *row_shape)`, or `row_shape` when `single`.
+    pub fn new(py: Python<'py>, n: usize, single: bool, row_shape: &[usize]) -> PyResult<Self> {
+        let mut shape = Vec::with_capacity(row_shape.len() + 1);
+        if !single || row_shape.is_empty() {
+            shape.push(n);
+        }
+        shape.extend_from_slice(row_shape);
+        let array = py
+            .import("numpy")?
+            .call_method1("empty", (PyTuple::new(py, shape)?, "float64"))?
+            .cast_into::<PyArrayDyn<f64>>()
+            .map_err(|_| PyTypeError::new_err("internal: numpy.empty gave no float64 array"))?;
+        Ok(Output {
+            array,
+            scalar: single && row_shape.is_empty(),
+        })
+    }
+
+    /// The array's buffer, borrowed for writing.
+    pub fn write(&self) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
+        self.array
+            .try_readwrite()
+            .map_err(|e| PyTypeError::new_err(format!("internal: {e}")))
+    }
+}
+
+/// A zeroed status buffer of `n` rows, allocated fallibly.
+pub fn status_buffer(n: usize) -> PyResult<Vec<u8>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| PyMemoryError::new_err(format!("cannot allocate {n} status bytes")))?;
+    v.resize(n, 0);
+    Ok(v)
+}
+
+/// Runs a core batch with the GIL released. Between chunk groups the core asks `cancel`,
+/// which re-attaches to check for signals: Ctrl-C becomes `KeyboardInterrupt` within one
+/// group (≈ 50 ms). A panic in the core is caught and becomes `InternalError`.
+pub fn drive<F>(py: Python<'_>, body: F) -> PyResult<Summary>
+where
+    F: FnOnce(&mut dyn FnMut() -> bool) -> parastiff::Result<Outcome> + Send,
+{
+    let mut interrupt: Option<PyErr> = None;
+    let result = py.detach(|| {
+        let mut cancel = || {
+            Python::attach(|py| match py.check_signals() {
+                Ok(()) => false,
+                Err(e) => {
+                    interrupt = Some(e);
+                    true
+                }
+            })
+        };
+        catch_unwind(AssertUnwindSafe(|| body(&mut cancel)))
+    });
+    match result {
+        Err(payload) => Err(internal(py, payload.as_ref())),
+        Ok(Err(e)) => Err(core_error(py, &e, None)),
+        Ok(Ok(Outcome::Cancelled)) => Err(interrupt
+            .unwrap_or_else(|| PyTypeError::new_err("internal: batch cancelled without a signal"))),
+        Ok(Ok(Outcome::Finished(s))) => Ok(s),
+    }
+}
+
+/// The batch's Python result under `policy`: with `"raise"` the first failing row raises
+/// (naming its row and status); otherwise the outputs (a float for a single scalar row),
+/// with `"nan"` followed by the validity mask.
+pub fn finish<'py>(
+    py: Python<'py>,
+    summary: Summary,
+    status: &[u8],
+    single: bool,
+    policy: OnError,
+    outputs: Vec<Output<'py>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    if let (OnError::Raise, Some((index, error))) = (policy, &summary.first_error) {
+        let row = (!single).then_some(Row {
+            index: *index,
+            failed: summary.failed,
+            total: status.len(),
+        });
+        return Err(core_error(py, error, row));
+    }
+    let mut values: Vec<Bound<'py, PyAny>> = Vec::with_capacity(outputs.len() + 1);
+    for out in outputs {
+        if out.scalar {
+            values.push(out.array.get_item(0)?.into_any());
+        } else {
+            values.push(out.array.into_any());
+        }
+    }
+    if policy == OnError::Nan {
+        values.push(mask(py, status, single)?);
+    }
+    if values.len() == 1 {
+        Ok(values.remove(0))
+    } else {
+        Ok(PyTuple::new(py, values)?.into_any())
+    }
+}
+
+/// Which rows are valid: a bool array (a bool for a single row).
+fn mask<'py>(py: Python<'py>, status: &[u8], single: bool) -> PyResult<Bound<'py, PyAny>> {
+    let ok = RowStatus::Ok as u8;
+    if single {
+        return Ok(PyBool::new(py, status.first() == Some(&ok))
+            .to_owned()
+            .into_any());
+    }
+    PyArray1::from_slice(py, status).call_method1("__eq__", (ok,))
+}
+
+/// The status names of every row (`numpy` str array), or one `str` for a single row.
+pub fn status_names<'py>(
+    py: Python<'py>,
+    status: &[u8],
+    single: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let names = RowStatus::ALL.map(RowStatus::name);
+    if single {
+        let code = status.first().copied().and_then(RowStatus::from_code);
+        return Ok(code
+            .map_or("failed", RowStatus::name)
+            .into_pyobject(py)?
+            .into_any());
+    }
+    let table = py
+        .import("numpy")?
+        .call_method1("asarray", (PyTuple::new(py, names)?,))?;
+    table.call_method1("take", (PyArray1::from_slice(py, status),))
+}
+
+/// The whole batch path: allocates one output per row shape (`(n, *shape)`, or `shape` when
+/// `single`) and a status buffer, runs `body(buffers, status, cancel)` with the GIL released,
+/// and applies `policy`.
+pub fn evaluate<'py, F>(
+    py: Python<'py>,
+    n: usize,
+    single: bool,
+    policy: OnError,
+    row_shapes: &[&[usize]],
+    body: F,
+) -> PyResult<Bound<'py, PyAny>>
+where
+    F: FnOnce(&mut [&mut [f64]], &mut [u8], &mut dyn FnMut() -> bool) -> parastiff::Result<Outcome>
+        + Send,
+{
+    let outputs = row_shapes
+        .iter()
+        .map(|shape| Output::new(py, n, single, shape))
+        .collect::<PyResult<Vec<_>>>()?;
+    let mut status = status_buffer(n)?;
+    let summary = {
+        let mut guards = outputs
+            .iter()
+            .map(Output::write)
+            .collect::<PyResult<Vec<_>>>()?;
+        let mut buffers = guards
+            .iter_mut()
+            .map(|g| g.as_slice_mut())
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| PyTypeError::new_err(format!("internal: {e}")))?;
+        drive(py, |cancel| body(&mut buffers, &mut status, cancel))?
+    };
+    finish(py, summary, &status, single, policy, outputs)
+}

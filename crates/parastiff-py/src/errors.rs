@@ -1,0 +1,161 @@
+//! Core errors and bad arguments as the exception classes of `parastiff._errors`.
+
+use parastiff::Error;
+use parastiff::batch::RowStatus;
+use parastiff::names::NameError;
+use pyo3::BoundObject;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// The Python module holding the exception classes (pure Python, so they carry attributes,
+/// docstrings and pickle cleanly).
+const ERRORS_MODULE: &str = "parastiff._errors";
+
+/// Instantiates `parastiff._errors.<class>(message, **kwargs)` as a `PyErr`.
+pub fn make_error<'py>(
+    py: Python<'py>,
+    class: &str,
+    message: String,
+    kwargs: impl FnOnce(&Bound<'py, PyDict>) -> PyResult<()>,
+) -> PyErr {
+    let build = || -> PyResult<PyErr> {
+        let cls = py.import(ERRORS_MODULE)?.getattr(class)?;
+        let kw = PyDict::new(py);
+        kwargs(&kw)?;
+        Ok(PyErr::from_value(cls.call((message,), Some(&kw))?))
+    };
+    build().unwrap_or_else(|e| e)
+}
+
+/// `InvalidParameterError` for a bad argument of the bindings themselves.
+pub fn invalid<'py, V>(py: Python<'py>, name: &str, value: V, reason: &str) -> PyErr
+where
+    V: IntoPyObject<'py>,
+{
+    let value = match value.into_pyobject(py) {
+        Ok(v) => v.into_any().into_bound(),
+        Err(e) => return e.into(),
+    };
+    let shown = value
+        .repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "<?>".to_owned());
+    make_error(
+        py,
+        "InvalidParameterError",
+        format!("invalid parameter {name} = {shown}: {reason}"),
+        |kw| {
+            kw.set_item("name", name)?;
+            kw.set_item("value", value)?;
+            kw.set_item("reason", reason)
+        },
+    )
+}
+
+/// `InvalidParameterError` for an unknown method or solver name.
+pub fn name_error(py: Python<'_>, e: NameError) -> PyErr {
+    invalid(py, e.name, e.value, &e.reason)
+}
+
+/// `InternalError` for a panic caught before it reached Python (a bug in parastiff).
+pub fn internal(py: Python<'_>, payload: &(dyn std::any::Any + Send)) -> PyErr {
+    let what = payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_owned())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_owned());
+    make_error(
+        py,
+        "InternalError",
+        format!("internal error in parastiff (please report it): {what}"),
+        |_| Ok(()),
+    )
+}
+
+/// Where a failure sits in a batch: its row, how many rows failed, of how many.
+#[derive(Clone, Copy)]
+pub struct Row {
+    /// The first failing row.
+    pub index: usize,
+    /// How many rows failed.
+    pub failed: usize,
+    /// Rows in the batch.
+    pub total: usize,
+}
+
+/// The message of a core error, prefixed with its place in a batch.
+fn message(error: &Error, status: RowStatus, row: Option<Row>) -> String {
+    let s = status.name();
+    match row {
+        None => error.to_string(),
+        Some(Row {
+            index,
+            failed: 1,
+            total,
+        }) => format!("row {index} of {total} ({s}): {error}"),
+        Some(Row {
+            index,
+            failed,
+            total,
+        }) => format!(
+            "row {index} ({s}; the first of {failed} failing rows out of {total}): {error}; \
+             pass on_error=\"nan\" to get NaN rows and a validity mask, or see .status()"
+        ),
+    }
+}
+
+/// Maps a core [`Error`] to its Python exception; `row` names the first failing row of a batch.
+pub fn core_error(py: Python<'_>, error: &Error, row: Option<Row>) -> PyErr {
+    let status = RowStatus::of(error);
+    let message = message(error, status, row);
+    let position = |kw: &Bound<'_, PyDict>| -> PyResult<()> {
+        kw.set_item("index", row.map(|r| r.index))?;
+        kw.set_item("failed", row.map(|r| r.failed))?;
+        kw.set_item("status", row.map(|_| status.name()))
+    };
+    match error {
+        Error::Unreachable {
+            leg,
+            distance,
+            inner_reach,
+            reach,
+        } => make_error(py, "UnreachablePoseError", message, |kw| {
+            kw.set_item("leg", leg)?;
+            kw.set_item("distance", distance)?;
+            kw.set_item("inner_reach", inner_reach)?;
+            kw.set_item("reach", reach)?;
+            position(kw)
+        }),
+        Error::Singular {
+            leg,
+            distance,
+            sin_q2,
+            tolerance,
+        } => make_error(py, "SingularPoseError", message, |kw| {
+            kw.set_item("leg", leg)?;
+            kw.set_item("distance", distance)?;
+            kw.set_item("sin_q2", sin_q2)?;
+            kw.set_item("tolerance", tolerance)?;
+            position(kw)
+        }),
+        Error::InvalidParameter {
+            name,
+            value,
+            reason,
+        } => make_error(py, "InvalidParameterError", message, |kw| {
+            kw.set_item("name", name)?;
+            kw.set_item("value", value)?;
+            kw.set_item("reason", reason)?;
+            position(kw)
+        }),
+        Error::SingularSystem { method, detail } => {
+            make_error(py, "SingularSystemError", message, |kw| {
+                kw.set_item("method", method)?;
+                kw.set_item("detail", detail)?;
+                position(kw)
+            })
+        }
+        // `Error` is non-exhaustive: a future variant still becomes a catchable error.
+        _ => make_error(py, "ParastiffError", message, position),
+    }
+}

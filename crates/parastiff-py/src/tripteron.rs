@@ -1,0 +1,1029 @@
+//! The `Tripteron` class: parameters, identity, and its batch methods over the core.
+
+use std::hash::{DefaultHasher, Hash, Hasher};
+
+use nalgebra::Point3;
+use parastiff::batch::{self, Column, Wrenches};
+use parastiff::{Elbow, Material, Section, Tripteron, TripteronParams};
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString, PyTuple};
+
+use crate::args::{Int, force_arg, method_arg, on_error_arg, points_arg, rows_arg};
+use crate::batch::{drive, evaluate, status_buffer, status_names};
+use crate::errors::{core_error, invalid};
+use crate::legs::legs_to_py;
+
+/// Default link diameter, m (the paper's).
+const DEFAULT_DIAMETER: f64 = 0.15;
+
+/// The Tripteron parallel manipulator: three orthogonal P-R-R-R legs X, Y, Z over the
+/// workspace cube ``[0, 1]³`` m (SPEC §2). The defaults are the paper's robot.
+///
+/// Every parameter is keyword-only, in SI units, validated at construction (a NaN, infinite or
+/// non-positive value raises :class:`InvalidParameterError`), and readable back as an
+/// attribute of the same name. A ``Tripteron`` is immutable, compares and hashes by its
+/// parameters, and pickles (so it can be sent to ``multiprocessing`` workers).
+///
+/// Parameters
+/// ----------
+/// link_lengths : sequence of 2 floats, default (0.75, 0.75)
+///     Lengths ``(l1, l2)`` of each leg's two links, m.
+/// section : {"solid", "hollow", "rectangle"}, optional
+///     Link cross-section. Inferred when omitted: ``"rectangle"`` if ``width``/``height`` is
+///     given, ``"hollow"`` if ``inner_diameter`` is given, else ``"solid"``.
+/// diameter : float, optional
+///     (Outer) diameter of a circular section, m. Default 0.15.
+/// inner_diameter : float, optional
+///     Bore of a hollow section, m, ``0 <= inner_diameter < diameter``. Required for
+///     ``section="hollow"``.
+/// width, height : float, optional
+///     Extents of a rectangular section along the link's local y axis (in the leg's plane of
+///     motion) and local z axis (along the actuator), m. Required for ``section="rectangle"``.
+/// young_modulus : float, default 7.0e10
+///     Young's modulus ``E`` of the links, Pa (the paper's aluminium).
+/// shear_modulus : float, default 2.55e10
+///     Shear modulus ``G`` of the links, Pa.
+/// actuator_stiffness : float, default 1e6
+///     Stiffness ``k_a`` of each prismatic actuator, N/m.
+/// elbow : {1, -1}, default 1
+///     Elbow branch of every leg: ``+1`` is ``sin q2 > 0`` (the paper's), ``-1`` the mirror.
+/// elements_per_link : int, default 1
+///     Beam elements per link in MSA (``>= 1``; changes nothing but the cost).
+/// singularity_tolerance : float, default 1e-6
+///     A leg is singular when ``|sin q2| <= singularity_tolerance`` (``0 <= tol < 1``).
+///
+/// Raises
+/// ------
+/// InvalidParameterError
+///     If a parameter is out of its domain or the section arguments are inconsistent.
+///
+/// Notes
+/// -----
+/// Frames and units of every method: platform points ``(x, y, z)`` in m in the global frame
+/// (at the foot of leg Z); twists ``[dx, dy, dz, rx, ry, rz]`` (m, rad) and wrenches
+/// ``[fx, fy, fz, mx, my, mz]`` (N, N·m) in the global frame at the platform point;
+/// ``K`` maps twist to wrench, ``w = K t``.
+///
+/// Every method takes one point, shape ``(3,)``, or a batch, shape ``(N, 3)``. A batch runs
+/// in parallel with the GIL released. ``on_error="raise"`` (default) raises the error of the
+/// first failing row (``index`` attribute, message ``"row i of N: ..."``);
+/// ``on_error="nan"`` fills failing rows with NaN and returns ``(values, ok)`` where ``ok`` is
+/// a boolean array of shape ``(N,)`` (a bool for one point) marking the valid rows.
+///
+/// Examples
+/// --------
+/// >>> import parastiff as ps
+/// >>> robot = ps.Tripteron()
+/// >>> robot.stiffness([0.5, 0.5, 0.5]).shape
+/// (6, 6)
+#[pyclass(frozen, module = "parastiff._parastiff", name = "Tripteron")]
+pub struct PyTripteron {
+    robot: Tripteron,
+}
+
+/// A pair of floats from any sequence.
+struct Pair([f64; 2]);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Pair {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        let py = obj.py();
+        if obj.is_instance_of::<PyString>() {
+            return Err(PyTypeError::new_err(
+                "link_lengths must be a sequence of 2 floats",
+            ));
+        }
+        let v: Vec<f64> = obj
+            .extract()
+            .map_err(|_| PyTypeError::new_err("link_lengths must be a sequence of 2 floats"))?;
+        match v[..] {
+            [a, b] => Ok(Pair([a, b])),
+            _ => Err(invalid(
+                py,
+                "link_lengths",
+                v,
+                "must have exactly 2 entries",
+            )),
+        }
+    }
+}
+
+impl PyTripteron {
+    fn params(&self) -> &TripteronParams {
+        self.robot.params()
+    }
+
+    /// The keyword parameters, in constructor order (irrelevant section keys are `None`).
+    fn params_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = self.params();
+        let d = PyDict::new(py);
+        d.set_item("link_lengths", (p.link_lengths[0], p.link_lengths[1]))?;
+        d.set_item("section", section_name(&p.section))?;
+        d.set_item("diameter", self.diameter())?;
+        d.set_item("inner_diameter", self.inner_diameter())?;
+        d.set_item("width", self.width())?;
+        d.set_item("height", self.height())?;
+        d.set_item("young_modulus", p.material.young_modulus)?;
+        d.set_item("shear_modulus", p.material.shear_modulus)?;
+        d.set_item("actuator_stiffness", p.actuator_stiffness)?;
+        d.set_item("elbow", self.elbow())?;
+        d.set_item("elements_per_link", p.elements_per_link)?;
+        d.set_item("singularity_tolerance", p.singularity_tolerance)?;
+        Ok(d)
+    }
+}
+
+fn section_name(section: &Section) -> &'static str {
+    match section {
+        Section::SolidCircle { .. } => "solid",
+        Section::HollowCircle { .. } => "hollow",
+        Section::Rectangle { .. } => "rectangle",
+        _ => "other",
+    }
+}
+
+/// Builds the core section from the keyword arguments (see the class docstring).
+fn section_arg(
+    py: Python<'_>,
+    section: Option<&str>,
+    diameter: Option<f64>,
+    inner_diameter: Option<f64>,
+    width: Option<f64>,
+    height: Option<f64>,
+) -> PyResult<Section> {
+    let kind = match section {
+        Some(s) => s,
+        None if width.is_some() || height.is_some() => "rectangle",
+        None if inner_diameter.is_some() => "hollow",
+        None => "solid",
+    };
+    let forbid = |name: &str, v: Option<f64>| match v {
+        Some(v) => Err(invalid(
+            py,
+            name,
+            v,
+            &format!("does not apply to section={kind:?}"),
+        )),
+        None => Ok(()),
+    };
+    let require = |name: &str, v: Option<f64>| {
+        v.ok_or_else(|| {
+            invalid(
+                py,
+                name,
+                py.None(),
+                &format!("is required for section={kind:?}"),
+            )
+        })
+    };
+    match kind {
+        "solid" => {
+            forbid("inner_diameter", inner_diameter)?;
+            forbid("width", width)?;
+            forbid("height", height)?;
+            Ok(Section::SolidCircle {
+                diameter: diameter.unwrap_or(DEFAULT_DIAMETER),
+            })
+        }
+        "hollow" => {
+            forbid("width", width)?;
+            forbid("height", height)?;
+            Ok(Section::HollowCircle {
+                outer: diameter.unwrap_or(DEFAULT_DIAMETER),
+                inner: require("inner_diameter", inner_diameter)?,
+            })
+        }
+        "rectangle" => {
+            forbid("diameter", diameter)?;
+            forbid("inner_diameter", inner_diameter)?;
+            Ok(Section::Rectangle {
+                width: require("width", width)?,
+                height: require("height", height)?,
+            })
+        }
+        other => Err(invalid(
+            py,
+            "section",
+            other,
+            "must be \"solid\", \"hollow\" or \"rectangle\"",
+        )),
+    }
+}
+
+/// Bits of a float for hashing, with `-0.0` and `0.0` equal (as they compare).
+fn bits(v: f64) -> u64 {
+    if v == 0.0 { 0 } else { v.to_bits() }
+}
+
+#[pymethods]
+impl PyTripteron {
+    #[new]
+    #[pyo3(signature = (
+        *,
+        link_lengths = Pair([0.75, 0.75]),
+        section = None,
+        diameter = None,
+        inner_diameter = None,
+        width = None,
+        height = None,
+        young_modulus = 7.0e10,
+        shear_modulus = 2.55e10,
+        actuator_stiffness = 1e6,
+        elbow = Int::from(1),
+        elements_per_link = Int::from(1),
+        singularity_tolerance = 1e-6,
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        link_lengths: Pair,
+        section: Option<&str>,
+        diameter: Option<f64>,
+        inner_diameter: Option<f64>,
+        width: Option<f64>,
+        height: Option<f64>,
+        young_modulus: f64,
+        shear_modulus: f64,
+        actuator_stiffness: f64,
+        elbow: Int,
+        elements_per_link: Int,
+        singularity_tolerance: f64,
+    ) -> PyResult<Self> {
+        let section = section_arg(py, section, diameter, inner_diameter, width, height)?;
+        let elbow = match elbow.in_range(py, "elbow", -1, 1, "must be +1 or -1")? {
+            1 => Elbow::Positive,
+            -1 => Elbow::Negative,
+            other => return Err(invalid(py, "elbow", other, "must be +1 or -1")),
+        };
+        let elements_per_link = elements_per_link.in_range(
+            py,
+            "elements_per_link",
+            1,
+            i64::MAX,
+            "must be an integer >= 1",
+        )?;
+        let elements_per_link = usize::try_from(elements_per_link).map_err(|_| {
+            invalid(
+                py,
+                "elements_per_link",
+                elements_per_link,
+                "too large for this platform",
+            )
+        })?;
+        let params = TripteronParams {
+            link_lengths: link_lengths.0,
+            section,
+            material: Material {
+                young_modulus,
+                shear_modulus,
+            },
+            actuator_stiffness,
+            elbow,
+            elements_per_link,
+            singularity_tolerance,
+        };
+        let robot = Tripteron::new(params).map_err(|e| core_error(py, &e, None))?;
+        Ok(PyTripteron { robot })
+    }
+
+    /// Link lengths ``(l1, l2)``, m.
+    #[getter]
+    fn link_lengths(&self) -> (f64, f64) {
+        let [a, b] = self.params().link_lengths;
+        (a, b)
+    }
+
+    /// Link cross-section kind: ``"solid"``, ``"hollow"`` or ``"rectangle"``.
+    #[getter]
+    fn section(&self) -> &'static str {
+        section_name(&self.params().section)
+    }
+
+    /// (Outer) diameter of a circular section, m; ``None`` for a rectangle.
+    #[getter]
+    fn diameter(&self) -> Option<f64> {
+        match self.params().section {
+            Section::SolidCircle { diameter } => Some(diameter),
+            Section::HollowCircle { outer, .. } => Some(outer),
+            _ => None,
+        }
+    }
+
+    /// Bore of a hollow section, m; ``None`` otherwise.
+    #[getter]
+    fn inner_diameter(&self) -> Option<f64> {
+        match self.params().section {
+            Section::HollowCircle { inner, .. } => Some(inner),
+            _ => None,
+        }
+    }
+
+    /// Width (local y, in the leg's plane) of a rectangular section, m; ``None`` otherwise.
+    #[getter]
+    fn width(&self) -> Option<f64> {
+        match self.params().section {
+            Section::Rectangle { width, .. } => Some(width),
+            _ => None,
+        }
+    }
+
+    /// Height (local z, along the actuator) of a rectangular section, m; ``None`` otherwise.
+    #[getter]
+    fn height(&self) -> Option<f64> {
+        match self.params().section {
+            Section::Rectangle { height, .. } => Some(height),
+            _ => None,
+        }
+    }
+
+    /// Young's modulus ``E`` of the links, Pa.
+    #[getter]
+    fn young_modulus(&self) -> f64 {
+        self.params().material.young_modulus
+    }
+
+    /// Shear modulus ``G`` of the links, Pa.
+    #[getter]
+    fn shear_modulus(&self) -> f64 {
+        self.params().material.shear_modulus
+    }
+
+    /// Actuator stiffness ``k_a``, N/m.
+    #[getter]
+    fn actuator_stiffness(&self) -> f64 {
+        self.params().actuator_stiffness
+    }
+
+    /// Elbow branch: ``+1`` (``sin q2 > 0``, the paper's) or ``-1``.
+    #[getter]
+    fn elbow(&self) -> i64 {
+        match self.params().elbow {
+            Elbow::Positive => 1,
+            Elbow::Negative => -1,
+        }
+    }
+
+    /// Beam elements per link in MSA.
+    #[getter]
+    fn elements_per_link(&self) -> usize {
+        self.params().elements_per_link
+    }
+
+    /// A leg is singular when ``|sin q2| <= singularity_tolerance``.
+    #[getter]
+    fn singularity_tolerance(&self) -> f64 {
+        self.params().singularity_tolerance
+    }
+
+    /// All constructor parameters as a new dict: ``Tripteron(**robot.params) == robot``.
+    #[getter(params)]
+    fn py_params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.params_dict(py)
+    }
+
+    /// Properties of the link cross-section: dict with ``area`` (m²), ``i_y``, ``i_z``
+    /// (second moments about the local y and z axes, m⁴) and ``j`` (torsion constant, m⁴).
+    #[getter]
+    fn section_properties<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = self.params().section.properties();
+        let d = PyDict::new(py);
+        d.set_item("area", p.area)?;
+        d.set_item("i_y", p.i_y)?;
+        d.set_item("i_z", p.i_z)?;
+        d.set_item("j", p.j)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let mut parts = Vec::new();
+        for (k, v) in self.params_dict(py)?.iter() {
+            if !v.is_none() {
+                parts.push(format!("{}={}", k.str()?, v.repr()?));
+            }
+        }
+        Ok(format!("Tripteron({})", parts.join(", ")))
+    }
+
+    fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyAny>) -> Py<PyAny> {
+        match other.cast::<PyTripteron>() {
+            Ok(o) => (self.robot == o.get().robot)
+                .into_pyobject(py)
+                .map(|b| b.to_owned().into_any().unbind())
+                .unwrap_or_else(|_| py.NotImplemented()),
+            Err(_) => py.NotImplemented(),
+        }
+    }
+
+    fn __hash__(&self) -> u64 {
+        let p = self.params();
+        let mut h = DefaultHasher::new();
+        let (kind, dims) = match p.section {
+            Section::SolidCircle { diameter } => (0u8, [diameter, 0.0]),
+            Section::HollowCircle { outer, inner } => (1, [outer, inner]),
+            Section::Rectangle { width, height } => (2, [width, height]),
+            _ => (3, [0.0, 0.0]),
+        };
+        kind.hash(&mut h);
+        for v in p.link_lengths.iter().chain(&dims).chain(&[
+            p.material.young_modulus,
+            p.material.shear_modulus,
+            p.actuator_stiffness,
+            p.singularity_tolerance,
+        ]) {
+            bits(*v).hash(&mut h);
+        }
+        (p.elbow == Elbow::Positive).hash(&mut h);
+        p.elements_per_link.hash(&mut h);
+        h.finish()
+    }
+
+    /// Pickle support: a ``Tripteron`` is rebuilt from its keyword parameters.
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+        Ok((PyTuple::empty(py), self.params_dict(py)?))
+    }
+
+    /// The Cartesian stiffness matrix ``K`` at one or many platform points.
+    ///
+    /// Parameters
+    /// ----------
+    /// points : array_like, shape (3,) or (N, 3)
+    ///     Platform point(s) ``(x, y, z)``, m, global frame. A C-contiguous float64 array is
+    ///     read in place; anything else is converted once.
+    /// method : str, default "vjm"
+    ///     One of :data:`parastiff.METHODS`: Virtual Joint Modelling with analytic
+    ///     Jacobians, Matrix Structural Analysis, or VJM with finite-difference Jacobians
+    ///     (the paper's way; slower).
+    /// solver : str, optional
+    ///     Linear solver of MSA, one of :data:`parastiff.SOLVERS` (default: the core's
+    ///     default solver); only with ``method="msa"``.
+    /// on_error : {"raise", "nan"}, default "raise"
+    ///     Batch policy for singular, unreachable or non-finite poses (see the class notes).
+    ///
+    /// Returns
+    /// -------
+    /// K : ndarray of float64, shape (6, 6) or (N, 6, 6)
+    ///     ``w = K t`` with the twist ``t`` (m, rad) and the wrench ``w`` (N, N·m) in the global
+    ///     frame at the platform point; symmetric positive definite. Units: N/m, N/rad,
+    ///     N·m/m, N·m/rad blocks. Written by the core straight into the returned array.
+    /// ok : bool or ndarray of bool, shape (N,)
+    ///     Only with ``on_error="nan"``: which rows are valid.
+    ///
+    /// Raises
+    /// ------
+    /// SingularPoseError, UnreachablePoseError
+    ///     At a singular or unreachable pose (first failing row of a batch).
+    /// InvalidParameterError
+    ///     For a wrong shape, a non-finite coordinate or an unknown method/solver/on_error.
+    /// MemoryError
+    ///     If the output array cannot be allocated.
+    /// KeyboardInterrupt
+    ///     On Ctrl-C during a long batch (checked every ~50 ms).
+    #[pyo3(signature = (points, method = "vjm", *, solver = None, on_error = "raise"))]
+    fn stiffness<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        let pts = points_arg(points)?;
+        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
+        evaluate(
+            py,
+            rows.len(),
+            pts.single,
+            policy,
+            &[&[6, 6]],
+            |out, st, cancel| batch::stiffness(robot, rows, method, out[0], st, cancel),
+        )
+    }
+
+    /// The compliance ``C = K⁻¹`` at one or many platform points, by a Cholesky
+    /// factorisation of ``K`` in the core.
+    ///
+    /// Parameters
+    /// ----------
+    /// points, method, solver, on_error
+    ///     As in :meth:`stiffness`.
+    ///
+    /// Returns
+    /// -------
+    /// C : ndarray of float64, shape (6, 6) or (N, 6, 6)
+    ///     ``t = C w`` (m/N, m/(N·m), rad/N, rad/(N·m) blocks), exactly symmetric.
+    /// ok : bool or ndarray of bool, shape (N,)
+    ///     Only with ``on_error="nan"``.
+    ///
+    /// Raises
+    /// ------
+    /// SingularPoseError, UnreachablePoseError, InvalidParameterError
+    ///     As in :meth:`stiffness`.
+    /// SingularSystemError
+    ///     If ``K`` is not positive definite.
+    #[pyo3(signature = (points, method = "vjm", *, solver = None, on_error = "raise"))]
+    fn compliance<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        let pts = points_arg(points)?;
+        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
+        evaluate(
+            py,
+            rows.len(),
+            pts.single,
+            policy,
+            &[&[6, 6]],
+            |out, st, cancel| batch::compliance(robot, rows, method, out[0], st, cancel),
+        )
+    }
+
+    /// The eigenvalues of ``K``, ascending, at one or many platform points.
+    ///
+    /// Parameters
+    /// ----------
+    /// points, method, solver, on_error
+    ///     As in :meth:`stiffness`.
+    ///
+    /// Returns
+    /// -------
+    /// eigenvalues : ndarray of float64, shape (6,) or (N, 6)
+    ///     ``λ₁ ≤ … ≤ λ₆``, all ``> 0`` (``K`` is checked positive definite first). Units are
+    ///     mixed (N/m and N·m/rad), so the values depend on the unit of length.
+    /// ok : bool or ndarray of bool, shape (N,)
+    ///     Only with ``on_error="nan"``.
+    ///
+    /// Raises
+    /// ------
+    /// SingularPoseError, UnreachablePoseError, InvalidParameterError, SingularSystemError
+    ///     As in :meth:`compliance`.
+    #[pyo3(signature = (points, method = "vjm", *, solver = None, on_error = "raise"))]
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        let pts = points_arg(points)?;
+        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
+        evaluate(
+            py,
+            rows.len(),
+            pts.single,
+            policy,
+            &[&[6]],
+            |out, st, cancel| batch::eigenvalues(robot, rows, method, out[0], st, cancel),
+        )
+    }
+
+    /// The platform deflection twist ``t = K⁻¹ w`` under a wrench.
+    ///
+    /// Parameters
+    /// ----------
+    /// points : array_like, shape (3,) or (N, 3)
+    ///     Platform point(s), m, global frame.
+    /// wrench : array_like, shape (6,) or (N, 6)
+    ///     ``[fx, fy, fz, mx, my, mz]``, N and N·m, global frame at the platform point. One
+    ///     wrench applies to every point; ``(N, 6)`` gives one wrench per point; one point with
+    ///     ``(M, 6)`` wrenches gives ``M`` twists of the same pose (one stiffness).
+    /// method, solver, on_error
+    ///     As in :meth:`stiffness`.
+    ///
+    /// Returns
+    /// -------
+    /// t : ndarray of float64, shape (6,) or (N, 6)
+    ///     ``[dx, dy, dz, rx, ry, rz]``, m and rad, global frame at the platform point.
+    /// ok : bool or ndarray of bool, shape (N,)
+    ///     Only with ``on_error="nan"``.
+    ///
+    /// Raises
+    /// ------
+    /// SingularPoseError, UnreachablePoseError, InvalidParameterError
+    ///     As in :meth:`stiffness`; also for a non-finite wrench (whatever ``on_error``) or
+    ///     mismatched row counts.
+    #[pyo3(signature = (points, wrench, method = "vjm", *, solver = None, on_error = "raise"))]
+    fn deflection<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        wrench: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        let pts = points_arg(points)?;
+        let ws = rows_arg::<6>(wrench, "wrench")?;
+        let (rows, wrench_rows) = (pts.rows::<3>()?, ws.rows::<6>()?);
+        check_wrenches(py, wrench_rows, ws.single)?;
+        let (n, single) = match (pts.single, ws.single) {
+            (_, true) => (rows.len(), pts.single),
+            (true, false) => (wrench_rows.len(), false),
+            (false, false) if rows.len() == wrench_rows.len() => (rows.len(), false),
+            (false, false) => {
+                return Err(invalid(
+                    py,
+                    "wrench",
+                    PyTuple::new(py, [wrench_rows.len(), 6])?,
+                    &format!(
+                        "must have shape (6,) or ({}, 6), one row per point",
+                        rows.len()
+                    ),
+                ));
+            }
+        };
+        let wrenches = match (ws.single, wrench_rows) {
+            (true, [w]) => Wrenches::One(*w),
+            _ => Wrenches::PerRow(wrench_rows),
+        };
+        let robot = &self.robot;
+        evaluate(py, n, single, policy, &[&[6]], |out, st, cancel| {
+            batch::deflection(robot, rows, wrenches, method, out[0], st, cancel)
+        })
+    }
+
+    /// The worst translational deflection over all force directions.
+    ///
+    /// For a pure force of magnitude ``force`` in any direction, the largest ``‖[dx, dy, dz]‖``
+    /// is ``force · λ_max(C_tt)``, with ``C_tt`` the translational 3×3 block of ``C = K⁻¹``
+    /// (the paper's Fig. 5).
+    ///
+    /// Parameters
+    /// ----------
+    /// points : array_like, shape (3,) or (N, 3)
+    ///     Platform point(s), m, global frame.
+    /// force : float, default 1000.0
+    ///     Force magnitude, N (finite, > 0).
+    /// method, solver, on_error
+    ///     As in :meth:`stiffness`.
+    ///
+    /// Returns
+    /// -------
+    /// deflection : float or ndarray of float64, shape (N,)
+    ///     Worst-case deflection, m.
+    /// ok : bool or ndarray of bool, shape (N,)
+    ///     Only with ``on_error="nan"``.
+    #[pyo3(signature = (points, force = 1000.0, method = "vjm", *, solver = None, on_error = "raise"))]
+    fn max_deflection<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        force: f64,
+        method: &str,
+        solver: Option<&str>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.worst(py, points, force, method, solver, on_error, false)
+    }
+
+    /// The worst-case deflection and the force direction that attains it.
+    ///
+    /// Parameters
+    /// ----------
+    /// points : array_like, shape (3,) or (N, 3)
+    ///     Platform point(s), m, global frame.
+    /// force : float, default 1000.0
+    ///     Force magnitude, N (finite, > 0).
+    /// method, solver, on_error
+    ///     As in :meth:`stiffness`.
+    ///
+    /// Returns
+    /// -------
+    /// deflection : float or ndarray of float64, shape (N,)
+    ///     ``force · λ_max(C_tt)``, m (as :meth:`max_deflection`).
+    /// direction : ndarray of float64, shape (3,) or (N, 3)
+    ///     Unit force direction of the worst case, global frame (sign arbitrary).
+    /// ok : bool or ndarray of bool, shape (N,)
+    ///     Only with ``on_error="nan"``.
+    #[pyo3(signature = (points, force = 1000.0, method = "vjm", *, solver = None, on_error = "raise"))]
+    fn worst_case<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        force: f64,
+        method: &str,
+        solver: Option<&str>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.worst(py, points, force, method, solver, on_error, true)
+    }
+
+    /// The 2-norm condition number ``λ_max(K) / λ_min(K)`` of the stiffness.
+    ///
+    /// It measures how unevenly the robot resists twists in different directions; it is
+    /// *not* a distance to a kinematic singularity (for this robot it stays bounded as a leg
+    /// folds: the fold is not a stiffness singularity).
+    ///
+    /// Parameters
+    /// ----------
+    /// points : array_like, shape (3,) or (N, 3)
+    ///     Platform point(s), m, global frame.
+    /// method, solver, on_error
+    ///     As in :meth:`stiffness`.
+    ///
+    /// Returns
+    /// -------
+    /// cond : float or ndarray of float64, shape (N,)
+    ///     Dimensionless, ``>= 1`` (``inf`` if ``K`` is not positive definite). Note that
+    ///     ``K`` mixes units (N/m and N·m/rad), so the value depends on the unit of length.
+    /// ok : bool or ndarray of bool, shape (N,)
+    ///     Only with ``on_error="nan"``.
+    #[pyo3(signature = (points, method = "vjm", *, solver = None, on_error = "raise"))]
+    fn condition_number<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        let pts = points_arg(points)?;
+        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
+        evaluate(
+            py,
+            rows.len(),
+            pts.single,
+            policy,
+            &[&[]],
+            |out, st, cancel| batch::condition_number(robot, rows, method, out[0], st, cancel),
+        )
+    }
+
+    /// Inverse kinematics of every leg (paper eqs. 2–7).
+    ///
+    /// Parameters
+    /// ----------
+    /// points : array_like, shape (3,) or (N, 3)
+    ///     Platform point(s), m, global frame.
+    /// on_error : {"raise", "nan"}, default "raise"
+    ///     As in :meth:`stiffness`.
+    ///
+    /// Returns
+    /// -------
+    /// joints : ndarray of float64, shape (3, 4) or (N, 3, 4)
+    ///     One row per leg in the order X, Y, Z; columns ``[d, q1, q2, q3]``: the actuator
+    ///     displacement ``d`` (m) and the passive joint angles (rad), ``q3 = -q1 - q2``.
+    /// ok : bool or ndarray of bool, shape (N,)
+    ///     Only with ``on_error="nan"``.
+    #[pyo3(signature = (points, *, on_error = "raise"))]
+    fn inverse_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let policy = on_error_arg(py, on_error)?;
+        let pts = points_arg(points)?;
+        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
+        evaluate(
+            py,
+            rows.len(),
+            pts.single,
+            policy,
+            &[&[3, 4]],
+            |out, st, cancel| {
+                let mut cols = [Column::new(out[0], 12)];
+                batch::run(rows.len(), &mut cols, st, cancel, |i, _, o| {
+                    let legs = robot.inverse_kinematics(rows[i])?;
+                    for (leg, v) in legs.iter().zip(o.column(0).chunks_exact_mut(4)) {
+                        v[0] = leg.d;
+                        v[1..].copy_from_slice(&leg.q);
+                    }
+                    Ok(())
+                })
+            },
+        )
+    }
+
+    /// What the core finds at each pose, posing the legs only (no stiffness).
+    ///
+    /// Parameters
+    /// ----------
+    /// points : array_like, shape (3,) or (N, 3)
+    ///     Platform point(s), m, global frame.
+    ///
+    /// Returns
+    /// -------
+    /// status : str or ndarray of str, shape (N,)
+    ///     Per row one of :data:`parastiff.STATUSES` other than ``"failed"``: ``"ok"``,
+    ///     ``"unreachable"`` (a leg cannot reach), ``"singular"`` (a leg is folded or
+    ///     stretched within ``singularity_tolerance``) or ``"invalid"`` (non-finite
+    ///     coordinates).
+    ///
+    /// Raises
+    /// ------
+    /// InvalidParameterError
+    ///     For a wrong shape or a non-numeric argument.
+    #[pyo3(signature = (points))]
+    fn status<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let pts = points_arg(points)?;
+        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
+        let mut status = status_buffer(rows.len())?;
+        drive(py, |cancel| batch::status(robot, rows, &mut status, cancel))?;
+        status_names(py, &status, pts.single)
+    }
+
+    /// The legs placed in the global frame at one platform point, for drawing.
+    ///
+    /// Parameters
+    /// ----------
+    /// point : array_like, shape (3,)
+    ///     Platform point, m, global frame.
+    /// orientation : None or array_like, shape (3, 3), optional
+    ///     The Tripteron's platform does not rotate: only ``None`` or the identity.
+    ///
+    /// Returns
+    /// -------
+    /// legs : list of dict
+    ///     In the order X, Y, Z: ``{"name": str, "elements": [...]}``, each element
+    ///     ``{"kind": "joint" | "beam" | "rigid", "joint": "revolute" | "prismatic" | None,
+    ///     "elastic": bool, "start": ndarray (3,), "end": ndarray (3,),
+    ///     "axis": ndarray (3,) | None}`` in chain order from the ground (m, global frame).
+    ///
+    /// Raises
+    /// ------
+    /// SingularPoseError, UnreachablePoseError, InvalidParameterError
+    ///     As in :meth:`stiffness`.
+    #[pyo3(signature = (point, orientation = None))]
+    fn posed_legs<'py>(
+        &self,
+        py: Python<'py>,
+        point: &Bound<'py, PyAny>,
+        orientation: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        identity_orientation(py, orientation)?;
+        let p = one_point(py, point)?;
+        let legs = self
+            .robot
+            .posed_legs(p)
+            .map_err(|e| core_error(py, &e, None))?;
+        Ok(legs_to_py(py, &legs)?.into_any())
+    }
+
+    /// Draws the posed robot in 3-D: forwards to :func:`parastiff.show.plot_mechanism`.
+    ///
+    /// Parameters
+    /// ----------
+    /// point : array_like, shape (3,)
+    ///     Platform point, m.
+    /// orientation : None, optional
+    ///     As in :meth:`posed_legs`.
+    /// ax : matplotlib 3-D axes, optional
+    ///     Where to draw (a new figure if omitted).
+    /// **kw
+    ///     Passed on to ``plot_mechanism``.
+    ///
+    /// Returns
+    /// -------
+    /// object
+    ///     What ``plot_mechanism`` returns (the axes).
+    #[pyo3(signature = (point, orientation = None, ax = None, **kw))]
+    fn plot<'py>(
+        slf: &Bound<'py, Self>,
+        point: &Bound<'py, PyAny>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        ax: Option<&Bound<'py, PyAny>>,
+        kw: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        plot_forward(slf.as_any(), point, orientation, ax, kw)
+    }
+}
+
+impl PyTripteron {
+    /// `max_deflection` (`with_direction = false`) and `worst_case`.
+    #[allow(clippy::too_many_arguments)]
+    fn worst<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        force: f64,
+        method: &str,
+        solver: Option<&str>,
+        on_error: &str,
+        with_direction: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        let force = force_arg(py, force)?;
+        let pts = points_arg(points)?;
+        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
+        let shapes: &[&[usize]] = if with_direction { &[&[], &[3]] } else { &[&[]] };
+        evaluate(
+            py,
+            rows.len(),
+            pts.single,
+            policy,
+            shapes,
+            |out, st, cancel| {
+                let (deflection, direction) = match out {
+                    [d, dir] => (&mut **d, Some(&mut **dir)),
+                    [d] => (&mut **d, None),
+                    _ => {
+                        return Err(parastiff::Error::InvalidParameter {
+                            name: "output",
+                            value: out.len() as f64,
+                            reason: "internal: worst_case takes 1 or 2 outputs",
+                        });
+                    }
+                };
+                let out = batch::WorstCaseOut {
+                    deflection,
+                    direction,
+                };
+                batch::worst_case(robot, rows, force, method, out, st, cancel)
+            },
+        )
+    }
+}
+
+/// Rejects a non-finite wrench before any work: it is an argument error, whatever `on_error`.
+fn check_wrenches(py: Python<'_>, wrenches: &[[f64; 6]], single: bool) -> PyResult<()> {
+    for (i, w) in wrenches.iter().enumerate() {
+        if let Some(v) = w.iter().find(|v| !v.is_finite()) {
+            let at = if single {
+                String::new()
+            } else {
+                format!(" (row {i})")
+            };
+            return Err(invalid(py, "wrench", *v, &format!("must be finite{at}")));
+        }
+    }
+    Ok(())
+}
+
+/// One point of shape `(3,)`.
+pub fn one_point(py: Python<'_>, point: &Bound<'_, PyAny>) -> PyResult<Point3<f64>> {
+    let arg = rows_arg::<3>(point, "point")?;
+    match (arg.single, arg.rows::<3>()?) {
+        (true, [p]) => Ok(Point3::from(*p)),
+        _ => Err(invalid(py, "point", "a batch", "must have shape (3,)")),
+    }
+}
+
+/// `orientation=` of a translational platform: `None`, or the identity (within 1e-12).
+fn identity_orientation(py: Python<'_>, orientation: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+    let Some(o) = orientation.filter(|o| !o.is_none()) else {
+        return Ok(());
+    };
+    let m = rows_arg::<3>(o, "orientation")?;
+    let rows = m.rows::<3>()?;
+    let identity = rows.len() == 3
+        && rows.iter().enumerate().all(|(i, r)| {
+            r.iter()
+                .enumerate()
+                .all(|(j, v)| (v - if i == j { 1.0 } else { 0.0 }).abs() <= 1e-12)
+        });
+    if identity {
+        Ok(())
+    } else {
+        Err(invalid(
+            py,
+            "orientation",
+            o,
+            "must be None or the identity: the Tripteron's platform does not rotate",
+        ))
+    }
+}
+
+/// `parastiff.show.plot_mechanism(robot, point, orientation=…, ax=…, **kw)`.
+pub fn plot_forward<'py>(
+    robot: &Bound<'py, PyAny>,
+    point: &Bound<'py, PyAny>,
+    orientation: Option<&Bound<'py, PyAny>>,
+    ax: Option<&Bound<'py, PyAny>>,
+    kw: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let py = robot.py();
+    let kwargs = match kw {
+        Some(k) => k.copy()?,
+        None => PyDict::new(py),
+    };
+    kwargs.set_item("orientation", orientation)?;
+    kwargs.set_item("ax", ax)?;
+    py.import("parastiff.show")?
+        .getattr("plot_mechanism")?
+        .call((robot, point), Some(&kwargs))
+}
