@@ -1,6 +1,6 @@
 """Type stubs of the native module ``parastiff._parastiff`` (see the runtime docstrings)."""
 
-from typing import Any, Literal, final, overload
+from typing import Any, Literal, TypedDict, final, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -11,9 +11,26 @@ _Section = Literal["solid", "hollow", "rectangle"]
 _Floats = NDArray[np.float64]
 _Mask = NDArray[np.bool_]
 
-__all__ = ["Tripteron", "__version__"]
+_Status = Literal["ok", "unreachable", "singular", "invalid", "failed"]
+
+class _Element(TypedDict):
+    kind: Literal["joint", "beam", "rigid"]
+    joint: Literal["revolute", "prismatic"] | None
+    elastic: bool
+    start: _Floats
+    end: _Floats
+    axis: _Floats | None
+
+class _Leg(TypedDict):
+    name: str
+    elements: list[_Element]
+
+__all__ = ["METHODS", "SOLVERS", "STATUSES", "Tripteron", "__version__"]
 
 __version__: str
+METHODS: tuple[str, ...]
+SOLVERS: tuple[str, ...]
+STATUSES: tuple[_Status, ...]
 
 @final
 class Tripteron:
@@ -170,3 +187,44 @@ class Tripteron:
     def inverse_kinematics(
         self, points: ArrayLike, *, on_error: Literal["nan"]
     ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    def status(self, points: ArrayLike) -> NDArray[np.str_] | _Status: ...
+    def posed_legs(self, point: ArrayLike, orientation: ArrayLike | None = None) -> list[_Leg]: ...
+    def plot(
+        self, point: ArrayLike, orientation: ArrayLike | None = None, ax: Any = None, **kw: Any
+    ) -> Any: ...

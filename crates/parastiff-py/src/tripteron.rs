@@ -234,7 +234,10 @@ impl PyTripteron {
         elbow = Int::from(1),
         elements_per_link = Int::from(1),
         singularity_tolerance = 1e-6,
-    ))]
+    ), text_signature = "(*, link_lengths=(0.75, 0.75), section=None, diameter=None, \
+        inner_diameter=None, width=None, height=None, young_modulus=70000000000.0, \
+        shear_modulus=25500000000.0, actuator_stiffness=1000000.0, elbow=1, \
+        elements_per_link=1, singularity_tolerance=1e-06)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
