@@ -336,9 +336,108 @@ def test_docstrings() -> None:
         "worst_case",
         "condition_number",
         "inverse_kinematics",
+        "compliance",
+        "eigenvalues",
+        "status",
+        "posed_legs",
+        "plot",
     ]:
         doc = getattr(ps.Tripteron, name).__doc__
         assert doc and "Parameters" in doc and "Returns" in doc, name
     assert ps.Tripteron.__doc__ and "Parameters" in ps.Tripteron.__doc__
     for exc in [ps.ParastiffError, ps.SingularPoseError, ps.UnreachablePoseError]:
         assert exc.__doc__
+
+
+def test_compliance_is_the_inverse(robot: ps.Tripteron, points: np.ndarray) -> None:
+    k = robot.stiffness(points)
+    c = robot.compliance(points)
+    assert c.shape == (len(points), 6, 6)
+    np.testing.assert_array_equal(c, np.swapaxes(c, 1, 2))
+    assert rel_err(c, np.linalg.inv(k)) < 1e-9
+    assert robot.compliance(CENTRE).shape == (6, 6)
+    # The paper's centre compliance (SPEC §4): C_xx ≈ 1.203e-6 m/N.
+    assert robot.compliance(CENTRE)[0, 0] == pytest.approx(1.203e-6, rel=1e-3)
+
+
+def test_eigenvalues_are_the_spectrum(robot: ps.Tripteron, points: np.ndarray) -> None:
+    lam = robot.eigenvalues(points, "msa", solver="chain")
+    assert lam.shape == (len(points), 6)
+    assert (np.diff(lam, axis=1) >= 0).all() and (lam > 0).all()
+    ref = np.linalg.eigvalsh(robot.stiffness(points, "msa", solver="chain"))
+    assert rel_err(lam, ref) < 1e-10
+    cond = robot.condition_number(points)
+    np.testing.assert_allclose(cond, lam[:, -1] / lam[:, 0], rtol=1e-9)
+
+
+def test_failed_rows_of_new_quantities(robot: ps.Tripteron) -> None:
+    pts = np.array([CENTRE, [0.0, 0.0, 0.3]])
+    for call in (robot.compliance, robot.eigenvalues):
+        values, ok = call(pts, on_error="nan")
+        assert ok.tolist() == [True, False]
+        assert np.isnan(values[1]).all() and np.isfinite(values[0]).all()
+        with pytest.raises(ps.SingularPoseError) as info:
+            call(pts)
+        assert (info.value.index, info.value.status) == (1, "singular")
+
+
+def test_posed_legs_layout_and_geometry(robot: ps.Tripteron) -> None:
+    p = np.array([0.3, 0.6, 0.4])
+    legs = robot.posed_legs(p)
+    assert [leg["name"] for leg in legs] == list(ps.LEGS)
+    q = robot.inverse_kinematics(p)
+    l1, l2 = robot.link_lengths
+    for leg, joints in zip(legs, q):
+        els = leg["elements"]
+        assert set(els[0]) == {"kind", "joint", "elastic", "start", "end", "axis"}
+        kinds = [(e["kind"], e["joint"], e["elastic"]) for e in els]
+        assert kinds == [
+            ("joint", "prismatic", True),
+            ("rigid", None, False),
+            ("joint", "revolute", False),
+            ("beam", None, True),
+            ("joint", "revolute", False),
+            ("beam", None, True),
+            ("joint", "revolute", False),
+            ("rigid", None, False),
+        ]
+        np.testing.assert_allclose(els[-1]["end"], p, atol=1e-15)
+        beams = [e for e in els if e["kind"] == "beam"]
+        lengths = [np.linalg.norm(b["end"] - b["start"]) for b in beams]
+        np.testing.assert_allclose(lengths, [l1, l2], rtol=1e-12)
+        # The elbow angle between the two links is q2 (paper eqs. 3-7).
+        u, v = (b["end"] - b["start"] for b in beams)
+        cos_q2 = u @ v / (l1 * l2)
+        assert cos_q2 == pytest.approx(np.cos(joints[2]), abs=1e-12)
+        for e in els:
+            assert (e["axis"] is None) == (e["kind"] != "joint")
+            if e["axis"] is not None:
+                assert np.linalg.norm(e["axis"]) == pytest.approx(1.0)
+    # The actuator axes of legs X, Y, Z are the global x, y, z axes, in some order and sign.
+    axes = np.abs([leg["elements"][0]["axis"] for leg in legs])
+    np.testing.assert_allclose(axes @ axes.T, np.eye(3), atol=1e-15)  # orthogonal
+    np.testing.assert_allclose(np.sort(axes.max(axis=1)), [1.0, 1.0, 1.0])
+    same = robot.posed_legs(p, orientation=np.eye(3))
+    assert [[e["kind"] for e in leg["elements"]] for leg in same] == [
+        [e["kind"] for e in leg["elements"]] for leg in legs
+    ]
+    with pytest.raises(ps.InvalidParameterError):
+        robot.posed_legs(p, orientation=np.diag([1.0, -1.0, -1.0]))
+    with pytest.raises(ps.SingularPoseError):
+        robot.posed_legs([0.0, 0.0, 0.3])
+    with pytest.raises(ps.InvalidParameterError):
+        robot.posed_legs(np.ones((2, 3)))
+
+
+def test_plot_forwards_to_show(robot: ps.Tripteron, monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+    import types
+
+    seen: list = []
+    fake = types.ModuleType("parastiff.show")
+    fake.plot_mechanism = lambda *a, **kw: seen.append((a, kw)) or "axes"  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "parastiff.show", fake)
+    assert robot.plot(CENTRE, ax="AX", colour="red") == "axes"
+    ((args, kw),) = seen
+    assert args[0] is robot and args[1] == CENTRE
+    assert kw == {"orientation": None, "ax": "AX", "colour": "red"}

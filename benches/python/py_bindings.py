@@ -1,5 +1,6 @@
-"""Python-side throughput of ``parastiff.Tripteron.stiffness`` on a batch, and the speed-up of
-two Python threads calling it concurrently (the binding releases the GIL).
+"""Python-side throughput of ``parastiff.Tripteron.stiffness`` on a batch for every method and
+solver of the core's table (``ps.METHODS``, ``ps.SOLVERS``), and the speed-up of two Python
+threads calling it concurrently (the binding releases the GIL).
 
 Prints one JSON object.  ``{"available": false, "reason": ...}`` if ``parastiff`` cannot be
 imported.  Run under ``RAYON_NUM_THREADS=1`` to see the GIL effect alone (each call then runs
@@ -44,7 +45,12 @@ def main() -> None:
 
     rng = np.random.default_rng(12345)
     points = rng.uniform(0.05, 0.95, size=(args.n, 3))
-    cases = [("vjm", {"method": "vjm"}), ("msa-chain", {"method": "msa", "solver": "chain"})]
+    # Every method of the core's name table, and "msa" with each solver; the dense/sparse LU and
+    # the finite-difference VJM are ~100x slower, so they run on a slice of the batch.
+    slow = {"vjm-fd", "msa-dense", "msa-sparse", "msa/dense", "msa/sparse"}
+    cases = [(m, {"method": m}) for m in ps.METHODS if m != "msa"]
+    cases += [(f"msa/{s}", {"method": "msa", "solver": s}) for s in ps.SOLVERS]
+    cases.insert(1, ("msa (default solver)", {"method": "msa"}))
     out = {
         "available": True,
         "n": args.n,
@@ -58,11 +64,12 @@ def main() -> None:
         except Exception as exc:
             out["methods"][name] = {"error": f"{type(exc).__name__}: {exc}"}
             continue
-        one = _median_time(lambda kw=kw: robot.stiffness(points, **kw), args.repeats)
+        pts = points[: max(1, args.n // 100)] if name in slow else points
+        one = _median_time(lambda kw=kw, pts=pts: robot.stiffness(pts, **kw), args.repeats)
 
-        def two_threads(kw=kw) -> None:
+        def two_threads(kw=kw, pts=pts) -> None:
             ts = [
-                threading.Thread(target=robot.stiffness, args=(points,), kwargs=kw)
+                threading.Thread(target=robot.stiffness, args=(pts,), kwargs=kw)
                 for _ in range(2)
             ]
             for t in ts:
@@ -72,8 +79,9 @@ def main() -> None:
 
         two = _median_time(two_threads, max(3, args.repeats // 2))
         out["methods"][name] = {
+            "n": len(pts),
             "one_call_s": one,
-            "poses_per_s": args.n / one,
+            "poses_per_s": len(pts) / one,
             "two_threads_s": two,
             # Two calls' worth of work in `two` seconds, vs one call in `one` seconds.
             "two_thread_speedup": 2.0 * one / two,
