@@ -45,9 +45,9 @@ def main() -> None:
 
     rng = np.random.default_rng(12345)
     points = rng.uniform(0.05, 0.95, size=(args.n, 3))
-    # Every method of the core's name table, and "msa" with each solver; the dense/sparse LU and
-    # the finite-difference VJM are ~100x slower, so they run on a slice of the batch.
-    slow = {"vjm-fd", "msa-dense", "msa-sparse", "msa/dense", "msa/sparse"}
+    # Every method of the core's name table, and "msa" with each solver. The slow paths (the
+    # dense/sparse LU, finite-difference VJM: > 20 us per pose in the warm-up) run on 1 % of
+    # the batch; "n" in the output says how many poses were timed.
     cases = [(m, {"method": m}) for m in ps.METHODS if m != "msa"]
     cases += [(f"msa/{s}", {"method": "msa", "solver": s}) for s in ps.SOLVERS]
     cases.insert(1, ("msa (default solver)", {"method": "msa"}))
@@ -61,10 +61,11 @@ def main() -> None:
     for name, kw in cases:
         try:
             robot.stiffness(points[:1000], **kw)  # warm-up (and feature check)
+            slow = _median_time(lambda kw=kw: robot.stiffness(points[:1000], **kw), 3) > 20e-3
         except Exception as exc:
             out["methods"][name] = {"error": f"{type(exc).__name__}: {exc}"}
             continue
-        pts = points[: max(1, args.n // 100)] if name in slow else points
+        pts = points[: max(1, args.n // 100)] if slow else points
         one = _median_time(lambda kw=kw, pts=pts: robot.stiffness(pts, **kw), args.repeats)
 
         def two_threads(kw=kw, pts=pts) -> None:
