@@ -148,6 +148,7 @@ def test_ctrl_c_interrupts_a_long_batch() -> None:
 # ---- issue 11 item 4: the output is written in place, no second copy ----------------------
 
 
+@pytest.mark.skipif(not os.path.exists("/proc/self/statm"), reason="needs Linux /proc")
 def test_stiffness_peak_memory_is_its_output() -> None:
     r = _run(
         """
@@ -157,7 +158,8 @@ def test_stiffness_peak_memory_is_its_output() -> None:
         robot = ps.Tripteron()
         pts = np.random.default_rng(0).uniform(0.05, 0.95, (1_000_000, 3))
         robot.stiffness(pts[:1000])
-        before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+        with open("/proc/self/statm") as f:  # resident pages now (the earlier peak may be higher)
+            before = int(f.read().split()[1]) * resource.getpagesize()
         k = robot.stiffness(pts)
         after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
         print((after - before) / k.nbytes)
@@ -165,7 +167,7 @@ def test_stiffness_peak_memory_is_its_output() -> None:
     )
     assert r.returncode == 0, r.stderr
     ratio = float(r.stdout)
-    assert 0.9 < ratio <= 1.1, ratio
+    assert 0.99 < ratio <= 1.1, ratio  # the output, touched once, and little else
 
 
 def test_contiguous_input_is_not_copied_and_others_are_read_correctly(
