@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -115,3 +116,31 @@ def test_stiffer_material_is_stiffer(robot: ps.Tripteron, p: tuple) -> None:
 def test_params_round_trip(robot: ps.Tripteron) -> None:
     assert ps.Tripteron(**robot.params) == robot
     assert eval(repr(robot), {"Tripteron": ps.Tripteron}) == robot
+
+
+_COORD = st.one_of(
+    st.floats(-0.5, 2.0, allow_nan=False),
+    st.sampled_from([0.0, 1.0, float("nan"), float("inf")]),
+)
+
+
+@settings(max_examples=200, deadline=None)
+@given(pts=st.lists(st.tuples(_COORD, _COORD, _COORD), min_size=1, max_size=8))
+def test_status_is_what_each_pose_raises(robot: ps.Tripteron, pts: list) -> None:
+    """The core's per-row status equals the class of the error of the single-pose call, and
+    the ``on_error="nan"`` mask is the ``"ok"`` rows."""
+    arr = np.array(pts, dtype=float)
+    status = robot.status(arr)
+    kinds = {
+        "unreachable": ps.UnreachablePoseError,
+        "singular": ps.SingularPoseError,
+        "invalid": ps.InvalidParameterError,
+    }
+    for p, s in zip(arr, status):
+        if s == "ok":
+            assert np.isfinite(robot.stiffness(p)).all()
+        else:
+            with pytest.raises(kinds[s]):
+                robot.stiffness(p)
+    _, ok = robot.max_deflection(arr, on_error="nan")
+    assert ok.tolist() == [s == "ok" for s in status]

@@ -213,3 +213,22 @@ fn empty_batch_is_finished() {
     );
     assert_eq!(s.failed, 0);
 }
+
+#[test]
+fn status_of_each_error_kind() {
+    let e = Error::SingularSystem {
+        method: "msa-dense",
+        detail: "x",
+    };
+    assert_eq!(RowStatus::of(&e), RowStatus::Failed);
+    let e = Error::InvalidParameter {
+        name: "x",
+        value: f64::NAN,
+        reason: "must be finite",
+    };
+    assert_eq!(RowStatus::of(&e), RowStatus::Invalid);
+    for s in RowStatus::ALL {
+        assert_eq!(RowStatus::from_code(s as u8), Some(s));
+    }
+    assert_eq!(RowStatus::from_code(5), None);
+}
