@@ -26,7 +26,6 @@ from ._paper_summary import _jsonable, summary_markdown
 from .maps import (
     FLAGS,
     LEG_NAMES,
-    SOLVERS,
     DeflectionMap,
     Grid,
     _method_kwargs,
@@ -344,7 +343,7 @@ def run_paper(
     solver_times: dict[str, float] = {}
     if compare_solvers:
         w = PAPER_LOADS["fx"][1] * (force / 1000.0)
-        for sol in getattr(ps, "SOLVERS", SOLVERS):
+        for sol in ps.SOLVERS:
             prog.stage(f"msa {sol} fx")
             m = deflection_map(robot, g, w, method="msa", solver=sol, chunk_size=_chunk(g.size))
             solver_times[sol] = m.time_s
