@@ -1,5 +1,6 @@
 //! Python arguments into core inputs: names, policies, integers, and array-likes read in place.
 
+use nalgebra::Point3;
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use parastiff::Method;
 use parastiff::names;
@@ -187,4 +188,56 @@ pub fn rows_arg<'py, const W: usize>(
 /// `points`: shape `(3,)` or `(N, 3)`.
 pub fn points_arg<'py>(obj: &Bound<'py, PyAny>) -> PyResult<RowsArg<'py>> {
     rows_arg::<3>(obj, "points")
+}
+
+/// Rejects a non-finite wrench before any work: it is an argument error, whatever `on_error`.
+pub fn check_wrenches(py: Python<'_>, wrenches: &[[f64; 6]], single: bool) -> PyResult<()> {
+    for (i, w) in wrenches.iter().enumerate() {
+        if let Some(v) = w.iter().find(|v| !v.is_finite()) {
+            let at = if single {
+                String::new()
+            } else {
+                format!(" (row {i})")
+            };
+            return Err(invalid(py, "wrench", *v, &format!("must be finite{at}")));
+        }
+    }
+    Ok(())
+}
+
+/// One point of shape `(3,)`.
+pub fn one_point(py: Python<'_>, point: &Bound<'_, PyAny>) -> PyResult<Point3<f64>> {
+    let arg = rows_arg::<3>(point, "point")?;
+    match (arg.single, arg.rows::<3>()?) {
+        (true, [p]) => Ok(Point3::from(*p)),
+        _ => Err(invalid(py, "point", "a batch", "must have shape (3,)")),
+    }
+}
+
+/// `orientation=` of a translational platform: `None`, or the identity (within 1e-12).
+pub fn identity_orientation(
+    py: Python<'_>,
+    orientation: Option<&Bound<'_, PyAny>>,
+) -> PyResult<()> {
+    let Some(o) = orientation.filter(|o| !o.is_none()) else {
+        return Ok(());
+    };
+    let m = rows_arg::<3>(o, "orientation")?;
+    let rows = m.rows::<3>()?;
+    let identity = rows.len() == 3
+        && rows.iter().enumerate().all(|(i, r)| {
+            r.iter()
+                .enumerate()
+                .all(|(j, v)| (v - if i == j { 1.0 } else { 0.0 }).abs() <= 1e-12)
+        });
+    if identity {
+        Ok(())
+    } else {
+        Err(invalid(
+            py,
+            "orientation",
+            o,
+            "must be None or the identity: the Tripteron's platform does not rotate",
+        ))
+    }
 }

@@ -54,3 +54,23 @@ pub fn legs_to_py<'py>(py: Python<'py>, legs: &[PosedLeg]) -> PyResult<Bound<'py
     }
     Ok(out)
 }
+
+/// `parastiff.show.plot_mechanism(robot, point, orientation=…, ax=…, **kw)`.
+pub fn plot_forward<'py>(
+    robot: &Bound<'py, PyAny>,
+    point: &Bound<'py, PyAny>,
+    orientation: Option<&Bound<'py, PyAny>>,
+    ax: Option<&Bound<'py, PyAny>>,
+    kw: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let py = robot.py();
+    let kwargs = match kw {
+        Some(k) => k.copy()?,
+        None => PyDict::new(py),
+    };
+    kwargs.set_item("orientation", orientation)?;
+    kwargs.set_item("ax", ax)?;
+    py.import("parastiff.show")?
+        .getattr("plot_mechanism")?
+        .call((robot, point), Some(&kwargs))
+}

@@ -11,6 +11,7 @@ mod batch;
 mod errors;
 mod legs;
 mod tripteron;
+mod tripteron_params;
 
 use parastiff::batch::RowStatus;
 use parastiff::names;

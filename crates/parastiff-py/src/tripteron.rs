@@ -1,21 +1,18 @@
 //! The `Tripteron` class: parameters, identity, and its batch methods over the core.
 
-use std::hash::{DefaultHasher, Hash, Hasher};
-
-use nalgebra::Point3;
 use parastiff::batch::{self, Column, Wrenches};
 use parastiff::{Elbow, Material, Section, Tripteron, TripteronParams};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString, PyTuple};
+use pyo3::types::{PyDict, PyTuple};
 
-use crate::args::{Int, force_arg, method_arg, on_error_arg, points_arg, rows_arg};
+use crate::args::{
+    Int, check_wrenches, force_arg, identity_orientation, method_arg, on_error_arg, one_point,
+    points_arg, rows_arg,
+};
 use crate::batch::{drive, evaluate, status_buffer, status_names};
 use crate::errors::{core_error, invalid};
-use crate::legs::legs_to_py;
-
-/// Default link diameter, m (the paper's).
-const DEFAULT_DIAMETER: f64 = 0.15;
+use crate::legs::{legs_to_py, plot_forward};
+use crate::tripteron_params::{Pair, params_hash, section_arg, section_name};
 
 /// The Tripteron parallel manipulator: three orthogonal P-R-R-R legs X, Y, Z over the
 /// workspace cube ``[0, 1]³`` m (SPEC §2). The defaults are the paper's robot.
@@ -79,142 +76,7 @@ const DEFAULT_DIAMETER: f64 = 0.15;
 /// (6, 6)
 #[pyclass(frozen, module = "parastiff._parastiff", name = "Tripteron")]
 pub struct PyTripteron {
-    robot: Tripteron,
-}
-
-/// A pair of floats from any sequence.
-struct Pair([f64; 2]);
-
-impl<'a, 'py> FromPyObject<'a, 'py> for Pair {
-    type Error = PyErr;
-
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        let py = obj.py();
-        if obj.is_instance_of::<PyString>() {
-            return Err(PyTypeError::new_err(
-                "link_lengths must be a sequence of 2 floats",
-            ));
-        }
-        let v: Vec<f64> = obj
-            .extract()
-            .map_err(|_| PyTypeError::new_err("link_lengths must be a sequence of 2 floats"))?;
-        match v[..] {
-            [a, b] => Ok(Pair([a, b])),
-            _ => Err(invalid(
-                py,
-                "link_lengths",
-                v,
-                "must have exactly 2 entries",
-            )),
-        }
-    }
-}
-
-impl PyTripteron {
-    fn params(&self) -> &TripteronParams {
-        self.robot.params()
-    }
-
-    /// The keyword parameters, in constructor order (irrelevant section keys are `None`).
-    fn params_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let p = self.params();
-        let d = PyDict::new(py);
-        d.set_item("link_lengths", (p.link_lengths[0], p.link_lengths[1]))?;
-        d.set_item("section", section_name(&p.section))?;
-        d.set_item("diameter", self.diameter())?;
-        d.set_item("inner_diameter", self.inner_diameter())?;
-        d.set_item("width", self.width())?;
-        d.set_item("height", self.height())?;
-        d.set_item("young_modulus", p.material.young_modulus)?;
-        d.set_item("shear_modulus", p.material.shear_modulus)?;
-        d.set_item("actuator_stiffness", p.actuator_stiffness)?;
-        d.set_item("elbow", self.elbow())?;
-        d.set_item("elements_per_link", p.elements_per_link)?;
-        d.set_item("singularity_tolerance", p.singularity_tolerance)?;
-        Ok(d)
-    }
-}
-
-fn section_name(section: &Section) -> &'static str {
-    match section {
-        Section::SolidCircle { .. } => "solid",
-        Section::HollowCircle { .. } => "hollow",
-        Section::Rectangle { .. } => "rectangle",
-        _ => "other",
-    }
-}
-
-/// Builds the core section from the keyword arguments (see the class docstring).
-fn section_arg(
-    py: Python<'_>,
-    section: Option<&str>,
-    diameter: Option<f64>,
-    inner_diameter: Option<f64>,
-    width: Option<f64>,
-    height: Option<f64>,
-) -> PyResult<Section> {
-    let kind = match section {
-        Some(s) => s,
-        None if width.is_some() || height.is_some() => "rectangle",
-        None if inner_diameter.is_some() => "hollow",
-        None => "solid",
-    };
-    let forbid = |name: &str, v: Option<f64>| match v {
-        Some(v) => Err(invalid(
-            py,
-            name,
-            v,
-            &format!("does not apply to section={kind:?}"),
-        )),
-        None => Ok(()),
-    };
-    let require = |name: &str, v: Option<f64>| {
-        v.ok_or_else(|| {
-            invalid(
-                py,
-                name,
-                py.None(),
-                &format!("is required for section={kind:?}"),
-            )
-        })
-    };
-    match kind {
-        "solid" => {
-            forbid("inner_diameter", inner_diameter)?;
-            forbid("width", width)?;
-            forbid("height", height)?;
-            Ok(Section::SolidCircle {
-                diameter: diameter.unwrap_or(DEFAULT_DIAMETER),
-            })
-        }
-        "hollow" => {
-            forbid("width", width)?;
-            forbid("height", height)?;
-            Ok(Section::HollowCircle {
-                outer: diameter.unwrap_or(DEFAULT_DIAMETER),
-                inner: require("inner_diameter", inner_diameter)?,
-            })
-        }
-        "rectangle" => {
-            forbid("diameter", diameter)?;
-            forbid("inner_diameter", inner_diameter)?;
-            Ok(Section::Rectangle {
-                width: require("width", width)?,
-                height: require("height", height)?,
-            })
-        }
-        other => Err(invalid(
-            py,
-            "section",
-            other,
-            "must be \"solid\", \"hollow\" or \"rectangle\"",
-        )),
-    }
-}
-
-/// Bits of a float for hashing, with `-0.0` and `0.0` equal (as they compare).
-fn bits(v: f64) -> u64 {
-    if v == 0.0 { 0 } else { v.to_bits() }
+    pub robot: Tripteron,
 }
 
 #[pymethods]
@@ -306,7 +168,7 @@ impl PyTripteron {
 
     /// (Outer) diameter of a circular section, m; ``None`` for a rectangle.
     #[getter]
-    fn diameter(&self) -> Option<f64> {
+    pub(crate) fn diameter(&self) -> Option<f64> {
         match self.params().section {
             Section::SolidCircle { diameter } => Some(diameter),
             Section::HollowCircle { outer, .. } => Some(outer),
@@ -316,7 +178,7 @@ impl PyTripteron {
 
     /// Bore of a hollow section, m; ``None`` otherwise.
     #[getter]
-    fn inner_diameter(&self) -> Option<f64> {
+    pub(crate) fn inner_diameter(&self) -> Option<f64> {
         match self.params().section {
             Section::HollowCircle { inner, .. } => Some(inner),
             _ => None,
@@ -325,7 +187,7 @@ impl PyTripteron {
 
     /// Width (local y, in the leg's plane) of a rectangular section, m; ``None`` otherwise.
     #[getter]
-    fn width(&self) -> Option<f64> {
+    pub(crate) fn width(&self) -> Option<f64> {
         match self.params().section {
             Section::Rectangle { width, .. } => Some(width),
             _ => None,
@@ -334,7 +196,7 @@ impl PyTripteron {
 
     /// Height (local z, along the actuator) of a rectangular section, m; ``None`` otherwise.
     #[getter]
-    fn height(&self) -> Option<f64> {
+    pub(crate) fn height(&self) -> Option<f64> {
         match self.params().section {
             Section::Rectangle { height, .. } => Some(height),
             _ => None,
@@ -361,7 +223,7 @@ impl PyTripteron {
 
     /// Elbow branch: ``+1`` (``sin q2 > 0``, the paper's) or ``-1``.
     #[getter]
-    fn elbow(&self) -> i64 {
+    pub(crate) fn elbow(&self) -> i64 {
         match self.params().elbow {
             Elbow::Positive => 1,
             Elbow::Negative => -1,
@@ -420,26 +282,7 @@ impl PyTripteron {
     }
 
     fn __hash__(&self) -> u64 {
-        let p = self.params();
-        let mut h = DefaultHasher::new();
-        let (kind, dims) = match p.section {
-            Section::SolidCircle { diameter } => (0u8, [diameter, 0.0]),
-            Section::HollowCircle { outer, inner } => (1, [outer, inner]),
-            Section::Rectangle { width, height } => (2, [width, height]),
-            _ => (3, [0.0, 0.0]),
-        };
-        kind.hash(&mut h);
-        for v in p.link_lengths.iter().chain(&dims).chain(&[
-            p.material.young_modulus,
-            p.material.shear_modulus,
-            p.actuator_stiffness,
-            p.singularity_tolerance,
-        ]) {
-            bits(*v).hash(&mut h);
-        }
-        (p.elbow == Elbow::Positive).hash(&mut h);
-        p.elements_per_link.hash(&mut h);
-        h.finish()
+        params_hash(self.params())
     }
 
     /// Pickle support: a ``Tripteron`` is rebuilt from its keyword parameters.
@@ -960,73 +803,4 @@ impl PyTripteron {
             },
         )
     }
-}
-
-/// Rejects a non-finite wrench before any work: it is an argument error, whatever `on_error`.
-fn check_wrenches(py: Python<'_>, wrenches: &[[f64; 6]], single: bool) -> PyResult<()> {
-    for (i, w) in wrenches.iter().enumerate() {
-        if let Some(v) = w.iter().find(|v| !v.is_finite()) {
-            let at = if single {
-                String::new()
-            } else {
-                format!(" (row {i})")
-            };
-            return Err(invalid(py, "wrench", *v, &format!("must be finite{at}")));
-        }
-    }
-    Ok(())
-}
-
-/// One point of shape `(3,)`.
-pub fn one_point(py: Python<'_>, point: &Bound<'_, PyAny>) -> PyResult<Point3<f64>> {
-    let arg = rows_arg::<3>(point, "point")?;
-    match (arg.single, arg.rows::<3>()?) {
-        (true, [p]) => Ok(Point3::from(*p)),
-        _ => Err(invalid(py, "point", "a batch", "must have shape (3,)")),
-    }
-}
-
-/// `orientation=` of a translational platform: `None`, or the identity (within 1e-12).
-fn identity_orientation(py: Python<'_>, orientation: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
-    let Some(o) = orientation.filter(|o| !o.is_none()) else {
-        return Ok(());
-    };
-    let m = rows_arg::<3>(o, "orientation")?;
-    let rows = m.rows::<3>()?;
-    let identity = rows.len() == 3
-        && rows.iter().enumerate().all(|(i, r)| {
-            r.iter()
-                .enumerate()
-                .all(|(j, v)| (v - if i == j { 1.0 } else { 0.0 }).abs() <= 1e-12)
-        });
-    if identity {
-        Ok(())
-    } else {
-        Err(invalid(
-            py,
-            "orientation",
-            o,
-            "must be None or the identity: the Tripteron's platform does not rotate",
-        ))
-    }
-}
-
-/// `parastiff.show.plot_mechanism(robot, point, orientation=…, ax=…, **kw)`.
-pub fn plot_forward<'py>(
-    robot: &Bound<'py, PyAny>,
-    point: &Bound<'py, PyAny>,
-    orientation: Option<&Bound<'py, PyAny>>,
-    ax: Option<&Bound<'py, PyAny>>,
-    kw: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let py = robot.py();
-    let kwargs = match kw {
-        Some(k) => k.copy()?,
-        None => PyDict::new(py),
-    };
-    kwargs.set_item("orientation", orientation)?;
-    kwargs.set_item("ax", ax)?;
-    py.import("parastiff.show")?
-        .getattr("plot_mechanism")?
-        .call((robot, point), Some(&kwargs))
 }
