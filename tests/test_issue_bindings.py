@@ -54,6 +54,25 @@ def test_huge_integers_are_invalid_parameters(kwargs: dict, name: str) -> None:
     assert "must be" in str(info.value)
 
 
+@pytest.mark.parametrize(
+    "name", ["diameter", "young_modulus", "shear_modulus", "actuator_stiffness", "width"]
+)
+def test_huge_reals_are_invalid_parameters(name: str) -> None:
+    kwargs = {name: 10**400}
+    if name == "width":
+        kwargs["height"] = 0.1
+    with pytest.raises(ps.InvalidParameterError) as info:
+        ps.Tripteron(**kwargs)
+    assert info.value.name == name
+
+
+def test_huge_force_is_an_invalid_parameter(robot: ps.Tripteron) -> None:
+    for call in (robot.max_deflection, robot.worst_case):
+        with pytest.raises(ps.InvalidParameterError) as info:
+            call(CENTRE, force=-(10**400))
+        assert info.value.name == "force"
+
+
 @pytest.mark.parametrize("value", [1.0, True, "1", None])
 def test_non_integer_integers_are_type_errors(value: object) -> None:
     with pytest.raises(TypeError):
@@ -246,7 +265,7 @@ def test_hostile_values_never_panic(p: object, w: object, f: object) -> None:
             out = call()
         except (ps.InternalError, SystemError) as e:  # a caught panic or a broken invariant
             pytest.fail(f"{type(e).__name__}: {e}")
-        except (ps.ParastiffError, TypeError, OverflowError):
+        except (ps.ParastiffError, TypeError):
             continue
         _check_result(out)
 

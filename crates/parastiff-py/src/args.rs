@@ -4,7 +4,7 @@ use nalgebra::Point3;
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use parastiff::Method;
 use parastiff::names;
-use pyo3::exceptions::PyTypeError;
+use pyo3::exceptions::{PyOverflowError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyInt, PyTuple};
 
@@ -39,7 +39,8 @@ pub fn method_arg(py: Python<'_>, method: &str, solver: Option<&str>) -> PyResul
 }
 
 /// `force=`: finite and > 0.
-pub fn force_arg(py: Python<'_>, force: f64) -> PyResult<f64> {
+pub fn force_arg(py: Python<'_>, force: &Real) -> PyResult<f64> {
+    let force = force.get(py, "force")?;
     if force.is_finite() && force > 0.0 {
         Ok(force)
     } else {
@@ -98,6 +99,48 @@ impl Int {
             Some(v) => Err(invalid(py, name, v, reason)),
             None => Err(invalid(py, name, self.repr.as_str(), reason)),
         }
+    }
+}
+
+/// A Python real number (`float`, `int`, anything with `__float__`); an `int` too large for a
+/// float (`10**400`) is kept as out of range, so [`Real::get`] raises
+/// `InvalidParameterError` rather than `OverflowError`.
+pub struct Real {
+    /// The value, if it converts to a float.
+    value: Option<f64>,
+    /// Its `repr`, for the message when it does not.
+    repr: String,
+}
+
+impl From<f64> for Real {
+    fn from(v: f64) -> Self {
+        Real {
+            value: Some(v),
+            repr: v.to_string(),
+        }
+    }
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Real {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        match obj.extract::<f64>() {
+            Ok(v) => Ok(Real::from(v)),
+            Err(e) if e.is_instance_of::<PyOverflowError>(obj.py()) => Ok(Real {
+                value: None,
+                repr: obj.repr()?.to_string(),
+            }),
+            Err(e) => Err(e),
+        }
+    }
+}
+
+impl Real {
+    /// The value, or `InvalidParameterError(name)` if it does not fit in a float.
+    pub fn get(&self, py: Python<'_>, name: &str) -> PyResult<f64> {
+        self.value
+            .ok_or_else(|| invalid(py, name, self.repr.as_str(), "must be finite"))
     }
 }
 

@@ -6,8 +6,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::args::{
-    Int, check_wrenches, force_arg, identity_orientation, method_arg, on_error_arg, one_point,
-    points_arg, rows_arg,
+    Int, Real, check_wrenches, force_arg, identity_orientation, method_arg, on_error_arg,
+    one_point, points_arg, rows_arg,
 };
 use crate::batch::{drive, evaluate, status_buffer, status_names};
 use crate::errors::{core_error, invalid};
@@ -90,12 +90,12 @@ impl PyTripteron {
         inner_diameter = None,
         width = None,
         height = None,
-        young_modulus = 7.0e10,
-        shear_modulus = 2.55e10,
-        actuator_stiffness = 1e6,
+        young_modulus = Real::from(7.0e10),
+        shear_modulus = Real::from(2.55e10),
+        actuator_stiffness = Real::from(1e6),
         elbow = Int::from(1),
         elements_per_link = Int::from(1),
-        singularity_tolerance = 1e-6,
+        singularity_tolerance = Real::from(1e-6),
     ), text_signature = "(*, link_lengths=(0.75, 0.75), section=None, diameter=None, \
         inner_diameter=None, width=None, height=None, young_modulus=70000000000.0, \
         shear_modulus=25500000000.0, actuator_stiffness=1000000.0, elbow=1, \
@@ -105,17 +105,27 @@ impl PyTripteron {
         py: Python<'_>,
         link_lengths: Pair,
         section: Option<&str>,
-        diameter: Option<f64>,
-        inner_diameter: Option<f64>,
-        width: Option<f64>,
-        height: Option<f64>,
-        young_modulus: f64,
-        shear_modulus: f64,
-        actuator_stiffness: f64,
+        diameter: Option<Real>,
+        inner_diameter: Option<Real>,
+        width: Option<Real>,
+        height: Option<Real>,
+        young_modulus: Real,
+        shear_modulus: Real,
+        actuator_stiffness: Real,
         elbow: Int,
         elements_per_link: Int,
-        singularity_tolerance: f64,
+        singularity_tolerance: Real,
     ) -> PyResult<Self> {
+        let opt = |v: Option<Real>, name| v.map(|r| r.get(py, name)).transpose();
+        let (diameter, inner_diameter) = (
+            opt(diameter, "diameter")?,
+            opt(inner_diameter, "inner_diameter")?,
+        );
+        let (width, height) = (opt(width, "width")?, opt(height, "height")?);
+        let young_modulus = young_modulus.get(py, "young_modulus")?;
+        let shear_modulus = shear_modulus.get(py, "shear_modulus")?;
+        let actuator_stiffness = actuator_stiffness.get(py, "actuator_stiffness")?;
+        let singularity_tolerance = singularity_tolerance.get(py, "singularity_tolerance")?;
         let section = section_arg(py, section, diameter, inner_diameter, width, height)?;
         let elbow = match elbow.in_range(py, "elbow", -1, 1, "must be +1 or -1")? {
             1 => Elbow::Positive,
@@ -526,17 +536,18 @@ impl PyTripteron {
     ///     Worst-case deflection, m.
     /// ok : bool or ndarray of bool, shape (N,)
     ///     Only with ``on_error="nan"``.
-    #[pyo3(signature = (points, force = 1000.0, method = "vjm", *, solver = None, on_error = "raise"))]
+    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, on_error = "raise"),
+        text_signature = "(self, /, points, force=1000.0, method='vjm', *, solver=None, on_error='raise')")]
     fn max_deflection<'py>(
         &self,
         py: Python<'py>,
         points: &Bound<'py, PyAny>,
-        force: f64,
+        force: Real,
         method: &str,
         solver: Option<&str>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.worst(py, points, force, method, solver, on_error, false)
+        self.worst(py, points, &force, method, solver, on_error, false)
     }
 
     /// The worst-case deflection and the force direction that attains it.
@@ -558,17 +569,18 @@ impl PyTripteron {
     ///     Unit force direction of the worst case, global frame (sign arbitrary).
     /// ok : bool or ndarray of bool, shape (N,)
     ///     Only with ``on_error="nan"``.
-    #[pyo3(signature = (points, force = 1000.0, method = "vjm", *, solver = None, on_error = "raise"))]
+    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, on_error = "raise"),
+        text_signature = "(self, /, points, force=1000.0, method='vjm', *, solver=None, on_error='raise')")]
     fn worst_case<'py>(
         &self,
         py: Python<'py>,
         points: &Bound<'py, PyAny>,
-        force: f64,
+        force: Real,
         method: &str,
         solver: Option<&str>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.worst(py, points, force, method, solver, on_error, true)
+        self.worst(py, points, &force, method, solver, on_error, true)
     }
 
     /// The 2-norm condition number ``λ_max(K) / λ_min(K)`` of the stiffness.
@@ -765,7 +777,7 @@ impl PyTripteron {
         &self,
         py: Python<'py>,
         points: &Bound<'py, PyAny>,
-        force: f64,
+        force: &Real,
         method: &str,
         solver: Option<&str>,
         on_error: &str,
