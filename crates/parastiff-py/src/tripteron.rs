@@ -63,10 +63,15 @@ use crate::tripteron_params::{Pair, params_hash, section_arg, section_name};
 /// ``K`` maps twist to wrench, ``w = K t``.
 ///
 /// Every method takes one point, shape ``(3,)``, or a batch, shape ``(N, 3)``. A batch runs
-/// in parallel with the GIL released. ``on_error="raise"`` (default) raises the error of the
-/// first failing row (``index`` attribute, message ``"row i of N: ..."``);
-/// ``on_error="nan"`` fills failing rows with NaN and returns ``(values, ok)`` where ``ok`` is
-/// a boolean array of shape ``(N,)`` (a bool for one point) marking the valid rows.
+/// in parallel with the GIL released; a C-contiguous float64 input is read in place and the
+/// core writes its results straight into the returned array (allocated by numpy, so a batch
+/// too large for memory raises ``MemoryError``). Ctrl-C during a long batch raises
+/// ``KeyboardInterrupt`` within about 50 ms and returns nothing. ``on_error="raise"``
+/// (default) raises the error of the first failing row (``index`` and ``status``
+/// attributes, message ``"row i of N (status): ..."``); ``on_error="nan"`` fills failing rows
+/// with NaN and returns ``(values, ok)`` where ``ok`` is a boolean array of shape ``(N,)`` (a
+/// bool for one point) marking the valid rows. :meth:`status` gives each row's status
+/// (``"ok"``, ``"unreachable"``, ``"singular"``, ``"invalid"``) as the core finds it.
 ///
 /// Examples
 /// --------
