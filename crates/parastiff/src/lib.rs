@@ -23,6 +23,7 @@ pub mod msa;
 pub mod names;
 pub mod section;
 pub mod spatial;
+pub mod verify;
 pub mod vjm;
 pub mod workspace;
 
