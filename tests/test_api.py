@@ -9,7 +9,7 @@ import parastiff as ps
 from conftest import regular_points, rel_err
 
 CENTRE = [0.5, 0.5, 0.5]
-MSA_SOLVERS = ["dense", "sparse", "chain"]
+MSA_SOLVERS = ["auto", "dense", "sparse", "chain"]
 
 
 def test_public_names() -> None:
@@ -65,7 +65,11 @@ def test_vjm_equals_msa(robot: ps.Tripteron, points: np.ndarray, solver: str) ->
 
 def test_method_aliases(robot: ps.Tripteron, points: np.ndarray) -> None:
     p = points[:5]
-    np.testing.assert_array_equal(robot.stiffness(p, "msa"), robot.stiffness(p, "msa-dense"))
+    # "msa" alone is the core's default solver, "auto": the chain condensation for serial legs.
+    np.testing.assert_array_equal(robot.stiffness(p, "msa"), robot.stiffness(p, "msa-chain"))
+    np.testing.assert_array_equal(
+        robot.stiffness(p, "msa", solver="auto"), robot.stiffness(p, "msa")
+    )
     np.testing.assert_array_equal(
         robot.stiffness(p, "msa", solver="sparse"), robot.stiffness(p, "msa-sparse")
     )

@@ -79,22 +79,12 @@ def test_non_integer_integers_are_type_errors(value: object) -> None:
         ps.Tripteron(elbow=value)
 
 
-@pytest.mark.xfail(
-    reason="needs the core's upper bound on elements_per_link (solvers branch, issue 10 item 5)",
-    raises=ps.InternalError,
-    strict=False,
-)
-@pytest.mark.parametrize("solver", ["dense", "sparse"])
-def test_enormous_element_counts_are_typed_errors(solver: str) -> None:
-    """Until then the panic is caught and raised as ``InternalError`` (never a crash)."""
-    robot = ps.Tripteron(elements_per_link=2**62)
-    try:
-        robot.stiffness(CENTRE, "msa", solver=solver)
-    except ps.InternalError:
-        raise
-    except ps.ParastiffError:
-        return
-    pytest.fail("an impossible element count gave a result")
+@pytest.mark.parametrize("count", [31, 2**62, 10**8])
+def test_enormous_element_counts_are_invalid_parameters(count: int) -> None:
+    """Above the core's bound the constructor refuses (formerly a panic in dense/sparse MSA)."""
+    with pytest.raises(ps.InvalidParameterError) as info:
+        ps.Tripteron(elements_per_link=count)
+    assert info.value.name == "elements_per_link"
 
 
 # ---- item 7: a huge output is allocated fallibly: MemoryError, no abort --------------------

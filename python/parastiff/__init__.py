@@ -29,7 +29,8 @@ Examples
 
 Errors derive from :class:`ParastiffError` (a :class:`ValueError`):
 :class:`UnreachablePoseError`, :class:`SingularPoseError`, :class:`InvalidParameterError`,
-:class:`SingularSystemError` and :class:`InternalError` (a bug; please report it).
+:class:`SingularSystemError`, :class:`IllConditionedError` (a result that failed its
+accuracy check) and :class:`InternalError` (a bug; please report it).
 ``METHODS``, ``SOLVERS`` (accepted ``method=`` / ``solver=`` names) and ``STATUSES`` (per-row
 status names) come from the core's tables.
 """
@@ -37,6 +38,7 @@ status names) come from the core's tables.
 from __future__ import annotations
 
 from ._errors import (
+    IllConditionedError,
     InternalError,
     InvalidParameterError,
     ParastiffError,
@@ -67,6 +69,7 @@ __all__ = [
     "STATUSES",
     "DeflectionMap",
     "Grid",
+    "IllConditionedError",
     "InternalError",
     "InvalidParameterError",
     "ParastiffError",

@@ -11,6 +11,7 @@ call, ``index`` is the row of the first failing pose (``None`` for a single pose
 from __future__ import annotations
 
 __all__ = [
+    "IllConditionedError",
     "InternalError",
     "InvalidParameterError",
     "ParastiffError",
@@ -205,3 +206,37 @@ class SingularSystemError(ParastiffError):
         super().__init__(message, index=index, failed=failed, status=status)
         self.method = method
         self.detail = detail
+
+
+class IllConditionedError(ParastiffError):
+    """A stiffness result failed its a-posteriori accuracy check (it is not returned).
+
+    Attributes
+    ----------
+    method : str
+        The method that produced the result (``"msa-dense"`` …).
+    estimate : float
+        The estimated relative error ``max|δK| / max|K|`` (or the relative asymmetry).
+    bound : float
+        The bound it exceeds.
+    """
+
+    method: str | None
+    estimate: float | None
+    bound: float | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        method: str | None = None,
+        estimate: float | None = None,
+        bound: float | None = None,
+        index: int | None = None,
+        failed: int | None = None,
+        status: str | None = None,
+    ) -> None:
+        super().__init__(message, index=index, failed=failed, status=status)
+        self.method = method
+        self.estimate = estimate
+        self.bound = bound

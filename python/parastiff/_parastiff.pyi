@@ -6,7 +6,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 _Method = Literal["vjm", "msa", "vjm-fd", "msa-dense", "msa-sparse", "msa-chain"]
-_Solver = Literal["dense", "sparse", "chain"]
+_Solver = Literal["auto", "dense", "sparse", "chain"]
 _Section = Literal["solid", "hollow", "rectangle"]
 _Floats = NDArray[np.float64]
 _Mask = NDArray[np.bool_]

@@ -155,6 +155,16 @@ pub fn core_error(py: Python<'_>, error: &Error, row: Option<Row>) -> PyErr {
                 position(kw)
             })
         }
+        Error::IllConditioned {
+            method,
+            estimate,
+            bound,
+        } => make_error(py, "IllConditionedError", message, |kw| {
+            kw.set_item("method", method)?;
+            kw.set_item("estimate", estimate)?;
+            kw.set_item("bound", bound)?;
+            position(kw)
+        }),
         // `Error` is non-exhaustive: a future variant still becomes a catchable error.
         _ => make_error(py, "ParastiffError", message, position),
     }

@@ -21,6 +21,7 @@ pub const METHODS: &[&str] = &[
 
 /// The accepted `solver=` names (only with `method="msa"`), each with its solver.
 pub const SOLVERS: &[(&str, MsaSolver)] = &[
+    ("auto", MsaSolver::Auto),
     ("dense", MsaSolver::Dense),
     ("sparse", MsaSolver::Sparse),
     ("chain", MsaSolver::Chain),
@@ -149,6 +150,11 @@ mod tests {
             assert_eq!(method_from_names("msa", Some(s)), Ok(Method::Msa(*solver)));
             assert_eq!(solver_name(*solver), *s);
         }
+        assert_eq!(
+            solver_name(MsaSolver::default()),
+            "auto",
+            "\"msa\" alone is the default"
+        );
     }
 
     #[test]
@@ -167,6 +173,9 @@ mod tests {
         assert_eq!(e.name, "method");
         assert!(e.reason.contains("\"vjm\", ") && e.reason.ends_with("or \"msa-chain\""));
         let e = solver_from_name("qr").unwrap_err();
-        assert_eq!(e.reason, "must be \"dense\", \"sparse\" or \"chain\"");
+        assert_eq!(
+            e.reason,
+            "must be \"auto\", \"dense\", \"sparse\" or \"chain\""
+        );
     }
 }
