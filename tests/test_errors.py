@@ -67,7 +67,8 @@ def test_unreachable(robot: ps.Tripteron) -> None:
     assert e.leg in ("X", "Y", "Z")
     assert e.distance is not None and e.reach == 1.5 and e.inner_reach == 0.0
     assert e.distance > e.reach
-    assert f"{e.distance:.6f}" in str(e) and "1.500000" in str(e)
+    # The core prints the distance to full precision and the reachable interval.
+    assert repr(e.distance) in str(e) and "reachable [0, 1.5] m" in str(e)
     # Inside the inner hole of unequal links.
     with pytest.raises(ps.UnreachablePoseError) as info:
         ps.Tripteron(link_lengths=(0.9, 0.7)).stiffness([0.05, 0.05, 0.5])

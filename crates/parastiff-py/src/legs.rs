@@ -44,7 +44,7 @@ pub fn legs_to_py<'py>(py: Python<'py>, legs: &[PosedLeg]) -> PyResult<Bound<'py
     let out = PyList::empty(py);
     for leg in legs {
         let d = PyDict::new(py);
-        d.set_item("name", leg.name)?;
+        d.set_item("name", &*leg.name)?;
         let elements = PyList::empty(py);
         for e in &leg.elements {
             elements.append(element(py, e)?)?;

@@ -34,7 +34,7 @@ use rayon::prelude::*;
 
 use crate::analysis::{self, Method, stiffness_of_legs};
 use crate::error::{Error, Result};
-use crate::kinematics::Mechanism;
+use crate::kinematics::{IntoPose, Mechanism};
 use crate::leg::PosedLeg;
 
 /// Rows per parallel work item.
@@ -286,7 +286,9 @@ fn pose<M: Mechanism + ?Sized>(
     i: usize,
     legs: &mut Vec<PosedLeg>,
 ) -> Result<()> {
-    mechanism.pose_legs_into(&Point3::from(points[i]), legs)
+    // A bare point takes the mechanism's default platform orientation.
+    let pose = Point3::from(points[i]).into_pose(&mechanism.default_orientation());
+    mechanism.pose_legs_into(&pose, legs)
 }
 
 /// Row `i`'s stiffness.
@@ -298,7 +300,7 @@ fn stiffness_row<M: Mechanism + ?Sized>(
     legs: &mut Vec<PosedLeg>,
 ) -> Result<Matrix6<f64>> {
     pose(mechanism, points, i, legs)?;
-    stiffness_of_legs(legs, method, mechanism.symbolic_cache())
+    stiffness_of_legs(legs, method)
 }
 
 /// Writes a 6×6 matrix row-major.

@@ -15,7 +15,7 @@
 
 use std::time::Instant;
 
-use parastiff::msa::{self, MAX_ELEMENTS_PER_LINK, SymbolicCache};
+use parastiff::msa::{self, MAX_ELEMENTS_PER_LINK};
 use parastiff::{
     Element, Error, Material, Method, MsaSolver, Section, Tripteron, TripteronParams, analysis,
 };
@@ -60,11 +60,10 @@ fn hand_built_legs_with_huge_subdivisions_are_refused_by_every_solver() {
         }
     }
     assert!(msa::system_size(&legs[0]) >= usize::MAX - 6); // saturates, no overflow
-    let cache = SymbolicCache::new();
     let start = Instant::now();
     for solver in SOLVERS {
-        let leg = msa::leg_stiffness(&legs[0], solver, &cache);
-        let all = analysis::stiffness_of_legs(&legs, Method::Msa(solver), &cache);
+        let leg = msa::leg_stiffness(&legs[0], solver);
+        let all = analysis::stiffness_of_legs(&legs, Method::Msa(solver));
         for r in [leg, all] {
             assert!(
                 matches!(

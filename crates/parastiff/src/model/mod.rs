@@ -27,6 +27,7 @@ mod build;
 mod chain_spec;
 mod describe;
 mod format;
+mod pose;
 mod presets;
 
 pub use build::{AXIS_NORM_TOLERANCE, MAX_ELEMENTS_PER_LINK, MIN_LINK_LENGTH};
