@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod batch;
 pub mod beam;
 pub mod error;
 mod interop;
@@ -19,6 +20,7 @@ pub mod leg;
 pub mod material;
 pub mod model;
 pub mod msa;
+pub mod names;
 pub mod section;
 pub mod spatial;
 pub mod verify;
