@@ -3,12 +3,16 @@
 Every exception parastiff raises on bad input or an impossible pose derives from
 :class:`ParastiffError`, itself a :class:`ValueError`, so ``except ValueError`` keeps working.
 The numbers that explain an error are attributes as well as part of the message; for a batch
-call, ``index`` is the row of the first failing pose (``None`` for a single pose).
+call, ``index`` is the row of the first failing pose (``None`` for a single pose) and
+``status`` its per-row status (``"unreachable"``, ``"singular"``, ``"invalid"`` or
+``"failed"``, as :meth:`Tripteron.status` reports it).
 """
 
 from __future__ import annotations
 
 __all__ = [
+    "IllConditionedError",
+    "InternalError",
     "InvalidParameterError",
     "ParastiffError",
     "SingularPoseError",
@@ -29,36 +33,58 @@ class ParastiffError(ValueError):
         error that is not about a pose.
     failed : int, optional
         Number of failing rows of the batch (``None`` for a single pose).
+    status : str, optional
+        The first failing row's status (``None`` for a single pose).
     """
 
     index: int | None
     failed: int | None
+    status: str | None
 
     def __init__(
-        self, message: str, *, index: int | None = None, failed: int | None = None
+        self,
+        message: str,
+        *,
+        index: int | None = None,
+        failed: int | None = None,
+        status: str | None = None,
     ) -> None:
         super().__init__(message)
         self.index = index
         self.failed = failed
+        self.status = status
+
+
+class InternalError(ParastiffError):
+    """A bug in parastiff (a Rust panic caught at the boundary); please report it.
+
+    It never stands for bad input: bad input raises one of the other classes.
+    """
 
 
 class UnreachablePoseError(ParastiffError):
-    """The platform point is out of reach of a leg.
+    """The platform pose is out of reach of a leg: its closure residual stays above the
+    tolerance.
 
-    A leg reaches the distances ``[inner_reach, reach]`` (m) from its actuator line, with
-    ``reach = l1 + l2`` and ``inner_reach = |l1 - l2|``.
+    For the closed-form Tripteron a leg reaches the distances ``[inner_reach, reach]`` (m)
+    from its actuator line, with ``reach = l1 + l2`` and ``inner_reach = |l1 - l2|``.
 
     Attributes
     ----------
     leg : str
-        ``"X"``, ``"Y"`` or ``"Z"``.
+        The leg's name (``"X"``, ``"Y"`` or ``"Z"`` for the Tripteron).
+    residual, tolerance : float
+        The least-squares closure residual (translation over the model size plus rotation
+        in rad) and the residual accepted as zero.
     distance : float
-        Distance of the platform point from the leg's actuator line, m.
+        Distance of the platform point from the leg's actuator line, m (Tripteron only).
     inner_reach, reach : float
-        The reachable interval, m.
+        The reachable interval, m (Tripteron only).
     """
 
     leg: str | None
+    residual: float | None
+    tolerance: float | None
     distance: float | None
     inner_reach: float | None
     reach: float | None
@@ -68,14 +94,19 @@ class UnreachablePoseError(ParastiffError):
         message: str,
         *,
         leg: str | None = None,
+        residual: float | None = None,
+        tolerance: float | None = None,
         distance: float | None = None,
         inner_reach: float | None = None,
         reach: float | None = None,
         index: int | None = None,
         failed: int | None = None,
+        status: str | None = None,
     ) -> None:
-        super().__init__(message, index=index, failed=failed)
+        super().__init__(message, index=index, failed=failed, status=status)
         self.leg = leg
+        self.residual = residual
+        self.tolerance = tolerance
         self.distance = distance
         self.inner_reach = inner_reach
         self.reach = reach
@@ -91,16 +122,20 @@ class SingularPoseError(ParastiffError):
     Attributes
     ----------
     leg : str
-        ``"X"``, ``"Y"`` or ``"Z"``.
+        The leg's name (``"X"``, ``"Y"`` or ``"Z"`` for the Tripteron).
+    measure : float
+        The scale-free rank measure of the leg's joint twists (``|sin q2|`` for the
+        closed-form Tripteron).
     distance : float
-        Distance of the platform point from the leg's actuator line, m.
+        Distance of the platform point from the leg's actuator line, m (Tripteron only).
     sin_q2 : float
-        The elbow sine found by the inverse kinematics.
+        The elbow sine found by the inverse kinematics (Tripteron only).
     tolerance : float
-        The robot's ``singularity_tolerance``.
+        The ``singularity_tolerance``.
     """
 
     leg: str | None
+    measure: float | None
     distance: float | None
     sin_q2: float | None
     tolerance: float | None
@@ -110,14 +145,17 @@ class SingularPoseError(ParastiffError):
         message: str,
         *,
         leg: str | None = None,
+        measure: float | None = None,
         distance: float | None = None,
         sin_q2: float | None = None,
         tolerance: float | None = None,
         index: int | None = None,
         failed: int | None = None,
+        status: str | None = None,
     ) -> None:
-        super().__init__(message, index=index, failed=failed)
+        super().__init__(message, index=index, failed=failed, status=status)
         self.leg = leg
+        self.measure = measure
         self.distance = distance
         self.sin_q2 = sin_q2
         self.tolerance = tolerance
@@ -149,8 +187,9 @@ class InvalidParameterError(ParastiffError):
         reason: str | None = None,
         index: int | None = None,
         failed: int | None = None,
+        status: str | None = None,
     ) -> None:
-        super().__init__(message, index=index, failed=failed)
+        super().__init__(message, index=index, failed=failed, status=status)
         self.name = name
         self.value = value
         self.reason = reason
@@ -178,7 +217,42 @@ class SingularSystemError(ParastiffError):
         detail: str | None = None,
         index: int | None = None,
         failed: int | None = None,
+        status: str | None = None,
     ) -> None:
-        super().__init__(message, index=index, failed=failed)
+        super().__init__(message, index=index, failed=failed, status=status)
         self.method = method
         self.detail = detail
+
+
+class IllConditionedError(ParastiffError):
+    """A stiffness result failed its a-posteriori accuracy check (it is not returned).
+
+    Attributes
+    ----------
+    method : str
+        The method that produced the result (``"msa-dense"`` …).
+    estimate : float
+        The estimated relative error ``max|δK| / max|K|`` (or the relative asymmetry).
+    bound : float
+        The bound it exceeds.
+    """
+
+    method: str | None
+    estimate: float | None
+    bound: float | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        method: str | None = None,
+        estimate: float | None = None,
+        bound: float | None = None,
+        index: int | None = None,
+        failed: int | None = None,
+        status: str | None = None,
+    ) -> None:
+        super().__init__(message, index=index, failed=failed, status=status)
+        self.method = method
+        self.estimate = estimate
+        self.bound = bound

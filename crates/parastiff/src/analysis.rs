@@ -1,11 +1,17 @@
 //! Stiffness, deflection and worst-case deflection at one pose.
 
-use nalgebra::{Matrix3, Matrix6, Point3, SymmetricEigen, Vector3, Vector6};
+//!
+//! The functions taking a mechanism and a pose are written once for every [`Mechanism`]
+//! (the closed-form [`Tripteron`](crate::Tripteron) and any [`Model`](crate::Model)); a pose is
+//! anything [`IntoPose`] (a full [`Isometry3`](nalgebra::Isometry3), or a point with the
+//! mechanism's default orientation).
+
+use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
 
 use crate::error::{Error, Result, finite, positive};
-use crate::kinematics::Mechanism;
+use crate::kinematics::{IntoPose, Mechanism, pose_of};
 use crate::leg::PosedLeg;
-use crate::msa::{self, MsaSolver, SymbolicCache};
+use crate::msa::{self, MsaSolver};
 use crate::vjm::{self, Jacobians};
 
 /// Which stiffness model to evaluate.
@@ -22,7 +28,8 @@ pub enum Method {
 }
 
 impl Method {
-    /// A short stable name: `"vjm"`, `"vjm-fd"`, `"msa-dense"`, `"msa-sparse"`, `"msa-chain"`.
+    /// A short stable name: `"vjm"`, `"vjm-fd"`, `"msa"` (the automatic solver),
+    /// `"msa-dense"`, `"msa-sparse"`, `"msa-chain"`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Vjm => "vjm",
@@ -30,31 +37,66 @@ impl Method {
             Method::Msa(MsaSolver::Dense) => "msa-dense",
             Method::Msa(MsaSolver::Sparse) => "msa-sparse",
             Method::Msa(MsaSolver::Chain) => "msa-chain",
+            Method::Msa(_) => "msa",
         }
     }
 }
 
-/// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs.
-pub fn stiffness_of_legs(
-    legs: &[PosedLeg],
-    method: Method,
-    cache: &SymbolicCache,
-) -> Result<Matrix6<f64>> {
-    match method {
-        Method::Vjm => vjm::stiffness(legs, Jacobians::Analytic),
-        Method::VjmFiniteDifference => vjm::stiffness(legs, Jacobians::FiniteDifference),
-        Method::Msa(solver) => msa::stiffness(legs, solver, cache),
-    }
+/// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs, verified before it is
+/// returned ([`crate::verify::stiffness`]: finite, symmetric, positive definite, and for the
+/// LU paths and finite differences an a-posteriori error estimate within the bound).
+pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f64>> {
+    let (k, error) = match method {
+        Method::Vjm => (vjm::stiffness(legs, Jacobians::Analytic)?, 0.0),
+        Method::VjmFiniteDifference => vjm::finite_difference_stiffness_estimated(legs)?,
+        Method::Msa(solver) => {
+            let e = msa::stiffness_estimated(legs, solver)?;
+            (e.k, e.error)
+        }
+    };
+    crate::verify::stiffness(k, error, method)
 }
 
-/// The Cartesian stiffness (6×6) of `mechanism` at platform point `p` (m).
+/// The Cartesian stiffness `K` (6×6, global frame at the platform point) of `mechanism` at
+/// `pose` (a pose, or a platform point in m with the default orientation).
 pub fn stiffness<M: Mechanism + ?Sized>(
     mechanism: &M,
-    p: &Point3<f64>,
+    pose: impl IntoPose,
     method: Method,
 ) -> Result<Matrix6<f64>> {
-    let legs = mechanism.pose_legs(p)?;
-    stiffness_of_legs(&legs, method, mechanism.symbolic_cache())
+    let legs = mechanism.pose_legs(&pose_of(mechanism, pose))?;
+    stiffness_of_legs(&legs, method)
+}
+
+/// The platform twist `t = K⁻¹ w` (m, rad) of `mechanism` under the wrench `w` (N, N·m) at
+/// `pose`, by a Cholesky solve.
+pub fn deflection_at<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    wrench: &Vector6<f64>,
+    method: Method,
+) -> Result<Vector6<f64>> {
+    deflection(&stiffness(mechanism, pose, method)?, wrench)
+}
+
+/// The worst translational deflection of `mechanism` at `pose` over force directions of
+/// magnitude `force` (N): see [`worst_case_deflection`].
+pub fn worst_case_at<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    force: f64,
+    method: Method,
+) -> Result<WorstCase> {
+    worst_case_deflection(&stiffness(mechanism, pose, method)?, force)
+}
+
+/// The condition number of `mechanism`'s stiffness at `pose`: see [`condition_number`].
+pub fn condition_number_at<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    method: Method,
+) -> Result<f64> {
+    Ok(condition_number(&stiffness(mechanism, pose, method)?))
 }
 
 fn not_positive_definite() -> Error {
@@ -78,7 +120,20 @@ pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64
         finite("wrench", *v)?;
     }
     let chol = k.cholesky().ok_or_else(not_positive_definite)?;
-    Ok(chol.solve(wrench))
+    let t = chol.solve(wrench);
+    if !t.iter().all(|v| v.is_finite()) {
+        return Err(overflow("wrench", wrench.amax()));
+    }
+    Ok(t)
+}
+
+/// A load so large that the deflection overflows.
+fn overflow(name: &'static str, value: f64) -> Error {
+    Error::InvalidParameter {
+        name,
+        value,
+        reason: "makes the deflection overflow",
+    }
 }
 
 /// The translational compliance block `C_tt` (3×3, m/N) of `C = K⁻¹`, by a Cholesky solve of
@@ -106,6 +161,9 @@ pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> 
     let c = translational_compliance(k)?;
     let eig = SymmetricEigen::new(0.5 * (c + c.transpose()));
     let i = eig.eigenvalues.imax();
+    if !(force * eig.eigenvalues[i]).is_finite() {
+        return Err(overflow("force", force));
+    }
     Ok(WorstCase {
         deflection: force * eig.eigenvalues[i],
         direction: eig.eigenvectors.column(i).into_owned(),
@@ -113,9 +171,67 @@ pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> 
 }
 
 /// The 2-norm condition number `λ_max / λ_min` of a symmetric `K` (∞ if not positive
-/// definite): a measure of how close a pose is to a singularity.
+/// definite).
+///
+/// It measures the spread of `K`'s eigenvalues, i.e. how anisotropic the stiffness is, in
+/// the units `K` happens to mix (N/m for translations, N·m/rad for rotations, N/rad for the
+/// coupling): rescaling lengths changes it, so it is no dimensionless measure of
+/// closeness to a singularity. In particular it does **not** grow near a folded or
+/// stretched leg of the Tripteron: that is a singularity of the leg's passive kinematics,
+/// not of the mechanism's stiffness, and the condition number stays between about 4 and 6
+/// there (tested in `tests/issue_solver_accuracy.rs`). Use the IK's `|sin q₂|`
+/// ([`crate::Error::Singular`]) to detect folds.
 pub fn condition_number(k: &Matrix6<f64>) -> f64 {
     let eig = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
     let (lo, hi) = (eig.min(), eig.max());
     if lo > 0.0 { hi / lo } else { f64::INFINITY }
+}
+
+/// The compliance `C = K⁻¹` (6×6; m/N, rad/N·m …) of a symmetric positive definite `K`, by
+/// a Cholesky factorisation `K = L Lᵀ` and `C = L⁻ᵀ L⁻¹` (no LU, no explicit pivoting).
+///
+/// `C` is returned exactly symmetric (`½(C + Cᵀ)`). Errors with
+/// [`Error::SingularSystem`] when the Cholesky factorisation fails (`K` not positive
+/// definite) or `K` has a non-finite entry.
+///
+/// # Example
+/// ```
+/// use nalgebra::Matrix6;
+/// let k = Matrix6::from_diagonal(&nalgebra::Vector6::new(1.0, 2.0, 4.0, 8.0, 16.0, 32.0));
+/// let c = parastiff::analysis::compliance(&k)?;
+/// assert!((c * k - Matrix6::identity()).amax() < 1e-15);
+/// assert!(parastiff::analysis::compliance(&(-k)).is_err());
+/// # Ok::<(), parastiff::Error>(())
+/// ```
+pub fn compliance(k: &Matrix6<f64>) -> Result<Matrix6<f64>> {
+    if !k.iter().all(|v| v.is_finite()) {
+        return Err(not_positive_definite());
+    }
+    let c = k.cholesky().ok_or_else(not_positive_definite)?.inverse();
+    Ok(0.5 * (c + c.transpose()))
+}
+
+/// The eigenvalues `λ₁ ≤ … ≤ λ₆` of a symmetric positive definite `K`, ascending.
+///
+/// `K` is first checked by a Cholesky factorisation (so every returned `λᵢ > 0`, and an
+/// indefinite `K` is an [`Error::SingularSystem`] rather than a negative eigenvalue); the
+/// values are those of its symmetric part `½(K + Kᵀ)` (symmetric QR iteration). Units are
+/// mixed (N/m and N·m/rad blocks), so they depend on the unit of length.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix6, Vector6};
+/// let k = Matrix6::from_diagonal(&Vector6::new(3.0, 1.0, 2.0, 6.0, 5.0, 4.0));
+/// let l = parastiff::analysis::eigenvalues(&k)?;
+/// assert_eq!(l.as_slice(), &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+/// # Ok::<(), parastiff::Error>(())
+/// ```
+pub fn eigenvalues(k: &Matrix6<f64>) -> Result<Vector6<f64>> {
+    if !k.iter().all(|v| v.is_finite()) {
+        return Err(not_positive_definite());
+    }
+    k.cholesky().ok_or_else(not_positive_definite)?;
+    let mut l = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
+    l.as_mut_slice().sort_by(f64::total_cmp);
+    Ok(l)
 }

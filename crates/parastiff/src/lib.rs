@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod batch;
 pub mod beam;
 pub mod error;
 mod interop;
@@ -19,8 +20,10 @@ pub mod leg;
 pub mod material;
 pub mod model;
 pub mod msa;
+pub mod names;
 pub mod section;
 pub mod spatial;
+pub mod verify;
 pub mod vjm;
 pub mod workspace;
 
@@ -30,10 +33,10 @@ pub use nalgebra;
 
 pub use analysis::{Method, WorstCase};
 pub use beam::{Beam, PosedBeam, Rigidity};
-pub use error::{Error, Result};
-pub use kinematics::Mechanism;
+pub use error::{Error, Result, TwoLinkDetail};
 pub use kinematics::planar::Elbow;
 pub use kinematics::tripteron::{LegJoints, Tripteron, TripteronLeg, TripteronParams};
+pub use kinematics::{IntoPose, Mechanism};
 pub use leg::{Element, Joint, JointKind, PosedLeg};
 pub use material::Material;
 pub use model::{ChainItem, ChainJoint, IkSettings, LegModel, Model, WorkspaceBox};
