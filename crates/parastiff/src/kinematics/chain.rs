@@ -59,6 +59,31 @@ pub fn joint_motion(joint: &ChainJoint, q: f64) -> Isometry3<f64> {
     }
 }
 
+/// Moves frame `f` over joint `joint` at value `q`: `f ← f · T(q a)` or `f ← f · R(a, q)`,
+/// without the generic isometry product (a revolute motion has no translation and a
+/// prismatic one no rotation, so half of that product is multiplications by zero and one).
+/// Bit-identical to `*f *= joint_motion(joint, q)`.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Isometry3, Unit, Vector3};
+/// use parastiff::kinematics::chain::{advance, joint_motion};
+/// use parastiff::{ChainJoint, JointKind};
+/// let f0 = Isometry3::new(Vector3::new(0.1, 0.2, 0.3), Vector3::new(0.3, -0.2, 0.5));
+/// for kind in [JointKind::Revolute, JointKind::Prismatic] {
+///     let joint = ChainJoint { kind, axis: Unit::new_normalize(Vector3::new(1.0, 2.0, 2.0)), stiffness: None };
+///     let mut f = f0;
+///     advance(&mut f, &joint, 0.7);
+///     assert_eq!(f, f0 * joint_motion(&joint, 0.7));
+/// }
+/// ```
+pub fn advance(f: &mut Isometry3<f64>, joint: &ChainJoint, q: f64) {
+    match joint.kind {
+        JointKind::Prismatic => f.translation.vector += f.rotation * (joint.axis.into_inner() * q),
+        JointKind::Revolute => f.rotation *= UnitQuaternion::from_axis_angle(&joint.axis, q),
+    }
+}
+
 /// Moves frame `f` over one non-joint chain item (a link or a rigid offset).
 fn pass_item(f: &mut Isometry3<f64>, item: &ChainItem) {
     match item {
@@ -100,7 +125,7 @@ pub fn forward_placing(leg: &LegModel, q: &[f64], joints: &mut [PlacedJoint]) ->
                     axis: f.rotation * j.axis.into_inner(),
                     point: Point3::from(f.translation.vector),
                 };
-                f *= joint_motion(j, q[i]);
+                advance(&mut f, j, q[i]);
                 i += 1;
             }
             other => pass_item(&mut f, other),
@@ -119,7 +144,7 @@ pub fn forward(leg: &LegModel, q: &[f64]) -> Isometry3<f64> {
     for item in &leg.chain {
         match item {
             ChainItem::Joint(j) => {
-                f *= joint_motion(j, q[i]);
+                advance(&mut f, j, q[i]);
                 i += 1;
             }
             other => pass_item(&mut f, other),

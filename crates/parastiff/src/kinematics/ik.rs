@@ -406,38 +406,45 @@ pub fn solve_leg(
     })
 }
 
-/// A cheap sufficient test of `σ_min/σ_max > tolerance` for `n ≤ 6` columns:
-/// `λ_min(G) ≥ 1/‖G⁻¹‖_F` and `λ_max(G) ≤ ‖G‖_F` for the Gram matrix `G = JᵀJ`, so
-/// `1/(‖G‖_F ‖G⁻¹‖_F) > tolerance²` proves regularity without an eigen-decomposition
-/// (`false` means "compute the measure", not "singular").
+/// A cheap sufficient test of `σ_min/σ_max > tolerance` for `n ≤ 6` columns. For the Gram
+/// matrix `G = JᵀJ = L Lᵀ` (Cholesky), `λ_max(G) ≤ tr G` and
+/// `1/λ_min(G) = λ_max(G⁻¹) ≤ tr G⁻¹ = ‖L⁻¹‖_F²`, so
+/// `1/(tr G · ‖L⁻¹‖_F²) > 4·tolerance²` proves regularity without an eigen-decomposition
+/// (`false` means "compute the measure", not "singular"). `L⁻¹` is one triangular
+/// inversion (`n³/6` products), cheaper than the `n` full solves `‖G⁻¹‖_F` needs; the bound
+/// is weaker by at most `n` on `σ²`, which only sends poses within a few tolerances of the
+/// singularity to the exact measure.
 #[allow(clippy::needless_range_loop)] // index form of a small dense kernel
 fn clearly_regular(cols: &[Vector6<f64>], tolerance: f64) -> bool {
     let n = cols.len();
     if n == 0 || n > 6 {
         return false;
     }
-    let mut g = [[0.0; MAX_DOF]; MAX_DOF];
-    let mut norm_g = 0.0;
+    let mut l = [[0.0; MAX_DOF]; MAX_DOF];
+    let mut trace = 0.0;
     for i in 0..n {
-        for j in 0..n {
-            g[i][j] = cols[i].dot(&cols[j]);
-            norm_g += g[i][j] * g[i][j];
+        for j in 0..=i {
+            l[i][j] = cols[i].dot(&cols[j]);
         }
+        trace += l[i][i];
     }
-    // ‖G⁻¹‖_F² column by column: G x = e_k.
-    let mut chol = g;
-    let mut norm_inv = 0.0;
-    let mut unit = [0.0; MAX_DOF];
-    if !cholesky_factor(&mut chol, n) {
+    if !cholesky_factor(&mut l, n) {
         return false;
     }
+    // ‖L⁻¹‖_F² column by column: L x = e_k has x_i = 0 for i < k.
+    let mut inverse_sq = 0.0;
+    let mut x = [0.0; MAX_DOF];
     for k in 0..n {
-        unit.iter_mut().for_each(|u| *u = 0.0);
-        unit[k] = 1.0;
-        cholesky_substitute(&chol, &mut unit, n);
-        norm_inv += unit[..n].iter().map(|u| u * u).sum::<f64>();
+        for i in k..n {
+            let mut s = if i == k { 1.0 } else { 0.0 };
+            for m in k..i {
+                s -= l[i][m] * x[m];
+            }
+            x[i] = s / l[i][i];
+            inverse_sq += x[i] * x[i];
+        }
     }
-    let bound_sq = 1.0 / (norm_g.sqrt() * norm_inv.sqrt());
+    let bound_sq = 1.0 / (trace * inverse_sq);
     bound_sq.is_finite() && bound_sq > 4.0 * tolerance * tolerance
 }
 

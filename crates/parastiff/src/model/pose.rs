@@ -14,7 +14,7 @@ use super::{ChainItem, LegModel, Model};
 use crate::analysis::{self, Method, WorstCase};
 use crate::beam::PosedBeam;
 use crate::error::Result;
-use crate::kinematics::chain::joint_motion;
+use crate::kinematics::chain::advance;
 use crate::kinematics::{IntoPose, Mechanism, checked_pose, ik, pose_of};
 use crate::leg::{Element, Joint, JointKind, PosedLeg};
 
@@ -67,7 +67,7 @@ fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLe
                     point: here,
                     stiffness: j.stiffness,
                 }));
-                f *= joint_motion(j, q[i]);
+                advance(&mut f, j, q[i]);
                 i += 1;
                 if j.kind == JointKind::Prismatic {
                     out.elements.push(Element::Rigid {
