@@ -57,11 +57,32 @@ def frame(xyz, rpy):
 
 # The Tripteron's leg bases (SPEC §2, `TripteronLeg::base()`): X: Ty(1)·Ry(π/2)·Rz(π),
 # Y: Tz(1)·Rx(−π/2), Z: identity.
-TRIPTERON_BASES = {
-    "X": ([0.0, 1.0, 0.0], rpy_of(matmul(rot_y(math.pi / 2), rot_z(math.pi)))),
-    "Y": ([0.0, 0.0, 1.0], rpy_of(rot_x(-math.pi / 2))),
-    "Z": ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+TRIPTERON_ROTATIONS = {
+    "X": matmul(rot_y(math.pi / 2), rot_z(math.pi)),
+    "Y": rot_x(-math.pi / 2),
+    "Z": rot_z(0.0),
 }
+TRIPTERON_ORIGINS = {"X": [0.0, 1.0, 0.0], "Y": [0.0, 0.0, 1.0], "Z": [0.0, 0.0, 0.0]}
+TRIPTERON_BASES = {
+    n: (TRIPTERON_ORIGINS[n], [0.0, 0.0, 0.0] if n == "Z" else rpy_of(TRIPTERON_ROTATIONS[n]))
+    for n in "XYZ"
+}
+#: Where the inverse kinematics starts: the legs' joint values with the platform point at the
+#: workspace centre, on the elbow branch sin q2 > 0. A seed near the workspace keeps the
+#: continuation from the seed's pose to a target short (fewer IK steps per pose).
+SEED_CENTRE = [0.5, 0.5, 0.5]
+
+
+def tripteron_seed(name, attach_xyz, link):
+    """[d, q1, q2, q3] of leg ``name`` (equal links ``link``) with the platform point at
+    SEED_CENTRE: the attachment point in the leg frame, then the planar 2R solution."""
+    r, o = TRIPTERON_ROTATIONS[name], TRIPTERON_ORIGINS[name]
+    a = [SEED_CENTRE[k] + attach_xyz[k] - o[k] for k in range(3)]
+    x, y, z = (sum(r[k][i] * a[k] for k in range(3)) for i in range(3))  # Rᵀ a
+    c2 = (x * x + y * y - 2.0 * link * link) / (2.0 * link * link)
+    q2 = math.acos(c2)
+    q1 = math.atan2(y, x) - math.atan2(link * math.sin(q2), link + link * math.cos(q2))
+    return [z, q1, q2, -q1 - q2]
 
 
 def tripteron_leg(name, attach_xyz, link):
@@ -71,7 +92,7 @@ name = "{name}"
 base = {frame(xyz, rpy)}
 # attach rotation = base rotation: the platform frame is the world's when q1 + q2 + q3 = 0
 attach = {frame(attach_xyz, rpy)}
-seed = [0.0, -0.6, 1.2, -0.6]                      # elbow branch sin q2 > 0
+seed = {vec(tripteron_seed(name, attach_xyz, link))}   # workspace centre, sin q2 > 0
 chain = [
   {{ joint = "prismatic", axis = [0.0, 0.0, 1.0], stiffness = 1.0e6 }},   # elastic actuator, N/m
   {{ joint = "revolute", axis = [0.0, 0.0, 1.0] }},

@@ -479,7 +479,19 @@ fn the_tripteron_preset_is_the_papers_robot() {
         );
         assert_eq!(leg.attach.translation.vector, Vector3::zeros());
         assert!(rotation_error(&leg.attach, &leg.base) == 0.0);
-        assert_eq!(leg.seed, vec![0.0, -0.6, 1.2, -0.6]);
+        // The seed is the closed form's solution at the workspace centre (elbow sin q2 > 0).
+        let centre = parastiff::Tripteron::default()
+            .leg_inverse_kinematics(which, &nalgebra::Point3::new(0.5, 0.5, 0.5))
+            .unwrap();
+        let want = [centre.d, centre.q[0], centre.q[1], centre.q[2]];
+        for (s, w) in leg.seed.iter().zip(want) {
+            assert!(
+                (s - w).abs() < 1e-12,
+                "{}: seed {:?} vs {want:?}",
+                leg.name,
+                leg.seed
+            );
+        }
         let kinds: Vec<String> = leg
             .chain
             .iter()
