@@ -29,13 +29,16 @@
 
 use std::time::{Duration, Instant};
 
-use nalgebra::{Matrix6, Point3, Vector6};
+use nalgebra::{Matrix6, Vector6};
 use rayon::prelude::*;
 
 use crate::analysis::{self, Method, stiffness_of_legs};
 use crate::error::{Error, Result};
-use crate::kinematics::{IntoPose, Mechanism};
+use crate::kinematics::Mechanism;
 use crate::leg::PosedLeg;
+
+mod rows;
+pub use rows::{Oriented, PoseRows, ROTATION_TOLERANCE, Rotations, rotation_matrix};
 
 /// Rows per parallel work item.
 pub const CHUNK_ROWS: usize = 64;
@@ -280,21 +283,21 @@ fn next_group(group: usize, took: Duration) -> usize {
 }
 
 /// Poses the legs of row `i` (the one place that turns a batch row into a mechanism pose).
-fn pose<M: Mechanism + ?Sized>(
+fn pose<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     i: usize,
     legs: &mut Vec<PosedLeg>,
 ) -> Result<()> {
     // A bare point takes the mechanism's default platform orientation.
-    let pose = Point3::from(points[i]).into_pose(&mechanism.default_orientation());
+    let pose = points.pose(i, &mechanism.default_orientation());
     mechanism.pose_legs_into(&pose, legs)
 }
 
 /// Row `i`'s stiffness.
-fn stiffness_row<M: Mechanism + ?Sized>(
+fn stiffness_row<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     method: Method,
     i: usize,
     legs: &mut Vec<PosedLeg>,
@@ -313,9 +316,9 @@ fn write_matrix(m: &Matrix6<f64>, out: &mut [f64]) {
 }
 
 /// A per-row 6×6 quantity `f(K)` into `out` (36 values per row, row-major).
-fn matrix_map<M, F>(
+fn matrix_map<M, R, F>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     method: Method,
     out: &mut [f64],
     status: &mut [u8],
@@ -324,10 +327,11 @@ fn matrix_map<M, F>(
 ) -> Result<Outcome>
 where
     M: Mechanism + ?Sized,
+    R: PoseRows + ?Sized,
     F: Fn(&Matrix6<f64>) -> Result<Matrix6<f64>> + Sync,
 {
     let mut cols = [Column::new(out, 36)];
-    run(points.len(), &mut cols, status, cancel, |i, legs, o| {
+    run(points.rows(), &mut cols, status, cancel, |i, legs, o| {
         let k = stiffness_row(mechanism, points, method, i, legs)?;
         write_matrix(&f(&k)?, o.column(0));
         Ok(())
@@ -335,9 +339,9 @@ where
 }
 
 /// The stiffness `K` (6×6, row-major, 36 values per row) at every point.
-pub fn stiffness<M: Mechanism + ?Sized>(
+pub fn stiffness<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     method: Method,
     out: &mut [f64],
     status: &mut [u8],
@@ -347,9 +351,9 @@ pub fn stiffness<M: Mechanism + ?Sized>(
 }
 
 /// The compliance `C = K⁻¹` ([`analysis::compliance`], 36 values per row) at every point.
-pub fn compliance<M: Mechanism + ?Sized>(
+pub fn compliance<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     method: Method,
     out: &mut [f64],
     status: &mut [u8],
@@ -367,9 +371,9 @@ pub fn compliance<M: Mechanism + ?Sized>(
 }
 
 /// A per-row quantity of `width` values `f(K, out)`.
-fn stiffness_rows<M, F>(
+fn stiffness_rows<M, R, F>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     method: Method,
     columns: &mut [Column<'_>],
     status: &mut [u8],
@@ -378,17 +382,18 @@ fn stiffness_rows<M, F>(
 ) -> Result<Outcome>
 where
     M: Mechanism + ?Sized,
+    R: PoseRows + ?Sized,
     F: Fn(usize, &Matrix6<f64>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
 {
-    run(points.len(), columns, status, cancel, |i, legs, o| {
+    run(points.rows(), columns, status, cancel, |i, legs, o| {
         f(i, &stiffness_row(mechanism, points, method, i, legs)?, o)
     })
 }
 
 /// The eigenvalues of `K`, ascending ([`analysis::eigenvalues`], 6 values per row).
-pub fn eigenvalues<M: Mechanism + ?Sized>(
+pub fn eigenvalues<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     method: Method,
     out: &mut [f64],
     status: &mut [u8],
@@ -412,9 +417,9 @@ pub fn eigenvalues<M: Mechanism + ?Sized>(
 
 /// The condition number `λ_max / λ_min` of `K` ([`analysis::condition_number`], 1 value
 /// per row).
-pub fn condition_number<M: Mechanism + ?Sized>(
+pub fn condition_number<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     method: Method,
     out: &mut [f64],
     status: &mut [u8],
@@ -446,9 +451,9 @@ pub struct WorstCaseOut<'a> {
 
 /// The worst-case translational deflection `force · λ_max(C_tt)`
 /// ([`analysis::worst_case_deflection`]) and, if asked, its unit force direction.
-pub fn worst_case<M: Mechanism + ?Sized>(
+pub fn worst_case<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     force: f64,
     method: Method,
     out: WorstCaseOut<'_>,
@@ -491,9 +496,9 @@ pub enum Wrenches<'a> {
 ///
 /// Rows: one per point; with one point and [`Wrenches::PerRow`], one per wrench (the
 /// stiffness is then computed once). Errors if both have several rows of different counts.
-pub fn deflection<M: Mechanism + ?Sized>(
+pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     wrenches: Wrenches<'_>,
     method: Method,
     out: &mut [f64],
@@ -506,7 +511,7 @@ pub fn deflection<M: Mechanism + ?Sized>(
     };
     let mut cols = [Column::new(out, 6)];
     match wrenches {
-        Wrenches::PerRow(ws) if points.len() == 1 => {
+        Wrenches::PerRow(ws) if points.rows() == 1 => {
             // One pose, many wrenches: one stiffness, one Cholesky solve per wrench.
             let k = stiffness_row(mechanism, points, method, 0, &mut Vec::new());
             run(ws.len(), &mut cols, status, cancel, |i, _, o| {
@@ -516,7 +521,7 @@ pub fn deflection<M: Mechanism + ?Sized>(
                 Ok(())
             })
         }
-        Wrenches::PerRow(ws) if ws.len() != points.len() => Err(wrong_buffer("wrenches", ws.len())),
+        Wrenches::PerRow(ws) if ws.len() != points.rows() => Err(wrong_buffer("wrenches", ws.len())),
         _ => stiffness_rows(
             mechanism,
             points,
@@ -535,13 +540,13 @@ pub fn deflection<M: Mechanism + ?Sized>(
 
 /// The status of every pose alone (posing the legs, no stiffness): `ok`, `unreachable`,
 /// `singular` or `invalid` (non-finite coordinates).
-pub fn status<M: Mechanism + ?Sized>(
+pub fn status<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[[f64; 3]],
+    points: &R,
     status: &mut [u8],
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
-    run(points.len(), &mut [], status, cancel, |i, legs, _| {
+    run(points.rows(), &mut [], status, cancel, |i, legs, _| {
         pose(mechanism, points, i, legs)
     })
 }
