@@ -40,13 +40,14 @@ from __future__ import annotations
 from ._errors import (
     IllConditionedError,
     InternalError,
+    InvalidModelError,
     InvalidParameterError,
     ParastiffError,
     SingularPoseError,
     SingularSystemError,
     UnreachablePoseError,
 )
-from ._parastiff import METHODS, SOLVERS, STATUSES, Tripteron, __version__
+from ._parastiff import METHODS, SOLVERS, STATUSES, Model, Tripteron, __version__
 from .maps import (
     DeflectionMap,
     Grid,
@@ -71,7 +72,9 @@ __all__ = [
     "Grid",
     "IllConditionedError",
     "InternalError",
+    "InvalidModelError",
     "InvalidParameterError",
+    "Model",
     "ParastiffError",
     "SingularPoseError",
     "SingularSystemError",

@@ -13,6 +13,7 @@ from __future__ import annotations
 __all__ = [
     "IllConditionedError",
     "InternalError",
+    "InvalidModelError",
     "InvalidParameterError",
     "ParastiffError",
     "SingularPoseError",
@@ -192,6 +193,50 @@ class InvalidParameterError(ParastiffError):
         super().__init__(message, index=index, failed=failed, status=status)
         self.name = name
         self.value = value
+        self.reason = reason
+
+
+class InvalidModelError(ParastiffError):
+    """A model file or text is invalid: a TOML syntax error, a missing or unknown key, a value
+    out of its domain, or a mechanism that cannot be assembled.
+
+    The message names the source, the key path and the line, e.g.
+    ``"robot.toml: legs[2].chain[3].axis: line 41: must be a non-zero vector"``.
+
+    Attributes
+    ----------
+    source : str or None
+        Where the model came from: the file path, ``"preset NAME"``, or ``None`` for a text.
+    path : str or None
+        The key path of the offending entry (``"legs[2].chain[3]"``); ``None`` for the whole
+        model.
+    line : int or None
+        The 1-based line in the file, when known.
+    reason : str or None
+        What is wrong, in words.
+    """
+
+    source: str | None
+    path: str | None
+    line: int | None
+    reason: str | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        source: str | None = None,
+        path: str | None = None,
+        line: int | None = None,
+        reason: str | None = None,
+        index: int | None = None,
+        failed: int | None = None,
+        status: str | None = None,
+    ) -> None:
+        super().__init__(message, index=index, failed=failed, status=status)
+        self.source = source
+        self.path = path
+        self.line = line
         self.reason = reason
 
 

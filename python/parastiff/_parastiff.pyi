@@ -1,5 +1,6 @@
 """Type stubs of the native module ``parastiff._parastiff`` (see the runtime docstrings)."""
 
+import os
 from typing import Any, Literal, TypedDict, final, overload
 
 import numpy as np
@@ -25,7 +26,7 @@ class _Leg(TypedDict):
     name: str
     elements: list[_Element]
 
-__all__ = ["METHODS", "SOLVERS", "STATUSES", "Tripteron", "__version__"]
+__all__ = ["METHODS", "SOLVERS", "STATUSES", "Model", "Tripteron", "__version__"]
 
 __version__: str
 METHODS: tuple[str, ...]
@@ -225,6 +226,91 @@ class Tripteron:
     ) -> tuple[_Floats, _Mask | bool]: ...
     def status(self, points: ArrayLike) -> NDArray[np.str_] | _Status: ...
     def posed_legs(self, point: ArrayLike, orientation: ArrayLike | None = None) -> list[_Leg]: ...
+    def to_model(self) -> Model: ...
     def plot(
         self, point: ArrayLike, orientation: ArrayLike | None = None, ax: Any = None, **kw: Any
+    ) -> Any: ...
+
+class _ModelLeg(TypedDict):
+    name: str
+    dof: int
+
+class _Workspace(TypedDict):
+    min: tuple[float, float, float]
+    max: tuple[float, float, float]
+    rpy: tuple[float, float, float]
+
+_Orientation = ArrayLike | Any | None
+
+@final
+class Model:
+    """A parallel mechanism from a model file or a preset."""
+
+    @staticmethod
+    def from_file(path: str | os.PathLike[str]) -> Model: ...
+    @staticmethod
+    def from_toml(text: str) -> Model: ...
+    @staticmethod
+    def preset(name: str) -> Model: ...
+    @staticmethod
+    def presets() -> tuple[str, ...]: ...
+    def to_toml(self) -> str: ...
+    @property
+    def name(self) -> str | None: ...
+    @property
+    def legs(self) -> tuple[_ModelLeg, ...]: ...
+    @property
+    def workspace(self) -> _Workspace | None: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __reduce__(self) -> tuple[Any, tuple[str]]: ...
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise", "nan"] = "raise",
+    ) -> Any: ...
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise", "nan"] = "raise",
+    ) -> Any: ...
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise", "nan"] = "raise",
+    ) -> Any: ...
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise", "nan"] = "raise",
+    ) -> Any: ...
+    def status(
+        self, points: ArrayLike, *, orientation: _Orientation = None
+    ) -> NDArray[np.str_] | _Status: ...
+    def inverse_kinematics(
+        self,
+        points: ArrayLike,
+        orientation: _Orientation = None,
+        *,
+        on_error: Literal["raise", "nan"] = "raise",
+    ) -> Any: ...
+    def posed_legs(self, point: ArrayLike, orientation: _Orientation = None) -> list[_Leg]: ...
+    def plot(
+        self, point: ArrayLike, orientation: _Orientation = None, ax: Any = None, **kw: Any
     ) -> Any: ...

@@ -284,3 +284,37 @@ pub fn identity_orientation(
         ))
     }
 }
+
+/// `orientation=` of a rotating platform: `None` (the mechanism's default), a `(3, 3)`
+/// rotation for every point, `(N, 3, 3)` one per point, or anything with `.as_matrix()`
+/// (scipy `Rotation`). Returns the row-major matrices and whether there is one for all.
+pub fn orientation_arg<'py>(
+    py: Python<'py>,
+    orientation: Option<&Bound<'py, PyAny>>,
+    n: usize,
+) -> PyResult<Option<(RowsArg<'py>, bool)>> {
+    let Some(o) = orientation.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    let o = if o.hasattr("as_matrix")? {
+        o.call_method0("as_matrix")?
+    } else {
+        o.clone()
+    };
+    let array = float_array(&o, "orientation")?;
+    let one = match *array.shape() {
+        [3, 3] => true,
+        [m, 3, 3] if m == n => false,
+        ref shape => {
+            let shape = PyTuple::new(py, shape)?;
+            return Err(invalid(
+                py,
+                "orientation",
+                shape,
+                &format!("must have shape (3, 3) or ({n}, 3, 3), one rotation per point"),
+            ));
+        }
+    };
+    let flat = array.call_method1("reshape", ((-1i64, 9i64),))?;
+    Ok(Some((rows_arg::<9>(&flat, "orientation")?, one)))
+}

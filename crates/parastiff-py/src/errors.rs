@@ -172,6 +172,18 @@ pub fn core_error(py: Python<'_>, error: &Error, row: Option<Row>) -> PyErr {
             kw.set_item("bound", bound)?;
             position(kw)
         }),
+        Error::InvalidModel {
+            source_name,
+            path,
+            line,
+            reason,
+        } => make_error(py, "InvalidModelError", message, |kw| {
+            kw.set_item("source", (!source_name.is_empty()).then_some(source_name))?;
+            kw.set_item("path", (!path.is_empty()).then_some(path))?;
+            kw.set_item("line", line)?;
+            kw.set_item("reason", reason)?;
+            position(kw)
+        }),
         // `Error` is non-exhaustive: a future variant still becomes a catchable error.
         _ => make_error(py, "ParastiffError", message, position),
     }

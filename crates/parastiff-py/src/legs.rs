@@ -1,7 +1,7 @@
 //! Posed legs as plain Python data, for drawing (`parastiff.show`).
 
 use nalgebra::{Point3, Vector3};
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray2};
 use parastiff::{Element, JointKind, PosedLeg};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -14,7 +14,9 @@ fn vector<'py>(py: Python<'py>, v: &Vector3<f64>) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v.as_slice())
 }
 
-/// One element: `{"kind", "joint", "elastic", "start", "end", "axis"}`.
+/// One element: `{"kind", "joint", "elastic", "start", "end", "axis"}`, plus for a joint
+/// `"stiffness"` (float or None) and `"point"`, for a beam `"rotation"` ((3, 3), columns the
+/// local x, y, z axes), `"ea"`, `"ei_y"`, `"ei_z"`, `"gj"` and `"elements"`.
 fn element<'py>(py: Python<'py>, e: &Element) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let (kind, joint, elastic, axis) = match e {
@@ -36,6 +38,27 @@ fn element<'py>(py: Python<'py>, e: &Element) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("start", point(py, &e.start()))?;
     d.set_item("end", point(py, &e.end()))?;
     d.set_item("axis", axis)?;
+    // What an independent frame model (tests/fea) needs to rebuild the element.
+    match e {
+        Element::Joint(j) => {
+            d.set_item("stiffness", j.stiffness)?;
+            d.set_item("point", point(py, &j.point))?;
+        }
+        Element::Beam(b) => {
+            let r = b.rotation.matrix();
+            let rows: Vec<Vec<f64>> = (0..3)
+                .map(|i| (0..3).map(|k| r[(i, k)]).collect())
+                .collect();
+            d.set_item("rotation", PyArray2::from_vec2(py, &rows)?)?;
+            let rig = &b.beam.rigidity;
+            d.set_item("ea", rig.ea)?;
+            d.set_item("ei_y", rig.ei_y)?;
+            d.set_item("ei_z", rig.ei_z)?;
+            d.set_item("gj", rig.gj)?;
+            d.set_item("elements", b.elements)?;
+        }
+        Element::Rigid { .. } => {}
+    }
     Ok(d)
 }
 

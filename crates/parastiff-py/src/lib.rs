@@ -10,6 +10,7 @@ mod args;
 mod batch;
 mod errors;
 mod legs;
+mod model;
 mod tripteron;
 mod tripteron_params;
 
@@ -23,6 +24,7 @@ use pyo3::types::PyTuple;
 fn _parastiff(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<tripteron::PyTripteron>()?;
+    m.add_class::<model::PyModel>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("METHODS", PyTuple::new(py, names::METHODS)?)?;
     m.add(

@@ -300,6 +300,13 @@ impl PyTripteron {
         params_hash(self.params())
     }
 
+    /// The same robot as a :class:`Model` (equal results at every point).
+    fn to_model(&self) -> crate::model::PyModel {
+        crate::model::PyModel {
+            model: self.robot.to_model(),
+        }
+    }
+
     /// Pickle support: a ``Tripteron`` is rebuilt from its keyword parameters.
     fn __getnewargs_ex__<'py>(
         &self,

@@ -521,7 +521,9 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
                 Ok(())
             })
         }
-        Wrenches::PerRow(ws) if ws.len() != points.rows() => Err(wrong_buffer("wrenches", ws.len())),
+        Wrenches::PerRow(ws) if ws.len() != points.rows() => {
+            Err(wrong_buffer("wrenches", ws.len()))
+        }
         _ => stiffness_rows(
             mechanism,
             points,

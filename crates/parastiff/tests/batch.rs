@@ -209,7 +209,15 @@ fn status_poses_only_and_wrong_buffers_are_errors() {
 fn empty_batch_is_finished() {
     let robot = Tripteron::default();
     let s = finished(
-        batch::stiffness(&robot, &[] as &[[f64; 3]], Method::Vjm, &mut [], &mut [], &mut || true).unwrap(),
+        batch::stiffness(
+            &robot,
+            &[] as &[[f64; 3]],
+            Method::Vjm,
+            &mut [],
+            &mut [],
+            &mut || true,
+        )
+        .unwrap(),
     );
     assert_eq!(s.failed, 0);
 }

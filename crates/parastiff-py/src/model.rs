@@ -1,0 +1,374 @@
+//! The `Model` class: any mechanism of a model file or preset, with the batch methods of
+//! `Tripteron` plus `orientation=`.
+
+use std::hash::{DefaultHasher, Hash, Hasher};
+
+use parastiff::batch::{self, Column, Oriented, PoseRows, Rotations};
+use parastiff::kinematics::Mechanism;
+use parastiff::{Method, Model};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::args::{method_arg, on_error_arg, one_point, orientation_arg, points_arg};
+use crate::batch::{drive, evaluate, status_buffer, status_names};
+use crate::errors::core_error;
+use crate::legs::{legs_to_py, plot_forward};
+
+/// A parallel mechanism described by a model file (``docs/model-format.md``) or a preset.
+///
+/// Build it with :meth:`from_file`, :meth:`from_toml` or :meth:`preset`. Every batch method
+/// takes the arguments of the same ``Tripteron`` method plus ``orientation=``: ``None`` (the
+/// model's default platform orientation), a ``(3, 3)`` rotation matrix for every point, an
+/// ``(N, 3, 3)`` array (one per point), or any object with ``.as_matrix()`` (a scipy
+/// ``Rotation``). Each matrix must be a rotation (``|RᵀR − I| <= 1e-9``, ``det R = +1``),
+/// else :class:`InvalidParameterError`. A ``Model`` is immutable, compares by its content,
+/// hashes by its TOML text and pickles.
+///
+/// Examples
+/// --------
+/// >>> import parastiff as ps
+/// >>> ps.Model.preset("tripteron").stiffness([0.5, 0.5, 0.5]).shape
+/// (6, 6)
+#[pyclass(frozen, module = "parastiff._parastiff", name = "Model")]
+pub struct PyModel {
+    pub model: Model,
+}
+
+/// Row `i`'s poses of `points` under `orientation`, checked, handed to `f`.
+fn oriented<'py, T>(
+    py: Python<'py>,
+    model: &Model,
+    points: &Bound<'py, PyAny>,
+    orientation: Option<&Bound<'py, PyAny>>,
+    f: impl FnOnce(&Oriented<'_>, bool) -> PyResult<T>,
+) -> PyResult<T> {
+    let pts = points_arg(points)?;
+    let rows = pts.rows::<3>()?;
+    let given = orientation_arg(py, orientation, rows.len())?;
+    let rotations = match &given {
+        None => Rotations::One(model.default_orientation()),
+        Some((m, true)) => Rotations::One(
+            batch::rotation_matrix(&m.rows::<9>()?[0]).map_err(|e| core_error(py, &e, None))?,
+        ),
+        Some((m, false)) => Rotations::PerRow(m.rows::<9>()?),
+    };
+    let poses = Oriented::new(rows, rotations).map_err(|e| core_error(py, &e, None))?;
+    f(&poses, pts.single)
+}
+
+impl PyModel {
+    /// A 6×6-per-row quantity `f(model, rows, method, out, status, cancel)`.
+    #[allow(clippy::too_many_arguments)]
+    fn matrices<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+        shape: &[usize],
+        f: fn(
+            &Model,
+            &Oriented<'_>,
+            Method,
+            &mut [f64],
+            &mut [u8],
+            &mut dyn FnMut() -> bool,
+        ) -> parastiff::Result<batch::Outcome>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        let model = &self.model;
+        oriented(py, model, points, orientation, |rows, single| {
+            evaluate(
+                py,
+                rows.rows(),
+                single,
+                policy,
+                &[shape],
+                |out, st, cancel| f(model, rows, method, out[0], st, cancel),
+            )
+        })
+    }
+}
+
+fn wrap(py: Python<'_>, r: parastiff::Result<Model>) -> PyResult<PyModel> {
+    r.map(|model| PyModel { model })
+        .map_err(|e| core_error(py, &e, None))
+}
+
+#[pymethods]
+impl PyModel {
+    /// The model of the TOML file at ``path``; :class:`InvalidModelError` names the file,
+    /// the key path and the line of a mistake.
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<PyModel> {
+        wrap(py, Model::from_file(path))
+    }
+
+    /// The model of a TOML text (the model-file format).
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: &str) -> PyResult<PyModel> {
+        wrap(py, Model::from_toml_str(text))
+    }
+
+    /// The preset model ``name`` (see :meth:`presets`).
+    #[staticmethod]
+    fn preset(py: Python<'_>, name: &str) -> PyResult<PyModel> {
+        wrap(py, Model::preset(name))
+    }
+
+    /// The preset names, sorted.
+    #[staticmethod]
+    fn presets(py: Python<'_>) -> PyResult<Bound<'_, PyTuple>> {
+        let mut names = Model::presets().to_vec();
+        names.sort_unstable();
+        PyTuple::new(py, names)
+    }
+
+    /// The model as TOML text; ``Model.from_toml(m.to_toml()) == m``.
+    fn to_toml(&self) -> String {
+        self.model.to_toml()
+    }
+
+    /// The model's name, or ``None``.
+    #[getter]
+    fn name(&self) -> Option<&str> {
+        self.model.name()
+    }
+
+    /// The legs, in order: a tuple of ``{"name": str, "dof": int}``.
+    #[getter]
+    fn legs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let legs = self
+            .model
+            .legs()
+            .iter()
+            .map(|l| {
+                let d = PyDict::new(py);
+                d.set_item("name", &l.name)?;
+                d.set_item("dof", l.dof())?;
+                Ok(d)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        PyTuple::new(py, legs)
+    }
+
+    /// The ``[workspace]`` box ``{"min", "max", "rpy"}`` (m, rad), or ``None``.
+    #[getter]
+    fn workspace<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(w) = self.model.workspace() else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("min", PyTuple::new(py, w.min)?)?;
+        d.set_item("max", PyTuple::new(py, w.max)?)?;
+        d.set_item("rpy", PyTuple::new(py, w.rpy)?)?;
+        Ok(Some(d))
+    }
+
+    fn __repr__(&self) -> String {
+        match self.model.name() {
+            Some(n) => format!("Model(name={n:?}, legs={})", self.model.legs().len()),
+            None => format!("Model(legs={})", self.model.legs().len()),
+        }
+    }
+
+    fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyAny>) -> Py<PyAny> {
+        match other.cast::<PyModel>() {
+            Ok(o) => (self.model == o.get().model)
+                .into_pyobject(py)
+                .map(|b| b.to_owned().into_any().unbind())
+                .unwrap_or_else(|_| py.NotImplemented()),
+            Err(_) => py.NotImplemented(),
+        }
+    }
+
+    fn __hash__(&self) -> u64 {
+        let mut h = DefaultHasher::new();
+        self.model.to_toml().hash(&mut h);
+        h.finish()
+    }
+
+    /// Pickle support: rebuilt by ``Model.from_toml(self.to_toml())``.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let ctor = slf.get_type().getattr("from_toml")?;
+        Ok((ctor, (slf.get().model.to_toml(),)))
+    }
+
+    /// The stiffness ``K`` (6×6) at one or many points: as ``Tripteron.stiffness``, plus
+    /// ``orientation``.
+    #[pyo3(signature = (points, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
+    fn stiffness<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.matrices(
+            py,
+            points,
+            method,
+            solver,
+            orientation,
+            on_error,
+            &[6, 6],
+            |m, r, me, o, s, c| batch::stiffness(m, r, me, o, s, c),
+        )
+    }
+
+    /// The compliance ``C = K⁻¹``: as ``Tripteron.compliance``, plus ``orientation``.
+    #[pyo3(signature = (points, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
+    fn compliance<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.matrices(
+            py,
+            points,
+            method,
+            solver,
+            orientation,
+            on_error,
+            &[6, 6],
+            |m, r, me, o, s, c| batch::compliance(m, r, me, o, s, c),
+        )
+    }
+
+    /// The eigenvalues of ``K``, ascending: as ``Tripteron.eigenvalues``, plus ``orientation``.
+    #[pyo3(signature = (points, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.matrices(
+            py,
+            points,
+            method,
+            solver,
+            orientation,
+            on_error,
+            &[6],
+            |m, r, me, o, s, c| batch::eigenvalues(m, r, me, o, s, c),
+        )
+    }
+
+    /// ``λ_max / λ_min`` of ``K``: as ``Tripteron.condition_number``, plus ``orientation``.
+    #[pyo3(signature = (points, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
+    fn condition_number<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.matrices(
+            py,
+            points,
+            method,
+            solver,
+            orientation,
+            on_error,
+            &[],
+            |m, r, me, o, s, c| batch::condition_number(m, r, me, o, s, c),
+        )
+    }
+
+    /// Each row's status (``"ok"``, ``"unreachable"``, ``"singular"``, ``"invalid"``).
+    #[pyo3(signature = (points, *, orientation = None))]
+    fn status<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        orientation: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = &self.model;
+        oriented(py, model, points, orientation, |rows, single| {
+            let mut status = status_buffer(rows.rows())?;
+            drive(py, |cancel| batch::status(model, rows, &mut status, cancel))?;
+            status_names(py, &status, single)
+        })
+    }
+
+    /// The joint values, shape ``(total_dof,)`` or ``(N, total_dof)``: the legs' values
+    /// concatenated in the order of :attr:`legs` (each leg's chain joints in file order; m
+    /// for prismatic, rad for revolute).
+    #[pyo3(signature = (points, orientation = None, *, on_error = "raise"))]
+    fn inverse_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let policy = on_error_arg(py, on_error)?;
+        let model = &self.model;
+        let dof: usize = model.legs().iter().map(|l| l.dof()).sum();
+        oriented(py, model, points, orientation, |rows, single| {
+            let default = model.default_orientation();
+            evaluate(
+                py,
+                rows.rows(),
+                single,
+                policy,
+                &[&[dof]],
+                |out, st, cancel| {
+                    let mut cols = [Column::new(out[0], dof.max(1))];
+                    batch::run(rows.rows(), &mut cols, st, cancel, |i, _, o| {
+                        let legs = model.inverse_kinematics(rows.pose(i, &default))?;
+                        let flat = legs.iter().flatten().copied();
+                        for (v, q) in o.column(0).iter_mut().zip(flat) {
+                            *v = q;
+                        }
+                        Ok(())
+                    })
+                },
+            )
+        })
+    }
+
+    /// The posed legs at one pose, as ``Tripteron.posed_legs``.
+    #[pyo3(signature = (point, orientation = None))]
+    fn posed_legs<'py>(
+        &self,
+        py: Python<'py>,
+        point: &Bound<'py, PyAny>,
+        orientation: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        one_point(py, point)?;
+        let model = &self.model;
+        let legs = oriented(py, model, point, orientation, |rows, _| {
+            let pose = rows.pose(0, &model.default_orientation());
+            model.posed_legs(pose).map_err(|e| core_error(py, &e, None))
+        })?;
+        Ok(legs_to_py(py, &legs)?.into_any())
+    }
+
+    /// Draws the posed mechanism in 3-D: forwards to :func:`parastiff.show.plot_mechanism`.
+    #[pyo3(signature = (point, orientation = None, ax = None, **kw))]
+    fn plot<'py>(
+        slf: &Bound<'py, Self>,
+        point: &Bound<'py, PyAny>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        ax: Option<&Bound<'py, PyAny>>,
+        kw: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        plot_forward(slf.as_any(), point, orientation, ax, kw)
+    }
+}

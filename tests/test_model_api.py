@@ -1,0 +1,149 @@
+"""``ps.Model``: presets against ``ps.Tripteron``, round trips, orientations, statuses, errors."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+
+import parastiff as ps
+
+PRESETS = ps.Model.presets()
+
+
+def _rz(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+class _Rotation:
+    """A stand-in for scipy's ``Rotation``: anything with ``as_matrix()``."""
+
+    def __init__(self, m: np.ndarray) -> None:
+        self._m = m
+
+    def as_matrix(self) -> np.ndarray:
+        return self._m
+
+
+def _grid(n: int = 21) -> np.ndarray:
+    t = np.linspace(0.0, 1.0, n)
+    return np.stack(np.meshgrid(t, t, t, indexing="ij"), axis=-1).reshape(-1, 3)
+
+
+def test_presets_sorted() -> None:
+    assert PRESETS == tuple(sorted(PRESETS))
+    assert {"tripteron", "gough-stewart", "tripteron-platform"} <= set(PRESETS)
+
+
+@pytest.mark.parametrize("method", ["vjm", "msa"])
+def test_tripteron_preset_equals_class_on_grid(method: str) -> None:
+    pts = _grid()
+    model, robot = ps.Model.preset("tripteron"), ps.Tripteron()
+    np.testing.assert_array_equal(model.status(pts), robot.status(pts))
+    km, okm = model.stiffness(pts, method, on_error="nan")
+    kt, okt = robot.stiffness(pts, method, on_error="nan")
+    np.testing.assert_array_equal(okm, okt)
+    assert okm.sum() > 0
+    scale = np.abs(kt[okt]).max(axis=(1, 2))[:, None, None]
+    assert np.all(np.abs(km[okm] - kt[okt]) <= 1e-10 * scale)
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_round_trips(name: str, tmp_path) -> None:
+    m = ps.Model.preset(name)
+    again = ps.Model.from_toml(m.to_toml())
+    assert again == m and hash(again) == hash(m)
+    assert pickle.loads(pickle.dumps(m)) == m
+    f = tmp_path / "robot.toml"
+    f.write_text(m.to_toml())
+    assert ps.Model.from_file(str(f)) == m
+    assert sum(leg["dof"] for leg in m.legs) > 0
+    assert m != ps.Model.preset(next(p for p in PRESETS if p != name))
+
+
+def _rotating_preset() -> ps.Model:
+    return ps.Model.preset("gough-stewart")
+
+
+def _ws_points(m: ps.Model, n: int = 5) -> np.ndarray:
+    ws = m.workspace
+    assert ws is not None
+    lo, hi = np.array(ws["min"]), np.array(ws["max"])
+    t = np.linspace(0.25, 0.75, n)[:, None]
+    return lo + t * (hi - lo)
+
+
+def test_rotation_object_matrix_and_per_row_agree() -> None:
+    m = _rotating_preset()
+    pts = _ws_points(m)
+    r = _rz(0.05)
+    by_matrix = m.stiffness(pts, orientation=r)
+    np.testing.assert_array_equal(m.stiffness(pts, orientation=_Rotation(r)), by_matrix)
+    try:
+        from scipy.spatial.transform import Rotation
+    except ImportError:
+        pass
+    else:
+        k = m.stiffness(pts, orientation=Rotation.from_matrix(r))
+        np.testing.assert_allclose(k, by_matrix, rtol=1e-12, atol=0)
+    # Per-row orientations equal row-by-row single calls; a rotation changes K.
+    rs = np.stack([_rz(a) for a in np.linspace(-0.1, 0.1, len(pts))])
+    rows = m.stiffness(pts, orientation=rs)
+    for i in range(len(pts)):
+        np.testing.assert_array_equal(rows[i], m.stiffness(pts[i], orientation=rs[i]))
+    assert not np.allclose(rows[0], m.stiffness(pts[0]))
+
+
+def test_status_rows_agree_with_single_calls() -> None:
+    m = ps.Model.preset("tripteron")
+    pts = np.array([[0.5, 0.5, 0.5], [0.0, 0.0, 0.3], [5.0, 5.0, 5.0], [np.nan, 0.5, 0.5]])
+    st = m.status(pts)
+    assert list(st) == [m.status(p) for p in pts]
+    assert st[0] == "ok" and st[1] == "singular" and st[3] == "invalid"
+    assert st[2] in ("unreachable", "singular")
+    k, ok = m.stiffness(pts, on_error="nan")
+    np.testing.assert_array_equal(ok, st == "ok")
+    assert np.isnan(k[~ok]).all()
+
+
+def test_inverse_kinematics_layout() -> None:
+    m = ps.Model.preset("tripteron")
+    q = m.inverse_kinematics(np.array([[0.5, 0.5, 0.5], [0.4, 0.6, 0.5]]))
+    assert q.shape == (2, sum(leg["dof"] for leg in m.legs))
+    assert np.isfinite(q).all()
+
+
+def test_posed_legs_fea_keys() -> None:
+    m = _rotating_preset()
+    legs = m.posed_legs(_ws_points(m)[2])
+    assert [leg["name"] for leg in legs] == [leg["name"] for leg in m.legs]
+
+
+def test_bad_model_text_raises_invalid_model_error(tmp_path) -> None:
+    text = ps.Model.preset("tripteron").to_toml() + "\n[bogus_section]\nx = 1\n"
+    f = tmp_path / "bad.toml"
+    f.write_text(text)
+    with pytest.raises(ps.InvalidModelError) as e:
+        ps.Model.from_file(str(f))
+    assert isinstance(e.value, ps.ParastiffError)
+    assert e.value.source is not None and "bad.toml" in e.value.source
+    assert e.value.line == text.splitlines().index("[bogus_section]") + 1
+    assert "bad.toml" in str(e.value)
+    again = pickle.loads(pickle.dumps(e.value))
+    assert (again.path, again.line, str(again)) == (e.value.path, e.value.line, str(e.value))
+    with pytest.raises(ps.InvalidModelError):
+        ps.Model.from_toml("not = [valid")
+    with pytest.raises(ps.InvalidModelError):
+        ps.Model.preset("no-such-robot")
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [2.0 * np.eye(3), np.diag([1.0, 1.0, -1.0]), np.full((3, 3), np.nan), np.eye(2)],
+)
+def test_non_rotation_orientation_raises(bad: np.ndarray) -> None:
+    m = _rotating_preset()
+    with pytest.raises(ps.InvalidParameterError):
+        m.stiffness(_ws_points(m), orientation=bad)
