@@ -33,7 +33,7 @@ def _grid(n: int = 21) -> np.ndarray:
 
 
 def test_presets_sorted() -> None:
-    assert PRESETS == tuple(sorted(PRESETS))
+    assert tuple(sorted(PRESETS)) == PRESETS
     assert {"tripteron", "gough-stewart", "tripteron-platform"} <= set(PRESETS)
 
 

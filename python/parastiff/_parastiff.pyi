@@ -300,6 +300,36 @@ class Model:
         orientation: _Orientation = None,
         on_error: Literal["raise", "nan"] = "raise",
     ) -> Any: ...
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise", "nan"] = "raise",
+    ) -> Any: ...
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise", "nan"] = "raise",
+    ) -> Any: ...
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise", "nan"] = "raise",
+    ) -> Any: ...
     def status(
         self, points: ArrayLike, *, orientation: _Orientation = None
     ) -> NDArray[np.str_] | _Status: ...

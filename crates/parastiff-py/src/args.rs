@@ -318,3 +318,37 @@ pub fn orientation_arg<'py>(
     let flat = array.call_method1("reshape", ((-1i64, 9i64),))?;
     Ok(Some((rows_arg::<9>(&flat, "orientation")?, one)))
 }
+
+/// The rows of a deflection batch: `(rows, single, wrenches)` for `n_points` points and the
+/// `wrench` argument (one for all, one per point, or many at one point).
+pub fn wrenches_arg<'a>(
+    py: Python<'_>,
+    n_points: usize,
+    points_single: bool,
+    ws: &'a RowsArg<'_>,
+) -> PyResult<(usize, bool, parastiff::batch::Wrenches<'a>)> {
+    use parastiff::batch::Wrenches;
+    let wrench_rows = ws.rows::<6>()?;
+    check_wrenches(py, wrench_rows, ws.single)?;
+    let (n, single) = match (points_single, ws.single) {
+        (_, true) => (n_points, points_single),
+        (true, false) => (wrench_rows.len(), false),
+        (false, false) if n_points == wrench_rows.len() => (n_points, false),
+        (false, false) => {
+            return Err(invalid(
+                py,
+                "wrench",
+                PyTuple::new(py, [wrench_rows.len(), 6])?,
+                &format!(
+                    "must have shape (6,) or ({}, 6), one row per point",
+                    n_points
+                ),
+            ));
+        }
+    };
+    let wrenches = match (ws.single, wrench_rows) {
+        (true, [w]) => Wrenches::One(*w),
+        _ => Wrenches::PerRow(wrench_rows),
+    };
+    Ok((n, single, wrenches))
+}

@@ -9,7 +9,10 @@ use parastiff::{Method, Model};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::args::{method_arg, on_error_arg, one_point, orientation_arg, points_arg};
+use crate::args::{
+    Real, force_arg, method_arg, on_error_arg, one_point, orientation_arg, points_arg, rows_arg,
+    wrenches_arg,
+};
 use crate::batch::{drive, evaluate, status_buffer, status_names};
 use crate::errors::core_error;
 use crate::legs::{legs_to_py, plot_forward};
@@ -56,6 +59,16 @@ fn oriented<'py, T>(
     f(&poses, pts.single)
 }
 
+/// A core batch of one output per row over oriented points.
+type MatrixBatch = fn(
+    &Model,
+    &Oriented<'_>,
+    Method,
+    &mut [f64],
+    &mut [u8],
+    &mut dyn FnMut() -> bool,
+) -> parastiff::Result<batch::Outcome>;
+
 impl PyModel {
     /// A 6×6-per-row quantity `f(model, rows, method, out, status, cancel)`.
     #[allow(clippy::too_many_arguments)]
@@ -68,14 +81,7 @@ impl PyModel {
         orientation: Option<&Bound<'py, PyAny>>,
         on_error: &str,
         shape: &[usize],
-        f: fn(
-            &Model,
-            &Oriented<'_>,
-            Method,
-            &mut [f64],
-            &mut [u8],
-            &mut dyn FnMut() -> bool,
-        ) -> parastiff::Result<batch::Outcome>,
+        f: MatrixBatch,
     ) -> PyResult<Bound<'py, PyAny>> {
         let method = method_arg(py, method, solver)?;
         let policy = on_error_arg(py, on_error)?;
@@ -88,6 +94,54 @@ impl PyModel {
                 policy,
                 &[shape],
                 |out, st, cancel| f(model, rows, method, out[0], st, cancel),
+            )
+        })
+    }
+}
+
+impl PyModel {
+    /// `max_deflection` (`with_direction = false`) and `worst_case`.
+    #[allow(clippy::too_many_arguments)]
+    fn worst<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        force: &Real,
+        (method, solver): (&str, Option<&str>),
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+        with_direction: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        let force = force_arg(py, force)?;
+        let model = &self.model;
+        let shapes: &[&[usize]] = if with_direction { &[&[], &[3]] } else { &[&[]] };
+        oriented(py, model, points, orientation, |rows, single| {
+            evaluate(
+                py,
+                rows.rows(),
+                single,
+                policy,
+                shapes,
+                |out, st, cancel| {
+                    let (deflection, direction) = match out {
+                        [d, dir] => (&mut **d, Some(&mut **dir)),
+                        [d] => (&mut **d, None),
+                        _ => {
+                            return Err(parastiff::Error::InvalidParameter {
+                                name: "output",
+                                value: out.len() as f64,
+                                reason: "internal: worst_case takes 1 or 2 outputs",
+                            });
+                        }
+                    };
+                    let out = batch::WorstCaseOut {
+                        deflection,
+                        direction,
+                    };
+                    batch::worst_case(model, rows, force, method, out, st, cancel)
+                },
             )
         })
     }
@@ -287,6 +341,81 @@ impl PyModel {
             on_error,
             &[],
             |m, r, me, o, s, c| batch::condition_number(m, r, me, o, s, c),
+        )
+    }
+
+    /// The deflection twists ``t = K⁻¹ w``: as ``Tripteron.deflection``, plus ``orientation``.
+    #[pyo3(signature = (points, wrench, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
+    #[allow(clippy::too_many_arguments)]
+    fn deflection<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        wrench: &Bound<'py, PyAny>,
+        method: &str,
+        solver: Option<&str>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        let model = &self.model;
+        oriented(py, model, points, orientation, |rows, single_point| {
+            let ws = rows_arg::<6>(wrench, "wrench")?;
+            let (n, single, wrenches) = wrenches_arg(py, rows.rows(), single_point, &ws)?;
+            evaluate(py, n, single, policy, &[&[6]], |out, st, cancel| {
+                batch::deflection(model, rows, wrenches, method, out[0], st, cancel)
+            })
+        })
+    }
+
+    /// The worst translational deflection over all force directions (m): as
+    /// ``Tripteron.max_deflection``, plus ``orientation``.
+    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
+    #[allow(clippy::too_many_arguments)]
+    fn max_deflection<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        force: Real,
+        method: &str,
+        solver: Option<&str>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.worst(
+            py,
+            points,
+            &force,
+            (method, solver),
+            orientation,
+            on_error,
+            false,
+        )
+    }
+
+    /// The worst deflection and its unit force direction: as ``Tripteron.worst_case``, plus
+    /// ``orientation``.
+    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
+    #[allow(clippy::too_many_arguments)]
+    fn worst_case<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        force: Real,
+        method: &str,
+        solver: Option<&str>,
+        orientation: Option<&Bound<'py, PyAny>>,
+        on_error: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.worst(
+            py,
+            points,
+            &force,
+            (method, solver),
+            orientation,
+            on_error,
+            true,
         )
     }
 

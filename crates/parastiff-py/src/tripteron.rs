@@ -1,13 +1,13 @@
 //! The `Tripteron` class: parameters, identity, and its batch methods over the core.
 
-use parastiff::batch::{self, Column, Wrenches};
+use parastiff::batch::{self, Column};
 use parastiff::{Elbow, Material, Section, Tripteron, TripteronParams};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::args::{
-    Int, Real, check_wrenches, force_arg, identity_orientation, method_arg, on_error_arg,
-    one_point, points_arg, rows_arg,
+    Int, Real, force_arg, identity_orientation, method_arg, on_error_arg, one_point, points_arg,
+    rows_arg, wrenches_arg,
 };
 use crate::batch::{drive, evaluate, status_buffer, status_names};
 use crate::errors::{core_error, invalid};
@@ -498,29 +498,9 @@ impl PyTripteron {
         let method = method_arg(py, method, solver)?;
         let policy = on_error_arg(py, on_error)?;
         let pts = points_arg(points)?;
+        let rows = pts.rows::<3>()?;
         let ws = rows_arg::<6>(wrench, "wrench")?;
-        let (rows, wrench_rows) = (pts.rows::<3>()?, ws.rows::<6>()?);
-        check_wrenches(py, wrench_rows, ws.single)?;
-        let (n, single) = match (pts.single, ws.single) {
-            (_, true) => (rows.len(), pts.single),
-            (true, false) => (wrench_rows.len(), false),
-            (false, false) if rows.len() == wrench_rows.len() => (rows.len(), false),
-            (false, false) => {
-                return Err(invalid(
-                    py,
-                    "wrench",
-                    PyTuple::new(py, [wrench_rows.len(), 6])?,
-                    &format!(
-                        "must have shape (6,) or ({}, 6), one row per point",
-                        rows.len()
-                    ),
-                ));
-            }
-        };
-        let wrenches = match (ws.single, wrench_rows) {
-            (true, [w]) => Wrenches::One(*w),
-            _ => Wrenches::PerRow(wrench_rows),
-        };
+        let (n, single, wrenches) = wrenches_arg(py, rows.len(), pts.single, &ws)?;
         let robot = &self.robot;
         evaluate(py, n, single, policy, &[&[6]], |out, st, cancel| {
             batch::deflection(robot, rows, wrenches, method, out[0], st, cancel)
