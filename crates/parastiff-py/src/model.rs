@@ -371,7 +371,8 @@ impl PyModel {
 
     /// The worst translational deflection over all force directions (m): as
     /// ``Tripteron.max_deflection``, plus ``orientation``.
-    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
+    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, orientation = None, on_error = "raise"),
+        text_signature = "(self, /, points, force=1000.0, method='vjm', *, solver=None, orientation=None, on_error='raise')")]
     #[allow(clippy::too_many_arguments)]
     fn max_deflection<'py>(
         &self,
@@ -396,7 +397,8 @@ impl PyModel {
 
     /// The worst deflection and its unit force direction: as ``Tripteron.worst_case``, plus
     /// ``orientation``.
-    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
+    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, orientation = None, on_error = "raise"),
+        text_signature = "(self, /, points, force=1000.0, method='vjm', *, solver=None, orientation=None, on_error='raise')")]
     #[allow(clippy::too_many_arguments)]
     fn worst_case<'py>(
         &self,
