@@ -393,7 +393,8 @@ def test_posed_legs_layout_and_geometry(robot: ps.Tripteron) -> None:
     l1, l2 = robot.link_lengths
     for leg, joints in zip(legs, q):
         els = leg["elements"]
-        assert set(els[0]) == {"kind", "joint", "elastic", "start", "end", "axis"}
+        joint_keys = {"kind", "joint", "elastic", "start", "end", "axis", "stiffness", "point"}
+        assert set(els[0]) == joint_keys
         kinds = [(e["kind"], e["joint"], e["elastic"]) for e in els]
         assert kinds == [
             ("joint", "prismatic", True),
