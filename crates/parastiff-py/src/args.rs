@@ -284,3 +284,71 @@ pub fn identity_orientation(
         ))
     }
 }
+
+/// `orientation=` of a rotating platform: `None` (the mechanism's default), a `(3, 3)`
+/// rotation for every point, `(N, 3, 3)` one per point, or anything with `.as_matrix()`
+/// (scipy `Rotation`). Returns the row-major matrices and whether there is one for all.
+pub fn orientation_arg<'py>(
+    py: Python<'py>,
+    orientation: Option<&Bound<'py, PyAny>>,
+    n: usize,
+) -> PyResult<Option<(RowsArg<'py>, bool)>> {
+    let Some(o) = orientation.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    let o = if o.hasattr("as_matrix")? {
+        o.call_method0("as_matrix")?
+    } else {
+        o.clone()
+    };
+    let array = float_array(&o, "orientation")?;
+    let one = match *array.shape() {
+        [3, 3] => true,
+        [m, 3, 3] if m == n => false,
+        ref shape => {
+            let shape = PyTuple::new(py, shape)?;
+            return Err(invalid(
+                py,
+                "orientation",
+                shape,
+                &format!("must have shape (3, 3) or ({n}, 3, 3), one rotation per point"),
+            ));
+        }
+    };
+    let flat = array.call_method1("reshape", ((-1i64, 9i64),))?;
+    Ok(Some((rows_arg::<9>(&flat, "orientation")?, one)))
+}
+
+/// The rows of a deflection batch: `(rows, single, wrenches)` for `n_points` points and the
+/// `wrench` argument (one for all, one per point, or many at one point).
+pub fn wrenches_arg<'a>(
+    py: Python<'_>,
+    n_points: usize,
+    points_single: bool,
+    ws: &'a RowsArg<'_>,
+) -> PyResult<(usize, bool, parastiff::batch::Wrenches<'a>)> {
+    use parastiff::batch::Wrenches;
+    let wrench_rows = ws.rows::<6>()?;
+    check_wrenches(py, wrench_rows, ws.single)?;
+    let (n, single) = match (points_single, ws.single) {
+        (_, true) => (n_points, points_single),
+        (true, false) => (wrench_rows.len(), false),
+        (false, false) if n_points == wrench_rows.len() => (n_points, false),
+        (false, false) => {
+            return Err(invalid(
+                py,
+                "wrench",
+                PyTuple::new(py, [wrench_rows.len(), 6])?,
+                &format!(
+                    "must have shape (6,) or ({}, 6), one row per point",
+                    n_points
+                ),
+            ));
+        }
+    };
+    let wrenches = match (ws.single, wrench_rows) {
+        (true, [w]) => Wrenches::One(*w),
+        _ => Wrenches::PerRow(wrench_rows),
+    };
+    Ok((n, single, wrenches))
+}
