@@ -58,7 +58,7 @@ import limit  # noqa: E402
 
 TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 CRITERION = Path(os.environ.get("CRITERION_HOME", TARGET / "criterion"))
-GROUPS = ["stiffness_per_pose", "workspace_map", "paper_grid", "msa_scaling"]
+GROUPS = ["stiffness_per_pose", "model_per_pose", "workspace_map", "model_map", "paper_grid", "msa_scaling"]
 PNG = ROOT / "benches" / "msa_scaling.png"
 OUT = ROOT / "BENCHMARKS.md"
 PY = sys.executable
@@ -367,6 +367,19 @@ def flops_vjm_fd() -> int:
 # Formatting
 
 
+def model_group_pairs(medians: dict[str, float], per_pose_med: dict) -> list[tuple[str, str, float]]:
+    """(model id, closed-form method, ratio) for `model_per_pose/tripteron-model/<method>` against
+    the median over poses of the closed form's `stiffness_per_pose/<method>/*`."""
+    out = []
+    for k, v in medians.items():
+        parts = k.split("/")
+        if len(parts) == 3 and parts[0] == "model_per_pose" and parts[1] == "tripteron-model":
+            ref = per_pose_med.get(parts[2])
+            if ref:
+                out.append((k, f"stiffness_per_pose/{parts[2]}", v / ref))
+    return out
+
+
 def fmt_time(ns: float | None) -> str:
     if ns is None or not math.isfinite(ns):
         return "–"
@@ -596,6 +609,7 @@ def main() -> None:
     w(f"| 10⁶-pose VJM deflection map ≤ 0.3 s, 2 cores (issue 11) | {m6['map_s']:.3f} s | "
       f"{verdict(m6['map_s'] <= 0.3)} |")
     pairs = [pr for pr in bench_tables.model_pairs(medians) if pr[0].startswith("stiffness_per_pose/")]
+    pairs += model_group_pairs(medians, per_pose_med)
     if pairs:
         worst = max(pairs, key=lambda pr: pr[2])
         w(f"| `tripteron` model within 3× of the closed form per pose (issues 8, 11) | worst of "
@@ -635,6 +649,27 @@ def main() -> None:
           "(target: within 3×): " + "; ".join(
               bench_tables.takes(f"`{a.split('/', 1)[1]}`", r, f"`{b.split('/', 1)[1]}`")
               for a, b, r in pose_pairs) + ".")
+        w("")
+
+    # ---- generic models (issue 8): the `model_per_pose` and `model_map` groups
+    model_ids = sorted(k for k in medians if k.split("/", 1)[0] in ("model_per_pose", "model_map"))
+    if model_ids:
+        w("## Generic models (`model_per_pose`, `model_map`)")
+        w("")
+        w("Mechanisms posed by numerical inverse kinematics (`Model`): `tripteron-model` is "
+          "`Tripteron::default().to_model()`, `gough-stewart` the 6-UPS hexapod. Per-pose cases "
+          "are one public `stiffness` call (posing included); `kinematics` is posing alone; the "
+          "maps are 10⁴ poses on 2 threads.")
+        w("")
+        w("| case | median | takes N× the time of closed-form |")
+        w("|---|---|---|")
+        for k in model_ids:
+            parts = k.split("/")
+            ref = per_pose_med.get(parts[2]) if parts[0] == "model_per_pose" and len(parts) > 2 else None
+            ratio = medians[k] / ref if ref else None
+            w(f"| `{k}` | {fmt_time(medians[k])} | "
+              + (bench_tables.takes(f"`{parts[1]}`", ratio, f"closed-form `{parts[2]}`") if ratio else "–")
+              + " |")
         w("")
 
     # ---- maps
