@@ -15,8 +15,9 @@ print(np.diag(C_tt))  # equal at the cube centre
 
 points = np.random.default_rng(0).uniform(0.05, 0.95, (100_000, 3))  # m
 K_vjm = robot.stiffness(points, method="vjm")  # (100000, 6, 6), in parallel in Rust
-K_msa = robot.stiffness(points, method="msa", solver="chain")  # the fast exact MSA path
-rel = np.abs(K_msa - K_vjm).max() / np.abs(K_vjm).max()
+# MSA as the paper formulates it: each leg's aggregated system, sparse LU (slower; 2000 poses)
+K_msa = robot.stiffness(points[:2000], method="msa", solver="sparse")
+rel = np.abs(K_msa - K_vjm[:2000]).max() / np.abs(K_vjm).max()
 print(rel < 1e-11)  # two independent models agree to round-off
 
 t = robot.deflection(points, [1000.0, 0, 0, 0, 0, 0])  # (100000, 6) twists (m, rad) under +X

@@ -320,8 +320,11 @@ def run_paper(
     # The CLI's progress bar and parameter dump; imported here because the CLI imports us.
     from .cli import Progress, _chunk, robot_parameters
 
-    if solver is None and "chain" in getattr(ps, "SOLVERS", ()):
-        solver = "chain"
+    # The paper's MSA is the aggregated system of each leg, solved here by the sparse LU. The
+    # serial-chain condensation ("chain", the default "msa") is the same algebra as VJM and,
+    # with one element per link, the same arithmetic: comparing VJM with it would show 0.
+    if solver is None:
+        solver = "sparse"
     regular = g.points[pose_flags(robot, g.points) == 0][:1]
     if not regular.size:
         raise ValueError(
