@@ -147,3 +147,46 @@ def test_non_rotation_orientation_raises(bad: np.ndarray) -> None:
     m = _rotating_preset()
     with pytest.raises(ps.InvalidParameterError):
         m.stiffness(_ws_points(m), orientation=bad)
+
+
+def _gosselin(robot, point, orientation):
+    """Gosselin's strut mapping ``K = Σ kᵢ sᵢ sᵢᵀ`` from the posed geometry alone: each UPS
+    leg is a two-force member from its first joint (the U) to its last joint (the S), with
+    ``1/kᵢ`` the sum of its elastic joints' ``1/k`` and its beams' ``L/EA``."""
+    p = np.asarray(point, dtype=float)
+    k = np.zeros((6, 6))
+    for leg in robot.posed_legs(point, orientation=orientation):
+        joints = [e for e in leg["elements"] if e["kind"] == "joint"]
+        base, tip = np.asarray(joints[0]["point"]), np.asarray(joints[-1]["point"])
+        n = (tip - base) / np.linalg.norm(tip - base)
+        c = sum(1.0 / e["stiffness"] for e in joints if e["elastic"])
+        c += sum(
+            np.linalg.norm(np.asarray(e["end"]) - np.asarray(e["start"])) / e["ea"]
+            for e in leg["elements"]
+            if e["kind"] == "beam"
+        )
+        s = np.concatenate([n, np.cross(tip - p, n)])
+        k += np.outer(s, s) / c
+    return k
+
+
+def test_gough_stewart_preset_from_python_is_gosselins_strut_mapping():
+    """The Python `Model` (points, orientations, batching) against an independent closed
+    form computed here in numpy, at oriented poses of the preset's workspace."""
+    robot = ps.Model.preset("gough-stewart")
+    rng = np.random.default_rng(7)
+    points = np.column_stack(
+        [rng.uniform(-0.1, 0.1, 12), rng.uniform(-0.1, 0.1, 12), rng.uniform(0.7, 0.9, 12)]
+    )
+    rots = []
+    for axis, angle in zip(rng.normal(size=(12, 3)), rng.uniform(-0.2, 0.2, 12)):
+        a = axis / np.linalg.norm(axis)
+        w = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+        rots.append(np.eye(3) + np.sin(angle) * w + (1 - np.cos(angle)) * w @ w)
+    rots = np.array(rots)
+    for method, solver in (("vjm", None), ("msa", "chain"), ("msa", "sparse")):
+        kw = {"solver": solver} if solver else {}
+        ks = robot.stiffness(points, method=method, orientation=rots, **kw)
+        for p, r, k in zip(points, rots, ks):
+            ref = _gosselin(robot, p, r)
+            assert np.abs(k - ref).max() <= 1e-10 * np.abs(ref).max(), (method, solver, p)
