@@ -665,7 +665,9 @@ def main() -> None:
         w("|---|---|---|")
         for k in model_ids:
             parts = k.split("/")
-            ref = per_pose_med.get(parts[2]) if parts[0] == "model_per_pose" and len(parts) > 2 else None
+            # Only the same robot has a closed-form twin: the hexapod gets no ratio.
+            same_robot = parts[0] == "model_per_pose" and len(parts) > 2 and parts[1] == "tripteron-model"
+            ref = per_pose_med.get(parts[2]) if same_robot else None
             ratio = medians[k] / ref if ref else None
             w(f"| `{k}` | {fmt_time(medians[k])} | "
               + (bench_tables.takes(f"`{parts[1]}`", ratio, f"closed-form `{parts[2]}`") if ratio else "–")
