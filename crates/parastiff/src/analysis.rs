@@ -64,8 +64,26 @@ pub fn stiffness<M: Mechanism + ?Sized>(
     pose: impl IntoPose,
     method: Method,
 ) -> Result<Matrix6<f64>> {
-    let legs = mechanism.pose_legs(&pose_of(mechanism, pose))?;
-    stiffness_of_legs(&legs, method)
+    let pose = pose_of(mechanism, pose);
+    with_leg_buffer(|legs| {
+        mechanism.pose_legs_into(&pose, legs)?;
+        stiffness_of_legs(legs, method)
+    })
+}
+
+thread_local! {
+    /// Per-thread posed legs reused by the one-pose functions, so that a loop of
+    /// [`stiffness`] calls does not allocate and free every leg's elements each time.
+    static LEG_BUFFER: std::cell::RefCell<Vec<PosedLeg>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` with this thread's reusable leg buffer (a fresh one if it is in use: a
+/// mechanism whose posing calls [`stiffness`] itself).
+fn with_leg_buffer<T>(f: impl FnOnce(&mut Vec<PosedLeg>) -> T) -> T {
+    LEG_BUFFER.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut legs) => f(&mut legs),
+        Err(_) => f(&mut Vec::new()),
+    })
 }
 
 /// The platform twist `t = K⁻¹ w` (m, rad) of `mechanism` under the wrench `w` (N, N·m) at

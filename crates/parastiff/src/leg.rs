@@ -162,6 +162,56 @@ impl PosedLeg {
     /// assert!(gap.validate().is_err());
     /// ```
     pub fn validate(&self) -> Result<()> {
+        // The fused check is a sufficient condition (stricter by a factor 2 on every
+        // tolerance, so its own rounding cannot let a failing leg through); only a leg it
+        // refuses pays for the element-by-element diagnosis, which is the definition.
+        if self.clearly_valid() {
+            return Ok(());
+        }
+        self.diagnose()
+    }
+
+    /// One branch-light pass over the elements that accepts a leg only when every check of
+    /// [`validate`](Self::validate) holds with half its tolerance (`false` means "diagnose",
+    /// not "invalid"). Non-finite numbers are caught by sums (a NaN or ∞ entry makes a sum
+    /// non-finite; an overflowing sum of finite entries only sends the leg to the diagnosis).
+    fn clearly_valid(&self) -> bool {
+        let Some(first) = self.elements.first() else {
+            return false;
+        };
+        let half = 0.5 * POSED_TOLERANCE;
+        let mut scale = amax3(&first.start().coords);
+        let (mut gap, mut length_error) = (0.0f64, 0.0f64);
+        let mut sum = 0.0;
+        let mut ok = true;
+        let mut previous = first.start();
+        for e in &self.elements {
+            let (start, end) = match e {
+                Element::Joint(j) => {
+                    ok &= (j.axis.norm_squared() - 1.0).abs() <= half;
+                    ok &= j.stiffness.is_none_or(|k| k.is_finite() && k > 0.0);
+                    (j.point, j.point)
+                }
+                Element::Beam(b) => {
+                    let (rotation, length) = beam_deviations(b, half);
+                    ok &= rotation && b.beam.length > 0.0 && b.elements > 0;
+                    length_error = length_error.max(length);
+                    (b.start, b.end)
+                }
+                Element::Rigid { from, to } => (*from, *to),
+            };
+            sum += start.x + start.y + start.z + end.x + end.y + end.z;
+            gap = gap.max(amax3(&(start - previous)));
+            scale = scale.max(amax3(&end.coords));
+            previous = end;
+        }
+        let tol = 0.5 * POSED_LENGTH_TOLERANCE * scale.max(1.0);
+        ok && sum.is_finite() && gap <= tol && length_error <= tol
+    }
+
+    /// The element-by-element checks of [`validate`](Self::validate): the first failure, with
+    /// its element.
+    fn diagnose(&self) -> Result<()> {
         let Some(first) = self.elements.first() else {
             return Err(self.invalid(0, "a posed leg needs at least one element"));
         };
@@ -268,6 +318,39 @@ impl PosedLeg {
         }
         pose * Isometry3::translation(self.platform().x, self.platform().y, self.platform().z)
     }
+}
+
+/// `max(|v.x|, |v.y|, |v.z|)`.
+fn amax3(v: &Vector3<f64>) -> f64 {
+    v.x.abs().max(v.y.abs()).max(v.z.abs())
+}
+
+/// For [`PosedLeg::clearly_valid`]: whether one beam's rotation has
+/// `‖RᵀR − I‖∞ ≤ tolerance` (the six distinct entries of the symmetric `RᵀR`) and
+/// `|det R − 1| ≤ tolerance` (`false` for any NaN), and its length deviation
+/// `max(| |end − start| − L |, ‖R e₁ L − (end − start)‖∞)`, m.
+fn beam_deviations(b: &PosedBeam, tolerance: f64) -> (bool, f64) {
+    let r: &Matrix3<f64> = b.rotation.matrix();
+    if !r.sum().is_finite() {
+        return (false, f64::INFINITY);
+    }
+    let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+    let orthonormality = [
+        c0.dot(&c0) - 1.0,
+        c1.dot(&c1) - 1.0,
+        c2.dot(&c2) - 1.0,
+        c0.dot(&c1),
+        c0.dot(&c2),
+        c1.dot(&c2),
+        c0.dot(&c1.cross(&c2)) - 1.0,
+    ]
+    .iter()
+    .all(|v| v.abs() <= tolerance);
+    let chord = b.end - b.start;
+    let length = (chord.norm() - b.beam.length)
+        .abs()
+        .max(amax3(&(c0 * b.beam.length - chord)));
+    (orthonormality, length)
 }
 
 /// The checks of [`PosedLeg::validate`] on one beam.

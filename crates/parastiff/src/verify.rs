@@ -65,14 +65,13 @@ pub const SYMMETRY_BOUND: f64 = ACCURACY_BOUND;
 /// ```
 pub fn stiffness(k: Matrix6<f64>, error: f64, method: Method) -> Result<Matrix6<f64>> {
     let (name, bound) = (method.name(), bound(method));
-    if !k.iter().all(|v| v.is_finite()) {
+    let (scale, asymmetry) = scale_and_asymmetry(&k);
+    if !scale.is_finite() {
         return Err(Error::SingularSystem {
             method: name,
             detail: "non-finite stiffness",
         });
     }
-    let scale = k.amax();
-    let asymmetry = (k - k.transpose()).amax();
     if asymmetry > SYMMETRY_BOUND * scale {
         return Err(Error::IllConditioned {
             method: name,
@@ -88,6 +87,29 @@ pub fn stiffness(k: Matrix6<f64>, error: f64, method: Method) -> Result<Matrix6<
         });
     }
     Ok(k)
+}
+
+/// `max |K|` (NaN or ∞ if an entry is not finite) and `max |K − Kᵀ|`, in one pass over
+/// the entries (the generic matrix expressions cost several times the Cholesky).
+fn scale_and_asymmetry(k: &Matrix6<f64>) -> (f64, f64) {
+    let (mut scale, mut asymmetry) = (0.0f64, 0.0f64);
+    let mut sum = 0.0;
+    for c in 0..6 {
+        for r in 0..6 {
+            let v = k[(r, c)];
+            sum += v;
+            scale = scale.max(v.abs());
+            if r > c {
+                asymmetry = asymmetry.max((v - k[(c, r)]).abs());
+            }
+        }
+    }
+    // A NaN or ∞ entry makes the sum non-finite; `max` would skip a NaN. A sum that
+    // overflows with finite entries is decided entry by entry.
+    if !sum.is_finite() && !k.iter().all(|v| v.is_finite()) {
+        return (f64::NAN, f64::NAN);
+    }
+    (scale, asymmetry)
 }
 
 /// Checks an absolute error estimate `error` against `bound` relative to `scale` (the

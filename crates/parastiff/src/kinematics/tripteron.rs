@@ -12,7 +12,7 @@ use super::{IntoPose, Mechanism, checked_pose};
 use crate::analysis::{self, Method, WorstCase};
 use crate::beam::{Beam, PosedBeam};
 use crate::error::{Error, Result, TwoLinkDetail, finite, positive};
-use crate::leg::{Element, Joint, JointKind, PosedLeg};
+use crate::leg::{Element, Joint, JointKind, POSED_LENGTH_TOLERANCE, PosedLeg};
 use crate::material::Material;
 use crate::model::{ChainItem, ChainJoint, IkSettings, LegModel, Model};
 use crate::section::Section;
@@ -448,6 +448,38 @@ impl Tripteron {
             joint(*p, None),
             Element::Rigid { from: *p, to: *p },
         ]);
+        self.check_chords(&carriage, &elbow, p, out)
+    }
+
+    /// The per-pose part of [`PosedLeg::validate`] for a closed-form leg. Everything else it
+    /// checks holds by construction in [`pose_leg`](Self::pose_leg): consecutive elements
+    /// share their nodes, the axes are the unit actuator axis, the stiffness was validated
+    /// with the parameters, and each beam frame `[x, a × x, a]` is orthonormal because the
+    /// chord `x` is normalised and lies in the leg's plane (perpendicular to `a`). What the
+    /// construction does not guarantee is the chord lengths: 1e-4 m from a fold the planar IK
+    /// places the elbow only to ~1e-8 m. They are checked against the link lengths with
+    /// validate's tolerance ([`POSED_LENGTH_TOLERANCE`] × the leg's extent); a leg that fails
+    /// gets validate's own diagnosis. (`tests/issue_posed_leg_checks.rs` runs the full
+    /// [`PosedLeg::validate`] on closed-form legs over the grid, near folds and at random
+    /// parameters.)
+    fn check_chords(
+        &self,
+        carriage: &Point3<f64>,
+        elbow: &Point3<f64>,
+        p: &Point3<f64>,
+        out: &PosedLeg,
+    ) -> Result<()> {
+        let [l1, l2] = self.params.link_lengths;
+        let scale = [carriage, elbow, p]
+            .iter()
+            .fold(1.0f64, |m, v| m.max(v.coords.amax()));
+        let tol = POSED_LENGTH_TOLERANCE * scale;
+        let first = ((elbow - carriage).norm() - l1).abs();
+        let second = ((p - elbow).norm() - l2).abs();
+        if first <= tol && second <= tol {
+            debug_assert_eq!(out.validate(), Ok(()));
+            return Ok(());
+        }
         out.validate()
     }
 
