@@ -195,14 +195,14 @@ impl PosedLeg {
                 Element::Beam(b) => {
                     let (rotation, length) = beam_deviations(b, half);
                     ok &= rotation && b.beam.length > 0.0 && b.elements > 0;
-                    length_error = length_error.max(length);
+                    length_error = larger(length_error, length);
                     (b.start, b.end)
                 }
                 Element::Rigid { from, to } => (*from, *to),
             };
             sum += start.x + start.y + start.z + end.x + end.y + end.z;
-            gap = gap.max(amax3(&(start - previous)));
-            scale = scale.max(amax3(&end.coords));
+            gap = larger(gap, amax3(&(start - previous)));
+            scale = larger(scale, amax3(&end.coords));
             previous = end;
         }
         let tol = 0.5 * POSED_LENGTH_TOLERANCE * scale.max(1.0);
@@ -320,9 +320,16 @@ impl PosedLeg {
     }
 }
 
-/// `max(|v.x|, |v.y|, |v.z|)`.
+/// `max(|v.x|, |v.y|, |v.z|)`, by [`larger`].
 fn amax3(v: &Vector3<f64>) -> f64 {
-    v.x.abs().max(v.y.abs()).max(v.z.abs())
+    larger(larger(v.x.abs(), v.y.abs()), v.z.abs())
+}
+
+/// The larger of `a` and `b` by one comparison (one `maxsd`; `f64::max`'s NaN rule costs
+/// four more instructions). A NaN may be dropped: [`PosedLeg::clearly_valid`] catches NaN
+/// and ∞ through its sums.
+fn larger(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
 }
 
 /// For [`PosedLeg::clearly_valid`]: whether one beam's rotation has

@@ -174,6 +174,9 @@ pub struct Tripteron {
     params: TripteronParams,
     /// Links 1 and 2 (lengths and rigidities), computed once from the parameters.
     links: [Beam; 2],
+    /// [`TripteronLeg::base`] and [`TripteronLeg::axis`] of legs X, Y, Z, computed once
+    /// (posing reads them per pose).
+    frames: [(Isometry3<f64>, Unit<Vector3<f64>>); 3],
 }
 
 impl Default for Tripteron {
@@ -203,8 +206,14 @@ impl Tripteron {
         let link = |l| Beam::new(l, &params.section, &params.material);
         Ok(Tripteron {
             links: [link(params.link_lengths[0])?, link(params.link_lengths[1])?],
+            frames: TripteronLeg::ALL.map(|leg| (leg.base(), leg.axis())),
             params,
         })
+    }
+
+    /// The base frame of `leg` ([`TripteronLeg::base`], cached).
+    fn base(&self, leg: TripteronLeg) -> &Isometry3<f64> {
+        &self.frames[leg as usize].0
     }
 
     /// The parameters.
@@ -239,7 +248,7 @@ impl Tripteron {
     /// The actuator displacement and the planar solution of one leg, checked for reach and
     /// singularity.
     fn leg_solution(&self, leg: TripteronLeg, p: &Point3<f64>) -> Result<(f64, TwoLinkSolution)> {
-        let local = leg.base().inverse_transform_point(p);
+        let local = self.base(leg).inverse_transform_point(p);
         let [l1, l2] = self.params.link_lengths;
         let distance = (local.x * local.x + local.y * local.y).sqrt();
         let detail = |sin_q2| TwoLinkDetail {
@@ -397,8 +406,7 @@ impl Tripteron {
 
     fn pose_leg(&self, leg: TripteronLeg, p: &Point3<f64>, out: &mut PosedLeg) -> Result<()> {
         let (d, s) = self.leg_solution(leg, p)?;
-        let base = leg.base();
-        let axis = leg.axis();
+        let (base, axis) = self.frames[leg as usize];
         let l1 = self.params.link_lengths[0];
         let carriage = base * Point3::new(0.0, 0.0, d);
         let elbow = carriage + base.rotation * Vector3::new(l1 * s.cos_q1, l1 * s.sin_q1, 0.0);
