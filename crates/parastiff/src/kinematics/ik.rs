@@ -15,25 +15,36 @@
 //! **Branch.** The solution is the one connected to the seed: continuation from the platform
 //! pose the seed produces, `P₀ = F(seed) · attach⁻¹`, to the target `P₁` along
 //! `P(σ) = (lerp(p₀, p₁, σ), slerp(R₀, R₁, σ))`. The full step `σ = 1` is tried first; a
-//! corrector (Gauss–Newton steps `(JᵀJ + λI) Δq = Jᵀe`, tiny `λ` for rank-deficient chains)
-//! must contract the residual at every iteration (`‖e‖` at most halved), otherwise the step
+//! corrector (Gauss–Newton steps `(JᵀJ + λI) Δq = Jᵀẽ`, tiny `λ` for rank-deficient chains)
+//! must contract its error at every iteration (`‖ẽ‖` at most halved), otherwise the step
 //! is halved and retried from the last converged point (whose solution is the predictor).
+//! The corrector's error `ẽ = [e_t; 2 sin(θ/2) n]` (for `e_r = θ n`) has the zero and the
+//! derivative there of `e` but needs no `atan2`; a point is accepted only on the exact
+//! residual `‖e_t‖ + ‖e_r‖ ≤ tolerance` (which `ẽ` bounds from below, so only candidates pay
+//! for it), and that is the residual returned.
 //! Every pose starts from the seed, so a result never depends on other poses, the chunking
 //! or the thread count. If the continuation stalls, a damped (Levenberg–Marquardt)
-//! least-squares descent at the target gives the residual reported by
+//! least-squares descent of `‖e‖²` at the target gives the residual reported by
 //! [`Error::Unreachable`].
 //!
 //! **Singularity.** At the solution the scale-free measure `σ_min / σ_max` of `J` (its
 //! `min(n, 6)` singular values) must exceed the singularity tolerance, otherwise
 //! [`Error::Singular`].
 //!
-//! Everything runs on the stack (at most [`MAX_DOF`] joints per leg); no allocation per pose.
+//! **Cost.** The leg is compiled once per solve (fixed items folded between
+//! joints, rotations as 3×3 matrices, a short `sin`/`cos` path) for its joint count as a
+//! constant (1 to 6; larger legs padded to [`MAX_DOF`]), so the kernels unroll. Everything
+//! runs on the stack; no allocation per pose.
 
-use nalgebra::{Isometry3, Matrix6, Point3, SMatrix, Translation3, Vector3, Vector6};
+mod closure;
+mod gram;
+mod sincos;
 
-use super::chain::{PlacedJoint, forward, forward_placing, platform_of};
+use nalgebra::{Isometry3, Matrix6, SMatrix, Translation3, Vector6};
+
+use self::closure::{CompiledLeg, Evaluation, Frame};
+use super::chain::platform_of;
 use crate::error::{Error, Result};
-use crate::leg::JointKind;
 use crate::model::{IkSettings, LegModel};
 
 /// The most joint DOF a leg may have for the numerical IK.
@@ -49,9 +60,6 @@ const MIN_STEP: f64 = 1.0 / 4096.0;
 const DESCENT_ITERATIONS: usize = 200;
 /// Closure accepted at intermediate continuation points.
 const INTERMEDIATE_TOLERANCE: f64 = 1e-8;
-/// Relative damping of the Gauss–Newton normal equations (keeps them positive definite for
-/// rank-deficient chains without changing a regular step measurably).
-const DAMPING: f64 = 1e-14;
 
 /// The IK solution of one leg: its joint values (the first `dof` entries of `q`), with the
 /// final residual; the leg is regular (its rank measure exceeds the singularity tolerance).
@@ -72,190 +80,173 @@ impl LegSolution {
     }
 }
 
-/// The residual, the Jacobian and the current joint placements at some `q`.
-struct Linearisation {
-    e: Vector6<f64>,
-    jac: [Vector6<f64>; MAX_DOF],
-}
-
-/// One leg's closure problem at a fixed target end frame `goal`.
-struct Closure<'a> {
+/// One leg's closure problem, compiled for `N` joints (the leg's `dof` and padding).
+struct Solver<'a, const N: usize> {
     leg: &'a LegModel,
+    compiled: CompiledLeg<N>,
     dof: usize,
-    size: f64,
 }
 
-impl Closure<'_> {
-    /// `e(q)` and, when `with_jacobian`, the scaled joint twists at the end point.
-    fn linearise(&self, q: &[f64], goal: &Isometry3<f64>, with_jacobian: bool) -> Linearisation {
-        let mut placed = [PlacedJoint {
-            kind: JointKind::Revolute,
-            axis: Vector3::z(),
-            point: Point3::origin(),
-        }; MAX_DOF];
-        let end = forward_placing(self.leg, q, &mut placed);
-        let dt = (goal.translation.vector - end.translation.vector) / self.size;
-        let dr = (goal.rotation * end.rotation.inverse()).scaled_axis();
-        let mut jac = [Vector6::zeros(); MAX_DOF];
-        if with_jacobian {
-            let r = Point3::from(end.translation.vector);
-            for (col, joint) in jac.iter_mut().zip(&placed[..self.dof]) {
-                let mut t = joint.twist_at(&r);
-                for k in 0..3 {
-                    t[k] /= self.size;
-                }
-                *col = t;
-            }
-        }
-        Linearisation {
-            e: Vector6::new(dt.x, dt.y, dt.z, dr.x, dr.y, dr.z),
-            jac,
+/// A joint vector with its evaluation.
+#[derive(Clone, Copy)]
+struct Point<const N: usize> {
+    q: [f64; N],
+    at: Evaluation<N>,
+}
+
+impl<'a, const N: usize> Solver<'a, N> {
+    /// The problem of `leg` (at most `N` joints) with length scale `size`.
+    fn new(leg: &'a LegModel, size: f64) -> Self {
+        Solver {
+            leg,
+            compiled: CompiledLeg::new(leg, size),
+            dof: leg.dof(),
         }
     }
 
-    /// The (damped) Gauss–Newton step `(JᵀJ + λ(μ + DAMPING)·I) Δq = Jᵀe`, `μ` an extra
-    /// Levenberg–Marquardt damping relative to `max diag(JᵀJ)`.
-    #[allow(clippy::needless_range_loop)] // index form of a small dense kernel
-    fn step(&self, lin: &Linearisation, mu: f64) -> Option<[f64; MAX_DOF]> {
-        let n = self.dof;
-        let mut a = [[0.0; MAX_DOF]; MAX_DOF];
-        let mut b = [0.0; MAX_DOF];
-        let mut scale: f64 = 0.0;
-        for i in 0..n {
-            for j in 0..=i {
-                a[i][j] = lin.jac[i].dot(&lin.jac[j]);
-            }
-            b[i] = lin.jac[i].dot(&lin.e);
-            scale = scale.max(a[i][i]);
+    /// `q` evaluated.
+    fn point(&self, q: [f64; N]) -> Point<N> {
+        Point {
+            q,
+            at: self.compiled.evaluate(&q),
         }
-        let lambda = scale.max(f64::MIN_POSITIVE) * (mu + DAMPING);
-        for (i, row) in a.iter_mut().enumerate().take(n) {
-            row[i] += lambda;
-        }
-        cholesky_solve(&mut a, &mut b, n).then_some(b)
     }
 
-    /// Newton corrector from `q` towards `goal`: `Some` when every iteration contracts and
-    /// the residual falls below `tolerance` within [`CORRECTOR_ITERATIONS`].
-    fn correct(
-        &self,
-        q: &[f64; MAX_DOF],
-        goal: &Isometry3<f64>,
-        tolerance: f64,
-    ) -> Option<([f64; MAX_DOF], Linearisation)> {
-        let mut q = *q;
-        let mut lin = self.linearise(&q, goal, true);
-        let mut norm = lin.e.norm();
+    /// `q + Δq` evaluated.
+    fn moved(&self, from: &Point<N>, dq: &[f64; N]) -> Point<N> {
+        self.point(std::array::from_fn(|i| from.q[i] + dq[i]))
+    }
+
+    /// Newton corrector from `start` towards `goal`: `Some` (with the exact residual) when
+    /// every iteration contracts the Newton error and the residual falls below `tolerance`
+    /// within [`CORRECTOR_ITERATIONS`].
+    fn correct(&self, start: &Point<N>, goal: &Frame, tolerance: f64) -> Option<(Point<N>, f64)> {
+        let mut here = *start;
+        let mut miss = here.at.misclosure(goal);
+        let mut norm = miss.newton().norm();
         for _ in 0..CORRECTOR_ITERATIONS {
-            if residual_of(&lin.e) <= tolerance {
-                return Some((q, lin));
+            if let Some(residual) = miss.accepted(tolerance) {
+                return Some((here, residual));
             }
-            let dq = self.step(&lin, 0.0)?;
-            let mut next = q;
-            for i in 0..self.dof {
-                next[i] += dq[i];
-            }
-            let next_lin = self.linearise(&next, goal, true);
-            let next_norm = next_lin.e.norm();
+            let dq = gram::step(&here.at.jac, &miss.newton(), 0.0)?;
+            let next = self.moved(&here, &dq);
+            let next_miss = next.at.misclosure(goal);
+            let next_norm = next_miss.newton().norm();
             if next_norm.is_nan() || next_norm > CONTRACTION * norm {
                 // Not contracting; accept only a final step that already closes the loop.
-                return (residual_of(&next_lin.e) <= tolerance).then_some((next, next_lin));
+                return next_miss.accepted(tolerance).map(|r| (next, r));
             }
-            (q, lin, norm) = (next, next_lin, next_norm);
+            (here, miss, norm) = (next, next_miss, next_norm);
         }
-        (residual_of(&lin.e) <= tolerance).then_some((q, lin))
+        miss.accepted(tolerance).map(|r| (here, r))
     }
 
-    /// Levenberg–Marquardt descent of `‖e‖²` from `q` at `goal` (the least-squares fallback
-    /// when the continuation stalls): the final `q` and its linearisation.
-    fn descend(
-        &self,
-        q: &[f64; MAX_DOF],
-        goal: &Isometry3<f64>,
-        tolerance: f64,
-    ) -> ([f64; MAX_DOF], Linearisation) {
-        let mut q = *q;
-        let mut lin = self.linearise(&q, goal, true);
+    /// Levenberg–Marquardt descent of `‖e‖²` (the exact residual vector) from `start` at
+    /// `goal` (the least-squares fallback when the continuation stalls): the final point
+    /// and its residual.
+    fn descend(&self, start: &Point<N>, goal: &Frame, tolerance: f64) -> (Point<N>, f64) {
+        let mut here = *start;
+        let mut miss = here.at.misclosure(goal);
         let mut mu = 1e-6;
         for _ in 0..DESCENT_ITERATIONS {
-            if residual_of(&lin.e) <= tolerance || mu > 1e12 {
+            if miss.residual() <= tolerance || mu > 1e12 {
                 break;
             }
-            let Some(dq) = self.step(&lin, mu) else {
+            let e = miss.exact();
+            let Some(dq) = gram::step(&here.at.jac, &e, mu) else {
                 mu *= 10.0;
                 continue;
             };
-            let mut next = q;
-            for i in 0..self.dof {
-                next[i] += dq[i];
-            }
-            let next_lin = self.linearise(&next, goal, true);
-            if next_lin.e.norm_squared() < lin.e.norm_squared() {
-                (q, lin) = (next, next_lin);
+            let next = self.moved(&here, &dq);
+            let next_miss = next.at.misclosure(goal);
+            if next_miss.exact().norm_squared() < e.norm_squared() {
+                (here, miss) = (next, next_miss);
                 mu = (mu * 0.1).max(1e-12);
             } else {
                 mu *= 10.0;
             }
         }
-        (q, lin)
+        (here, miss.residual())
     }
-}
 
-/// `‖e_t‖ + ‖e_r‖`.
-fn residual_of(e: &Vector6<f64>) -> f64 {
-    e.fixed_rows::<3>(0).norm() + e.fixed_rows::<3>(3).norm()
-}
-
-/// Solves `A x = b` in place for the symmetric positive definite leading `n×n` block of `a`
-/// (lower triangle used) by Cholesky; `false` if `A` is not positive definite.
-fn cholesky_solve(a: &mut [[f64; MAX_DOF]; MAX_DOF], b: &mut [f64; MAX_DOF], n: usize) -> bool {
-    if !cholesky_factor(a, n) {
-        return false;
-    }
-    cholesky_substitute(a, b, n);
-    true
-}
-
-/// `A = L Lᵀ` in place (lower triangle of the leading `n×n` block).
-#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
-fn cholesky_factor(a: &mut [[f64; MAX_DOF]; MAX_DOF], n: usize) -> bool {
-    for j in 0..n {
-        let mut d = a[j][j];
-        for k in 0..j {
-            d -= a[j][k] * a[j][k];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return false;
-        }
-        let d = d.sqrt();
-        a[j][j] = d;
-        for i in j + 1..n {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * a[j][k];
+    /// The continuation from the seed to `target`, then the singularity test
+    /// (see [`solve_leg`]).
+    fn solve(&self, target: &Isometry3<f64>, settings: &IkSettings) -> Result<LegSolution> {
+        let (leg, tolerance) = (self.leg, settings.tolerance);
+        let mut q = [0.0; N];
+        q[..self.dof].copy_from_slice(&leg.seed);
+        let mut here = self.point(q);
+        // P₀ = F(seed) · attach⁻¹, needed only when the full step fails.
+        let seed_end = here.at.end;
+        let mut start = None;
+        let mut goal_at = |sigma: f64| {
+            if sigma >= 1.0 {
+                return Frame::of(&leg_goal(target, leg));
             }
-            a[i][j] = s / d;
+            let from = *start.get_or_insert_with(|| platform_of(leg, &seed_end.to_isometry()));
+            Frame::of(&(interpolate(&from, target, sigma) * leg.attach))
+        };
+        let (mut sigma, mut h) = (0.0, 1.0);
+        let mut closed = None;
+        while sigma < 1.0 && h >= MIN_STEP {
+            let next = (sigma + h).min(1.0);
+            // Intermediate points only guide the branch: a looser closure is enough there.
+            let tol = if next < 1.0 {
+                tolerance.max(INTERMEDIATE_TOLERANCE)
+            } else {
+                tolerance
+            };
+            match self.correct(&here, &goal_at(next), tol) {
+                Some((solved, residual)) => {
+                    (here, sigma) = (solved, next);
+                    closed = Some(residual);
+                    h *= 2.0;
+                }
+                None => h *= 0.5,
+            }
         }
+        let residual = match closed {
+            Some(residual) if sigma >= 1.0 => residual,
+            _ => {
+                let (best, residual) = self.descend(&here, &goal_at(1.0), tolerance);
+                if residual.is_nan() || residual > tolerance {
+                    return Err(Error::Unreachable {
+                        leg: leg.name.clone(),
+                        residual,
+                        tolerance,
+                        detail: None,
+                    });
+                }
+                here = best;
+                residual
+            }
+        };
+        self.check_regular(&here.at.jac, settings.singularity_tolerance)?;
+        let mut q = [0.0; MAX_DOF];
+        q[..self.dof].copy_from_slice(&here.q[..self.dof]);
+        Ok(LegSolution {
+            q,
+            dof: self.dof,
+            residual,
+        })
     }
-    true
-}
 
-/// `b ← (L Lᵀ)⁻¹ b` with the factor of [`cholesky_factor`].
-#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
-fn cholesky_substitute(l: &[[f64; MAX_DOF]; MAX_DOF], b: &mut [f64; MAX_DOF], n: usize) {
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * b[k];
+    /// [`Error::Singular`] unless the rank measure of the (unpadded) twists exceeds
+    /// `tolerance`.
+    fn check_regular(&self, jac: &[Vector6<f64>; N], tolerance: f64) -> Result<()> {
+        if self.dof == N && gram::clearly_regular(jac, tolerance) {
+            return Ok(());
         }
-        b[i] = s / l[i][i];
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= l[k][i] * b[k];
+        let measure = rank_measure(&jac[..self.dof]);
+        if measure.is_nan() || measure <= tolerance {
+            return Err(Error::Singular {
+                leg: self.leg.name.clone(),
+                measure,
+                tolerance,
+                detail: None,
+            });
         }
-        b[i] = s / l[i][i];
+        Ok(())
     }
 }
 
@@ -345,107 +336,17 @@ pub fn solve_leg(
             reason: format!("the IK needs one seed value per joint and at most {MAX_DOF} joints"),
         });
     }
-    let closure = Closure { leg, dof, size };
-    let tolerance = settings.tolerance;
-    let mut q = [0.0; MAX_DOF];
-    q[..dof].copy_from_slice(&leg.seed);
-    let start = platform_of(leg, &forward(leg, &q));
-    let goal_at = |sigma: f64| interpolate(&start, target, sigma) * leg.attach;
-    let (mut sigma, mut h) = (0.0, 1.0);
-    let mut last = None;
-    while sigma < 1.0 && h >= MIN_STEP {
-        let next = (sigma + h).min(1.0);
-        // Intermediate points only guide the branch: a looser closure is enough there.
-        let tol = if next < 1.0 {
-            tolerance.max(INTERMEDIATE_TOLERANCE)
-        } else {
-            tolerance
-        };
-        match closure.correct(&q, &goal_at(next), tol) {
-            Some((solved, lin)) => {
-                (q, sigma) = (solved, next);
-                last = Some(lin);
-                h *= 2.0;
-            }
-            None => h *= 0.5,
-        }
+    // The joint count as a constant, so that the kernels unroll; larger legs are padded.
+    match dof {
+        0 => Solver::<0>::new(leg, size).solve(target, settings),
+        1 => Solver::<1>::new(leg, size).solve(target, settings),
+        2 => Solver::<2>::new(leg, size).solve(target, settings),
+        3 => Solver::<3>::new(leg, size).solve(target, settings),
+        4 => Solver::<4>::new(leg, size).solve(target, settings),
+        5 => Solver::<5>::new(leg, size).solve(target, settings),
+        6 => Solver::<6>::new(leg, size).solve(target, settings),
+        _ => Solver::<MAX_DOF>::new(leg, size).solve(target, settings),
     }
-    let lin = match last {
-        Some(lin) if sigma >= 1.0 => lin,
-        _ => {
-            let (best, lin) = closure.descend(&q, &leg_goal(target, leg), tolerance);
-            let residual = residual_of(&lin.e);
-            if residual.is_nan() || residual > tolerance {
-                return Err(Error::Unreachable {
-                    leg: leg.name.clone(),
-                    residual,
-                    tolerance,
-                    detail: None,
-                });
-            }
-            q = best;
-            lin
-        }
-    };
-    let jac = &lin.jac[..dof];
-    if !clearly_regular(jac, settings.singularity_tolerance) {
-        let measure = rank_measure(jac);
-        if measure.is_nan() || measure <= settings.singularity_tolerance {
-            return Err(Error::Singular {
-                leg: leg.name.clone(),
-                measure,
-                tolerance: settings.singularity_tolerance,
-                detail: None,
-            });
-        }
-    }
-    Ok(LegSolution {
-        q,
-        dof,
-        residual: residual_of(&lin.e),
-    })
-}
-
-/// A cheap sufficient test of `σ_min/σ_max > tolerance` for `n ≤ 6` columns. For the Gram
-/// matrix `G = JᵀJ = L Lᵀ` (Cholesky), `λ_max(G) ≤ tr G` and
-/// `1/λ_min(G) = λ_max(G⁻¹) ≤ tr G⁻¹ = ‖L⁻¹‖_F²`, so
-/// `1/(tr G · ‖L⁻¹‖_F²) > 4·tolerance²` proves regularity without an eigen-decomposition
-/// (`false` means "compute the measure", not "singular"). `L⁻¹` is one triangular
-/// inversion (`n³/6` products), cheaper than the `n` full solves `‖G⁻¹‖_F` needs; the bound
-/// is weaker by at most `n` on `σ²`, which only sends poses within a few tolerances of the
-/// singularity to the exact measure.
-#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
-fn clearly_regular(cols: &[Vector6<f64>], tolerance: f64) -> bool {
-    let n = cols.len();
-    if n == 0 || n > 6 {
-        return false;
-    }
-    let mut l = [[0.0; MAX_DOF]; MAX_DOF];
-    let mut trace = 0.0;
-    for i in 0..n {
-        for j in 0..=i {
-            l[i][j] = cols[i].dot(&cols[j]);
-        }
-        trace += l[i][i];
-    }
-    if !cholesky_factor(&mut l, n) {
-        return false;
-    }
-    // ‖L⁻¹‖_F² column by column: L x = e_k has x_i = 0 for i < k.
-    let mut inverse_sq = 0.0;
-    let mut x = [0.0; MAX_DOF];
-    for k in 0..n {
-        for i in k..n {
-            let mut s = if i == k { 1.0 } else { 0.0 };
-            for m in k..i {
-                s -= l[i][m] * x[m];
-            }
-            x[i] = s / l[i][i];
-            inverse_sq += x[i] * x[i];
-        }
-    }
-    let bound_sq = 1.0 / (trace * inverse_sq);
-    bound_sq.is_finite() && bound_sq > 4.0 * tolerance * tolerance
 }
 
 /// The end frame the leg must reach for platform pose `target`: `T(p, R) · attach`.

@@ -1,0 +1,352 @@
+//! One leg's closure map `q ↦ (F(q), J(q))`, compiled for the numerical IK.
+//!
+//! [`chain::forward`](crate::kinematics::chain::forward) walks the chain item by item with
+//! quaternions; the IK evaluates the same map a few times per leg and pose, so it first
+//! folds the leg into `N` joints separated by fixed motions,
+//!
+//! ```text
+//! F(q) = H · J₁(q₁) · M₁ · J₂(q₂) · M₂ ⋯ Jₙ(qₙ) · Mₙ,     H = base · (items before J₁),
+//! ```
+//!
+//! each `Mᵢ` the product of the links and rigid offsets after joint `i` (the identity, a
+//! translation or a full isometry), and composes rotations as 3×3 matrices (a vector
+//! rotation is 9 products instead of a quaternion's ~18). A revolute joint about a signed
+//! coordinate axis (every Tripteron and hexapod joint) changes only two columns of the
+//! frame: `R·R_z(q) = [c r₀ + s r₁, −s r₀ + c r₁, r₂]`. The result equals `chain::forward`
+//! to rounding (the tests compare the IK's solutions through `chain::forward`).
+//!
+//! `N` is the leg's joint count as a constant (the IK dispatches once per leg), so every
+//! loop unrolls and nothing is sized at [`MAX_DOF`](super::MAX_DOF). Padding joints (for a
+//! leg with fewer joints than `N`) are prismatic along the zero vector: no motion, a zero
+//! twist.
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3, Vector6};
+
+use super::sincos::sin_cos;
+use crate::leg::JointKind;
+use crate::model::{ChainItem, LegModel};
+
+/// A frame in the world: rotation matrix by columns and origin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Frame {
+    /// The frame's axes (columns of `R`), world.
+    pub r: [Vector3<f64>; 3],
+    /// The frame's origin, world, m.
+    pub t: Vector3<f64>,
+}
+
+impl Frame {
+    /// The frame of an isometry.
+    pub fn of(iso: &Isometry3<f64>) -> Self {
+        let m = iso.rotation.to_rotation_matrix().into_inner();
+        Frame {
+            r: [0, 1, 2].map(|j| m.column(j).into_owned()),
+            t: iso.translation.vector,
+        }
+    }
+
+    /// The same frame as an isometry (rotation through Shepperd's robust conversion).
+    pub fn to_isometry(self) -> Isometry3<f64> {
+        let rotation = UnitQuaternion::from_rotation_matrix(&self.rotation());
+        Isometry3::from_parts(self.t.into(), rotation)
+    }
+
+    /// `R` as a rotation (not re-orthonormalised).
+    fn rotation(&self) -> Rotation3<f64> {
+        Rotation3::from_matrix_unchecked(Matrix3::from_columns(&self.r))
+    }
+
+    /// `R v`.
+    fn rotate(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        self.r[0] * v.x + self.r[1] * v.y + self.r[2] * v.z
+    }
+
+    /// `F ← F · M` for a fixed motion `M`.
+    fn then(&mut self, m: &Motion) {
+        match m {
+            Motion::Identity => {}
+            Motion::Translation(d) => self.t += self.rotate(d),
+            Motion::Isometry(r, d) => {
+                self.t += self.rotate(d);
+                self.r = r.map(|col| self.rotate(&col));
+            }
+        }
+    }
+}
+
+/// A fixed motion between joints, by how much of an isometry it needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Motion {
+    /// No motion (two joints in a row).
+    Identity,
+    /// A pure translation (links, translation-only rigid offsets), current frame.
+    Translation(Vector3<f64>),
+    /// Rotation (columns) and translation, current frame.
+    Isometry([Vector3<f64>; 3], Vector3<f64>),
+}
+
+impl Motion {
+    /// `self · T(d)`.
+    fn translated(self, d: &Vector3<f64>) -> Self {
+        match self {
+            Motion::Identity => Motion::Translation(*d),
+            Motion::Translation(t) => Motion::Translation(t + d),
+            Motion::Isometry(r, t) => Motion::Isometry(r, t + Frame { r, t }.rotate(d)),
+        }
+    }
+
+    /// `self · g`.
+    fn then(self, g: &Isometry3<f64>) -> Self {
+        match (self, Motion::of(g)) {
+            (m, Motion::Identity) => m,
+            (m, Motion::Translation(d)) => m.translated(&d),
+            (m, g) => {
+                let mut f = m.frame();
+                f.then(&g);
+                Motion::Isometry(f.r, f.t)
+            }
+        }
+    }
+
+    /// The motion as a frame (in the frame it starts from).
+    fn frame(self) -> Frame {
+        let identity = [Vector3::x(), Vector3::y(), Vector3::z()];
+        match self {
+            Motion::Identity => Frame {
+                r: identity,
+                t: Vector3::zeros(),
+            },
+            Motion::Translation(t) => Frame { r: identity, t },
+            Motion::Isometry(r, t) => Frame { r, t },
+        }
+    }
+
+    /// The motion of an isometry, with the identity and pure translations recognised exactly.
+    fn of(iso: &Isometry3<f64>) -> Self {
+        let t = iso.translation.vector;
+        if iso.rotation != UnitQuaternion::identity() {
+            Motion::Isometry(Frame::of(iso).r, t)
+        } else if t != Vector3::zeros() {
+            Motion::Translation(t)
+        } else {
+            Motion::Identity
+        }
+    }
+}
+
+/// A joint axis in its current frame: a signed coordinate axis (its world axis is a column
+/// of `R`, its rotation touches the other two) or any other vector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Axis {
+    /// `±x` (the sign).
+    X(f64),
+    /// `±y`.
+    Y(f64),
+    /// `±z`.
+    Z(f64),
+    /// Any other (unit, or zero for a padding joint) vector.
+    General(Vector3<f64>),
+}
+
+impl Axis {
+    fn of(a: &Vector3<f64>) -> Self {
+        match (a.x, a.y, a.z) {
+            (x, 0.0, 0.0) if x.abs() == 1.0 => Axis::X(x),
+            (0.0, y, 0.0) if y.abs() == 1.0 => Axis::Y(y),
+            (0.0, 0.0, z) if z.abs() == 1.0 => Axis::Z(z),
+            _ => Axis::General(*a),
+        }
+    }
+
+    /// The axis in the world, `R a`.
+    #[inline]
+    fn in_world(&self, f: &Frame) -> Vector3<f64> {
+        match *self {
+            Axis::X(sign) => f.r[0] * sign,
+            Axis::Y(sign) => f.r[1] * sign,
+            Axis::Z(sign) => f.r[2] * sign,
+            Axis::General(a) => f.rotate(&a),
+        }
+    }
+
+    /// `R ← R · Rot(a, q)`.
+    #[inline]
+    fn turn(&self, f: &mut Frame, q: f64) {
+        let (s, c) = sin_cos(q);
+        // Rot(±e_k, q) = Rot(e_k, ±q) turns the two columns after k (cyclically).
+        let [x, y, z] = &mut f.r;
+        match *self {
+            Axis::X(sign) => turn_pair(y, z, c, s * sign),
+            Axis::Y(sign) => turn_pair(z, x, c, s * sign),
+            Axis::Z(sign) => turn_pair(x, y, c, s * sign),
+            Axis::General(a) => {
+                // Rodrigues: Rot = c I + s [a]ₓ + (1 − c) a aᵀ, column by column.
+                let cols = [Vector3::x(), Vector3::y(), Vector3::z()]
+                    .map(|e| e * c + a.cross(&e) * s + a * ((1.0 - c) * a.dot(&e)));
+                f.r = cols.map(|col| f.rotate(&col));
+            }
+        }
+    }
+}
+
+/// `(u, v) ← (c u + s v, c v − s u)`: the columns `u, v` of `R` after `R · Rot(u × v, q)`.
+#[inline]
+fn turn_pair(u: &mut Vector3<f64>, v: &mut Vector3<f64>, c: f64, s: f64) {
+    let (a, b) = (*u, *v);
+    *u = a * c + b * s;
+    *v = b * c - a * s;
+}
+
+/// One joint of a compiled leg and the fixed motion after it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CompiledJoint {
+    kind: JointKind,
+    axis: Axis,
+    after: Motion,
+}
+
+/// A leg compiled for `N` joints (see the module documentation).
+pub(super) struct CompiledLeg<const N: usize> {
+    head: Frame,
+    joints: [CompiledJoint; N],
+    /// The model's length scale `s` (translations of the residual and twists are over `s`).
+    size: f64,
+}
+
+impl<const N: usize> CompiledLeg<N> {
+    /// Folds `leg` (at most `N` joints) with length scale `size`.
+    pub fn new(leg: &LegModel, size: f64) -> Self {
+        let padding = CompiledJoint {
+            kind: JointKind::Prismatic,
+            axis: Axis::General(Vector3::zeros()),
+            after: Motion::Identity,
+        };
+        let mut joints = [padding; N];
+        let mut head = Frame::of(&leg.base);
+        // The fixed motion since the last joint (or since the base).
+        let mut fixed = Motion::Identity;
+        let mut n = 0;
+        for item in &leg.chain {
+            match item {
+                ChainItem::Joint(j) => {
+                    match n {
+                        0 => head.then(&fixed),
+                        _ => joints[n - 1].after = fixed,
+                    }
+                    fixed = Motion::Identity;
+                    joints[n] = CompiledJoint {
+                        kind: j.kind,
+                        axis: Axis::of(&j.axis),
+                        after: Motion::Identity,
+                    };
+                    n += 1;
+                }
+                ChainItem::Link { to, .. } => fixed = fixed.translated(to),
+                ChainItem::Rigid(g) => fixed = fixed.then(g),
+            }
+        }
+        match n {
+            0 => head.then(&fixed),
+            _ => joints[n - 1].after = fixed,
+        }
+        CompiledLeg { head, joints, size }
+    }
+
+    /// `F(q)` and the joint twists at its origin, translations over the size:
+    /// `[a/s; 0]` (prismatic) or `[a × (F.t − o)/s; a]` (revolute through `o`).
+    pub fn evaluate(&self, q: &[f64; N]) -> Evaluation<N> {
+        let mut f = self.head;
+        let mut axes = [Vector3::zeros(); N];
+        let mut origins = [Vector3::zeros(); N];
+        for (i, joint) in self.joints.iter().enumerate() {
+            axes[i] = joint.axis.in_world(&f);
+            origins[i] = f.t;
+            match joint.kind {
+                JointKind::Prismatic => f.t += axes[i] * q[i],
+                JointKind::Revolute => joint.axis.turn(&mut f, q[i]),
+            }
+            f.then(&joint.after);
+        }
+        let jac = std::array::from_fn(|i| {
+            let a = axes[i];
+            match self.joints[i].kind {
+                JointKind::Prismatic => {
+                    let v = a / self.size;
+                    Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0)
+                }
+                JointKind::Revolute => {
+                    let v = a.cross(&(f.t - origins[i])) / self.size;
+                    Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
+                }
+            }
+        });
+        Evaluation {
+            end: f,
+            jac,
+            size: self.size,
+        }
+    }
+}
+
+/// The chain at some `q`: its end frame and scaled joint twists (the Jacobian's columns).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Evaluation<const N: usize> {
+    /// `F(q)`.
+    pub end: Frame,
+    /// `J = [v₁/s … vₙ/s; ω₁ … ωₙ]` by columns.
+    pub jac: [Vector6<f64>; N],
+    size: f64,
+}
+
+impl<const N: usize> Evaluation<N> {
+    /// The misclosure against the end frame `goal`.
+    pub fn misclosure(&self, goal: &Frame) -> Misclosure {
+        let t = (goal.t - self.end.t) / self.size;
+        // E = G.R · F.Rᵀ = Σ_k g_k r_kᵀ, as a quaternion (w, v) = (cos θ/2, sin θ/2 · n).
+        let e = Matrix3::from_fn(|i, j| (0..3).map(|k| goal.r[k][i] * self.end.r[k][j]).sum());
+        let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(e));
+        Misclosure { t, rotation }
+    }
+}
+
+/// The closure error `G · F(q)⁻¹` (translation over the size, rotation as a quaternion).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Misclosure {
+    t: Vector3<f64>,
+    rotation: UnitQuaternion<f64>,
+}
+
+impl Misclosure {
+    /// The documented residual vector `e = [e_t; log(G.R · F.Rᵀ)]`.
+    pub fn exact(&self) -> Vector6<f64> {
+        let r = self.rotation.scaled_axis();
+        Vector6::new(self.t.x, self.t.y, self.t.z, r.x, r.y, r.z)
+    }
+
+    /// `‖e_t‖ + ‖e_r‖` of [`exact`](Self::exact).
+    pub fn residual(&self) -> f64 {
+        self.t.norm() + self.rotation.angle()
+    }
+
+    /// The Newton error `[e_t; 2 sin(θ/2) n]`: the same zero and the same derivative there
+    /// as `e` (`2 sin(θ/2) = θ + O(θ³)`), without the `atan2` of the logarithm; its rotation
+    /// part is never longer than `e`'s (`2 sin(θ/2) ≤ θ` on `[0, π]`).
+    pub fn newton(&self) -> Vector6<f64> {
+        let q = self.rotation.quaternion();
+        let r = if q.w >= 0.0 { q.imag() } else { -q.imag() } * 2.0;
+        Vector6::new(self.t.x, self.t.y, self.t.z, r.x, r.y, r.z)
+    }
+
+    /// `Some(residual)` when the residual is at most `tolerance`. The Newton error's
+    /// `‖·‖_t + ‖·‖_r` is a lower bound of it, so only candidates within the tolerance pay
+    /// for the exact residual.
+    pub fn accepted(&self, tolerance: f64) -> Option<f64> {
+        let n = self.newton();
+        let lower = n.fixed_rows::<3>(0).norm() + n.fixed_rows::<3>(3).norm();
+        if lower.is_nan() || lower > tolerance {
+            return None;
+        }
+        let residual = self.residual();
+        (residual <= tolerance).then_some(residual)
+    }
+}
