@@ -117,28 +117,51 @@ impl<'a, const N: usize> Solver<'a, N> {
         self.point(std::array::from_fn(|i| from.q[i] + dq[i]))
     }
 
-    /// Newton corrector from `start` towards `goal`: `Some` (with the exact residual) when
-    /// every iteration contracts the Newton error and the residual falls below `tolerance`
-    /// within [`CORRECTOR_ITERATIONS`].
-    fn correct(&self, start: &Point<N>, goal: &Frame, tolerance: f64) -> Option<(Point<N>, f64)> {
-        let mut here = *start;
-        let mut miss = here.at.misclosure(goal);
+    /// Newton corrector from `pts[cur]` towards `goal`: `Some` (the slot of the solution and
+    /// its exact residual) when every iteration contracts the Newton error and the residual
+    /// falls below `tolerance` within [`CORRECTOR_ITERATIONS`]; otherwise `None` with
+    /// `pts[cur]` as it was. The iterates alternate between the two slots (no copies).
+    fn correct(
+        &self,
+        pts: &mut [Point<N>; 2],
+        cur: usize,
+        goal: &Frame,
+        tolerance: f64,
+    ) -> Option<(usize, f64)> {
+        let start = pts[cur].q;
+        let mut here = cur;
+        let mut miss = pts[here].at.misclosure(goal);
         let mut norm = miss.newton().norm();
         for _ in 0..CORRECTOR_ITERATIONS {
             if let Some(residual) = miss.accepted(tolerance) {
                 return Some((here, residual));
             }
-            let dq = gram::step(&here.at.jac, &miss.newton(), 0.0)?;
-            let next = self.moved(&here, &dq);
-            let next_miss = next.at.misclosure(goal);
+            let Some(dq) = gram::step(&pts[here].at.jac, miss.newton(), 0.0) else {
+                break;
+            };
+            let next = 1 - here;
+            let q = std::array::from_fn(|i| pts[here].q[i] + dq[i]);
+            pts[next].q = q;
+            self.compiled.evaluate_into(&q, &mut pts[next].at);
+            let next_miss = pts[next].at.misclosure(goal);
             let next_norm = next_miss.newton().norm();
             if next_norm.is_nan() || next_norm > CONTRACTION * norm {
                 // Not contracting; accept only a final step that already closes the loop.
-                return next_miss.accepted(tolerance).map(|r| (next, r));
+                if let Some(residual) = next_miss.accepted(tolerance) {
+                    return Some((next, residual));
+                }
+                break;
             }
             (here, miss, norm) = (next, next_miss, next_norm);
         }
-        miss.accepted(tolerance).map(|r| (here, r))
+        if let Some(residual) = miss.accepted(tolerance) {
+            return Some((here, residual));
+        }
+        // Failed: restore the start if an iterate overwrote its slot (same q, same bits).
+        if pts[cur].q != start {
+            pts[cur] = self.point(start);
+        }
+        None
     }
 
     /// Levenberg–Marquardt descent of `‖e‖²` (the exact residual vector) from `start` at
@@ -175,17 +198,18 @@ impl<'a, const N: usize> Solver<'a, N> {
         let (leg, tolerance) = (self.leg, settings.tolerance);
         let mut q = [0.0; N];
         q[..self.dof].copy_from_slice(&leg.seed);
-        let mut here = self.point(q);
+        let seed = self.point(q);
         // P₀ = F(seed) · attach⁻¹, needed only when the full step fails.
-        let seed_end = here.at.end;
         let mut start = None;
         let mut goal_at = |sigma: f64| {
             if sigma >= 1.0 {
                 return Frame::of(&leg_goal(target, leg));
             }
-            let from = *start.get_or_insert_with(|| platform_of(leg, &seed_end.to_isometry()));
+            let from = *start.get_or_insert_with(|| platform_of(leg, &seed.at.end.to_isometry()));
             Frame::of(&(interpolate(&from, target, sigma) * leg.attach))
         };
+        let mut pts = [seed; 2];
+        let mut cur = 0;
         let (mut sigma, mut h) = (0.0, 1.0);
         let mut closed = None;
         while sigma < 1.0 && h >= MIN_STEP {
@@ -196,19 +220,22 @@ impl<'a, const N: usize> Solver<'a, N> {
             } else {
                 tolerance
             };
-            match self.correct(&here, &goal_at(next), tol) {
+            match self.correct(&mut pts, cur, &goal_at(next), tol) {
                 Some((solved, residual)) => {
-                    (here, sigma) = (solved, next);
+                    (cur, sigma) = (solved, next);
                     closed = Some(residual);
                     h *= 2.0;
                 }
                 None => h *= 0.5,
             }
         }
+        let mut here = &pts[cur];
+        let best;
         let residual = match closed {
             Some(residual) if sigma >= 1.0 => residual,
             _ => {
-                let (best, residual) = self.descend(&here, &goal_at(1.0), tolerance);
+                let residual;
+                (best, residual) = self.descend(here, &goal_at(1.0), tolerance);
                 if residual.is_nan() || residual > tolerance {
                     return Err(Error::Unreachable {
                         leg: leg.name.clone(),
@@ -217,7 +244,7 @@ impl<'a, const N: usize> Solver<'a, N> {
                         detail: None,
                     });
                 }
-                here = best;
+                here = &best;
                 residual
             }
         };

@@ -57,11 +57,13 @@ impl Frame {
     }
 
     /// `R v`.
+    #[inline]
     fn rotate(&self, v: &Vector3<f64>) -> Vector3<f64> {
         self.r[0] * v.x + self.r[1] * v.y + self.r[2] * v.z
     }
 
     /// `F ← F · M` for a fixed motion `M`.
+    #[inline]
     fn then(&mut self, m: &Motion) {
         match m {
             Motion::Identity => {}
@@ -255,6 +257,17 @@ impl<const N: usize> CompiledLeg<N> {
     /// `F(q)` and the joint twists at its origin, translations over the size:
     /// `[a/s; 0]` (prismatic) or `[a × (F.t − o)/s; a]` (revolute through `o`).
     pub fn evaluate(&self, q: &[f64; N]) -> Evaluation<N> {
+        let mut out = Evaluation {
+            end: self.head,
+            jac: [Vector6::zeros(); N],
+            size: self.size,
+        };
+        self.evaluate_into(q, &mut out);
+        out
+    }
+
+    /// [`evaluate`](Self::evaluate) written into `out` (no copy of the result).
+    pub fn evaluate_into(&self, q: &[f64; N], out: &mut Evaluation<N>) {
         let mut f = self.head;
         let mut axes = [Vector3::zeros(); N];
         let mut origins = [Vector3::zeros(); N];
@@ -267,9 +280,9 @@ impl<const N: usize> CompiledLeg<N> {
             }
             f.then(&joint.after);
         }
-        let jac = std::array::from_fn(|i| {
+        for (i, col) in out.jac.iter_mut().enumerate() {
             let a = axes[i];
-            match self.joints[i].kind {
+            *col = match self.joints[i].kind {
                 JointKind::Prismatic => {
                     let v = a / self.size;
                     Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0)
@@ -278,13 +291,10 @@ impl<const N: usize> CompiledLeg<N> {
                     let v = a.cross(&(f.t - origins[i])) / self.size;
                     Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
                 }
-            }
-        });
-        Evaluation {
-            end: f,
-            jac,
-            size: self.size,
+            };
         }
+        out.end = f;
+        out.size = self.size;
     }
 }
 
@@ -305,7 +315,14 @@ impl<const N: usize> Evaluation<N> {
         // E = G.R · F.Rᵀ = Σ_k g_k r_kᵀ, as a quaternion (w, v) = (cos θ/2, sin θ/2 · n).
         let e = Matrix3::from_fn(|i, j| (0..3).map(|k| goal.r[k][i] * self.end.r[k][j]).sum());
         let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(e));
-        Misclosure { t, rotation }
+        let q = rotation.quaternion();
+        let r = if q.w >= 0.0 { q.imag() } else { -q.imag() } * 2.0;
+        Misclosure {
+            t,
+            rotation,
+            newton: Vector6::new(t.x, t.y, t.z, r.x, r.y, r.z),
+            lower: t.norm() + r.norm(),
+        }
     }
 }
 
@@ -314,6 +331,10 @@ impl<const N: usize> Evaluation<N> {
 pub(super) struct Misclosure {
     t: Vector3<f64>,
     rotation: UnitQuaternion<f64>,
+    /// See [`newton`](Self::newton).
+    newton: Vector6<f64>,
+    /// `‖·‖_t + ‖·‖_r` of the Newton error.
+    lower: f64,
 }
 
 impl Misclosure {
@@ -331,19 +352,15 @@ impl Misclosure {
     /// The Newton error `[e_t; 2 sin(θ/2) n]`: the same zero and the same derivative there
     /// as `e` (`2 sin(θ/2) = θ + O(θ³)`), without the `atan2` of the logarithm; its rotation
     /// part is never longer than `e`'s (`2 sin(θ/2) ≤ θ` on `[0, π]`).
-    pub fn newton(&self) -> Vector6<f64> {
-        let q = self.rotation.quaternion();
-        let r = if q.w >= 0.0 { q.imag() } else { -q.imag() } * 2.0;
-        Vector6::new(self.t.x, self.t.y, self.t.z, r.x, r.y, r.z)
+    pub fn newton(&self) -> &Vector6<f64> {
+        &self.newton
     }
 
     /// `Some(residual)` when the residual is at most `tolerance`. The Newton error's
     /// `‖·‖_t + ‖·‖_r` is a lower bound of it, so only candidates within the tolerance pay
     /// for the exact residual.
     pub fn accepted(&self, tolerance: f64) -> Option<f64> {
-        let n = self.newton();
-        let lower = n.fixed_rows::<3>(0).norm() + n.fixed_rows::<3>(3).norm();
-        if lower.is_nan() || lower > tolerance {
+        if self.lower.is_nan() || self.lower > tolerance {
             return None;
         }
         let residual = self.residual();
