@@ -149,6 +149,8 @@ pub struct Model {
     /// The parsed file this model was compiled from, for [`Model::to_toml`]; `None` for a
     /// model built from parts. Not part of equality (see [`Description`]).
     pub(crate) description: Description,
+    /// The legs compiled for the IK, seeds evaluated (a function of `legs` and `size`).
+    pub(crate) kernels: crate::kinematics::ik::LegKernels,
 }
 
 /// The parsed model file behind a [`Model`]. Two models are equal when their compiled
@@ -239,6 +241,7 @@ impl Model {
         let size = legs.iter().map(reach).fold(0.0, f64::max).max(1e-3);
         Ok(Model {
             name,
+            kernels: crate::kinematics::ik::LegKernels::new(&legs, size),
             legs,
             workspace,
             ik,

@@ -8,14 +8,14 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Matrix6, Point3, UnitQuaternion, Vector6};
+use nalgebra::{Isometry3, Matrix6, Point3, Quaternion, UnitQuaternion, Vector6};
 
-use super::{ChainItem, LegModel, Model};
+use super::{ChainItem, ChainJoint, LegModel, Model};
 use crate::analysis::{self, Method, WorstCase};
 use crate::beam::PosedBeam;
 use crate::error::Result;
-use crate::kinematics::chain::advance;
-use crate::kinematics::{IntoPose, Mechanism, checked_pose, ik, pose_of};
+use crate::kinematics::ik::sincos::sin_cos;
+use crate::kinematics::{IntoPose, Mechanism, checked_pose, pose_of};
 use crate::leg::{Element, Joint, JointKind, PosedLeg};
 
 impl Mechanism for Model {
@@ -26,8 +26,8 @@ impl Mechanism for Model {
             name: Arc::from(""),
             elements: Vec::new(),
         });
-        for (out, leg) in legs.iter_mut().zip(&self.legs) {
-            let solution = ik::solve_leg(leg, pose, self.size, &self.ik)?;
+        for (i, (out, leg)) in legs.iter_mut().zip(&self.legs).enumerate() {
+            let solution = self.kernels.solve(i, leg, pose, self.size, &self.ik)?;
             place_leg(leg, solution.joints(), pose, out)?;
         }
         Ok(())
@@ -67,7 +67,7 @@ fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLe
                     point: here,
                     stiffness: j.stiffness,
                 }));
-                advance(&mut f, j, q[i]);
+                move_over(&mut f, j, q[i]);
                 i += 1;
                 if j.kind == JointKind::Prismatic {
                     out.elements.push(Element::Rigid {
@@ -108,6 +108,20 @@ fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLe
     out.validate()
 }
 
+/// `f ← f · T(q a)` or `f ← f · R(a, q)`: [`advance`](crate::kinematics::chain::advance)
+/// (equal to rounding) with the IK's short `sin`/`cos` path for the half angle of
+/// `R(a, q) = (cos q/2, sin q/2 · a)`.
+fn move_over(f: &mut Isometry3<f64>, joint: &ChainJoint, q: f64) {
+    match joint.kind {
+        JointKind::Prismatic => f.translation.vector += f.rotation * (joint.axis.into_inner() * q),
+        JointKind::Revolute => {
+            let (s, c) = sin_cos(q * 0.5);
+            let turn = Quaternion::from_parts(c, joint.axis.into_inner() * s);
+            f.rotation *= UnitQuaternion::new_unchecked(turn);
+        }
+    }
+}
+
 impl Model {
     /// The joint values of every leg (model order; one value per joint DOF, m or rad) at
     /// platform pose `pose` (a pose, or a point with the default orientation), on each seed's
@@ -127,10 +141,10 @@ impl Model {
         checked_pose(&pose)?;
         self.legs
             .iter()
-            .map(|leg| {
-                Ok(ik::solve_leg(leg, &pose, self.size, &self.ik)?
-                    .joints()
-                    .to_vec())
+            .enumerate()
+            .map(|(i, leg)| {
+                let solution = self.kernels.solve(i, leg, &pose, self.size, &self.ik)?;
+                Ok(solution.joints().to_vec())
             })
             .collect()
     }

@@ -208,6 +208,7 @@ struct CompiledJoint {
 }
 
 /// A leg compiled for `N` joints (see the module documentation).
+#[derive(Debug, Clone)]
 pub(super) struct CompiledLeg<const N: usize> {
     head: Frame,
     joints: [CompiledJoint; N],

@@ -8,12 +8,19 @@ use nalgebra::Vector6;
 /// rank-deficient chains without changing a regular step measurably).
 const DAMPING: f64 = 1e-14;
 
+/// `u · v`, written out (nalgebra's generic `dot` does not unroll here).
+#[inline]
+fn dot6(u: &Vector6<f64>, v: &Vector6<f64>) -> f64 {
+    let (u, v) = (&u.data.0[0], &v.data.0[0]);
+    u[0] * v[0] + u[1] * v[1] + u[2] * v[2] + u[3] * v[3] + u[4] * v[4] + u[5] * v[5]
+}
+
 /// The lower triangle of `JᵀJ` (entries above the diagonal unused).
 fn gram<const N: usize>(jac: &[Vector6<f64>; N]) -> [[f64; N]; N] {
     let mut a = [[0.0; N]; N];
     for i in 0..N {
         for j in 0..=i {
-            a[i][j] = jac[i].dot(&jac[j]);
+            a[i][j] = dot6(&jac[i], &jac[j]);
         }
     }
     a
@@ -28,7 +35,7 @@ pub(super) fn step<const N: usize>(
     mu: f64,
 ) -> Option<[f64; N]> {
     let mut a = gram(jac);
-    let mut b: [f64; N] = std::array::from_fn(|i| jac[i].dot(e));
+    let mut b: [f64; N] = std::array::from_fn(|i| dot6(&jac[i], e));
     let scale = (0..N).map(|i| a[i][i]).fold(0.0, f64::max);
     let lambda = scale.max(f64::MIN_POSITIVE) * (mu + DAMPING);
     for (i, row) in a.iter_mut().enumerate() {

@@ -18,7 +18,7 @@
 use std::f64::consts::FRAC_2_PI;
 
 /// The arguments served by the short path (rad).
-pub(super) const FAST_RANGE: f64 = 1024.0;
+pub(crate) const FAST_RANGE: f64 = 1024.0;
 
 /// `π/2` to 33 significant bits: `k·C1` is exact for `|k| < 2²⁰`.
 const C1: f64 = 1.570_796_326_734_125_6;
@@ -53,7 +53,7 @@ const COS: [f64; 8] = [
 
 /// `(sin x, cos x)`.
 #[inline]
-pub(super) fn sin_cos(x: f64) -> (f64, f64) {
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     // NaN fails the comparison too and goes to the C library.
     if x.abs().partial_cmp(&FAST_RANGE) != Some(std::cmp::Ordering::Less) {
         return x.sin_cos();
