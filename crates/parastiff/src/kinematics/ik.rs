@@ -50,6 +50,8 @@ use crate::model::{IkSettings, LegModel};
 /// The most joint DOF a leg may have for the numerical IK.
 pub const MAX_DOF: usize = 12;
 
+/// The corrector's slot number of the seed (the others are 0 and 1).
+const SEED: usize = 2;
 /// Corrector iterations before a continuation step is declared failed.
 const CORRECTOR_ITERATIONS: usize = 12;
 /// A corrector iteration must reduce `‖e‖` to at most this fraction.
@@ -93,6 +95,17 @@ struct Solver<'a, const N: usize> {
 struct Point<const N: usize> {
     q: [f64; N],
     at: Evaluation<N>,
+}
+
+impl<const N: usize> Point<N> {
+    /// A placeholder (zeros) for a corrector slot.
+    #[inline(always)]
+    fn blank() -> Self {
+        Point {
+            q: [0.0; N],
+            at: Evaluation::blank(),
+        }
+    }
 }
 
 /// A leg compiled for `N` joints, with its seed evaluated (pose-independent model data).
@@ -247,10 +260,16 @@ impl<const N: usize> Solver<'_, N> {
         self.point(std::array::from_fn(|i| from.q[i] + dq[i]))
     }
 
-    /// Newton corrector from `pts[cur]` towards `goal`: `Some` (the slot of the solution and
+    /// The point in slot `i`: `pts[0]`, `pts[1]` or the seed ([`SEED`]).
+    fn slot<'p>(&'p self, pts: &'p [Point<N>; 2], i: usize) -> &'p Point<N> {
+        if i == SEED { self.seed } else { &pts[i] }
+    }
+
+    /// Newton corrector from slot `cur` towards `goal`: `Some` (the slot of the solution and
     /// its exact residual) when every iteration contracts the Newton error and the residual
-    /// falls below `tolerance` within [`CORRECTOR_ITERATIONS`]; otherwise `None` with
-    /// `pts[cur]` as it was. The iterates alternate between the two slots (no copies).
+    /// falls below `tolerance` within [`CORRECTOR_ITERATIONS`]; otherwise `None` with slot
+    /// `cur` as it was. The iterates alternate between `pts[0]` and `pts[1]` (no copies; the
+    /// seed's slot is never written).
     fn correct(
         &self,
         pts: &mut [Point<N>; 2],
@@ -258,19 +277,20 @@ impl<const N: usize> Solver<'_, N> {
         goal: &Frame,
         tolerance: f64,
     ) -> Option<(usize, f64)> {
-        let start = pts[cur].q;
+        let start = self.slot(pts, cur).q;
         let mut here = cur;
-        let mut miss = pts[here].at.misclosure(goal);
+        let mut miss = self.slot(pts, here).at.misclosure(goal);
         let mut norm = miss.newton().norm();
         for _ in 0..CORRECTOR_ITERATIONS {
             if let Some(residual) = miss.accepted(tolerance) {
                 return Some((here, residual));
             }
-            let Some(dq) = gram::step(&pts[here].at.jac, miss.newton(), 0.0) else {
+            let from = self.slot(pts, here);
+            let Some(dq) = gram::step(&from.at.jac, miss.newton(), 0.0) else {
                 break;
             };
-            let next = 1 - here;
-            let q = std::array::from_fn(|i| pts[here].q[i] + dq[i]);
+            let q = std::array::from_fn(|i| from.q[i] + dq[i]);
+            let next = if here == 0 { 1 } else { 0 };
             pts[next].q = q;
             self.compiled.evaluate_into(&q, &mut pts[next].at);
             let next_miss = pts[next].at.misclosure(goal);
@@ -288,7 +308,7 @@ impl<const N: usize> Solver<'_, N> {
             return Some((here, residual));
         }
         // Failed: restore the start if an iterate overwrote its slot (same q, same bits).
-        if pts[cur].q != start {
+        if cur != SEED && pts[cur].q != start {
             pts[cur] = self.point(start);
         }
         None
@@ -336,8 +356,8 @@ impl<const N: usize> Solver<'_, N> {
             let from = *start.get_or_insert_with(|| platform_of(leg, &seed.at.end.to_isometry()));
             Frame::of(&(interpolate(&from, target, sigma) * leg.attach))
         };
-        let mut pts = [*seed; 2];
-        let mut cur = 0;
+        let mut pts = [Point::blank(), Point::blank()];
+        let mut cur = SEED;
         let (mut sigma, mut h) = (0.0, 1.0);
         let mut closed = None;
         while sigma < 1.0 && h >= MIN_STEP {
@@ -357,7 +377,7 @@ impl<const N: usize> Solver<'_, N> {
                 None => h *= 0.5,
             }
         }
-        let mut here = &pts[cur];
+        let mut here = self.slot(&pts, cur);
         let best;
         let residual = match closed {
             Some(residual) if sigma >= 1.0 => residual,

@@ -279,7 +279,9 @@ impl<const N: usize> CompiledLeg<N> {
                 JointKind::Prismatic => f.t += axes[i] * q[i],
                 JointKind::Revolute => joint.axis.turn(&mut f, q[i]),
             }
-            f.then(&joint.after);
+            if !matches!(joint.after, Motion::Identity) {
+                f.then(&joint.after);
+            }
         }
         for (i, col) in out.jac.iter_mut().enumerate() {
             let a = axes[i];
@@ -310,6 +312,19 @@ pub(super) struct Evaluation<const N: usize> {
 }
 
 impl<const N: usize> Evaluation<N> {
+    /// A placeholder (zeros) to be overwritten by [`CompiledLeg::evaluate_into`].
+    #[inline(always)]
+    pub fn blank() -> Self {
+        Evaluation {
+            end: Frame {
+                r: [Vector3::zeros(); 3],
+                t: Vector3::zeros(),
+            },
+            jac: [Vector6::zeros(); N],
+            size: 0.0,
+        }
+    }
+
     /// The misclosure against the end frame `goal`.
     pub fn misclosure(&self, goal: &Frame) -> Misclosure {
         let t = (goal.t - self.end.t) / self.size;
