@@ -270,6 +270,7 @@ impl<const N: usize> Solver<'_, N> {
     /// falls below `tolerance` within [`CORRECTOR_ITERATIONS`]; otherwise `None` with slot
     /// `cur` as it was. The iterates alternate between `pts[0]` and `pts[1]` (no copies; the
     /// seed's slot is never written).
+    #[inline(never)] // one body per N, called from the continuation loop
     fn correct(
         &self,
         pts: &mut [Point<N>; 2],
@@ -286,9 +287,7 @@ impl<const N: usize> Solver<'_, N> {
                 return Some((here, residual));
             }
             let from = self.slot(pts, here);
-            let Some(dq) = gram::step(&from.at.jac, miss.newton(), 0.0) else {
-                break;
-            };
+            let dq = gram::Factor::new(&from.at.jac, 0.0)?.step(&from.at.jac, miss.newton());
             let q = std::array::from_fn(|i| from.q[i] + dq[i]);
             let next = if here == 0 { 1 } else { 0 };
             pts[next].q = q;

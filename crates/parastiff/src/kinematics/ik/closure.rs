@@ -20,7 +20,7 @@
 //! leg with fewer joints than `N`) are prismatic along the zero vector: no motion, a zero
 //! twist.
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{ArrayStorage, Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3, Vector6};
 
 use super::sincos::sin_cos;
 use crate::leg::JointKind;
@@ -172,7 +172,7 @@ impl Axis {
     }
 
     /// `R ← R · Rot(a, q)`.
-    #[inline]
+    #[inline(always)]
     fn turn(&self, f: &mut Frame, q: f64) {
         let (s, c) = sin_cos(q);
         // Rot(±e_k, q) = Rot(e_k, ±q) turns the two columns after k (cyclically).
@@ -267,34 +267,36 @@ impl<const N: usize> CompiledLeg<N> {
         out
     }
 
-    /// [`evaluate`](Self::evaluate) written into `out` (no copy of the result).
+    /// [`evaluate`](Self::evaluate) written into `out` (no copy of the result). A revolute
+    /// column holds `[o; a]` until the end point is known, then `[a × (F.t − o)/s; a]`.
     pub fn evaluate_into(&self, q: &[f64; N], out: &mut Evaluation<N>) {
         let mut f = self.head;
-        let mut axes = [Vector3::zeros(); N];
-        let mut origins = [Vector3::zeros(); N];
-        for (i, joint) in self.joints.iter().enumerate() {
-            axes[i] = joint.axis.in_world(&f);
-            origins[i] = f.t;
+        for ((joint, col), &qi) in self.joints.iter().zip(&mut out.jac).zip(q) {
+            let a = joint.axis.in_world(&f);
             match joint.kind {
-                JointKind::Prismatic => f.t += axes[i] * q[i],
-                JointKind::Revolute => joint.axis.turn(&mut f, q[i]),
+                JointKind::Prismatic => {
+                    let v = a / self.size;
+                    *col = Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
+                    f.t += a * qi;
+                }
+                JointKind::Revolute => {
+                    *col = Vector6::new(f.t.x, f.t.y, f.t.z, a.x, a.y, a.z);
+                    joint.axis.turn(&mut f, qi);
+                }
             }
             if !matches!(joint.after, Motion::Identity) {
                 f.then(&joint.after);
             }
         }
-        for (i, col) in out.jac.iter_mut().enumerate() {
-            let a = axes[i];
-            *col = match self.joints[i].kind {
-                JointKind::Prismatic => {
-                    let v = a / self.size;
-                    Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0)
-                }
-                JointKind::Revolute => {
-                    let v = a.cross(&(f.t - origins[i])) / self.size;
-                    Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
-                }
-            };
+        for (joint, col) in self.joints.iter().zip(&mut out.jac) {
+            if joint.kind == JointKind::Revolute {
+                let o = Vector3::new(col[0], col[1], col[2]);
+                let a = Vector3::new(col[3], col[4], col[5]);
+                let v = a.cross(&(f.t - o)) / self.size;
+                col[0] = v.x;
+                col[1] = v.y;
+                col[2] = v.z;
+            }
         }
         out.end = f;
         out.size = self.size;
@@ -315,12 +317,14 @@ impl<const N: usize> Evaluation<N> {
     /// A placeholder (zeros) to be overwritten by [`CompiledLeg::evaluate_into`].
     #[inline(always)]
     pub fn blank() -> Self {
+        const ZERO3: Vector3<f64> = Vector3::from_array_storage(ArrayStorage([[0.0; 3]]));
+        const ZERO6: Vector6<f64> = Vector6::from_array_storage(ArrayStorage([[0.0; 6]]));
         Evaluation {
             end: Frame {
-                r: [Vector3::zeros(); 3],
-                t: Vector3::zeros(),
+                r: [ZERO3; 3],
+                t: ZERO3,
             },
-            jac: [Vector6::zeros(); N],
+            jac: [ZERO6; N],
             size: 0.0,
         }
     }

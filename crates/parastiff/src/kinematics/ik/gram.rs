@@ -26,26 +26,42 @@ fn gram<const N: usize>(jac: &[Vector6<f64>; N]) -> [[f64; N]; N] {
     a
 }
 
-/// The (damped) Gauss–Newton step: `Δq` with `(JᵀJ + λ(μ + DAMPING)·I) Δq = Jᵀe`,
-/// `λ = max diag(JᵀJ)` and `μ` an extra Levenberg–Marquardt damping; `None` when the
-/// damped matrix is not numerically positive definite.
+/// The Cholesky factor `L` of the damped normal matrix `JᵀJ + λ(μ + DAMPING)·I` at some
+/// `J`, `λ = max diag(JᵀJ)`, `μ` an extra Levenberg–Marquardt damping.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Factor<const N: usize> {
+    l: [[f64; N]; N],
+}
+
+impl<const N: usize> Factor<N> {
+    /// The factor at `jac`; `None` when the damped matrix is not numerically positive
+    /// definite.
+    pub fn new(jac: &[Vector6<f64>; N], mu: f64) -> Option<Self> {
+        let mut a = gram(jac);
+        let scale = (0..N).map(|i| a[i][i]).fold(0.0, f64::max);
+        let lambda = scale.max(f64::MIN_POSITIVE) * (mu + DAMPING);
+        for (i, row) in a.iter_mut().enumerate() {
+            row[i] += lambda;
+        }
+        cholesky_factor(&mut a).then_some(Factor { l: a })
+    }
+
+    /// `Δq = (L Lᵀ)⁻¹ Jᵀe` for the columns `jac` of the factor (a Gauss–Newton step).
+    pub fn step(&self, jac: &[Vector6<f64>; N], e: &Vector6<f64>) -> [f64; N] {
+        let mut b: [f64; N] = std::array::from_fn(|i| dot6(&jac[i], e));
+        cholesky_substitute(&self.l, &mut b);
+        b
+    }
+}
+
+/// The (damped) Gauss–Newton step: `Δq` with `(JᵀJ + λ(μ + DAMPING)·I) Δq = Jᵀe`
+/// ([`Factor`]); `None` when the damped matrix is not numerically positive definite.
 pub(super) fn step<const N: usize>(
     jac: &[Vector6<f64>; N],
     e: &Vector6<f64>,
     mu: f64,
 ) -> Option<[f64; N]> {
-    let mut a = gram(jac);
-    let mut b: [f64; N] = std::array::from_fn(|i| dot6(&jac[i], e));
-    let scale = (0..N).map(|i| a[i][i]).fold(0.0, f64::max);
-    let lambda = scale.max(f64::MIN_POSITIVE) * (mu + DAMPING);
-    for (i, row) in a.iter_mut().enumerate() {
-        row[i] += lambda;
-    }
-    if !cholesky_factor(&mut a) {
-        return None;
-    }
-    cholesky_substitute(&a, &mut b);
-    Some(b)
+    Factor::new(jac, mu).map(|f| f.step(jac, e))
 }
 
 /// `A = L Lᵀ` in place (lower triangle); `false` if `A` is not positive definite.
