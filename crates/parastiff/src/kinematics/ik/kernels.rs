@@ -1,0 +1,147 @@
+//! Legs compiled for the numerical IK with their seeds evaluated: pose-independent model
+//! data, built once with a [`Model`](crate::Model) (see [`LegKernels`]).
+
+use nalgebra::Isometry3;
+
+use super::closure::CompiledLeg;
+use super::{LegSolution, MAX_DOF, Point, Solver, solve_leg};
+use crate::error::{Error, Result};
+use crate::model::{IkSettings, LegModel};
+
+/// A leg compiled for `N` joints, with its seed evaluated (pose-independent model data).
+#[derive(Debug, Clone)]
+pub(super) struct Kernel<const N: usize> {
+    compiled: CompiledLeg<N>,
+    seed: Point<N>,
+}
+
+impl<const N: usize> Kernel<N> {
+    /// `leg` (at most `N` joints, one seed value per joint) with length scale `size`.
+    fn new(leg: &LegModel, size: f64) -> Self {
+        let compiled = CompiledLeg::new(leg, size);
+        let mut q = [0.0; N];
+        q[..leg.seed.len()].copy_from_slice(&leg.seed);
+        let at = compiled.evaluate(&q);
+        Kernel {
+            compiled,
+            seed: Point { q, at },
+        }
+    }
+
+    fn solve(
+        &self,
+        leg: &LegModel,
+        target: &Isometry3<f64>,
+        settings: &IkSettings,
+    ) -> Result<LegSolution> {
+        let solver = Solver {
+            leg,
+            compiled: &self.compiled,
+            seed: &self.seed,
+            dof: leg.seed.len(),
+        };
+        solver.solve(target, settings)
+    }
+}
+
+/// One leg compiled for the IK, for its joint count as a constant (so that the kernels
+/// unroll; larger legs are padded to [`MAX_DOF`]).
+#[derive(Debug, Clone)]
+pub(super) enum LegKernel {
+    D0(Kernel<0>),
+    D1(Kernel<1>),
+    D2(Kernel<2>),
+    D3(Kernel<3>),
+    D4(Kernel<4>),
+    D5(Kernel<5>),
+    D6(Kernel<6>),
+    Padded(Box<Kernel<MAX_DOF>>),
+}
+
+impl LegKernel {
+    /// `leg` compiled with length scale `size`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidModel`] for a leg with more than [`MAX_DOF`] joints or a seed of the
+    /// wrong length.
+    pub(super) fn new(leg: &LegModel, size: f64) -> Result<Self> {
+        let dof = leg.dof();
+        if dof > MAX_DOF || leg.seed.len() != dof {
+            return Err(Error::InvalidModel {
+                source_name: String::new(),
+                path: format!("leg {}", leg.name),
+                line: None,
+                reason: format!(
+                    "the IK needs one seed value per joint and at most {MAX_DOF} joints"
+                ),
+            });
+        }
+        Ok(match dof {
+            0 => LegKernel::D0(Kernel::new(leg, size)),
+            1 => LegKernel::D1(Kernel::new(leg, size)),
+            2 => LegKernel::D2(Kernel::new(leg, size)),
+            3 => LegKernel::D3(Kernel::new(leg, size)),
+            4 => LegKernel::D4(Kernel::new(leg, size)),
+            5 => LegKernel::D5(Kernel::new(leg, size)),
+            6 => LegKernel::D6(Kernel::new(leg, size)),
+            _ => LegKernel::Padded(Box::new(Kernel::new(leg, size))),
+        })
+    }
+
+    pub(super) fn solve(
+        &self,
+        leg: &LegModel,
+        target: &Isometry3<f64>,
+        settings: &IkSettings,
+    ) -> Result<LegSolution> {
+        match self {
+            LegKernel::D0(k) => k.solve(leg, target, settings),
+            LegKernel::D1(k) => k.solve(leg, target, settings),
+            LegKernel::D2(k) => k.solve(leg, target, settings),
+            LegKernel::D3(k) => k.solve(leg, target, settings),
+            LegKernel::D4(k) => k.solve(leg, target, settings),
+            LegKernel::D5(k) => k.solve(leg, target, settings),
+            LegKernel::D6(k) => k.solve(leg, target, settings),
+            LegKernel::Padded(k) => k.solve(leg, target, settings),
+        }
+    }
+}
+
+/// Every leg of a model compiled for the IK with its seed evaluated, built once with the
+/// model (the model is immutable, so this is model data, not state across poses: a pose's
+/// result is the same bits as [`solve_leg`]'s). Compares equal always: it is a function
+/// of the legs and the size, which the model compares.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct LegKernels(Vec<Option<LegKernel>>);
+
+impl PartialEq for LegKernels {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl LegKernels {
+    /// The kernels of `legs` with length scale `size` (`None` for a leg the IK rejects;
+    /// solving it gives [`solve_leg`]'s error).
+    pub(crate) fn new(legs: &[LegModel], size: f64) -> Self {
+        LegKernels(legs.iter().map(|l| LegKernel::new(l, size).ok()).collect())
+    }
+
+    /// [`solve_leg`] for `leg`, the model's leg number `i`.
+    ///
+    /// # Errors
+    /// As [`solve_leg`].
+    pub(crate) fn solve(
+        &self,
+        i: usize,
+        leg: &LegModel,
+        target: &Isometry3<f64>,
+        size: f64,
+        settings: &IkSettings,
+    ) -> Result<LegSolution> {
+        match self.0.get(i) {
+            Some(Some(kernel)) => kernel.solve(leg, target, settings),
+            _ => solve_leg(leg, target, size, settings),
+        }
+    }
+}
