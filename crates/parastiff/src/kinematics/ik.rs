@@ -92,6 +92,8 @@ struct Solver<'a, const N: usize> {
     leg: &'a LegModel,
     compiled: &'a CompiledLeg<N>,
     seed: &'a Point<N>,
+    /// The Gauss–Newton factor at the seed ([`gram::Factor::new`] of its twists).
+    seed_factor: Option<gram::Factor<N>>,
     dof: usize,
 }
 
@@ -154,7 +156,15 @@ impl<const N: usize> Solver<'_, N> {
                 return Some((here, residual));
             }
             let from = self.slot(pts, here);
-            let dq = gram::Factor::new(&from.at.jac, 0.0)?.step(&from.at.jac, miss.newton());
+            // The seed's factor is model data; any other point's is formed here.
+            let factor = match here {
+                SEED => self.seed_factor,
+                _ => gram::Factor::new(&from.at.jac, 0.0),
+            };
+            let Some(factor) = factor else {
+                break;
+            };
+            let dq = factor.step(&from.at.jac, miss.newton());
             let q = std::array::from_fn(|i| from.q[i] + dq[i]);
             let next = if here == 0 { 1 } else { 0 };
             pts[next].q = q;

@@ -4,6 +4,7 @@
 use nalgebra::Isometry3;
 
 use super::closure::CompiledLeg;
+use super::gram::Factor;
 use super::{LegSolution, MAX_DOF, Point, Solver, solve_leg};
 use crate::error::{Error, Result};
 use crate::model::{IkSettings, LegModel};
@@ -13,6 +14,8 @@ use crate::model::{IkSettings, LegModel};
 pub(super) struct Kernel<const N: usize> {
     compiled: CompiledLeg<N>,
     seed: Point<N>,
+    /// The Gauss–Newton factor of the seed's twists (`None`: not positive definite).
+    seed_factor: Option<Factor<N>>,
 }
 
 impl<const N: usize> Kernel<N> {
@@ -23,6 +26,7 @@ impl<const N: usize> Kernel<N> {
         q[..leg.seed.len()].copy_from_slice(&leg.seed);
         let at = compiled.evaluate(&q);
         Kernel {
+            seed_factor: Factor::new(&at.jac, 0.0),
             compiled,
             seed: Point { q, at },
         }
@@ -38,6 +42,7 @@ impl<const N: usize> Kernel<N> {
             leg,
             compiled: &self.compiled,
             seed: &self.seed,
+            seed_factor: self.seed_factor,
             dof: leg.seed.len(),
         };
         solver.solve(target, settings)
