@@ -52,6 +52,7 @@ impl<const N: usize> Kernel<N> {
 /// One leg compiled for the IK, for its joint count as a constant (so that the kernels
 /// unroll; larger legs are padded to [`MAX_DOF`]).
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // one per leg, built with the model: size is irrelevant
 pub(super) enum LegKernel {
     D0(Kernel<0>),
     D1(Kernel<1>),
