@@ -31,10 +31,12 @@
 //! `min(n, 6)` singular values) must exceed the singularity tolerance, otherwise
 //! [`Error::Singular`].
 //!
-//! **Cost.** The leg is compiled once per solve (fixed items folded between
-//! joints, rotations as 3×3 matrices, a short `sin`/`cos` path) for its joint count as a
-//! constant (1 to 6; larger legs padded to [`MAX_DOF`]), so the kernels unroll. Everything
-//! runs on the stack; no allocation per pose.
+//! **Cost.** A leg is compiled for its joint count as a constant (0 to 6; larger legs padded
+//! to [`MAX_DOF`]) so that the kernels unroll: fixed items folded between joints, rotations
+//! as 3×3 matrices, a short `sin`/`cos` path. A [`Model`](crate::Model) compiles its legs
+//! once, with the seed's evaluation and Gauss–Newton factor (pose-independent, so a pose's
+//! result is the same bits as [`solve_leg`]'s, which compiles afresh). The corrector's
+//! iterates alternate between two stack slots; no allocation per pose.
 
 mod closure;
 mod gram;
