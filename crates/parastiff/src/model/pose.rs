@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Matrix6, Point3, Quaternion, UnitQuaternion, Vector6};
+use nalgebra::{Isometry3, Matrix6, Point3, Quaternion, Rotation3, UnitQuaternion, Vector6};
 
 use super::{ChainItem, ChainJoint, LegModel, Model};
 use crate::analysis::{self, Method, WorstCase};
@@ -83,10 +83,16 @@ fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLe
                 local,
             } => {
                 let end = here + f.rotation * to;
+                let frame = f.rotation.to_rotation_matrix();
                 out.elements.push(Element::Beam(PosedBeam {
                     start: here,
                     end,
-                    rotation: f.rotation.to_rotation_matrix() * local,
+                    // A link along the frame's x (most) needs no product.
+                    rotation: if *local == Rotation3::identity() {
+                        frame
+                    } else {
+                        frame * local
+                    },
                     beam: *beam,
                     elements: *elements,
                 }));
