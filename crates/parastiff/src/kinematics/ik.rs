@@ -61,7 +61,7 @@ pub const MAX_DOF: usize = 12;
 const SEED: usize = 2;
 /// Corrector iterations before a continuation step is declared failed.
 const CORRECTOR_ITERATIONS: usize = 12;
-/// A corrector iteration must reduce `‖e‖` to at most this fraction.
+/// A corrector iteration must reduce its Newton error `‖ẽ‖` to at most this fraction.
 const CONTRACTION: f64 = 0.5;
 /// Smallest continuation step before the continuation gives up.
 const MIN_STEP: f64 = 1.0 / 4096.0;
