@@ -86,8 +86,12 @@ def test_rotation_object_matrix_and_per_row_agree() -> None:
     except ImportError:
         pass
     else:
+        # SciPy's matrix may differ from `r` in the last bits, so K agrees to rounding
+        # relative to each pose's largest entry (entries that vanish in exact arithmetic
+        # carry rounding noise of that size).
         k = m.stiffness(pts, orientation=Rotation.from_matrix(r))
-        np.testing.assert_allclose(k, by_matrix, rtol=1e-12, atol=0)
+        scale = np.abs(by_matrix).max(axis=(1, 2))
+        assert (np.abs(k - by_matrix).max(axis=(1, 2)) <= 1e-12 * scale).all()
     # Per-row orientations equal row-by-row single calls; a rotation changes K.
     rs = np.stack([_rz(a) for a in np.linspace(-0.1, 0.1, len(pts))])
     rows = m.stiffness(pts, orientation=rs)
