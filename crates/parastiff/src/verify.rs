@@ -5,7 +5,8 @@
 //!
 //! 1. every entry is finite;
 //! 2. it is symmetric: `max |K − Kᵀ| ≤ SYMMETRY_BOUND · max |K|`;
-//! 3. it is positive definite (a Cholesky factorisation succeeds), as the stiffness of a
+//! 3. it is positive definite (every pivot of its `L D Lᵀ` factorisation is positive, the
+//!    test of a Cholesky factorisation), as the stiffness of a
 //!    mechanism at a regular pose must be;
 //! 4. its a-posteriori error estimate is at most [`ACCURACY_BOUND`] · `max |K|`
 //!    ([`FINITE_DIFFERENCE_BOUND`] for finite-difference VJM). The LU paths of MSA are
@@ -15,7 +16,7 @@
 //!
 //! Otherwise a typed error says which check failed, with the numbers:
 //! [`Error::SingularSystem`] for 1 and 3, [`Error::IllConditioned`] for 2 and 4. The checks
-//! cost a 6×6 Cholesky and a symmetry sweep (well under the ~1.8 µs of a VJM pose); the
+//! cost a 6×6 `L D Lᵀ` and a symmetry sweep (about a tenth of a VJM pose); the
 //! error bound itself is computed by the solver that knows its system.
 
 use nalgebra::Matrix6;
@@ -80,7 +81,7 @@ pub fn stiffness(k: Matrix6<f64>, error: f64, method: Method) -> Result<Matrix6<
         });
     }
     accuracy(scale, error, name, bound)?;
-    if k.cholesky().is_none() {
+    if !positive_definite(&k) {
         return Err(Error::SingularSystem {
             method: name,
             detail: "stiffness matrix is not positive definite",
@@ -90,26 +91,61 @@ pub fn stiffness(k: Matrix6<f64>, error: f64, method: Method) -> Result<Matrix6<
 }
 
 /// `max |K|` (NaN or ∞ if an entry is not finite) and `max |K − Kᵀ|`, in one pass over
-/// the entries (the generic matrix expressions cost several times the Cholesky).
+/// the entries with one accumulator per column, so that the six reductions are independent
+/// (a single running sum or maximum over 36 entries is a chain of 36 dependent operations).
 fn scale_and_asymmetry(k: &Matrix6<f64>) -> (f64, f64) {
-    let (mut scale, mut asymmetry) = (0.0f64, 0.0f64);
-    let mut sum = 0.0;
+    let (mut scale, mut asymmetry, mut sum) = ([0.0f64; 6], [0.0f64; 6], [0.0f64; 6]);
     for c in 0..6 {
         for r in 0..6 {
             let v = k[(r, c)];
-            sum += v;
-            scale = scale.max(v.abs());
+            sum[c] += v;
+            scale[c] = larger(scale[c], v.abs());
             if r > c {
-                asymmetry = asymmetry.max((v - k[(c, r)]).abs());
+                asymmetry[c] = larger(asymmetry[c], (v - k[(c, r)]).abs());
             }
         }
     }
-    // A NaN or ∞ entry makes the sum non-finite; `max` would skip a NaN. A sum that
-    // overflows with finite entries is decided entry by entry.
-    if !sum.is_finite() && !k.iter().all(|v| v.is_finite()) {
+    let total: f64 = sum.iter().sum();
+    // A NaN or ∞ entry makes its column's sum, hence the total, non-finite (`larger` may
+    // drop a NaN). A total that overflows with finite entries is decided entry by entry.
+    if !total.is_finite() && !k.iter().all(|v| v.is_finite()) {
         return (f64::NAN, f64::NAN);
     }
-    (scale, asymmetry)
+    let fold = |a: [f64; 6]| a.iter().fold(0.0f64, |m, &v| larger(m, v));
+    (fold(scale), fold(asymmetry))
+}
+
+/// The larger of `a` and `b` in one comparison (NaN handling is [`scale_and_asymmetry`]'s).
+fn larger(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
+/// Whether the symmetric `k` (lower triangle read) is positive definite: every pivot
+/// `dⱼ` of its `L D Lᵀ` factorisation is `> 0` (the same test as a Cholesky factorisation,
+/// without its square roots: one division per column). `false` for any NaN.
+#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
+fn positive_definite(k: &Matrix6<f64>) -> bool {
+    // `w[i][j] = L_ij · d_j` (j < i) and `inv[j] = 1/d_j`.
+    let mut w = [[0.0f64; 6]; 6];
+    let mut inv = [0.0f64; 6];
+    for j in 0..6 {
+        let mut d = k[(j, j)];
+        for p in 0..j {
+            d -= w[j][p] * w[j][p] * inv[p];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        inv[j] = 1.0 / d;
+        for i in j + 1..6 {
+            let mut s = k[(i, j)];
+            for p in 0..j {
+                s -= w[i][p] * w[j][p] * inv[p];
+            }
+            w[i][j] = s;
+        }
+    }
+    true
 }
 
 /// Checks an absolute error estimate `error` against `bound` relative to `scale` (the
@@ -124,4 +160,58 @@ pub fn accuracy(scale: f64, error: f64, method: &'static str, bound: f64) -> Res
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic matrix `A` with entries in [−1, 1).
+    fn matrix(seed: u64) -> Matrix6<f64> {
+        let mut state = seed;
+        Matrix6::from_fn(|_, _| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        })
+    }
+
+    #[test]
+    fn positive_definite_agrees_with_nalgebras_cholesky() {
+        let mut definite = 0;
+        for seed in 0..2000 {
+            let a = matrix(seed);
+            // Symmetric, definite or not depending on the shift.
+            let shift = (seed % 7) as f64 * 0.5 - 1.0;
+            let k = a * a.transpose() * 0.2 + Matrix6::identity() * shift;
+            let reference = k.cholesky().is_some();
+            assert_eq!(positive_definite(&k), reference, "seed {seed}");
+            definite += reference as usize;
+        }
+        assert!(
+            definite > 300 && definite < 1700,
+            "{definite} definite of 2000"
+        );
+        assert!(!positive_definite(&Matrix6::from_element(f64::NAN)));
+        assert!(!positive_definite(&Matrix6::zeros()));
+    }
+
+    #[test]
+    fn scale_and_asymmetry_are_the_matrix_expressions() {
+        for seed in 0..200 {
+            let k = matrix(seed) * 1e6;
+            let (scale, asymmetry) = scale_and_asymmetry(&k);
+            assert_eq!(scale, k.amax());
+            assert_eq!(asymmetry, (k - k.transpose()).amax());
+        }
+        let mut k = matrix(1);
+        k[(3, 2)] = f64::NAN;
+        assert!(scale_and_asymmetry(&k).0.is_nan());
+        k[(3, 2)] = f64::INFINITY;
+        assert!(!scale_and_asymmetry(&k).0.is_finite());
+        // Finite entries whose sum overflows are still finite.
+        let big = Matrix6::from_element(f64::MAX);
+        assert_eq!(scale_and_asymmetry(&big), (f64::MAX, 0.0));
+    }
 }

@@ -107,13 +107,25 @@ pub fn solve_two_link(x: f64, y: f64, l1: f64, l2: f64, elbow: Elbow) -> TwoLink
         .value()
         / (2.0 * l1);
     let b = l2 * sin_q2;
-    let norm = x.hypot(y) * a.hypot(b);
+    let norm = product_of_norms(x, y, a, b);
     TwoLinkReach::Reached(TwoLinkSolution {
         cos_q1: (x * a + y * b) / norm,
         sin_q1: (y * a - x * b) / norm,
         cos_q2,
         sin_q2,
     })
+}
+
+/// `|(x, y)| · |(a, b)|`: `√((x² + y²)(a² + b²))` (one square root instead of two calls
+/// of the C library's `hypot`, several times the cost), or the `hypot` form when the
+/// squares overflow or underflow (extreme lengths).
+fn product_of_norms(x: f64, y: f64, a: f64, b: f64) -> f64 {
+    let squared = (x * x + y * y) * (a * a + b * b);
+    if squared.is_normal() {
+        squared.sqrt()
+    } else {
+        x.hypot(y) * a.hypot(b)
+    }
 }
 
 /// An unevaluated sum `hi + lo` (|lo| ≤ ulp(hi)/2): about 32 significant digits, enough to
