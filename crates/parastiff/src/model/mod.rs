@@ -226,6 +226,18 @@ impl Model {
                 )));
             }
         }
+        // Checked here, not only when a file is read: a NaN tolerance would make every IK
+        // acceptance and singularity test compare false, i.e. pass unchecked joints.
+        let t = ik.tolerance;
+        if !(t.is_finite() && t > 0.0 && t < 1.0) {
+            return Err(invalid(format!("ik.tolerance: {t} must be in (0, 1)")));
+        }
+        let t = ik.singularity_tolerance;
+        if !(t.is_finite() && (0.0..1.0).contains(&t)) {
+            return Err(invalid(format!(
+                "ik.singularity_tolerance: {t} must be in [0, 1)"
+            )));
+        }
         let reach = |leg: &LegModel| -> f64 {
             leg.chain
                 .iter()
