@@ -56,6 +56,11 @@ def test_round_trips(name: str, tmp_path) -> None:
     again = ps.Model.from_toml(m.to_toml())
     assert again == m and hash(again) == hash(m)
     assert pickle.loads(pickle.dumps(m)) == m
+    # Equal models from different texts hash alike (the hash once came from to_toml(),
+    # which re-writes the parsed text): an unused material changes the text, not the model.
+    text = m.to_toml() + "\n[materials.unused]\nyoung_modulus = 1.0e9\nshear_modulus = 4.0e8\n"
+    other = ps.Model.from_toml(text)
+    assert other == m and hash(other) == hash(m)
     f = tmp_path / "robot.toml"
     f.write_text(m.to_toml())
     assert ps.Model.from_file(str(f)) == m

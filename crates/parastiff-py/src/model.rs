@@ -239,9 +239,15 @@ impl PyModel {
         }
     }
 
+    /// Hashes only what equality compares, coarsely (the name, each leg's name and joint
+    /// count): `to_toml()` re-writes the parsed file, so two equal models read from
+    /// different texts (`-0.0`, an unused material) hashed differently.
     fn __hash__(&self) -> u64 {
         let mut h = DefaultHasher::new();
-        self.model.to_toml().hash(&mut h);
+        self.model.name().hash(&mut h);
+        for leg in self.model.legs() {
+            (leg.name.as_str(), leg.dof()).hash(&mut h);
+        }
         h.finish()
     }
 
