@@ -468,6 +468,14 @@ fn condense_columns<const M: usize>(
             }
             Element::Beam(b) => {
                 let (c, pieces) = beam(b)?;
+                // `Beam`'s fields are public, so `Beam::new`'s checks may have been bypassed:
+                // a compliance that is not positive definite is refused here, for every caller.
+                if !c.is_positive_definite() {
+                    return Err(Error::SingularSystem {
+                        method: "vjm",
+                        detail: "beam element block K22 is not positive definite",
+                    });
+                }
                 add_beam(&mut g, &n[..m], b, &c, pieces, &p.coords);
             }
             Element::Rigid { .. } => {}

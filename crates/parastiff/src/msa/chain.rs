@@ -34,10 +34,12 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
             estimate,
             bound,
         },
-        _ => Error::SingularSystem {
+        // The caller asked for msa-chain: keep the cause, name the method.
+        Error::SingularSystem { detail, .. } => Error::SingularSystem {
             method: "msa-chain",
-            detail: "condensed leg compliance is not positive definite",
+            detail,
         },
+        other => other,
     })
 }
 
@@ -48,12 +50,6 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
 fn beam_compliance(b: &PosedBeam) -> Result<(TipCompliance, usize)> {
     let parts = b.elements.max(1);
     let piece = b.beam.with_length(b.beam.length / parts as f64);
-    let c = piece.tip_compliance_terms();
-    if !c.is_positive_definite() {
-        return Err(Error::SingularSystem {
-            method: "msa-chain",
-            detail: "beam element block K22 is not positive definite",
-        });
-    }
-    Ok((c, parts))
+    // Definiteness is checked by the condensation itself, for VJM and the chain alike.
+    Ok((piece.tip_compliance_terms(), parts))
 }

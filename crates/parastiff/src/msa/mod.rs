@@ -82,8 +82,8 @@ pub enum MsaSolver {
     /// the fastest path, `O(N)` on the stack; round-off accurate at any pose the IK accepts
     /// and any subdivision; equal to the LU paths where those are accurate.
     Chain,
-    /// The default: [`MsaSolver::Chain`] for serial legs (every leg parastiff builds), the
-    /// sparse LU otherwise.
+    /// The default: the fastest exact path, today always [`MsaSolver::Chain`] (every posed
+    /// leg is a serial chain).
     #[default]
     Auto,
 }
