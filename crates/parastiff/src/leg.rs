@@ -12,6 +12,7 @@ use nalgebra::{
 
 use crate::beam::PosedBeam;
 use crate::error::{Error, Result};
+use crate::verify::larger;
 
 /// The tolerance of [`PosedLeg::validate`] on rotations (orthonormality) and joint axes
 /// (unit length).
@@ -320,16 +321,10 @@ impl PosedLeg {
     }
 }
 
-/// `max(|v.x|, |v.y|, |v.z|)`, by [`larger`].
+/// `max(|v.x|, |v.y|, |v.z|)`, by [`larger`] (a NaN may be dropped: [`PosedLeg::clearly_valid`]
+/// catches NaN and ∞ through its sums).
 fn amax3(v: &Vector3<f64>) -> f64 {
     larger(larger(v.x.abs(), v.y.abs()), v.z.abs())
-}
-
-/// The larger of `a` and `b` by one comparison (one `maxsd`; `f64::max`'s NaN rule costs
-/// four more instructions). A NaN may be dropped: [`PosedLeg::clearly_valid`] catches NaN
-/// and ∞ through its sums.
-fn larger(a: f64, b: f64) -> f64 {
-    if a > b { a } else { b }
 }
 
 /// For [`PosedLeg::clearly_valid`]: whether one beam's rotation has

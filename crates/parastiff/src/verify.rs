@@ -115,8 +115,9 @@ fn scale_and_asymmetry(k: &Matrix6<f64>) -> (f64, f64) {
     (fold(scale), fold(asymmetry))
 }
 
-/// The larger of `a` and `b` in one comparison (NaN handling is [`scale_and_asymmetry`]'s).
-fn larger(a: f64, b: f64) -> f64 {
+/// The larger of `a` and `b` in one comparison (one `maxsd`; `f64::max`'s NaN rule costs
+/// four more instructions). A NaN may be dropped: callers catch NaN otherwise (by sums).
+pub(crate) fn larger(a: f64, b: f64) -> f64 {
     if a > b { a } else { b }
 }
 

@@ -14,7 +14,11 @@
 //! measured at a reference point `r`) is `[a; 0]` (prismatic) or `[a × (r − o); a]`
 //! (revolute through `o`), with `a` and `o` the joint's axis and origin in the world at `q`.
 
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{
+    Isometry3, Point3, Quaternion, Translation3, Unit, UnitQuaternion, Vector3, Vector6,
+};
+
+use super::ik::sincos::sin_cos;
 
 use crate::leg::JointKind;
 use crate::model::{ChainItem, ChainJoint, LegModel};
@@ -52,11 +56,18 @@ pub fn joint_motion(joint: &ChainJoint, q: f64) -> Isometry3<f64> {
             Translation3::from(joint.axis.into_inner() * q),
             UnitQuaternion::identity(),
         ),
-        JointKind::Revolute => Isometry3::from_parts(
-            Translation3::identity(),
-            UnitQuaternion::from_axis_angle(&joint.axis, q),
-        ),
+        JointKind::Revolute => {
+            Isometry3::from_parts(Translation3::identity(), turn(&joint.axis, q))
+        }
     }
+}
+
+/// The rotation `R(a, q)` about the unit axis `a` as the quaternion
+/// `(cos(q/2), sin(q/2) a)`: `UnitQuaternion::from_axis_angle`'s formula, with the IK's short
+/// `sin`/`cos` path ([`super::ik::sincos`]).
+fn turn(axis: &Unit<Vector3<f64>>, q: f64) -> UnitQuaternion<f64> {
+    let (s, c) = sin_cos(q * 0.5);
+    UnitQuaternion::new_unchecked(Quaternion::from_parts(c, axis.into_inner() * s))
 }
 
 /// Moves frame `f` over joint `joint` at value `q`: `f ← f · T(q a)` or `f ← f · R(a, q)`,
@@ -80,7 +91,7 @@ pub fn joint_motion(joint: &ChainJoint, q: f64) -> Isometry3<f64> {
 pub fn advance(f: &mut Isometry3<f64>, joint: &ChainJoint, q: f64) {
     match joint.kind {
         JointKind::Prismatic => f.translation.vector += f.rotation * (joint.axis.into_inner() * q),
-        JointKind::Revolute => f.rotation *= UnitQuaternion::from_axis_angle(&joint.axis, q),
+        JointKind::Revolute => f.rotation *= turn(&joint.axis, q),
     }
 }
 

@@ -8,13 +8,13 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Matrix6, Point3, Quaternion, Rotation3, UnitQuaternion, Vector6};
+use nalgebra::{Isometry3, Matrix6, Point3, Rotation3, UnitQuaternion, Vector6};
 
-use super::{ChainItem, ChainJoint, LegModel, Model};
+use super::{ChainItem, LegModel, Model};
 use crate::analysis::{self, Method, WorstCase};
 use crate::beam::PosedBeam;
 use crate::error::Result;
-use crate::kinematics::ik::sincos::sin_cos;
+use crate::kinematics::chain::advance;
 use crate::kinematics::{IntoPose, Mechanism, checked_pose, pose_of};
 use crate::leg::{Element, Joint, JointKind, PosedLeg};
 
@@ -67,7 +67,7 @@ fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLe
                     point: here,
                     stiffness: j.stiffness,
                 }));
-                move_over(&mut f, j, q[i]);
+                advance(&mut f, j, q[i]);
                 i += 1;
                 if j.kind == JointKind::Prismatic {
                     out.elements.push(Element::Rigid {
@@ -112,20 +112,6 @@ fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLe
         to: Point3::from(pose.translation.vector),
     });
     out.validate()
-}
-
-/// `f ← f · T(q a)` or `f ← f · R(a, q)`: [`advance`](crate::kinematics::chain::advance)
-/// (equal to rounding) with the IK's short `sin`/`cos` path for the half angle of
-/// `R(a, q) = (cos q/2, sin q/2 · a)`.
-fn move_over(f: &mut Isometry3<f64>, joint: &ChainJoint, q: f64) {
-    match joint.kind {
-        JointKind::Prismatic => f.translation.vector += f.rotation * (joint.axis.into_inner() * q),
-        JointKind::Revolute => {
-            let (s, c) = sin_cos(q * 0.5);
-            let turn = Quaternion::from_parts(c, joint.axis.into_inner() * s);
-            f.rotation *= UnitQuaternion::new_unchecked(turn);
-        }
-    }
 }
 
 impl Model {

@@ -1,5 +1,6 @@
 //! The compiled IK against the item-by-item forward kinematics of
-//! [`chain`](crate::kinematics::chain) (quaternions, the C library's `sin`/`cos`): the
+//! [`chain`](crate::kinematics::chain) (quaternion products; the same short `sin`/`cos` path,
+//! tested against the C library in its own module): the
 //! model's cached kernels give the same bits as a fresh [`solve_leg`], and every solution
 //! closes the loop through `chain::forward` within the IK's tolerance.
 
