@@ -1,15 +1,20 @@
 //! The one batch path of every class: fallible output allocation, the core batch run with
-//! the GIL released and Ctrl-C checked between chunk groups, then the `on_error` policy.
+//! the GIL released and Ctrl-C checked between chunk groups, then the `on_error` policy; and
+//! the per-method glue over it ([`per_row`], [`worst`], [`deflection`], [`joints`],
+//! [`statuses`]), generic over the mechanism and its rows, so a class only converts its
+//! arguments into core rows.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn};
-use parastiff::batch::{Outcome, RowStatus, Summary};
+use parastiff::Method;
+use parastiff::batch::{self, Column, Outcome, PoseRows, RowStatus, Summary, WorstCaseOut};
+use parastiff::kinematics::Mechanism;
 use pyo3::exceptions::{PyMemoryError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyTuple};
 
-use crate::args::OnError;
+use crate::args::{OnError, method_arg, on_error_arg, rows_arg, wrenches_arg};
 use crate::errors::{Row, core_error, internal};
 
 /// One output array of a batch, allocated by numpy (so a failed allocation is a
@@ -87,7 +92,7 @@ where
 
 /// The batch's Python result under `policy`: with `"raise"` the first failing row raises
 /// (naming its row and status); otherwise the outputs (a float for a single scalar row),
-/// with `"nan"` followed by the validity mask.
+/// followed with `"nan"` by the validity mask.
 pub fn finish<'py>(
     py: Python<'py>,
     summary: Summary,
@@ -112,8 +117,9 @@ pub fn finish<'py>(
             values.push(out.array.into_any());
         }
     }
-    if policy == OnError::Nan {
-        values.push(mask(py, status, single)?);
+    match policy {
+        OnError::Raise => {}
+        OnError::Nan => values.push(mask(py, status, single)?),
     }
     if values.len() == 1 {
         Ok(values.remove(0))
@@ -186,4 +192,172 @@ where
         drive(py, |cancel| body(&mut buffers, &mut status, cancel))?
     };
     finish(py, summary, &status, single, policy, outputs)
+}
+
+/// The arguments every stiffness batch method shares, converted in this order (so the first
+/// bad one is the one reported): `method=` with `solver=`, then `on_error=`.
+#[derive(Clone, Copy)]
+pub struct Call {
+    /// The stiffness method and its solver.
+    pub method: Method,
+    /// What to do with a failing row.
+    pub policy: OnError,
+}
+
+impl Call {
+    /// Converts `method`, `solver` and `on_error` through the core's name tables.
+    pub fn new(
+        py: Python<'_>,
+        method: &str,
+        solver: Option<&str>,
+        on_error: &str,
+    ) -> PyResult<Self> {
+        let method = method_arg(py, method, solver)?;
+        let policy = on_error_arg(py, on_error)?;
+        Ok(Call { method, policy })
+    }
+}
+
+/// A quantity of the stiffness with one output per row, and the core batch computing it.
+#[derive(Clone, Copy)]
+pub enum Quantity {
+    /// `K`, 6×6 per row.
+    Stiffness,
+    /// `C = K⁻¹`, 6×6 per row.
+    Compliance,
+    /// The eigenvalues of `K`, 6 per row.
+    Eigenvalues,
+    /// `λ_max / λ_min` of `K`, one per row.
+    ConditionNumber,
+}
+
+impl Quantity {
+    /// The shape of one row's output.
+    fn row_shape(self) -> &'static [usize] {
+        match self {
+            Quantity::Stiffness | Quantity::Compliance => &[6, 6],
+            Quantity::Eigenvalues => &[6],
+            Quantity::ConditionNumber => &[],
+        }
+    }
+
+    /// Runs the core batch of this quantity.
+    fn run<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
+        self,
+        mechanism: &M,
+        rows: &R,
+        method: Method,
+        out: &mut [f64],
+        status: &mut [u8],
+        cancel: &mut dyn FnMut() -> bool,
+    ) -> parastiff::Result<Outcome> {
+        let f = match self {
+            Quantity::Stiffness => batch::stiffness::<M, R>,
+            Quantity::Compliance => batch::compliance::<M, R>,
+            Quantity::Eigenvalues => batch::eigenvalues::<M, R>,
+            Quantity::ConditionNumber => batch::condition_number::<M, R>,
+        };
+        f(mechanism, rows, method, out, status, cancel)
+    }
+}
+
+/// `quantity` of `mechanism` at every row, under `call`'s method and policy; `single` drops
+/// the batch axis.
+pub fn per_row<'py, M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
+    py: Python<'py>,
+    (mechanism, rows, single): (&M, &R, bool),
+    call: Call,
+    quantity: Quantity,
+) -> PyResult<Bound<'py, PyAny>> {
+    evaluate(
+        py,
+        rows.rows(),
+        single,
+        call.policy,
+        &[quantity.row_shape()],
+        |out, st, cancel| quantity.run(mechanism, rows, call.method, out[0], st, cancel),
+    )
+}
+
+/// The worst-case deflection under `force` at every row, with its force direction when
+/// `with_direction` (`worst_case`; without it, `max_deflection`).
+pub fn worst<'py, M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
+    py: Python<'py>,
+    (mechanism, rows, single): (&M, &R, bool),
+    call: Call,
+    force: f64,
+    with_direction: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let shapes: &[&[usize]] = if with_direction { &[&[], &[3]] } else { &[&[]] };
+    evaluate(
+        py,
+        rows.rows(),
+        single,
+        call.policy,
+        shapes,
+        |out, st, cancel| {
+            let (deflection, direction) = match out {
+                [d, dir] => (&mut **d, Some(&mut **dir)),
+                [d] => (&mut **d, None),
+                _ => {
+                    return Err(parastiff::Error::InvalidParameter {
+                        name: "output",
+                        value: out.len() as f64,
+                        reason: "internal: worst_case takes 1 or 2 outputs",
+                    });
+                }
+            };
+            let out = WorstCaseOut {
+                deflection,
+                direction,
+            };
+            batch::worst_case(mechanism, rows, force, call.method, out, st, cancel)
+        },
+    )
+}
+
+/// The deflection twists under the `wrench` argument (one for all rows, one per row, or many
+/// at one point) at every row.
+pub fn deflection<'py, M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
+    py: Python<'py>,
+    (mechanism, rows, single_point): (&M, &R, bool),
+    wrench: &Bound<'py, PyAny>,
+    call: Call,
+) -> PyResult<Bound<'py, PyAny>> {
+    let ws = rows_arg::<6>(wrench, "wrench")?;
+    let (n, single, wrenches) = wrenches_arg(py, rows.rows(), single_point, &ws)?;
+    evaluate(py, n, single, call.policy, &[&[6]], |out, st, cancel| {
+        batch::deflection(mechanism, rows, wrenches, call.method, out[0], st, cancel)
+    })
+}
+
+/// Per-row joint values of shape `row_shape`, written by `row(i, out)` (a mechanism's own
+/// inverse kinematics), under `policy`.
+pub fn joints<'py, F>(
+    py: Python<'py>,
+    (n, single): (usize, bool),
+    policy: OnError,
+    row_shape: &[usize],
+    row: F,
+) -> PyResult<Bound<'py, PyAny>>
+where
+    F: Fn(usize, &mut [f64]) -> parastiff::Result<()> + Sync,
+{
+    let width = row_shape.iter().product::<usize>().max(1);
+    evaluate(py, n, single, policy, &[row_shape], |out, st, cancel| {
+        let mut cols = [Column::new(out[0], width)];
+        batch::run(n, &mut cols, st, cancel, |i, _, o| row(i, o.column(0)))
+    })
+}
+
+/// The status name of every row (posing the legs only), or one `str` for a single row.
+pub fn statuses<'py, M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
+    py: Python<'py>,
+    (mechanism, rows, single): (&M, &R, bool),
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut status = status_buffer(rows.rows())?;
+    drive(py, |cancel| {
+        batch::status(mechanism, rows, &mut status, cancel)
+    })?;
+    status_names(py, &status, single)
 }

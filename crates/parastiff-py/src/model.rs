@@ -3,17 +3,14 @@
 
 use std::hash::{DefaultHasher, Hash, Hasher};
 
-use parastiff::batch::{self, Column, Oriented, PoseRows, Rotations};
+use parastiff::Model;
+use parastiff::batch::{Oriented, PoseRows, Rotations, rotation_matrix};
 use parastiff::kinematics::Mechanism;
-use parastiff::{Method, Model};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::args::{
-    Real, force_arg, method_arg, on_error_arg, one_point, orientation_arg, points_arg, rows_arg,
-    wrenches_arg,
-};
-use crate::batch::{drive, evaluate, status_buffer, status_names};
+use crate::args::{Real, force_arg, on_error_arg, one_point, orientation_arg, points_arg};
+use crate::batch::{self, Call, Quantity};
 use crate::errors::core_error;
 use crate::legs::{legs_to_py, plot_forward};
 
@@ -51,7 +48,7 @@ fn oriented<'py, T>(
     let rotations = match &given {
         None => Rotations::One(model.default_orientation()),
         Some((m, true)) => Rotations::One(
-            batch::rotation_matrix(&m.rows::<9>()?[0]).map_err(|e| core_error(py, &e, None))?,
+            rotation_matrix(&m.rows::<9>()?[0]).map_err(|e| core_error(py, &e, None))?,
         ),
         Some((m, false)) => Rotations::PerRow(m.rows::<9>()?),
     };
@@ -59,90 +56,35 @@ fn oriented<'py, T>(
     f(&poses, pts.single)
 }
 
-/// A core batch of one output per row over oriented points.
-type MatrixBatch = fn(
-    &Model,
-    &Oriented<'_>,
-    Method,
-    &mut [f64],
-    &mut [u8],
-    &mut dyn FnMut() -> bool,
-) -> parastiff::Result<batch::Outcome>;
-
 impl PyModel {
-    /// A 6×6-per-row quantity `f(model, rows, method, out, status, cancel)`.
-    #[allow(clippy::too_many_arguments)]
-    fn matrices<'py>(
+    /// A [`Quantity`] at `points` under `orientation`.
+    fn per_row<'py>(
         &self,
         py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        method: &str,
-        solver: Option<&str>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
-        shape: &[usize],
-        f: MatrixBatch,
+        (points, orientation): (&Bound<'py, PyAny>, Option<&Bound<'py, PyAny>>),
+        call: Call,
+        quantity: Quantity,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(py, method, solver)?;
-        let policy = on_error_arg(py, on_error)?;
         let model = &self.model;
         oriented(py, model, points, orientation, |rows, single| {
-            evaluate(
-                py,
-                rows.rows(),
-                single,
-                policy,
-                &[shape],
-                |out, st, cancel| f(model, rows, method, out[0], st, cancel),
-            )
+            batch::per_row(py, (model, rows, single), call, quantity)
         })
     }
-}
 
-impl PyModel {
     /// `max_deflection` (`with_direction = false`) and `worst_case`.
-    #[allow(clippy::too_many_arguments)]
     fn worst<'py>(
         &self,
         py: Python<'py>,
-        points: &Bound<'py, PyAny>,
+        (points, orientation): (&Bound<'py, PyAny>, Option<&Bound<'py, PyAny>>),
         force: &Real,
-        (method, solver): (&str, Option<&str>),
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
+        (method, solver, on_error): (&str, Option<&str>, &str),
         with_direction: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(py, method, solver)?;
-        let policy = on_error_arg(py, on_error)?;
+        let call = Call::new(py, method, solver, on_error)?;
         let force = force_arg(py, force)?;
         let model = &self.model;
-        let shapes: &[&[usize]] = if with_direction { &[&[], &[3]] } else { &[&[]] };
         oriented(py, model, points, orientation, |rows, single| {
-            evaluate(
-                py,
-                rows.rows(),
-                single,
-                policy,
-                shapes,
-                |out, st, cancel| {
-                    let (deflection, direction) = match out {
-                        [d, dir] => (&mut **d, Some(&mut **dir)),
-                        [d] => (&mut **d, None),
-                        _ => {
-                            return Err(parastiff::Error::InvalidParameter {
-                                name: "output",
-                                value: out.len() as f64,
-                                reason: "internal: worst_case takes 1 or 2 outputs",
-                            });
-                        }
-                    };
-                    let out = batch::WorstCaseOut {
-                        deflection,
-                        direction,
-                    };
-                    batch::worst_case(model, rows, force, method, out, st, cancel)
-                },
-            )
+            batch::worst(py, (model, rows, single), call, force, with_direction)
         })
     }
 }
@@ -269,16 +211,8 @@ impl PyModel {
         orientation: Option<&Bound<'py, PyAny>>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.matrices(
-            py,
-            points,
-            method,
-            solver,
-            orientation,
-            on_error,
-            &[6, 6],
-            |m, r, me, o, s, c| batch::stiffness(m, r, me, o, s, c),
-        )
+        let call = Call::new(py, method, solver, on_error)?;
+        self.per_row(py, (points, orientation), call, Quantity::Stiffness)
     }
 
     /// The compliance ``C = K⁻¹``: as ``Tripteron.compliance``, plus ``orientation``.
@@ -292,16 +226,8 @@ impl PyModel {
         orientation: Option<&Bound<'py, PyAny>>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.matrices(
-            py,
-            points,
-            method,
-            solver,
-            orientation,
-            on_error,
-            &[6, 6],
-            |m, r, me, o, s, c| batch::compliance(m, r, me, o, s, c),
-        )
+        let call = Call::new(py, method, solver, on_error)?;
+        self.per_row(py, (points, orientation), call, Quantity::Compliance)
     }
 
     /// The eigenvalues of ``K``, ascending: as ``Tripteron.eigenvalues``, plus ``orientation``.
@@ -315,16 +241,8 @@ impl PyModel {
         orientation: Option<&Bound<'py, PyAny>>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.matrices(
-            py,
-            points,
-            method,
-            solver,
-            orientation,
-            on_error,
-            &[6],
-            |m, r, me, o, s, c| batch::eigenvalues(m, r, me, o, s, c),
-        )
+        let call = Call::new(py, method, solver, on_error)?;
+        self.per_row(py, (points, orientation), call, Quantity::Eigenvalues)
     }
 
     /// ``λ_max / λ_min`` of ``K``: as ``Tripteron.condition_number``, plus ``orientation``.
@@ -338,16 +256,8 @@ impl PyModel {
         orientation: Option<&Bound<'py, PyAny>>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.matrices(
-            py,
-            points,
-            method,
-            solver,
-            orientation,
-            on_error,
-            &[],
-            |m, r, me, o, s, c| batch::condition_number(m, r, me, o, s, c),
-        )
+        let call = Call::new(py, method, solver, on_error)?;
+        self.per_row(py, (points, orientation), call, Quantity::ConditionNumber)
     }
 
     /// The deflection twists ``t = K⁻¹ w``: as ``Tripteron.deflection``, plus ``orientation``.
@@ -363,15 +273,10 @@ impl PyModel {
         orientation: Option<&Bound<'py, PyAny>>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(py, method, solver)?;
-        let policy = on_error_arg(py, on_error)?;
+        let call = Call::new(py, method, solver, on_error)?;
         let model = &self.model;
-        oriented(py, model, points, orientation, |rows, single_point| {
-            let ws = rows_arg::<6>(wrench, "wrench")?;
-            let (n, single, wrenches) = wrenches_arg(py, rows.rows(), single_point, &ws)?;
-            evaluate(py, n, single, policy, &[&[6]], |out, st, cancel| {
-                batch::deflection(model, rows, wrenches, method, out[0], st, cancel)
-            })
+        oriented(py, model, points, orientation, |rows, single| {
+            batch::deflection(py, (model, rows, single), wrench, call)
         })
     }
 
@@ -390,15 +295,8 @@ impl PyModel {
         orientation: Option<&Bound<'py, PyAny>>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.worst(
-            py,
-            points,
-            &force,
-            (method, solver),
-            orientation,
-            on_error,
-            false,
-        )
+        let args = (method, solver, on_error);
+        self.worst(py, (points, orientation), &force, args, false)
     }
 
     /// The worst deflection and its unit force direction: as ``Tripteron.worst_case``, plus
@@ -416,15 +314,8 @@ impl PyModel {
         orientation: Option<&Bound<'py, PyAny>>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.worst(
-            py,
-            points,
-            &force,
-            (method, solver),
-            orientation,
-            on_error,
-            true,
-        )
+        let args = (method, solver, on_error);
+        self.worst(py, (points, orientation), &force, args, true)
     }
 
     /// Each row's status (``"ok"``, ``"unreachable"``, ``"singular"``, ``"invalid"``).
@@ -437,9 +328,7 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = &self.model;
         oriented(py, model, points, orientation, |rows, single| {
-            let mut status = status_buffer(rows.rows())?;
-            drive(py, |cancel| batch::status(model, rows, &mut status, cancel))?;
-            status_names(py, &status, single)
+            batch::statuses(py, (model, rows, single))
         })
     }
 
@@ -459,24 +348,13 @@ impl PyModel {
         let dof: usize = model.legs().iter().map(|l| l.dof()).sum();
         oriented(py, model, points, orientation, |rows, single| {
             let default = model.default_orientation();
-            evaluate(
-                py,
-                rows.rows(),
-                single,
-                policy,
-                &[&[dof]],
-                |out, st, cancel| {
-                    let mut cols = [Column::new(out[0], dof.max(1))];
-                    batch::run(rows.rows(), &mut cols, st, cancel, |i, _, o| {
-                        let legs = model.inverse_kinematics(rows.pose(i, &default))?;
-                        let flat = legs.iter().flatten().copied();
-                        for (v, q) in o.column(0).iter_mut().zip(flat) {
-                            *v = q;
-                        }
-                        Ok(())
-                    })
-                },
-            )
+            batch::joints(py, (rows.rows(), single), policy, &[dof], |i, out| {
+                let legs = model.inverse_kinematics(rows.pose(i, &default))?;
+                for (v, q) in out.iter_mut().zip(legs.iter().flatten().copied()) {
+                    *v = q;
+                }
+                Ok(())
+            })
         })
     }
 

@@ -1,18 +1,16 @@
 //! The `Tripteron` class: parameters, identity, and its batch methods over the core.
 
-use parastiff::batch::{self, Column};
-use parastiff::{Elbow, Material, Section, Tripteron, TripteronParams};
+use parastiff::{Elbow, Section, Tripteron};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::args::{
-    Int, Real, force_arg, identity_orientation, method_arg, on_error_arg, one_point, points_arg,
-    rows_arg, wrenches_arg,
+    Int, Real, force_arg, identity_orientation, on_error_arg, one_point, points_arg,
 };
-use crate::batch::{drive, evaluate, status_buffer, status_names};
-use crate::errors::{core_error, invalid};
+use crate::batch::{self, Call, Quantity};
+use crate::errors::core_error;
 use crate::legs::{legs_to_py, plot_forward};
-use crate::tripteron_params::{Pair, params_hash, section_arg, section_name};
+use crate::tripteron_params::{Keywords, Pair, params_hash, section_name};
 
 /// The Tripteron parallel manipulator: three orthogonal P-R-R-R legs X, Y, Z over the
 /// workspace cube ``[0, 1]³`` m (SPEC §2). The defaults are the paper's robot.
@@ -121,49 +119,21 @@ impl PyTripteron {
         elements_per_link: Int,
         singularity_tolerance: Real,
     ) -> PyResult<Self> {
-        let opt = |v: Option<Real>, name| v.map(|r| r.get(py, name)).transpose();
-        let (diameter, inner_diameter) = (
-            opt(diameter, "diameter")?,
-            opt(inner_diameter, "inner_diameter")?,
-        );
-        let (width, height) = (opt(width, "width")?, opt(height, "height")?);
-        let young_modulus = young_modulus.get(py, "young_modulus")?;
-        let shear_modulus = shear_modulus.get(py, "shear_modulus")?;
-        let actuator_stiffness = actuator_stiffness.get(py, "actuator_stiffness")?;
-        let singularity_tolerance = singularity_tolerance.get(py, "singularity_tolerance")?;
-        let section = section_arg(py, section, diameter, inner_diameter, width, height)?;
-        let elbow = match elbow.in_range(py, "elbow", -1, 1, "must be +1 or -1")? {
-            1 => Elbow::Positive,
-            -1 => Elbow::Negative,
-            other => return Err(invalid(py, "elbow", other, "must be +1 or -1")),
-        };
-        let elements_per_link = elements_per_link.in_range(
-            py,
-            "elements_per_link",
-            1,
-            i64::MAX,
-            "must be an integer >= 1",
-        )?;
-        let elements_per_link = usize::try_from(elements_per_link).map_err(|_| {
-            invalid(
-                py,
-                "elements_per_link",
-                elements_per_link,
-                "too large for this platform",
-            )
-        })?;
-        let params = TripteronParams {
-            link_lengths: link_lengths.0,
+        let params = Keywords {
+            link_lengths,
             section,
-            material: Material {
-                young_modulus,
-                shear_modulus,
-            },
+            diameter,
+            inner_diameter,
+            width,
+            height,
+            young_modulus,
+            shear_modulus,
             actuator_stiffness,
             elbow,
             elements_per_link,
             singularity_tolerance,
-        };
+        }
+        .params(py)?;
         let robot = Tripteron::new(params).map_err(|e| core_error(py, &e, None))?;
         Ok(PyTripteron { robot })
     }
@@ -360,18 +330,8 @@ impl PyTripteron {
         solver: Option<&str>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(py, method, solver)?;
-        let policy = on_error_arg(py, on_error)?;
-        let pts = points_arg(points)?;
-        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
-        evaluate(
-            py,
-            rows.len(),
-            pts.single,
-            policy,
-            &[&[6, 6]],
-            |out, st, cancel| batch::stiffness(robot, rows, method, out[0], st, cancel),
-        )
+        let call = Call::new(py, method, solver, on_error)?;
+        self.per_row(py, points, call, Quantity::Stiffness)
     }
 
     /// The compliance ``C = K⁻¹`` at one or many platform points, by a Cholesky
@@ -404,18 +364,8 @@ impl PyTripteron {
         solver: Option<&str>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(py, method, solver)?;
-        let policy = on_error_arg(py, on_error)?;
-        let pts = points_arg(points)?;
-        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
-        evaluate(
-            py,
-            rows.len(),
-            pts.single,
-            policy,
-            &[&[6, 6]],
-            |out, st, cancel| batch::compliance(robot, rows, method, out[0], st, cancel),
-        )
+        let call = Call::new(py, method, solver, on_error)?;
+        self.per_row(py, points, call, Quantity::Compliance)
     }
 
     /// The eigenvalues of ``K``, ascending, at one or many platform points.
@@ -446,18 +396,8 @@ impl PyTripteron {
         solver: Option<&str>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(py, method, solver)?;
-        let policy = on_error_arg(py, on_error)?;
-        let pts = points_arg(points)?;
-        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
-        evaluate(
-            py,
-            rows.len(),
-            pts.single,
-            policy,
-            &[&[6]],
-            |out, st, cancel| batch::eigenvalues(robot, rows, method, out[0], st, cancel),
-        )
+        let call = Call::new(py, method, solver, on_error)?;
+        self.per_row(py, points, call, Quantity::Eigenvalues)
     }
 
     /// The platform deflection twist ``t = K⁻¹ w`` under a wrench.
@@ -495,16 +435,14 @@ impl PyTripteron {
         solver: Option<&str>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(py, method, solver)?;
-        let policy = on_error_arg(py, on_error)?;
+        let call = Call::new(py, method, solver, on_error)?;
         let pts = points_arg(points)?;
-        let rows = pts.rows::<3>()?;
-        let ws = rows_arg::<6>(wrench, "wrench")?;
-        let (n, single, wrenches) = wrenches_arg(py, rows.len(), pts.single, &ws)?;
-        let robot = &self.robot;
-        evaluate(py, n, single, policy, &[&[6]], |out, st, cancel| {
-            batch::deflection(robot, rows, wrenches, method, out[0], st, cancel)
-        })
+        batch::deflection(
+            py,
+            (&self.robot, pts.rows::<3>()?, pts.single),
+            wrench,
+            call,
+        )
     }
 
     /// The worst translational deflection over all force directions.
@@ -539,7 +477,7 @@ impl PyTripteron {
         solver: Option<&str>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.worst(py, points, &force, method, solver, on_error, false)
+        self.worst(py, points, &force, (method, solver, on_error), false)
     }
 
     /// The worst-case deflection and the force direction that attains it.
@@ -572,7 +510,7 @@ impl PyTripteron {
         solver: Option<&str>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.worst(py, points, &force, method, solver, on_error, true)
+        self.worst(py, points, &force, (method, solver, on_error), true)
     }
 
     /// The 2-norm condition number ``λ_max(K) / λ_min(K)`` of the stiffness.
@@ -604,18 +542,8 @@ impl PyTripteron {
         solver: Option<&str>,
         on_error: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(py, method, solver)?;
-        let policy = on_error_arg(py, on_error)?;
-        let pts = points_arg(points)?;
-        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
-        evaluate(
-            py,
-            rows.len(),
-            pts.single,
-            policy,
-            &[&[]],
-            |out, st, cancel| batch::condition_number(robot, rows, method, out[0], st, cancel),
-        )
+        let call = Call::new(py, method, solver, on_error)?;
+        self.per_row(py, points, call, Quantity::ConditionNumber)
     }
 
     /// Inverse kinematics of every leg (paper eqs. 2–7).
@@ -644,24 +572,14 @@ impl PyTripteron {
         let policy = on_error_arg(py, on_error)?;
         let pts = points_arg(points)?;
         let (rows, robot) = (pts.rows::<3>()?, &self.robot);
-        evaluate(
-            py,
-            rows.len(),
-            pts.single,
-            policy,
-            &[&[3, 4]],
-            |out, st, cancel| {
-                let mut cols = [Column::new(out[0], 12)];
-                batch::run(rows.len(), &mut cols, st, cancel, |i, _, o| {
-                    let legs = robot.inverse_kinematics(rows[i])?;
-                    for (leg, v) in legs.iter().zip(o.column(0).chunks_exact_mut(4)) {
-                        v[0] = leg.d;
-                        v[1..].copy_from_slice(&leg.q);
-                    }
-                    Ok(())
-                })
-            },
-        )
+        batch::joints(py, (rows.len(), pts.single), policy, &[3, 4], |i, out| {
+            let legs = robot.inverse_kinematics(rows[i])?;
+            for (leg, v) in legs.iter().zip(out.chunks_exact_mut(4)) {
+                v[0] = leg.d;
+                v[1..].copy_from_slice(&leg.q);
+            }
+            Ok(())
+        })
     }
 
     /// What the core finds at each pose, posing the legs only (no stiffness).
@@ -690,10 +608,7 @@ impl PyTripteron {
         points: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let pts = points_arg(points)?;
-        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
-        let mut status = status_buffer(rows.len())?;
-        drive(py, |cancel| batch::status(robot, rows, &mut status, cancel))?;
-        status_names(py, &status, pts.single)
+        batch::statuses(py, (&self.robot, pts.rows::<3>()?, pts.single))
     }
 
     /// The legs placed in the global frame at one platform point, for drawing.
@@ -763,48 +678,36 @@ impl PyTripteron {
 }
 
 impl PyTripteron {
+    /// A [`Quantity`] at `points`.
+    fn per_row<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        call: Call,
+        quantity: Quantity,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let pts = points_arg(points)?;
+        batch::per_row(
+            py,
+            (&self.robot, pts.rows::<3>()?, pts.single),
+            call,
+            quantity,
+        )
+    }
+
     /// `max_deflection` (`with_direction = false`) and `worst_case`.
-    #[allow(clippy::too_many_arguments)]
     fn worst<'py>(
         &self,
         py: Python<'py>,
         points: &Bound<'py, PyAny>,
         force: &Real,
-        method: &str,
-        solver: Option<&str>,
-        on_error: &str,
+        (method, solver, on_error): (&str, Option<&str>, &str),
         with_direction: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(py, method, solver)?;
-        let policy = on_error_arg(py, on_error)?;
+        let call = Call::new(py, method, solver, on_error)?;
         let force = force_arg(py, force)?;
         let pts = points_arg(points)?;
-        let (rows, robot) = (pts.rows::<3>()?, &self.robot);
-        let shapes: &[&[usize]] = if with_direction { &[&[], &[3]] } else { &[&[]] };
-        evaluate(
-            py,
-            rows.len(),
-            pts.single,
-            policy,
-            shapes,
-            |out, st, cancel| {
-                let (deflection, direction) = match out {
-                    [d, dir] => (&mut **d, Some(&mut **dir)),
-                    [d] => (&mut **d, None),
-                    _ => {
-                        return Err(parastiff::Error::InvalidParameter {
-                            name: "output",
-                            value: out.len() as f64,
-                            reason: "internal: worst_case takes 1 or 2 outputs",
-                        });
-                    }
-                };
-                let out = batch::WorstCaseOut {
-                    deflection,
-                    direction,
-                };
-                batch::worst_case(robot, rows, force, method, out, st, cancel)
-            },
-        )
+        let rows = (&self.robot, pts.rows::<3>()?, pts.single);
+        batch::worst(py, rows, call, force, with_direction)
     }
 }

@@ -2,11 +2,12 @@
 
 use std::hash::{DefaultHasher, Hash, Hasher};
 
-use parastiff::{Elbow, Section, TripteronParams};
+use parastiff::{Elbow, Material, Section, TripteronParams};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
+use crate::args::{Int, Real};
 use crate::errors::invalid;
 use crate::tripteron::PyTripteron;
 
@@ -38,6 +39,77 @@ impl<'a, 'py> FromPyObject<'a, 'py> for Pair {
                 "must have exactly 2 entries",
             )),
         }
+    }
+}
+
+/// The constructor's keyword arguments, as Python gave them.
+pub struct Keywords<'a> {
+    pub link_lengths: Pair,
+    pub section: Option<&'a str>,
+    pub diameter: Option<Real>,
+    pub inner_diameter: Option<Real>,
+    pub width: Option<Real>,
+    pub height: Option<Real>,
+    pub young_modulus: Real,
+    pub shear_modulus: Real,
+    pub actuator_stiffness: Real,
+    pub elbow: Int,
+    pub elements_per_link: Int,
+    pub singularity_tolerance: Real,
+}
+
+impl Keywords<'_> {
+    /// The core parameters; `InvalidParameterError` for a value the bindings reject (the
+    /// core range-checks the rest in `Tripteron::new`).
+    pub fn params(self, py: Python<'_>) -> PyResult<TripteronParams> {
+        let opt = |v: Option<Real>, name| v.map(|r| r.get(py, name)).transpose();
+        let (diameter, inner_diameter) = (
+            opt(self.diameter, "diameter")?,
+            opt(self.inner_diameter, "inner_diameter")?,
+        );
+        let (width, height) = (opt(self.width, "width")?, opt(self.height, "height")?);
+        let young_modulus = self.young_modulus.get(py, "young_modulus")?;
+        let shear_modulus = self.shear_modulus.get(py, "shear_modulus")?;
+        let actuator_stiffness = self.actuator_stiffness.get(py, "actuator_stiffness")?;
+        let singularity_tolerance = self
+            .singularity_tolerance
+            .get(py, "singularity_tolerance")?;
+        let section = section_arg(py, self.section, diameter, inner_diameter, width, height)?;
+        let elbow = match self
+            .elbow
+            .in_range(py, "elbow", -1, 1, "must be +1 or -1")?
+        {
+            1 => Elbow::Positive,
+            -1 => Elbow::Negative,
+            other => return Err(invalid(py, "elbow", other, "must be +1 or -1")),
+        };
+        let elements_per_link = self.elements_per_link.in_range(
+            py,
+            "elements_per_link",
+            1,
+            i64::MAX,
+            "must be an integer >= 1",
+        )?;
+        let elements_per_link = usize::try_from(elements_per_link).map_err(|_| {
+            invalid(
+                py,
+                "elements_per_link",
+                elements_per_link,
+                "too large for this platform",
+            )
+        })?;
+        Ok(TripteronParams {
+            link_lengths: self.link_lengths.0,
+            section,
+            material: Material {
+                young_modulus,
+                shear_modulus,
+            },
+            actuator_stiffness,
+            elbow,
+            elements_per_link,
+            singularity_tolerance,
+        })
     }
 }
 
