@@ -131,9 +131,11 @@ class FailsAt(Delegate):
             if bad.any():
                 raise ps.SingularSystemError("assembled structure is singular", method="vjm")
             return self._r.deflection(points, wrench, *a, **kw)
-        vals, ok = self._r.deflection(p, wrench, *a, on_error="nan", **kw)
+        vals, why = self._r.deflection(p, wrench, *a, on_error=on_error, **kw)
         vals[bad] = np.nan
-        return vals, ok & ~bad
+        if on_error == "status":  # the core names the reason of each row
+            return vals, np.where(bad & (why == "ok"), "failed", why)
+        return vals, why & ~bad
 
 
 def test_a_failing_solve_is_flagged_failed_not_singular():

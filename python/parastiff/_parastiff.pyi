@@ -13,6 +13,7 @@ _Floats = NDArray[np.float64]
 _Mask = NDArray[np.bool_]
 
 _Status = Literal["ok", "unreachable", "singular", "invalid", "failed"]
+_Statuses = NDArray[np.str_] | _Status
 
 class _Element(TypedDict):
     kind: Literal["joint", "beam", "rigid"]
@@ -103,6 +104,15 @@ class Tripteron:
         on_error: Literal["nan"],
     ) -> tuple[_Floats, _Mask | bool]: ...
     @overload
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
     def deflection(
         self,
         points: ArrayLike,
@@ -123,6 +133,16 @@ class Tripteron:
         on_error: Literal["nan"],
     ) -> tuple[_Floats, _Mask | bool]: ...
     @overload
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
     def max_deflection(
         self,
         points: ArrayLike,
@@ -142,6 +162,16 @@ class Tripteron:
         solver: _Solver | None = None,
         on_error: Literal["nan"],
     ) -> tuple[_Floats | float, _Mask | bool]: ...
+    @overload
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Statuses]: ...
     @overload
     def worst_case(
         self,
@@ -163,6 +193,16 @@ class Tripteron:
         on_error: Literal["nan"],
     ) -> tuple[_Floats | float, _Floats, _Mask | bool]: ...
     @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Floats, _Statuses]: ...
+    @overload
     def condition_number(
         self,
         points: ArrayLike,
@@ -181,6 +221,15 @@ class Tripteron:
         on_error: Literal["nan"],
     ) -> tuple[_Floats | float, _Mask | bool]: ...
     @overload
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Statuses]: ...
+    @overload
     def inverse_kinematics(
         self, points: ArrayLike, *, on_error: Literal["raise"] = "raise"
     ) -> _Floats: ...
@@ -189,6 +238,10 @@ class Tripteron:
         self, points: ArrayLike, *, on_error: Literal["nan"]
     ) -> tuple[_Floats, _Mask | bool]: ...
     @overload
+    def inverse_kinematics(
+        self, points: ArrayLike, *, on_error: Literal["status"]
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
     def compliance(
         self,
         points: ArrayLike,
@@ -207,6 +260,15 @@ class Tripteron:
         on_error: Literal["nan"],
     ) -> tuple[_Floats, _Mask | bool]: ...
     @overload
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
     def eigenvalues(
         self,
         points: ArrayLike,
@@ -224,6 +286,15 @@ class Tripteron:
         solver: _Solver | None = None,
         on_error: Literal["nan"],
     ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
     def status(self, points: ArrayLike) -> NDArray[np.str_] | _Status: ...
     def posed_legs(self, point: ArrayLike, orientation: ArrayLike | None = None) -> list[_Leg]: ...
     def to_model(self) -> Model: ...
@@ -271,7 +342,7 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan"] = "raise",
+        on_error: Literal["raise", "nan", "status"] = "raise",
     ) -> Any: ...
     def compliance(
         self,
@@ -280,7 +351,7 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan"] = "raise",
+        on_error: Literal["raise", "nan", "status"] = "raise",
     ) -> Any: ...
     def eigenvalues(
         self,
@@ -289,7 +360,7 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan"] = "raise",
+        on_error: Literal["raise", "nan", "status"] = "raise",
     ) -> Any: ...
     def condition_number(
         self,
@@ -298,7 +369,7 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan"] = "raise",
+        on_error: Literal["raise", "nan", "status"] = "raise",
     ) -> Any: ...
     def deflection(
         self,
@@ -308,7 +379,7 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan"] = "raise",
+        on_error: Literal["raise", "nan", "status"] = "raise",
     ) -> Any: ...
     def max_deflection(
         self,
@@ -318,7 +389,7 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan"] = "raise",
+        on_error: Literal["raise", "nan", "status"] = "raise",
     ) -> Any: ...
     def worst_case(
         self,
@@ -328,7 +399,7 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan"] = "raise",
+        on_error: Literal["raise", "nan", "status"] = "raise",
     ) -> Any: ...
     def status(
         self, points: ArrayLike, *, orientation: _Orientation = None
@@ -338,7 +409,7 @@ class Model:
         points: ArrayLike,
         orientation: _Orientation = None,
         *,
-        on_error: Literal["raise", "nan"] = "raise",
+        on_error: Literal["raise", "nan", "status"] = "raise",
     ) -> Any: ...
     def posed_legs(self, point: ArrayLike, orientation: _Orientation = None) -> list[_Leg]: ...
     def plot(

@@ -7,7 +7,7 @@ point of a grid, with a per-point flag from the core (see :mod:`parastiff.pose_s
 left out of colour scales.
 
 The robot is anything with the batch API (``ps.Tripteron``, ``ps.Model``): ``deflection``,
-``worst_case``, ``inverse_kinematics`` (or ``status``), with ``on_error="nan"``. A model's
+``worst_case``, ``inverse_kinematics`` (or ``status``), with ``on_error="status"``. A model's
 platform orientation is the ``orientation=`` keyword ((3, 3), (N, 3, 3) or a scipy
 ``Rotation``); ``None`` is the robot's default.
 
@@ -44,7 +44,9 @@ from .grids import Grid, as_points, grid, paper_grid
 from .pose_status import (
     FAILED,
     FLAGS,
+    OK,
     call_batched,
+    codes_of,
     orientation_kwargs,
     orientation_rows,
     pose_flags,
@@ -493,10 +495,10 @@ def worst_case_map(
     dirs = np.full((n, 3), np.nan)
 
     def worst(p: np.ndarray, on_error: str = "raise", **o: Any) -> Any:
-        # The core's worst case, (deflection, direction[, mask]) packed as ((n, 4)[, mask]).
+        # The core's worst case, (deflection, direction[, status]) packed as ((n, 4)[, status]).
         r = robot.worst_case(p, force, **kw, on_error=on_error, **o)
         packed = np.column_stack([np.atleast_1d(r[0]), np.reshape(r[1], (-1, 3))])
-        return (packed, r[2]) if on_error == "nan" else packed
+        return packed if on_error == "raise" else (packed, r[2])
 
     for s in slices:
         sub = codes[s]
@@ -509,13 +511,15 @@ def worst_case_map(
             v = v * np.where(big < 0, -1.0, 1.0)
             wr = np.zeros((ok.size, 6))
             wr[:, :3] = force * v
-            # The twist under that force; a row the core rejects here is "failed".
+            # The twist under that force; a row the core rejects here takes the core's reason.
             res = robot.deflection(
-                pts[s][ok], wr, **kw, on_error="nan", **orientation_kwargs(take_rows(o, ok))
+                pts[s][ok], wr, **kw, on_error="status", **orientation_kwargs(take_rows(o, ok))
             )
             tw = np.asarray(res[0], dtype=float).reshape(ok.size, 6)
-            good = np.asarray(res[-1], dtype=bool).reshape(-1) & np.all(np.isfinite(tw), axis=1)
-            sub[ok[~good]] = FAILED
+            got = codes_of(res[-1])
+            got[(got == OK) & ~np.all(np.isfinite(tw), axis=1)] = FAILED
+            good = got == OK
+            sub[ok[~good]] = got[~good]
             idx = ok[good] + s.start
             twists[idx] = tw[good]
             defl[idx] = dv[ok[good], 0]

@@ -1,8 +1,10 @@
 """Per-pose status from the core, and batched calls that keep it.
 
-Every status here comes from the core, never from Python geometry: ``robot.status(points)``
-when the robot has it; otherwise the core's inverse kinematics (``on_error="nan"``) finds the
-failing rows and the typed exception of each failing row says why. A row is
+Every status here comes from the core, never from Python geometry nor from re-running rows:
+``robot.status(points)`` when the robot has it (posing the legs only), otherwise its inverse
+kinematics with ``on_error="status"``; and every batched computation runs with
+``on_error="status"``, so the core names why each row failed while computing it. The names
+are the core's (:data:`parastiff.STATUSES`); a row is
 
 * ``"ok"`` — regular pose;
 * ``"singular"`` — a leg is folded or stretched (:class:`SingularPoseError`);
@@ -28,27 +30,28 @@ from typing import Any
 
 import numpy as np
 
-from ._errors import (
-    InvalidParameterError,
-    ParastiffError,
-    SingularPoseError,
-    UnreachablePoseError,
-)
+from ._errors import InvalidParameterError, ParastiffError
+from ._parastiff import STATUSES
 from .grids import as_points
 
 __all__ = [
     "FLAGS",
     "call_batched",
+    "codes_of",
     "orientation_kwargs",
     "orientation_rows",
     "pose_flags",
     "take_rows",
 ]
 
-#: Per-point flags, in the order of the integer codes returned by :func:`pose_flags`.
+#: Per-point flags, in the order of the integer codes returned by :func:`pose_flags` (a
+#: stable public order; the names are the core's :data:`parastiff.STATUSES`).
 FLAGS: tuple[str, str, str, str, str] = ("ok", "singular", "unreachable", "invalid", "failed")
 OK, SINGULAR, UNREACHABLE, INVALID, FAILED = range(5)
 _CODE = {name: code for code, name in enumerate(FLAGS)}
+# A status the core adds must get a code here, not be mislabelled: checked at import.
+if set(FLAGS) != set(STATUSES):  # pragma: no cover - guards a core change
+    raise ImportError(f"pose flags {FLAGS} do not match the core's statuses {STATUSES}")
 
 
 def orientation_rows(orientation: Any, n: int) -> np.ndarray | None:
@@ -93,43 +96,24 @@ def orientation_kwargs(orientation: np.ndarray | None) -> dict[str, Any]:
     return {} if orientation is None else {"orientation": orientation}
 
 
-def _code_of(error: BaseException) -> int:
-    if isinstance(error, SingularPoseError):
-        return SINGULAR
-    if isinstance(error, UnreachablePoseError):
-        return UNREACHABLE
-    if isinstance(error, InvalidParameterError):
-        return INVALID
-    return FAILED
+def codes_of(names: Any) -> np.ndarray:
+    """The :data:`FLAGS` codes of the core's status names (a str or an array of them).
 
-
-def _classify(call: Callable[..., Any], pts: np.ndarray, orient: np.ndarray | None) -> np.ndarray:
-    """Why each of these (failing) rows fails: one single-row call each, its typed error."""
-    codes = np.full(pts.shape[0], FAILED, dtype=np.int8)
-    for i in range(pts.shape[0]):
-        o = orient if orient is None or orient.ndim == 2 else orient[i]
-        try:
-            call(pts[i], **orientation_kwargs(o))
-        except ParastiffError as e:
-            codes[i] = _code_of(e)
-    return codes
+    A name that is not a flag raises :class:`ParastiffError`: never a silent mislabel.
+    """
+    names = np.asarray(names).reshape(-1).tolist()
+    unknown = set(names) - set(FLAGS)
+    if unknown:
+        raise ParastiffError(f"the core returned an unknown pose status {sorted(unknown)}")
+    return np.array([_CODE[s] for s in names], dtype=np.int8)
 
 
 def _core_status(robot: Any, pts: np.ndarray, orient: np.ndarray | None) -> np.ndarray:
     status = getattr(robot, "status", None)
     if status is not None:
-        names = np.asarray(status(pts, **orientation_kwargs(orient))).reshape(-1)
-        unknown = set(names.tolist()) - set(FLAGS)
-        if unknown:
-            raise ParastiffError(f"the core returned an unknown pose status {sorted(unknown)}")
-        return np.array([_CODE[s] for s in names.tolist()], dtype=np.int8)
-    out = robot.inverse_kinematics(pts, on_error="nan", **orientation_kwargs(orient))
-    ok = np.asarray(out[-1], dtype=bool).reshape(-1)
-    codes = np.zeros(pts.shape[0], dtype=np.int8)
-    bad = np.flatnonzero(~ok)
-    if bad.size:
-        codes[bad] = _classify(robot.inverse_kinematics, pts[bad], take_rows(orient, bad))
-    return codes
+        return codes_of(status(pts, **orientation_kwargs(orient)))
+    out = robot.inverse_kinematics(pts, on_error="status", **orientation_kwargs(orient))
+    return codes_of(out[-1])
 
 
 def pose_flags(robot: Any, points: Any, orientation: Any = None) -> np.ndarray:
@@ -157,24 +141,24 @@ def call_batched(
     codes: np.ndarray,
     width: int,
 ) -> np.ndarray:
-    """``call(points, orientation=..., on_error="nan")`` at the rows with ``codes == 0``.
+    """``call(points, orientation=..., on_error="status")`` at the rows with ``codes == 0``.
 
-    ``call`` returns ``(values, ..., mask)`` like the batch methods; ``values`` reshapes to
-    ``(n, width)``. Returns ``(N, width)`` values, NaN at the other rows. Rows the core still
-    rejects are re-run one by one and ``codes`` is updated **in place** with the reason of
-    each (its typed error), so no failure is mislabelled.
+    ``call`` returns ``(values, ..., status)`` like the batch methods; ``values`` reshapes to
+    ``(n, width)``. Returns ``(N, width)`` values, NaN at the other rows. ``codes`` is
+    updated **in place** at the rows the core rejects, with the reason the core gives (its
+    status of the row), so no failure is mislabelled; a row the core calls ``"ok"`` whose
+    values are not finite is ``"failed"`` (not a checked result).
     """
     out = np.full((pts.shape[0], width), np.nan)
     rows = np.flatnonzero(codes == OK)
     if not rows.size:
         return out
     o = take_rows(orient, rows)
-    res = call(pts[rows], on_error="nan", **orientation_kwargs(o))
+    res = call(pts[rows], on_error="status", **orientation_kwargs(o))
     vals = np.asarray(res[0], dtype=float).reshape(rows.size, width)
-    good = np.asarray(res[-1], dtype=bool).reshape(-1) & np.all(np.isfinite(vals), axis=1)
+    got = codes_of(res[-1])
+    got[(got == OK) & ~np.all(np.isfinite(vals), axis=1)] = FAILED
+    good = got == OK
     out[rows[good]] = vals[good]
-    bad = rows[~good]
-    if bad.size:
-        # A row that fails in the batch but not alone stays "failed": not a checked result.
-        codes[bad] = _classify(call, pts[bad], take_rows(orient, bad))
+    codes[rows] = got
     return out

@@ -17,6 +17,9 @@ pub enum OnError {
     Raise,
     /// Fill failing rows with NaN and return a validity mask next to the values.
     Nan,
+    /// Fill failing rows with NaN and return each row's status name (the core's
+    /// [`parastiff::batch::RowStatus::name`]) next to the values: why a row failed.
+    Status,
 }
 
 /// `on_error=`.
@@ -24,11 +27,12 @@ pub fn on_error_arg(py: Python<'_>, on_error: &str) -> PyResult<OnError> {
     match on_error {
         "raise" => Ok(OnError::Raise),
         "nan" => Ok(OnError::Nan),
+        "status" => Ok(OnError::Status),
         other => Err(invalid(
             py,
             "on_error",
             other,
-            "must be \"raise\" or \"nan\"",
+            "must be \"raise\", \"nan\" or \"status\"",
         )),
     }
 }

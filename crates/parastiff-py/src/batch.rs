@@ -92,7 +92,7 @@ where
 
 /// The batch's Python result under `policy`: with `"raise"` the first failing row raises
 /// (naming its row and status); otherwise the outputs (a float for a single scalar row),
-/// followed with `"nan"` by the validity mask.
+/// followed with `"nan"` by the validity mask, with `"status"` by each row's status name.
 pub fn finish<'py>(
     py: Python<'py>,
     summary: Summary,
@@ -120,6 +120,7 @@ pub fn finish<'py>(
     match policy {
         OnError::Raise => {}
         OnError::Nan => values.push(mask(py, status, single)?),
+        OnError::Status => values.push(status_names(py, status, single)?),
     }
     if values.len() == 1 {
         Ok(values.remove(0))

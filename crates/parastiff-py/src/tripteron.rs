@@ -68,8 +68,11 @@ use crate::tripteron_params::{Keywords, Pair, params_hash, section_name};
 /// (default) raises the error of the first failing row (``index`` and ``status``
 /// attributes, message ``"row i of N (status): ..."``); ``on_error="nan"`` fills failing rows
 /// with NaN and returns ``(values, ok)`` where ``ok`` is a boolean array of shape ``(N,)`` (a
-/// bool for one point) marking the valid rows. :meth:`status` gives each row's status
-/// (``"ok"``, ``"unreachable"``, ``"singular"``, ``"invalid"``) as the core finds it.
+/// bool for one point) marking the valid rows; ``on_error="status"`` fills them with NaN too
+/// and returns ``(values, status)`` where ``status`` names why each row failed, as the core
+/// found it while computing it: one of :data:`parastiff.STATUSES` per row (``"ok"``,
+/// ``"unreachable"``, ``"singular"``, ``"invalid"`` or ``"failed"``; a str for one point).
+/// :meth:`status` gives each row's status from posing the legs alone (no stiffness).
 ///
 /// Examples
 /// --------
@@ -299,7 +302,7 @@ impl PyTripteron {
     /// solver : str, optional
     ///     Linear solver of MSA, one of :data:`parastiff.SOLVERS` (default: the core's
     ///     default solver); only with ``method="msa"``.
-    /// on_error : {"raise", "nan"}, default "raise"
+    /// on_error : {"raise", "nan", "status"}, default "raise"
     ///     Batch policy for singular, unreachable or non-finite poses (see the class notes).
     ///
     /// Returns
@@ -309,7 +312,8 @@ impl PyTripteron {
     ///     frame at the platform point; symmetric positive definite. Units: N/m, N/rad,
     ///     N·m/m, N·m/rad blocks. Written by the core straight into the returned array.
     /// ok : bool or ndarray of bool, shape (N,)
-    ///     Only with ``on_error="nan"``: which rows are valid.
+    ///     Only with ``on_error="nan"``: which rows are valid. With ``on_error="status"``, a
+    ///     str or ndarray of str, shape (N,), instead: each row's status name.
     ///
     /// Raises
     /// ------
@@ -552,7 +556,7 @@ impl PyTripteron {
     /// ----------
     /// points : array_like, shape (3,) or (N, 3)
     ///     Platform point(s), m, global frame.
-    /// on_error : {"raise", "nan"}, default "raise"
+    /// on_error : {"raise", "nan", "status"}, default "raise"
     ///     As in :meth:`stiffness`.
     ///
     /// Returns
