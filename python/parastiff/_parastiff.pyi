@@ -27,12 +27,14 @@ class _Leg(TypedDict):
     name: str
     elements: list[_Element]
 
-__all__ = ["METHODS", "SOLVERS", "STATUSES", "Model", "Tripteron", "__version__"]
+__all__ = ["METHODS", "SOLVERS", "STATUSES", "Model", "Tripteron", "__version__", "rpy_matrix"]
 
 __version__: str
 METHODS: tuple[str, ...]
 SOLVERS: tuple[str, ...]
 STATUSES: tuple[_Status, ...]
+
+def rpy_matrix(rpy: ArrayLike) -> _Floats: ...
 
 @final
 class Tripteron:

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from ._errors import InvalidParameterError
+from ._parastiff import rpy_matrix  # the core's roll-pitch-yaw rotation (URDF convention)
 
 __all__ = ["load_robot", "model_workspace", "preset", "presets", "rpy_matrix"]
 
@@ -168,26 +169,3 @@ def model_workspace(robot: Any) -> dict[str, list[float]] | None:
         "max": [float(v) for v in hi],
         "rpy": [float(v) for v in (rpy if rpy is not None else (0.0, 0.0, 0.0))],
     }
-
-
-def rpy_matrix(rpy: Any) -> np.ndarray:
-    """The rotation of URDF roll–pitch–yaw angles (rad): ``R = Rz(yaw) · Ry(pitch) · Rx(roll)``.
-
-    The same convention as the model file's ``rpy`` (nalgebra's ``from_euler_angles``).
-    """
-    r, p, y = (float(a) for a in rpy)
-    cr, sr, cp, sp, cy, sy = (
-        math.cos(r),
-        math.sin(r),
-        math.cos(p),
-        math.sin(p),
-        math.cos(y),
-        math.sin(y),
-    )
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )

@@ -11,6 +11,7 @@ mod batch;
 mod errors;
 mod legs;
 mod model;
+mod rotation;
 mod tripteron;
 mod tripteron_params;
 
@@ -25,6 +26,7 @@ fn _parastiff(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<tripteron::PyTripteron>()?;
     m.add_class::<model::PyModel>()?;
+    m.add_function(wrap_pyfunction!(rotation::rpy_matrix, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("METHODS", PyTuple::new(py, names::METHODS)?)?;
     m.add(
