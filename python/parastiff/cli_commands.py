@@ -179,8 +179,7 @@ def _check_elements(args: argparse.Namespace) -> None:
     (``crates/parastiff/src/msa/assembly.rs``), one per worker thread. The dense solver is
     the one used by ``msa-dense`` and by ``msa`` without ``--solver``.
     """
-    n = getattr(args, "elements_per_link", None)
-    method, solver = getattr(args, "method", "vjm"), getattr(args, "solver", None)
+    n, method, solver = args.elements_per_link, args.method, args.solver
     dense = method == "msa-dense" or (method == "msa" and solver in (None, "dense"))
     if n is None or not dense:
         return
@@ -199,7 +198,7 @@ def _load(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
 
 
 def _orientation(args: argparse.Namespace, record: dict[str, Any]) -> np.ndarray | None:
-    rpy = getattr(args, "rpy", None)
+    rpy = args.rpy
     if rpy is None:
         return None  # the robot's default (a model's [workspace] rpy)
     if record["source"] == "builtin":
@@ -221,7 +220,7 @@ def _region(robot: Any, record: dict[str, Any], args: argparse.Namespace) -> Any
     ws = model_workspace(robot)
     if ws is not None:
         return (ws["min"], ws["max"])
-    if args.box is None and not getattr(args, "paper_grid", False):
+    if args.box is None and not args.paper_grid:
         raise ValueError(
             f"the model {record.get('name')!r} has no [workspace]: give the region with --box "
             "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX (m)"
@@ -372,22 +371,10 @@ def cmd_map(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------------------
 # parastiff stiffness
 # --------------------------------------------------------------------------------------
-def _compliance(robot: Any, p: np.ndarray, kw: dict[str, Any]) -> np.ndarray:
-    """``C = K⁻¹`` from the core: ``robot.compliance``, else its solves ``t = C e_j``."""
-    if hasattr(robot, "compliance"):
-        return np.asarray(robot.compliance(p, **kw), dtype=float).reshape(6, 6)
-    cols = np.asarray(robot.deflection(np.tile(p, (6, 1)), np.eye(6), **kw), dtype=float)
-    return cols.reshape(6, 6).T  # row j is the twist under the unit wrench e_j: column j of C
-
-
 def _stiffness_report(robot: Any, p: np.ndarray, kw: dict[str, Any], force: float) -> dict:
     k = np.asarray(robot.stiffness(p, **kw), dtype=float).reshape(6, 6)
-    eig = (
-        np.asarray(robot.eigenvalues(p, **kw), dtype=float).reshape(6)
-        if hasattr(robot, "eigenvalues")
-        else None
-    )
-    c = _compliance(robot, p, kw)
+    eig = np.asarray(robot.eigenvalues(p, **kw), dtype=float).reshape(6)
+    c = np.asarray(robot.compliance(p, **kw), dtype=float).reshape(6, 6)
     worst, direction = robot.worst_case(p, force, **kw)[:2]
     return {
         "stiffness": k,
@@ -423,10 +410,7 @@ def cmd_stiffness(args: argparse.Namespace) -> int:
             + "; w = K t, order [x, y, z, rx, ry, rz] (N/m, N/rad; N*m/m, N*m/rad):"
         )
         print(r["stiffness"])
-        if r["eigenvalues"] is not None:
-            print("eigenvalues:", r["eigenvalues"])
-        else:
-            print("eigenvalues: not provided by this build of the bindings")
+        print("eigenvalues:", r["eigenvalues"])
         print(f"condition number: {r['condition_number']:.6g}")
         print("translational compliance C_tt (m/N):")
         print(r["translational_compliance"])
@@ -463,7 +447,5 @@ def cmd_presets(args: argparse.Namespace) -> int:
     """Runs ``parastiff presets``: one line per preset, ``NAME<TAB>N legs<TAB>title``."""
     for name in presets():
         m = preset(name)
-        legs = list(getattr(m, "legs", ()))
-        title = getattr(m, "name", None) or ""
-        print(f"{name}\t{len(legs)} legs\t{title}".rstrip())
+        print(f"{name}\t{len(m.legs)} legs\t{m.name or ''}".rstrip())
     return 0
