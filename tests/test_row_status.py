@@ -127,8 +127,14 @@ def test_a_bad_rotation_row_rejects_the_whole_call():
     with pytest.raises(ps.InvalidParameterError, match="orthonormal") as e:
         pose_flags(m, points, rotations)
     assert e.value.name == "orientation"
-    with pytest.raises(ps.InvalidParameterError, match="orthonormal"):
-        ps.deflection_map(m, points, FZ, orientation=rotations)
+    for bad_row in range(3):  # wherever it is, the whole map raises (maps._check_arguments)
+        rotations = np.stack([np.eye(3)] * 3)
+        rotations[bad_row] = 2 * np.eye(3)
+        with pytest.raises(ps.InvalidParameterError, match="orthonormal") as e:
+            ps.deflection_map(m, points, FZ, orientation=rotations)
+        assert e.value.name == "orientation"
+        with pytest.raises(ps.InvalidParameterError, match="orthonormal"):
+            ps.worst_case_map(m, points, orientation=rotations)
 
 
 def test_pose_flags_take_the_reasons_from_one_core_call():

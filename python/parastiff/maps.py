@@ -340,8 +340,11 @@ def _method_kwargs(method: str, solver: str | None) -> dict[str, Any]:
 def _check_arguments(robot: Any, kw: dict[str, Any], orientation: np.ndarray | None) -> None:
     """Lets the core reject the method, solver and orientation before any work (0 rows).
 
-    Per-point orientations are checked by the core with their points (a rejected one flags
-    its point ``"invalid"``); here the first stands for the argument's type.
+    Of per-point orientations only the first is checked here (it stands for the argument's
+    type). The others are checked by the core in the map's first batch call (the pose flags),
+    which checks every rotation of a call before computing any row: one that is not a
+    rotation makes the whole map raise :class:`InvalidParameterError` (``name ==
+    "orientation"``); no point is flagged for it.
     """
     if orientation is not None and orientation.ndim == 3:
         orientation = orientation[0] if orientation.shape[0] else None
