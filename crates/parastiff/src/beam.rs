@@ -7,6 +7,7 @@
 use nalgebra::{Matrix6, Point3, Rotation3, SMatrix};
 
 use crate::error::{Error, Result, positive};
+use crate::lane::Lane;
 
 /// The error of an input whose derived rigidities or compliances overflow or underflow.
 fn out_of_range(name: &'static str, value: f64) -> Error {
@@ -253,15 +254,13 @@ pub struct TipCompliance {
 impl TipCompliance {
     /// `C x` for a local wrench `x = [f; m]`.
     pub fn apply(&self, x: &[f64; 6]) -> [f64; 6] {
+        apply_terms(&self.terms(), x)
+    }
+
+    /// `[a, t, z₀, z₁, z₂, y₀, y₁, y₂]`, the order [`apply_terms`] reads.
+    pub(crate) fn terms(&self) -> [f64; 8] {
         let ([z0, z1, z2], [y0, y1, y2]) = (self.bend_z, self.bend_y);
-        [
-            self.axial * x[0],
-            z0 * x[1] + z1 * x[5],
-            y0 * x[2] + y1 * x[4],
-            self.torsion * x[3],
-            y1 * x[2] + y2 * x[4],
-            z1 * x[1] + z2 * x[5],
-        ]
+        [self.axial, self.torsion, z0, z1, z2, y0, y1, y2]
     }
 
     /// The dense 6×6 matrix.
@@ -290,6 +289,22 @@ impl TipCompliance {
         let scalar = |d: f64| d > 0.0 && d.is_finite();
         scalar(self.axial) && scalar(self.torsion) && block(self.bend_z) && block(self.bend_y)
     }
+}
+
+/// `C x` for the terms [`TipCompliance::terms`] of `C`, in every lane (10 multiplications
+/// instead of 36): the one place the product is written, for one leg and for the lanes of
+/// the condensation kernel.
+#[inline(always)]
+pub(crate) fn apply_terms<L: Lane>(c: &[L; 8], x: &[L; 6]) -> [L; 6] {
+    let [a, t, z0, z1, z2, y0, y1, y2] = *c;
+    [
+        a * x[0],
+        z0 * x[1] + z1 * x[5],
+        y0 * x[2] + y1 * x[4],
+        t * x[3],
+        y1 * x[2] + y2 * x[4],
+        z1 * x[1] + z2 * x[5],
+    ]
 }
 
 /// A beam placed in the global frame: from `start` to `end`, with `rotation` taking local

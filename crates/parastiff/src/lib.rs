@@ -16,6 +16,7 @@ pub mod beam;
 pub mod error;
 mod interop;
 pub mod kinematics;
+pub(crate) mod lane;
 pub mod leg;
 pub mod material;
 pub mod model;

@@ -22,11 +22,22 @@ use nalgebra::Matrix6;
 use crate::beam::{PosedBeam, TipCompliance};
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
-use crate::vjm::condense_serial;
+use crate::vjm::{condense_legs, condense_serial};
 
 /// One leg's stiffness by node-by-node condensation.
 pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
-    condense_serial(leg, beam_compliance).map_err(|e| match e {
+    condense_serial(leg, beam_compliance).map_err(named)
+}
+
+/// `K = Σ K_leg` of the legs by node-by-node condensation (several legs at once).
+pub(crate) fn stiffness(legs: &[PosedLeg]) -> Result<Matrix6<f64>> {
+    condense_legs(legs, beam_compliance).map_err(named)
+}
+
+/// The condensation's error under this method's name: the caller asked for msa-chain, so
+/// keep the cause and name the method.
+fn named(e: Error) -> Error {
+    match e {
         Error::IllConditioned {
             estimate, bound, ..
         } => Error::IllConditioned {
@@ -34,13 +45,12 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
             estimate,
             bound,
         },
-        // The caller asked for msa-chain: keep the cause, name the method.
         Error::SingularSystem { detail, .. } => Error::SingularSystem {
             method: "msa-chain",
             detail,
         },
         other => other,
-    })
+    }
 }
 
 /// `K₂₂⁻¹` (local) of one of the beam's elements and the number of elements: each contributes

@@ -178,6 +178,13 @@ pub fn leg_stiffness(leg: &PosedLeg, solver: MsaSolver) -> Result<Matrix6<f64>> 
 /// The mechanism's MSA Cartesian stiffness `K = Σ K_leg` (6×6) with the sum of the legs'
 /// error bounds, unverified ([`stiffness`] verifies it).
 pub fn stiffness_estimated(legs: &[PosedLeg], solver: MsaSolver) -> Result<Estimated> {
+    if solver.resolved() == MsaSolver::Chain {
+        legs.iter().try_for_each(check_subdivision)?;
+        return Ok(Estimated {
+            k: chain::stiffness(legs)?,
+            error: 0.0,
+        });
+    }
     legs.iter().try_fold(
         Estimated {
             k: Matrix6::zeros(),

@@ -1,0 +1,536 @@
+//! The serial condensation of legs, `K_c = N (Nᵀ C N)⁻¹ Nᵀ`, accumulating `G = Nᵀ C N`
+//! element by element without forming the 6×6 compliance `C` at the platform point `P`.
+//!
+//! `N` (6×m) spans the wrenches the passive joints transmit ([`super::eliminate_passive`]).
+//! An elastic joint adds `(Nᵀs)(Nᵀs)ᵀ/k`. A beam callback gives a local cantilever compliance
+//! `c` and a count `pieces`: the beam contributes `c` at each of the points
+//! `start + (end − start)·k/pieces`, `k = 1…pieces`, i.e. `Yᵀ c Y` with `Y` the columns of
+//! `N` moved to that point and rotated into the beam's frame,
+//!
+//! ```text
+//! y = [Rᵀf; Rᵀ(m + (P − start − k·h) × f)] = [f_l; u_l − k (h_l × f_l)],
+//! f_l = Rᵀf,  u_l = Rᵀ(m + (P − start) × f),  h_l = Rᵀ(end − start)/pieces
+//! ```
+//!
+//! (a rotation preserves cross products), so each piece costs one cross product per column and
+//! `c` is applied by its non-zero entries. Analytic VJM passes the cantilever tip compliance
+//! once; MSA's chain condensation passes each element's `K₂₂⁻¹`.
+//!
+//! A mechanism's legs are condensed four at a time, one leg per lane of [`Lanes4`] (the
+//! Tripteron's three legs, the hexapod's six in two groups): the kernel is the same code as
+//! for one leg, and lane `i` of its result is bit for bit the one-leg result of leg `i`. Legs
+//! that cannot share the lanes (different element kinds, passive ranks or subdivisions) or
+//! that fail are redone one by one, which gives each leg its own error. The code is compiled
+//! for baseline x86-64 and for x86-64-v3 (AVX2 + FMA), and the CPU's features pick one at run
+//! time ([`pulp::Arch`]; the detection is cached).
+
+// Index loops over the small fixed arrays read as the formulas they compute.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::Matrix6;
+
+use super::passive::{Fault, Vec6, stiffness_from_restricted_compliance, transmitted_wrenches};
+use crate::beam::{PosedBeam, TipCompliance, apply_terms};
+use crate::error::{Error, Result};
+use crate::lane::Lane;
+#[cfg(target_arch = "x86_64")]
+use crate::lane::Lanes4;
+use crate::leg::{Element, Joint, PosedLeg};
+
+/// A beam's local compliance and the number of equal pieces it is applied at.
+pub(crate) trait BeamCompliance: Fn(&PosedBeam) -> Result<(TipCompliance, usize)> {}
+impl<F: Fn(&PosedBeam) -> Result<(TipCompliance, usize)>> BeamCompliance for F {}
+
+/// One leg's stiffness `K_c` (6×6) by serial condensation.
+pub(crate) fn condense_serial(leg: &PosedLeg, beam: impl BeamCompliance) -> Result<Matrix6<f64>> {
+    pulp::Arch::new().dispatch(Condense {
+        legs: &[leg],
+        beam: &beam,
+    })
+}
+
+/// `K = Σ K_c` (6×6) of serial legs by serial condensation, four legs at a time where the
+/// CPU has AVX2; the sum is taken in leg order and the error is the first leg's that fails,
+/// as one leg at a time.
+pub(crate) fn condense_legs(legs: &[PosedLeg], beam: impl BeamCompliance) -> Result<Matrix6<f64>> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return pulp::Simd::vectorize(
+            simd,
+            InLanes {
+                simd,
+                legs,
+                beam: &beam,
+            },
+        );
+    }
+    let mut sum = Matrix6::zeros();
+    for leg in legs {
+        sum += condense_serial(leg, &beam)?;
+    }
+    Ok(sum)
+}
+
+/// [`condense_serial`]'s arguments, for [`pulp`]'s run-time dispatch.
+struct Condense<'a, F> {
+    legs: &'a [&'a PosedLeg],
+    beam: &'a F,
+}
+
+impl<F: BeamCompliance> pulp::WithSimd for Condense<'_, F> {
+    type Output = Result<Matrix6<f64>>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        one_leg(self.legs[0], self.beam)
+    }
+}
+
+/// One leg at width 1.
+#[inline(always)]
+fn one_leg(leg: &PosedLeg, beam: &impl BeamCompliance) -> Result<Matrix6<f64>> {
+    let k = condense::<f64>((), &[leg], beam).map_err(Fault::into_error)?;
+    Ok(Matrix6::from_fn(|r, c| k[r][c]))
+}
+
+/// [`condense_legs`]'s arguments, for the AVX2 variant only ([`Lanes4`] needs it).
+#[cfg(target_arch = "x86_64")]
+struct InLanes<'a, F> {
+    simd: pulp::x86::V3,
+    legs: &'a [PosedLeg],
+    beam: &'a F,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<F: BeamCompliance> pulp::WithSimd for InLanes<'_, F> {
+    type Output = Result<Matrix6<f64>>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let mut sum = Matrix6::zeros();
+        for group in self.legs.chunks(Lanes4::WIDTH) {
+            // A lone leg, or a group padded with copies of its first leg (results unused).
+            let lanes: [&PosedLeg; 4] = std::array::from_fn(|i| group.get(i).unwrap_or(&group[0]));
+            let together = if group.len() > 1 {
+                condense::<Lanes4>(self.simd, &lanes, self.beam)
+            } else {
+                Err(Fault::Lanes)
+            };
+            match together {
+                Ok(k) => {
+                    for lane in 0..group.len() {
+                        sum += Matrix6::from_fn(|r, c| k[r][c].lane(lane));
+                    }
+                }
+                Err(_) => {
+                    for leg in group {
+                        sum += one_leg(leg, self.beam)?;
+                    }
+                }
+            }
+        }
+        Ok(sum)
+    }
+}
+
+/// The condensation of `L::WIDTH` legs, one per lane (both triangles of each `K_c`).
+#[inline(always)]
+fn condense<L: Lane>(
+    t: L::Token,
+    legs: &[&PosedLeg],
+    beam: &impl BeamCompliance,
+) -> std::result::Result<[Vec6<L>; 6], Fault> {
+    let count = legs[0].elements.len();
+    if legs.iter().any(|leg| leg.elements.len() != count) {
+        return Err(Fault::Lanes);
+    }
+    let p: [L; 3] = gather(t, legs, |leg| Some(leg.platform().coords.into()))?;
+    let mut passive = [[L::splat(t, 0.0); 6]; 6];
+    let mut nq = 0;
+    for (index, e) in legs[0].elements.iter().enumerate() {
+        if nq < 6 && matches!(e, Element::Joint(j) if j.stiffness.is_none()) {
+            passive[nq] = gather(t, legs, |leg| {
+                let j = joint(leg, index).filter(|j| j.stiffness.is_none())?;
+                Some(j.twist_at(&leg.platform()).into())
+            })?;
+            nq += 1;
+        }
+    }
+    let (n, m) = transmitted_wrenches(t, &passive[..nq])?;
+    // The count `m` as a constant, so that the loops over the columns of `N` unroll.
+    match m {
+        0 => condense_columns::<L, 0>(t, legs, &n, &p, beam),
+        1 => condense_columns::<L, 1>(t, legs, &n, &p, beam),
+        2 => condense_columns::<L, 2>(t, legs, &n, &p, beam),
+        3 => condense_columns::<L, 3>(t, legs, &n, &p, beam),
+        4 => condense_columns::<L, 4>(t, legs, &n, &p, beam),
+        5 => condense_columns::<L, 5>(t, legs, &n, &p, beam),
+        _ => condense_columns::<L, 6>(t, legs, &n, &p, beam),
+    }
+}
+
+/// Element `index` of `leg` if it is a joint.
+#[inline(always)]
+fn joint(leg: &PosedLeg, index: usize) -> Option<&Joint> {
+    match &leg.elements[index] {
+        Element::Joint(j) => Some(j),
+        _ => None,
+    }
+}
+
+/// The lanes of `N` numbers, lane `i` from `f(legs[i])`; `Fault::Lanes` if one is `None` (the
+/// legs differ where the first leg's structure is followed).
+#[inline(always)]
+fn gather<L: Lane, const N: usize>(
+    t: L::Token,
+    legs: &[&PosedLeg],
+    f: impl Fn(&PosedLeg) -> Option<[f64; N]>,
+) -> std::result::Result<[L; N], Fault> {
+    let mut values = [[0.0; N]; 4];
+    for (v, leg) in values.iter_mut().zip(legs) {
+        *v = f(leg).ok_or(Fault::Lanes)?;
+    }
+    Ok(transpose(t, &values))
+}
+
+/// Entry `i` of four lanes' arrays as one lane value each.
+#[inline(always)]
+fn transpose<L: Lane, const N: usize>(t: L::Token, values: &[[f64; N]; 4]) -> [L; N] {
+    let mut out = [L::splat(t, 0.0); N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = L::from_lanes(t, [values[0][i], values[1][i], values[2][i], values[3][i]]);
+    }
+    out
+}
+
+/// [`condense`] once `N` is known, with its `M` columns the first of `n`.
+#[inline(always)]
+fn condense_columns<L: Lane, const M: usize>(
+    t: L::Token,
+    legs: &[&PosedLeg],
+    n: &[Vec6<L>; 6],
+    p: &[L; 3],
+    beam: &impl BeamCompliance,
+) -> std::result::Result<[Vec6<L>; 6], Fault> {
+    let zero = L::splat(t, 0.0);
+    let Some(n) = n.first_chunk::<M>() else {
+        return Err(Fault::Lanes); // `M ≤ 6`: never
+    };
+    // Lower triangle of G.
+    let mut g = [[zero; M]; M];
+    for (index, e) in legs[0].elements.iter().enumerate() {
+        match e {
+            Element::Joint(j) if j.stiffness.is_some() => {
+                // `[s; k]` of each lane's elastic joint.
+                let sk: [L; 7] = gather(t, legs, |leg| {
+                    let j = joint(leg, index)?;
+                    let s = j.twist_at(&leg.platform());
+                    let k = j.stiffness?;
+                    Some([s[0], s[1], s[2], s[3], s[4], s[5], k])
+                })?;
+                let s: Vec6<L> = [sk[0], sk[1], sk[2], sk[3], sk[4], sk[5]];
+                let mut ns = [zero; M];
+                for (nsa, na) in ns.iter_mut().zip(n) {
+                    *nsa = dot6(na, &s);
+                }
+                for a in 0..M {
+                    let w = ns[a] / sk[6];
+                    for b in 0..=a {
+                        g[a][b] += w * ns[b];
+                    }
+                }
+            }
+            Element::Joint(_) => {
+                // Passive: already in `N`; the other lanes' kinds were checked there.
+            }
+            Element::Beam(_) => {
+                let placed = place_beam(t, legs, index, p, beam)?;
+                add_beam(&mut g, n, &placed);
+            }
+            Element::Rigid { .. } => {
+                if legs
+                    .iter()
+                    .any(|leg| !matches!(leg.elements[index], Element::Rigid { .. }))
+                {
+                    return Err(Fault::Lanes);
+                }
+            }
+        }
+    }
+    stiffness_from_restricted_compliance(t, n, &g)
+}
+
+/// What [`add_beam`] needs of each lane's beam: `Rᵀ` by rows, the arm `P − start`, the piece
+/// `Rᵀ(end − start)/pieces` in the local frame, the compliance and the piece count.
+struct PlacedBeam<L> {
+    rt: [[L; 3]; 3],
+    arm: [L; 3],
+    h: [L; 3],
+    c: [L; 8],
+    pieces: usize,
+}
+
+/// Lane `i` of the beam at element `index` of every leg, with its compliance from `beam`;
+/// `Fault::Lanes` if the legs' elements there are not all beams or their piece counts differ.
+#[inline(always)]
+fn place_beam<L: Lane>(
+    t: L::Token,
+    legs: &[&PosedLeg],
+    index: usize,
+    p: &[L; 3],
+    beam: &impl BeamCompliance,
+) -> std::result::Result<PlacedBeam<L>, Fault> {
+    let mut pieces = None;
+    let mut c = [[0.0; 8]; 4];
+    let mut geometry = [[0.0; 15]; 4];
+    for (lane, leg) in legs.iter().enumerate() {
+        let Element::Beam(b) = &leg.elements[index] else {
+            return Err(Fault::Lanes);
+        };
+        let (terms, count) = beam(b)?;
+        // `Beam`'s fields are public, so `Beam::new`'s checks may have been bypassed: a
+        // compliance that is not positive definite is refused here, for every caller.
+        if !terms.is_positive_definite() {
+            return Err(Fault::Failed(Error::SingularSystem {
+                method: "vjm",
+                detail: "beam element block K22 is not positive definite",
+            }));
+        }
+        if *pieces.get_or_insert(count) != count {
+            return Err(Fault::Lanes);
+        }
+        c[lane] = terms.terms();
+        let r = b.rotation.matrix();
+        let (s, e) = (b.start, b.end);
+        geometry[lane] = [
+            r[(0, 0)],
+            r[(1, 0)],
+            r[(2, 0)],
+            r[(0, 1)],
+            r[(1, 1)],
+            r[(2, 1)],
+            r[(0, 2)],
+            r[(1, 2)],
+            r[(2, 2)],
+            s.x,
+            s.y,
+            s.z,
+            e.x - s.x,
+            e.y - s.y,
+            e.z - s.z,
+        ];
+    }
+    let c = transpose(t, &c);
+    let geometry: [L; 15] = transpose(t, &geometry);
+    let pieces = pieces.unwrap_or(1);
+    let rt = [
+        [geometry[0], geometry[1], geometry[2]],
+        [geometry[3], geometry[4], geometry[5]],
+        [geometry[6], geometry[7], geometry[8]],
+    ];
+    let inv = L::splat(t, 1.0 / pieces as f64);
+    Ok(PlacedBeam {
+        rt,
+        arm: [p[0] - geometry[9], p[1] - geometry[10], p[2] - geometry[11]],
+        h: rotate(
+            &rt,
+            [geometry[12] * inv, geometry[13] * inv, geometry[14] * inv],
+        ),
+        c,
+        pieces,
+    })
+}
+
+/// `G += Σ_k Y_kᵀ c Y_k` over the pieces of a beam (lower triangle; see the module docs).
+#[inline(always)]
+fn add_beam<L: Lane, const M: usize>(g: &mut [[L; M]; M], n: &[Vec6<L>; M], b: &PlacedBeam<L>) {
+    let t = b.arm[0].token();
+    let zero = L::splat(t, 0.0);
+    let mut f = [[zero; 3]; M];
+    let mut u = [[zero; 3]; M];
+    let mut d = [[zero; 3]; M];
+    for (a, na) in n.iter().enumerate() {
+        let fa = [na[0], na[1], na[2]];
+        let am = cross(&b.arm, &fa);
+        f[a] = rotate(&b.rt, fa);
+        u[a] = rotate(&b.rt, [na[3] + am[0], na[4] + am[1], na[5] + am[2]]);
+        d[a] = cross(&b.h, &f[a]);
+    }
+    let m = M;
+    let mut y = [[zero; 6]; M];
+    let mut cy = [[zero; 6]; M];
+    for k in 1..=b.pieces {
+        let kf = L::splat(t, k as f64);
+        for a in 0..m {
+            let (fa, ua, da) = (f[a], u[a], d[a]);
+            y[a] = [
+                fa[0],
+                fa[1],
+                fa[2],
+                ua[0] - kf * da[0],
+                ua[1] - kf * da[1],
+                ua[2] - kf * da[2],
+            ];
+            cy[a] = apply_terms(&b.c, &y[a]);
+            for bb in 0..=a {
+                g[a][bb] += dot6(&y[bb], &cy[a]);
+            }
+        }
+    }
+}
+
+/// `m x` for a 3×3 matrix `m` by rows (the kernels pass `Rᵀ`). A function, not a closure:
+/// closures do not inherit the dispatched kernel's CPU features, so the lanes' instructions
+/// would not be inlined into them.
+#[inline(always)]
+fn rotate<L: Lane>(m: &[[L; 3]; 3], x: [L; 3]) -> [L; 3] {
+    [
+        m[0][0] * x[0] + m[0][1] * x[1] + m[0][2] * x[2],
+        m[1][0] * x[0] + m[1][1] * x[1] + m[1][2] * x[2],
+        m[2][0] * x[0] + m[2][1] * x[1] + m[2][2] * x[2],
+    ]
+}
+
+/// `a · b` of two 6-vectors.
+#[inline(always)]
+pub(super) fn dot6<L: Lane>(a: &Vec6<L>, b: &Vec6<L>) -> L {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+}
+
+/// `a × b`.
+#[inline(always)]
+fn cross<L: Lane>(a: &[L; 3], b: &[L; 3]) -> [L; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+
+    use super::*;
+    use crate::kinematics::Mechanism;
+    use crate::{Model, Tripteron};
+
+    /// A beam callback as a plain function.
+    type Spring = fn(&PosedBeam) -> Result<(TipCompliance, usize)>;
+
+    /// Analytic VJM's beam spring and MSA's chain pieces (2 per beam).
+    fn springs() -> [Spring; 2] {
+        [
+            |b| Ok((b.beam.tip_compliance_terms(), 1)),
+            |b| {
+                let piece = b.beam.with_length(b.beam.length / 2.0);
+                Ok((piece.tip_compliance_terms(), 2))
+            },
+        ]
+    }
+
+    /// Posed legs of the paper's Tripteron, its model and the hexapod preset at a few poses.
+    fn leg_sets() -> Vec<Vec<PosedLeg>> {
+        let robot = Tripteron::default();
+        let model = robot.to_model();
+        let hexapod = Model::preset("gough-stewart").expect("preset");
+        let mut sets = Vec::new();
+        for i in 0..8 {
+            let t = i as f64 / 8.0;
+            let point = Point3::new(0.1 + 0.3 * t, 0.45 - 0.2 * t, 0.2 + 0.25 * t);
+            sets.push(
+                robot
+                    .pose_legs(&Isometry3::translation(point.x, point.y, point.z))
+                    .unwrap(),
+            );
+            sets.push(
+                model
+                    .pose_legs(&Isometry3::translation(point.x, point.y, point.z))
+                    .unwrap(),
+            );
+            let tilt = UnitQuaternion::from_euler_angles(0.05 * t, -0.04, 0.1 * t);
+            let home = Translation3::from(Vector3::new(0.02 * t, -0.01, 1.0));
+            if let Ok(legs) = hexapod.pose_legs(&Isometry3::from_parts(home, tilt)) {
+                sets.push(legs);
+            }
+        }
+        assert!(sets.len() > 20, "the hexapod poses are reachable");
+        sets
+    }
+
+    /// Each lane of a four-leg run equals that leg's one-leg run bit for bit, and the
+    /// mechanism's sum equals the one-leg sums taken in order.
+    /// The AVX2 token [`Lanes4`] needs (outside a dispatched kernel its code is merely slow).
+    fn simd() -> pulp::x86::V3 {
+        pulp::x86::V3::try_new().expect("these tests need AVX2 (the lanes are what they test)")
+    }
+
+    #[test]
+    fn lanes_equal_one_leg_at_a_time_bit_for_bit() {
+        for legs in leg_sets() {
+            for spring in springs() {
+                for group in legs.chunks(4) {
+                    let lanes: [&PosedLeg; 4] =
+                        std::array::from_fn(|i| group.get(i).unwrap_or(&group[0]));
+                    let k4 = condense::<Lanes4>(simd(), &lanes, &spring).expect("lanes agree");
+                    for (lane, leg) in group.iter().enumerate() {
+                        let k1 = condense::<f64>((), &[leg], &spring).expect("one leg");
+                        for r in 0..6 {
+                            for c in 0..6 {
+                                assert_eq!(k4[r][c].lane(lane).to_bits(), k1[r][c].to_bits());
+                            }
+                        }
+                    }
+                }
+                let mut sum = Matrix6::zeros();
+                for leg in &legs {
+                    sum += condense_serial(leg, spring).unwrap();
+                }
+                assert_eq!(condense_legs(&legs, spring).unwrap(), sum);
+            }
+        }
+    }
+
+    /// Legs of different structure cannot share lanes: they are condensed one by one, with
+    /// the same result; a failing leg gives its own error, the first in leg order.
+    #[test]
+    fn mixed_and_failing_legs_fall_back_to_one_at_a_time() {
+        let robot = Tripteron::default();
+        let hexapod = Model::preset("gough-stewart").expect("preset");
+        let mut legs = robot
+            .pose_legs(&Isometry3::translation(0.3, 0.3, 0.3))
+            .unwrap();
+        let strut = hexapod
+            .pose_legs(&Isometry3::translation(0.0, 0.0, 1.0))
+            .unwrap()
+            .remove(0);
+        legs.insert(1, strut);
+        let spring = springs()[0];
+        let lanes: [&PosedLeg; 4] = std::array::from_fn(|i| &legs[i]);
+        assert!(matches!(
+            condense::<Lanes4>(simd(), &lanes, &spring),
+            Err(Fault::Lanes)
+        ));
+        let mut sum = Matrix6::zeros();
+        for leg in &legs {
+            sum += condense_serial(leg, spring).unwrap();
+        }
+        assert_eq!(condense_legs(&legs, spring).unwrap(), sum);
+
+        // Leg 2's beam made indefinite: its error, whatever the lanes did.
+        let mut broken = robot
+            .pose_legs(&Isometry3::translation(0.3, 0.3, 0.3))
+            .unwrap();
+        for e in &mut broken[2].elements {
+            if let Element::Beam(b) = e {
+                b.beam.rigidity.ei_y = -1.0;
+            }
+        }
+        let err = condense_legs(&broken, spring).unwrap_err();
+        assert_eq!(err, condense_serial(&broken[2], spring).unwrap_err());
+        assert!(
+            matches!(err, Error::SingularSystem { method: "vjm", .. }),
+            "{err:?}"
+        );
+    }
+}

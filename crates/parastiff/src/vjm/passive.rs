@@ -1,0 +1,234 @@
+//! The elimination of a leg's passive joints, `K_c = N (Nᵀ C N)⁻¹ Nᵀ`: the basis `N` of the
+//! wrenches the passive joints transmit, and the stiffness from the restricted compliance
+//! `G = Nᵀ C N`. Written over a [`Lane`], so that one leg or four legs at once run the same
+//! code (see [`crate::lane`]).
+
+// Index loops over the small fixed arrays read as the formulas they compute.
+#![allow(clippy::needless_range_loop)]
+
+use crate::error::Error;
+use crate::lane::Lane;
+
+/// Relative threshold below which a passive direction counts as lost (rank deficiency).
+/// 1e-14, a few ulps: with 1e-10 a leg 1e-10 m from its fold (reachable with
+/// `singularity_tolerance = 0`) lost a passive direction and returned a K 385 times off.
+pub(super) const RANK_TOLERANCE: f64 = 1e-14;
+/// The relative rounding assumed in the restricted compliance `G = Nᵀ C N`: a sum of a few
+/// dozen transported element compliances, `16ε`.
+const RESTRICTED_ROUNDING: f64 = 16.0 * f64::EPSILON;
+
+/// Six lanes' worth of a 6-vector: entry `r` of the vector of every lane.
+pub(super) type Vec6<L> = [L; 6];
+
+/// Why a kernel run over several legs at once stopped: the legs need different code paths
+/// (their passive twists have different ranks, their elements differ in kind or count), or a
+/// leg failed. Either way the caller runs the legs one by one, which gives each its own error.
+#[derive(Debug)]
+pub(super) enum Fault {
+    /// The lanes cannot share one code path.
+    Lanes,
+    /// A leg failed (at width 1: this leg's error).
+    Failed(Error),
+}
+
+impl From<Error> for Fault {
+    fn from(e: Error) -> Self {
+        Fault::Failed(e)
+    }
+}
+
+impl Fault {
+    /// The error of a width-1 run, where every lane is the one leg: a [`Fault::Lanes`] cannot
+    /// arise there, but is reported rather than trusted away.
+    pub(super) fn into_error(self) -> Error {
+        match self {
+            Fault::Failed(e) => e,
+            Fault::Lanes => Error::SingularSystem {
+                method: "vjm",
+                detail: "internal: one leg's lanes disagree (please report)",
+            },
+        }
+    }
+}
+
+/// An orthonormal basis `N` (first `m` entries) of the complement of the span of the
+/// `passive` twists (at most 6 used), i.e. of the wrenches the passive joints transmit, by
+/// Householder QR with column pivoting: a column whose remainder falls below
+/// `RANK_TOLERANCE` × the largest column norm counts as dependent (rank-revealing). `N` is
+/// the trailing `6 − rank` columns of the orthogonal factor `Q = H₀ H₁ ⋯`.
+///
+/// The pivot is chosen by conditional swaps (the first column with the largest remainder
+/// ends up in front), so lanes may pivot differently; lanes whose ranks differ give
+/// [`Fault::Lanes`].
+#[inline(always)]
+pub(super) fn transmitted_wrenches<L: Lane>(
+    t: L::Token,
+    passive: &[Vec6<L>],
+) -> std::result::Result<([Vec6<L>; 6], usize), Fault> {
+    let zero = L::splat(t, 0.0);
+    let count = passive.len().min(6);
+    let mut cols = [[zero; 6]; 6];
+    cols[..count].copy_from_slice(&passive[..count]);
+    let mut scale2 = zero;
+    for c in &cols[..count] {
+        scale2 = scale2.max(tail2(c, 0));
+    }
+    let tol2 = L::splat(t, RANK_TOLERANCE * RANK_TOLERANCE) * scale2;
+    // Each reflector `v` with its factor `2/β` (`β = vᵀv`).
+    let mut reflectors = [([zero; 6], zero); 6];
+    let mut rank = 0;
+    for k in 0..count {
+        let mut best = tail2(&cols[k], k);
+        for j in k + 1..count {
+            let t = tail2(&cols[j], k);
+            let larger = t.gt(best);
+            if L::any(larger) {
+                for r in 0..6 {
+                    let (a, b) = (cols[k][r], cols[j][r]);
+                    cols[k][r] = L::select(larger, b, a);
+                    cols[j][r] = L::select(larger, a, b);
+                }
+                best = L::select(larger, t, best);
+            }
+        }
+        let independent = L::and(best.gt(tol2), best.gt(zero));
+        if !L::any(independent) {
+            break;
+        }
+        if !L::all(independent) {
+            return Err(Fault::Lanes);
+        }
+        let norm = best.sqrt();
+        let mut v = cols[k];
+        for vi in &mut v[..k] {
+            *vi = zero;
+        }
+        v[k] -= L::select(v[k].gt(zero), -norm, norm);
+        let tau = L::splat(t, 2.0) / tail2(&v, k);
+        for c in &mut cols[k + 1..count] {
+            reflect(c, &v, tau);
+        }
+        reflectors[k] = (v, tau);
+        rank += 1;
+    }
+    let mut n = [[zero; 6]; 6];
+    for (i, q) in n.iter_mut().enumerate().take(6 - rank) {
+        let mut e = [zero; 6];
+        e[rank + i] = L::splat(t, 1.0);
+        for (v, tau) in reflectors[..rank].iter().rev() {
+            reflect(&mut e, v, *tau);
+        }
+        *q = e;
+    }
+    Ok((n, 6 - rank))
+}
+
+/// `Σ_{i ≥ k} c_i²` (`k < 6`).
+#[inline(always)]
+fn tail2<L: Lane>(c: &Vec6<L>, k: usize) -> L {
+    let mut s = c[k] * c[k];
+    for v in &c[k + 1..] {
+        s += *v * *v;
+    }
+    s
+}
+
+/// Applies the Householder reflector `I − τ v vᵀ` (`τ = 2 / vᵀv`) to `x` (`v` is zero above its
+/// pivot row, so the full-length loops touch only the rows below it).
+#[inline(always)]
+fn reflect<L: Lane>(x: &mut Vec6<L>, v: &Vec6<L>, tau: L) {
+    let mut d = v[0] * x[0];
+    for (a, b) in v[1..].iter().zip(&x[1..]) {
+        d += *a * *b;
+    }
+    let d = tau * d;
+    for (xi, vi) in x.iter_mut().zip(v) {
+        *xi -= d * *vi;
+    }
+}
+
+/// `K_c = N G⁻¹ Nᵀ` (6×6, both triangles) for the `M` orthonormal wrench directions
+/// `n` and `G = Nᵀ C N` (its lower triangle is read), as `Z Zᵀ` with `Z = N L⁻ᵀ`,
+/// `G = L Lᵀ` (Cholesky); only the lower triangle of `K_c` is summed, then mirrored.
+///
+/// Errors ([`Error::SingularSystem`]) if `G` is not positive definite (a leg rigid in a
+/// direction it must transmit) and ([`Error::IllConditioned`]) if the rounding of `G`,
+/// amplified by its condition, could exceed [`crate::verify::ACCURACY_BOUND`].
+#[inline(always)]
+pub(super) fn stiffness_from_restricted_compliance<L: Lane, const M: usize>(
+    t: L::Token,
+    n: &[Vec6<L>; M],
+    g: &[[L; M]; M],
+) -> std::result::Result<[Vec6<L>; 6], Fault> {
+    let zero = L::splat(t, 0.0);
+    let m = M;
+    let mut l = [[zero; M]; M];
+    let mut not_definite = L::gt(zero, zero);
+    for i in 0..m {
+        for j in 0..=i {
+            let mut dot = zero;
+            for k in 0..j {
+                dot += l[i][k] * l[j][k];
+            }
+            let v = g[i][j] - dot;
+            if i == j {
+                let positive = L::and(v.gt(zero), L::splat(t, f64::INFINITY).gt(v));
+                not_definite = L::or(not_definite, L::not(positive));
+                l[i][i] = v.sqrt();
+            } else {
+                l[i][j] = v / l[j][j];
+            }
+        }
+    }
+    if L::any(not_definite) {
+        return Err(Fault::Failed(Error::SingularSystem {
+            method: "vjm",
+            detail: "leg compliance is not positive definite on the transmitted wrenches",
+        }));
+    }
+    // A-posteriori check: the rounding of `G`'s entries (relative to `√(g_ii g_jj)`, the
+    // scale Cholesky is invariant to) is amplified by the condition of the unit-diagonal
+    // `Ĝ = D^{-1/2} G D^{-1/2}`, estimated by its smallest pivot `l_ii² / g_ii` (≥ λmin(Ĝ)).
+    // Hostile parameters (k_a = 1e-39 N/m, G = 4 Pa for E = 7e10) made it ~1e14 and VJM
+    // off by 1e-8…1e-3 without a word.
+    let mut smallest_pivot = L::splat(t, 1.0);
+    for (i, li) in l.iter().enumerate().take(m) {
+        smallest_pivot = smallest_pivot.min(li[i] * li[i] / g[i][i]);
+    }
+    let estimate = L::splat(t, RESTRICTED_ROUNDING) / smallest_pivot;
+    let bound = crate::verify::ACCURACY_BOUND;
+    if let Some(lane) = L::first(estimate.gt(L::splat(t, bound))) {
+        return Err(Fault::Failed(Error::IllConditioned {
+            method: "vjm",
+            estimate: estimate.lane(lane),
+            bound,
+        }));
+    }
+    let mut z = [[zero; 6]; M];
+    for i in 0..m {
+        let inv = L::splat(t, 1.0) / l[i][i];
+        let mut v = n[i];
+        for (zk, lik) in z[..i].iter().zip(&l[i][..i]) {
+            for r in 0..6 {
+                v[r] -= zk[r] * *lik;
+            }
+        }
+        for (zr, vr) in z[i].iter_mut().zip(v) {
+            *zr = vr * inv;
+        }
+    }
+    let mut k = [[zero; 6]; 6];
+    for zi in &z {
+        for r in 0..6 {
+            for c in 0..=r {
+                k[r][c] += zi[r] * zi[c];
+            }
+        }
+    }
+    for r in 0..6 {
+        for c in r + 1..6 {
+            k[r][c] = k[c][r];
+        }
+    }
+    Ok(k)
+}
