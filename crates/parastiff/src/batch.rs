@@ -32,12 +32,14 @@ use std::time::{Duration, Instant};
 use nalgebra::{Matrix6, Vector6};
 use rayon::prelude::*;
 
-use crate::analysis::{self, Method, stiffness_of_legs};
+use crate::analysis::{self, Method};
 use crate::error::{Error, Result};
 use crate::kinematics::Mechanism;
 use crate::leg::PosedLeg;
 
+mod posing;
 mod rows;
+pub(crate) use posing::Posing;
 pub use rows::{Oriented, PoseRows, ROTATION_TOLERANCE, Rotations, rotation_matrix};
 
 /// Rows per parallel work item.
@@ -282,30 +284,6 @@ fn next_group(group: usize, took: Duration) -> usize {
     }
 }
 
-/// Poses the legs of row `i` (the one place that turns a batch row into a mechanism pose).
-fn pose<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
-    mechanism: &M,
-    points: &R,
-    i: usize,
-    legs: &mut Vec<PosedLeg>,
-) -> Result<()> {
-    // A bare point takes the mechanism's default platform orientation.
-    let pose = points.pose(i, &mechanism.default_orientation());
-    mechanism.pose_legs_into(&pose, legs)
-}
-
-/// Row `i`'s stiffness.
-fn stiffness_row<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
-    mechanism: &M,
-    points: &R,
-    method: Method,
-    i: usize,
-    legs: &mut Vec<PosedLeg>,
-) -> Result<Matrix6<f64>> {
-    pose(mechanism, points, i, legs)?;
-    stiffness_of_legs(legs, method)
-}
-
 /// Writes a 6×6 matrix row-major.
 fn write_matrix(m: &Matrix6<f64>, out: &mut [f64]) {
     for (r, row) in out.chunks_exact_mut(6).enumerate() {
@@ -330,9 +308,10 @@ where
     R: PoseRows + ?Sized,
     F: Fn(&Matrix6<f64>) -> Result<Matrix6<f64>> + Sync,
 {
+    let posing = Posing::new(mechanism, points);
     let mut cols = [Column::new(out, 36)];
-    run(points.rows(), &mut cols, status, cancel, |i, legs, o| {
-        let k = stiffness_row(mechanism, points, method, i, legs)?;
+    run(posing.rows(), &mut cols, status, cancel, |i, legs, o| {
+        let k = posing.stiffness(i, method, legs)?;
         write_matrix(&f(&k)?, o.column(0));
         Ok(())
     })
@@ -385,8 +364,9 @@ where
     R: PoseRows + ?Sized,
     F: Fn(usize, &Matrix6<f64>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
 {
-    run(points.rows(), columns, status, cancel, |i, legs, o| {
-        f(i, &stiffness_row(mechanism, points, method, i, legs)?, o)
+    let posing = Posing::new(mechanism, points);
+    run(posing.rows(), columns, status, cancel, |i, legs, o| {
+        f(i, &posing.stiffness(i, method, legs)?, o)
     })
 }
 
@@ -513,7 +493,7 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     match wrenches {
         Wrenches::PerRow(ws) if points.rows() == 1 => {
             // One pose, many wrenches: one stiffness, one Cholesky solve per wrench.
-            let k = stiffness_row(mechanism, points, method, 0, &mut Vec::new());
+            let k = Posing::new(mechanism, points).stiffness(0, method, &mut Vec::new());
             run(ws.len(), &mut cols, status, cancel, |i, _, o| {
                 let k = k.as_ref().map_err(Clone::clone)?;
                 o.column(0)
@@ -548,7 +528,8 @@ pub fn status<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     status: &mut [u8],
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
-    run(points.rows(), &mut [], status, cancel, |i, legs, _| {
-        pose(mechanism, points, i, legs)
+    let posing = Posing::new(mechanism, points);
+    run(posing.rows(), &mut [], status, cancel, |i, legs, _| {
+        posing.pose(i, legs)
     })
 }

@@ -1,69 +1,37 @@
 //! Workspace maps: many poses at once, in parallel (rayon), failures reported per pose.
 //!
-//! Every map returns one `Result` per input point, in input order; a singular or unreachable
-//! pose yields its error in place and never aborts the batch. Each worker reuses its own leg
-//! buffers, so the per-pose loop does not reallocate them.
-
-//!
-//! The maps take poses ([`Isometry3`](nalgebra::Isometry3)) or points (`[f64; 3]`,
-//! [`Point3`], with the mechanism's default orientation): anything [`IntoPose`].
+//! The Rust-friendly front of [`crate::batch`]: the same rows ([`PoseRows`]: poses
+//! [`Isometry3`](nalgebra::Isometry3), points `[f64; 3]` or [`Point3`] with the mechanism's
+//! default orientation, [`Oriented`](crate::batch::Oriented) points) posed the same way, but
+//! every map returns one `Result` per row, in input order, instead of writing caller-owned
+//! buffers and status codes. A singular or unreachable pose yields its error in place and
+//! never aborts the map. Each worker reuses its own leg buffers, so the per-pose loop does not
+//! reallocate them. (Per-row wrenches, compliance, eigenvalues and condition numbers:
+//! [`crate::batch`].)
 
 use nalgebra::{Matrix6, Point3, Vector6};
 use rayon::prelude::*;
 
-use crate::analysis::{self, Method, WorstCase, stiffness_of_legs};
+use crate::analysis::{self, Method, WorstCase};
+use crate::batch::{PoseRows, Posing};
 use crate::error::Result;
-use crate::kinematics::{IntoPose, Mechanism};
-use crate::leg::PosedLeg;
+use crate::kinematics::Mechanism;
 
 /// Evaluates `f(K)` at every pose, in parallel; `K` is the stiffness by `method`.
-pub fn map_stiffness<M, P, T, F>(mechanism: &M, poses: &[P], method: Method, f: F) -> Vec<Result<T>>
+///
+/// Rows are posed as in [`crate::batch`] (same [`PoseRows`], the default orientation taken
+/// once); this keeps every row's own error where the batch keeps a status code.
+pub fn map_stiffness<M, R, T, F>(mechanism: &M, poses: &R, method: Method, f: F) -> Vec<Result<T>>
 where
     M: Mechanism + ?Sized,
-    P: IntoPose + Copy + Sync,
+    R: PoseRows + ?Sized,
     T: Send,
     F: Fn(&Matrix6<f64>) -> Result<T> + Sync,
 {
-    let orientation = mechanism.default_orientation();
-    poses
-        .par_iter()
-        .map_init(Vec::<PosedLeg>::new, |legs, p| {
-            mechanism.pose_legs_into(&p.into_pose(&orientation), legs)?;
-            f(&stiffness_of_legs(legs, method)?)
-        })
-        .collect()
-}
-
-/// `f(p)` at every point, in parallel, in input order (for per-point work that needs no
-/// stiffness, e.g. inverse kinematics).
-pub fn map_points<T, F>(points: &[Point3<f64>], f: F) -> Vec<Result<T>>
-where
-    T: Send,
-    F: Fn(&Point3<f64>) -> Result<T> + Sync,
-{
-    points.par_iter().map(&f).collect()
-}
-
-/// Deflection twists (6) with one wrench per point: row `i` solves `K(pᵢ) tᵢ = wᵢ`.
-///
-/// # Panics
-/// If `points` and `wrenches` differ in length.
-pub fn deflection_rows<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
-    mechanism: &M,
-    points: &[P],
-    wrenches: &[Vector6<f64>],
-    method: Method,
-) -> Vec<Result<Vector6<f64>>> {
-    assert_eq!(points.len(), wrenches.len(), "one wrench per point");
-    let orientation = mechanism.default_orientation();
-    points
-        .par_iter()
-        .zip(wrenches)
-        .map_init(Vec::<PosedLeg>::new, |legs, (p, w)| {
-            mechanism.pose_legs_into(&p.into_pose(&orientation), legs)?;
-            let k = stiffness_of_legs(legs, method)?;
-            analysis::deflection(&k, w)
-        })
+    let posing = Posing::new(mechanism, poses);
+    (0..posing.rows())
+        .into_par_iter()
+        .map_init(Vec::new, |legs, i| f(&posing.stiffness(i, method, legs)?))
         .collect()
 }
 
@@ -78,18 +46,18 @@ pub fn deflection_rows<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
 /// assert!(ks[0].is_ok());
 /// assert!(matches!(&ks[1], Err(Error::Singular { leg, .. }) if leg == "Z"));
 /// ```
-pub fn stiffness_map<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
+pub fn stiffness_map<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[P],
+    points: &R,
     method: Method,
 ) -> Vec<Result<Matrix6<f64>>> {
     map_stiffness(mechanism, points, method, |k| Ok(*k))
 }
 
 /// Deflection twists (6) under one wrench `w` (N, N·m) at every point.
-pub fn deflection_map<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
+pub fn deflection_map<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[P],
+    points: &R,
     wrench: &Vector6<f64>,
     method: Method,
 ) -> Vec<Result<Vector6<f64>>> {
@@ -98,22 +66,10 @@ pub fn deflection_map<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
     })
 }
 
-/// The condition number of the stiffness at every pose (see
-/// [`analysis::condition_number`]).
-pub fn condition_map<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
-    mechanism: &M,
-    points: &[P],
-    method: Method,
-) -> Vec<Result<f64>> {
-    map_stiffness(mechanism, points, method, |k| {
-        Ok(analysis::condition_number(k))
-    })
-}
-
 /// Worst-case translational deflection over force directions of magnitude `force` (N).
-pub fn worst_case_map<M: Mechanism + ?Sized, P: IntoPose + Copy + Sync>(
+pub fn worst_case_map<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
-    points: &[P],
+    points: &R,
     force: f64,
     method: Method,
 ) -> Vec<Result<WorstCase>> {

@@ -4,7 +4,7 @@ mod common;
 
 use common::{Lcg, rel};
 use nalgebra::{Point3, Vector3, Vector6};
-use parastiff::{Method, MsaSolver, Tripteron, analysis, workspace};
+use parastiff::{Method, MsaSolver, Tripteron, analysis, batch, workspace};
 
 #[test]
 fn deflection_solves_hookes_law() {
@@ -87,23 +87,30 @@ fn parameters_change_the_result() {
 }
 
 #[test]
-fn per_row_wrenches_and_point_maps_keep_order() {
+fn per_row_wrenches_keep_order() {
     let robot = Tripteron::default();
     let mut rng = Lcg(12);
-    let points: Vec<Point3<f64>> = (0..40).map(|_| rng.point(0.05, 0.95)).collect();
-    let wrenches: Vec<Vector6<f64>> = (0..40)
-        .map(|i| Vector6::new(i as f64, 1000.0, -3.0 * i as f64, 0.0, 1.0, 0.0))
+    let points: Vec<[f64; 3]> = (0..40).map(|_| rng.point(0.05, 0.95).into()).collect();
+    let wrenches: Vec<[f64; 6]> = (0..40)
+        .map(|i| [i as f64, 1000.0, -3.0 * i as f64, 0.0, 1.0, 0.0])
         .collect();
-    let rows = workspace::deflection_rows(&robot, &points, &wrenches, Method::Vjm);
-    let ik = workspace::map_points(&points, |p| robot.inverse_kinematics(*p));
+    let mut rows = vec![0.0; 6 * points.len()];
+    let mut status = vec![9; points.len()];
+    let outcome = batch::deflection(
+        &robot,
+        &points,
+        batch::Wrenches::PerRow(&wrenches),
+        Method::Vjm,
+        &mut rows,
+        &mut status,
+        &mut || false,
+    )
+    .unwrap();
+    assert!(matches!(outcome, batch::Outcome::Finished(s) if s.failed == 0));
     for i in 0..points.len() {
         let t = robot
-            .deflection(points[i], wrenches[i], Method::Vjm)
+            .deflection(points[i], Vector6::from(wrenches[i]), Method::Vjm)
             .unwrap();
-        assert_eq!(rows[i].as_ref().unwrap(), &t);
-        assert_eq!(
-            ik[i].as_ref().unwrap(),
-            &robot.inverse_kinematics(points[i]).unwrap()
-        );
+        assert_eq!(&rows[6 * i..6 * (i + 1)], t.as_slice(), "row {i}");
     }
 }

@@ -1,8 +1,12 @@
 //! The batch machinery against the per-pose core API and closed properties.
 
-use nalgebra::{Matrix6, Vector6};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::{Isometry3, Matrix6, UnitQuaternion, Vector6};
 use parastiff::batch::{self, Outcome, RowStatus, Summary, Wrenches};
-use parastiff::{Error, Method, MsaSolver, Tripteron, TripteronParams, analysis};
+use parastiff::{
+    Error, Mechanism, Method, MsaSolver, PosedLeg, Tripteron, TripteronParams, analysis, workspace,
+};
 
 fn points(n: usize) -> Vec<[f64; 3]> {
     // A deterministic spread over the interior of the cube, plus the failing kinds of rows.
@@ -239,4 +243,85 @@ fn status_of_each_error_kind() {
         assert_eq!(RowStatus::from_code(s as u8), Some(s));
     }
     assert_eq!(RowStatus::from_code(5), None);
+}
+
+/// The paper's Tripteron, counting how often its default orientation is asked.
+struct Counting {
+    robot: Tripteron,
+    asked: AtomicUsize,
+}
+
+impl Mechanism for Counting {
+    fn pose_legs_into(
+        &self,
+        pose: &Isometry3<f64>,
+        legs: &mut Vec<PosedLeg>,
+    ) -> parastiff::Result<()> {
+        self.robot.pose_legs_into(pose, legs)
+    }
+
+    fn default_orientation(&self) -> UnitQuaternion<f64> {
+        self.asked.fetch_add(1, Ordering::Relaxed);
+        UnitQuaternion::identity()
+    }
+}
+
+impl Counting {
+    /// How many times `run` asked for the default orientation.
+    fn asked_by(&self, run: impl FnOnce()) -> usize {
+        self.asked.store(0, Ordering::Relaxed);
+        run();
+        self.asked.load(Ordering::Relaxed)
+    }
+}
+
+#[test]
+fn the_default_orientation_is_asked_once_per_batch() {
+    let robot = Counting {
+        robot: Tripteron::default(),
+        asked: AtomicUsize::new(0),
+    };
+    let pts = points(500);
+    let n = pts.len();
+    let (m, no) = (Method::Vjm, &mut || false);
+    let (mut k, mut d, mut st) = (vec![0.0; 36 * n], vec![0.0; n], vec![0; n]);
+    let asked = robot.asked_by(|| {
+        finished(batch::stiffness(&robot, &pts, m, &mut k, &mut st, no).unwrap());
+    });
+    assert_eq!(asked, 1, "stiffness");
+    // The rows were evaluated, with the orientation given: as the closed form's own batch.
+    let mut direct = vec![0.0; 36 * n];
+    finished(batch::stiffness(&robot.robot, &pts, m, &mut direct, &mut st, no).unwrap());
+    assert!(
+        k.iter()
+            .zip(&direct)
+            .all(|(a, b)| a == b || (a.is_nan() && b.is_nan()))
+    );
+    let asked = robot.asked_by(|| {
+        finished(batch::condition_number(&robot, &pts, m, &mut d, &mut st, no).unwrap());
+    });
+    assert_eq!(asked, 1, "condition number");
+    let asked = robot.asked_by(|| {
+        finished(batch::status(&robot, &pts, &mut st, no).unwrap());
+    });
+    assert_eq!(asked, 1, "status");
+    let ws = vec![[1000.0, 0.0, 0.0, 0.0, 0.0, 0.0]; n];
+    let mut t = vec![0.0; 6 * n];
+    let asked = robot.asked_by(|| {
+        let w = Wrenches::PerRow(&ws);
+        finished(batch::deflection(&robot, &pts, w, m, &mut t, &mut st, no).unwrap());
+    });
+    assert_eq!(asked, 1, "deflection");
+    let asked = robot.asked_by(|| {
+        let out = batch::WorstCaseOut {
+            deflection: &mut d,
+            direction: None,
+        };
+        finished(batch::worst_case(&robot, &pts, 1e3, m, out, &mut st, no).unwrap());
+    });
+    assert_eq!(asked, 1, "worst case");
+    let asked = robot.asked_by(|| {
+        assert_eq!(workspace::stiffness_map(&robot, &pts, m).len(), n);
+    });
+    assert_eq!(asked, 1, "stiffness map");
 }

@@ -10,6 +10,7 @@ use common::{Lcg, rel};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use parastiff::analysis::stiffness_of_legs;
 use parastiff::{Elbow, Error, Method, Model, MsaSolver, Tripteron, TripteronParams, workspace};
+use rayon::prelude::*;
 
 const METHODS: [Method; 4] = [
     Method::Vjm,
@@ -66,23 +67,26 @@ fn model_equals_closed_form_on_the_whole_grid() {
         let model = robot.to_model();
         // Each point is posed once per mechanism (in parallel); every method then runs on
         // the same posed legs, exactly what `stiffness(p, method)` does.
-        let verdicts = workspace::map_points(&grid, |p| {
-            let closed = robot.posed_legs(*p);
-            let numeric = model.posed_legs(*p);
-            assert!(
-                same_verdict(&closed, &numeric),
-                "{p:?}: {closed:?} vs {numeric:?}"
-            );
-            let (Ok(closed), Ok(numeric)) = (closed, numeric) else {
-                return Ok(false);
-            };
-            for method in METHODS {
-                let a = stiffness_of_legs(&closed, method)?;
-                let b = stiffness_of_legs(&numeric, method)?;
-                assert!(rel(&a, &b) <= 1e-10, "{p:?} {method:?}: {:e}", rel(&a, &b));
-            }
-            Ok(true)
-        });
+        let verdicts: Vec<Result<bool, Error>> = grid
+            .par_iter()
+            .map(|p| {
+                let closed = robot.posed_legs(*p);
+                let numeric = model.posed_legs(*p);
+                assert!(
+                    same_verdict(&closed, &numeric),
+                    "{p:?}: {closed:?} vs {numeric:?}"
+                );
+                let (Ok(closed), Ok(numeric)) = (closed, numeric) else {
+                    return Ok(false);
+                };
+                for method in METHODS {
+                    let a = stiffness_of_legs(&closed, method)?;
+                    let b = stiffness_of_legs(&numeric, method)?;
+                    assert!(rel(&a, &b) <= 1e-10, "{p:?} {method:?}: {:e}", rel(&a, &b));
+                }
+                Ok(true)
+            })
+            .collect();
         let regular = verdicts
             .into_iter()
             .filter(|v| *v.as_ref().unwrap())
