@@ -358,13 +358,13 @@ fn beam_deviations(b: &PosedBeam, tolerance: f64) -> (bool, f64) {
 /// The checks of [`PosedLeg::validate`] on one beam.
 fn check_beam(b: &PosedBeam, tol: f64) -> std::result::Result<(), &'static str> {
     let r: &Matrix3<f64> = b.rotation.matrix();
-    if !r.iter().all(|v| v.is_finite()) {
-        return Err("non-finite beam rotation");
-    }
-    if (r.transpose() * r - Matrix3::identity()).amax() > POSED_TOLERANCE
-        || (r.determinant() - 1.0).abs() > POSED_TOLERANCE
-    {
-        return Err("beam rotation is not orthonormal");
+    match rotation_fault(r, POSED_TOLERANCE) {
+        None => {}
+        Some(RotationFault::NonFinite) => return Err("non-finite beam rotation"),
+        Some(RotationFault::NotOrthonormal(_)) => return Err("beam rotation is not orthonormal"),
+        Some(RotationFault::Improper(_)) => {
+            return Err("beam rotation is a reflection (det R = -1), not a rotation");
+        }
     }
     let chord = b.end - b.start;
     if b.beam.length.is_nan() || b.beam.length <= 0.0 || (chord.norm() - b.beam.length).abs() > tol
@@ -378,6 +378,36 @@ fn check_beam(b: &PosedBeam, tol: f64) -> std::result::Result<(), &'static str> 
         return Err("a beam needs at least one element");
     }
     Ok(())
+}
+
+/// Why a matrix is not a rotation (see [`rotation_fault`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum RotationFault {
+    /// An entry is NaN or infinite.
+    NonFinite,
+    /// `‖RᵀR − I‖∞`, above the tolerance.
+    NotOrthonormal(f64),
+    /// `det R`, orthonormal but not within the tolerance of +1 (a reflection).
+    Improper(f64),
+}
+
+/// The first reason why `r` is not a rotation within `tolerance`, checked in this order:
+/// every entry finite, `‖RᵀR − I‖∞ ≤ tolerance`, `|det R − 1| ≤ tolerance`; `None` for a
+/// rotation. The one definition of "a rotation" for posed beams and batch orientations
+/// alike (a NaN measure, from overflowing products, fails too).
+pub(crate) fn rotation_fault(r: &Matrix3<f64>, tolerance: f64) -> Option<RotationFault> {
+    if !r.iter().all(|v| v.is_finite()) {
+        return Some(RotationFault::NonFinite);
+    }
+    let off = (r.transpose() * r - Matrix3::identity()).amax();
+    if off.is_nan() || off > tolerance {
+        return Some(RotationFault::NotOrthonormal(off));
+    }
+    let det = r.determinant();
+    if det.is_nan() || (det - 1.0).abs() > tolerance {
+        return Some(RotationFault::Improper(det));
+    }
+    None
 }
 
 /// A rotation `r` about point `p`: `T(p) r T(−p)`.

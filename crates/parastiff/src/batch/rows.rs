@@ -5,9 +5,24 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 
 use crate::error::{Error, Result};
 use crate::kinematics::IntoPose;
+use crate::leg::{RotationFault, rotation_fault};
+
+/// [`ROTATION_TOLERANCE`] as a literal, so that messages can `concat!` it (one source).
+macro_rules! rotation_tolerance {
+    () => {
+        1e-9
+    };
+}
 
 /// The tolerance on a rotation matrix: `‖RᵀR − I‖∞ ≤ 1e-9` and `|det R − 1| ≤ 1e-9`.
-pub const ROTATION_TOLERANCE: f64 = 1e-9;
+pub const ROTATION_TOLERANCE: f64 = rotation_tolerance!();
+
+/// The reason of a batch orientation that is not orthonormal, naming the tolerance.
+const ORTHONORMAL_REASON: &str = concat!(
+    "must be orthonormal (|R^T R - I| <= ",
+    rotation_tolerance!(),
+    ")"
+);
 
 /// The rows of a batch, each turned into a platform pose when it is evaluated.
 ///
@@ -134,22 +149,19 @@ impl PoseRows for Oriented<'_> {
 /// ```
 pub fn rotation_matrix(m: &[f64; 9]) -> Result<UnitQuaternion<f64>> {
     let r = Matrix3::from_row_slice(m);
-    let off = (r.transpose() * r - Matrix3::identity()).abs().max();
-    let det = r.determinant();
     let bad = |value: f64, reason| Error::InvalidParameter {
         name: "orientation",
         value,
         reason,
     };
-    if !m.iter().all(|v| v.is_finite()) {
-        Err(bad(f64::NAN, "must be finite"))
-    } else if off > ROTATION_TOLERANCE {
-        Err(bad(off, "must be orthonormal (|R^T R - I| <= 1e-9)"))
-    } else if (det - 1.0).abs() > ROTATION_TOLERANCE {
-        Err(bad(det, "must be a proper rotation (det R = +1)"))
-    } else {
-        Ok(UnitQuaternion::from_rotation_matrix(
+    match rotation_fault(&r, ROTATION_TOLERANCE) {
+        Some(RotationFault::NonFinite) => Err(bad(f64::NAN, "must be finite")),
+        Some(RotationFault::NotOrthonormal(off)) => Err(bad(off, ORTHONORMAL_REASON)),
+        Some(RotationFault::Improper(det)) => {
+            Err(bad(det, "must be a proper rotation (det R = +1)"))
+        }
+        None => Ok(UnitQuaternion::from_rotation_matrix(
             &Rotation3::from_matrix_unchecked(r),
-        ))
+        )),
     }
 }
