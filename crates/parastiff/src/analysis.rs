@@ -46,15 +46,16 @@ impl Method {
 /// returned ([`crate::verify::stiffness`]: finite, symmetric, positive definite, and for the
 /// LU paths and finite differences an a-posteriori error estimate within the bound).
 pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f64>> {
-    let (k, error) = match method {
-        Method::Vjm => (vjm::stiffness(legs, Jacobians::Analytic)?, 0.0),
-        Method::VjmFiniteDifference => vjm::finite_difference_stiffness_estimated(legs)?,
-        Method::Msa(solver) => {
-            let e = msa::stiffness_estimated(legs, solver)?;
-            (e.k, e.error)
+    match method {
+        Method::Vjm => {
+            crate::verify::stiffness(vjm::stiffness(legs, Jacobians::Analytic)?, 0.0, method)
         }
-    };
-    crate::verify::stiffness(k, error, method)
+        Method::VjmFiniteDifference => {
+            let (k, error) = vjm::finite_difference_stiffness_estimated(legs)?;
+            crate::verify::stiffness(k, error, method)
+        }
+        Method::Msa(solver) => msa::stiffness(legs, solver),
+    }
 }
 
 /// The Cartesian stiffness `K` (6×6, global frame at the platform point) of `mechanism` at
