@@ -141,7 +141,8 @@ pub fn leg_stiffness_estimated(leg: &PosedLeg, solver: MsaSolver) -> Result<Esti
     }
     // The a-posteriori check of an LU result: its distance to the serial condensation of
     // the same leg, which is round-off accurate and costs O(N) next to the LU's O(m^1.5..3).
-    let reference = chain::leg_stiffness(leg)?;
+    let reference = chain::leg_stiffness(leg)
+        .map_err(|e| for_method(e, crate::analysis::Method::Msa(solver).name()))?;
     let check = |k: Matrix6<f64>| Estimated {
         k,
         error: (k - reference).amax(),
@@ -158,6 +159,22 @@ pub fn leg_stiffness_estimated(leg: &PosedLeg, solver: MsaSolver) -> Result<Esti
                 (a, Err(_)) => a,
             },
         },
+    }
+}
+
+/// `error` of the chain reference as an error of `method`, the LU path the caller asked for:
+/// its cause is kept, but a user who asked for `msa-dense` must not read `msa-chain`.
+fn for_method(error: Error, method: &'static str) -> Error {
+    match error {
+        Error::SingularSystem { detail, .. } => Error::SingularSystem { method, detail },
+        Error::IllConditioned {
+            estimate, bound, ..
+        } => Error::IllConditioned {
+            method,
+            estimate,
+            bound,
+        },
+        other => other,
     }
 }
 
