@@ -12,9 +12,9 @@
 
 mod common;
 
-use nalgebra::{Point3, Rotation3, Vector3};
+use nalgebra::{Matrix3, Point3, Rotation3, Vector3};
 use parastiff::leg::{POSED_LENGTH_TOLERANCE, POSED_TOLERANCE};
-use parastiff::{Element, Error, Mechanism, Model, PosedLeg, Tripteron, TripteronParams};
+use parastiff::{Element, Error, Mechanism, Model, PosedLeg, Tripteron, TripteronParams, batch};
 
 fn grid(n: usize, lo: f64, hi: f64) -> impl Iterator<Item = Point3<f64>> {
     let at = move |i: usize| lo + (hi - lo) * i as f64 / (n - 1) as f64;
@@ -163,6 +163,57 @@ fn a_rotation_off_by_more_than_the_tolerance_is_refused_and_within_it_accepted()
                     "{} element {i}, factor {factor}",
                     leg.name
                 );
+            }
+        }
+    }
+}
+
+/// Beam rotations ([`PosedLeg::validate`]) and batch orientations
+/// ([`batch::rotation_matrix`]) share one definition of a rotation: every candidate frame is
+/// accepted by both or refused by both, each with its own reason.
+#[test]
+fn beams_and_batch_orientations_agree_on_what_a_rotation_is() {
+    let mirror = |m: &mut Matrix3<f64>| m.column_mut(2).neg_mut();
+    let scale = |f: f64| move |m: &mut Matrix3<f64>| m.column_mut(2).scale_mut(f);
+    let nan = |m: &mut Matrix3<f64>| m[(1, 2)] = f64::NAN;
+    let cases: [(&str, &dyn Fn(&mut Matrix3<f64>), Option<(&str, &str)>); 5] = [
+        ("itself", &|_| {}, None),
+        (
+            "0.375 tolerances",
+            &scale(1.0 + 0.375 * POSED_TOLERANCE),
+            None,
+        ),
+        (
+            "1.5 tolerances",
+            &scale(1.0 + 1.5 * POSED_TOLERANCE),
+            Some(("orthonormal", "orthonormal")),
+        ),
+        ("mirrored", &mirror, Some(("reflection", "proper rotation"))),
+        ("NaN", &nan, Some(("non-finite", "finite"))),
+    ];
+    assert_eq!(POSED_TOLERANCE, batch::ROTATION_TOLERANCE);
+    for leg in valid_legs() {
+        let i = (0..leg.elements.len())
+            .find(|&i| matches!(leg.elements[i], Element::Beam(_)))
+            .unwrap();
+        for (name, edit, refused) in &cases {
+            let mut edited = leg.clone();
+            let Element::Beam(b) = &mut edited.elements[i] else {
+                unreachable!()
+            };
+            let mut m = *b.rotation.matrix();
+            edit(&mut m);
+            b.rotation = Rotation3::from_matrix_unchecked(m);
+            let row_major: [f64; 9] = std::array::from_fn(|k| m[(k / 3, k % 3)]);
+            let (beam, row) = (edited.validate(), batch::rotation_matrix(&row_major));
+            match refused {
+                None => assert!(beam.is_ok() && row.is_ok(), "{name}: {beam:?} {row:?}"),
+                Some((beam_reason, row_reason)) => {
+                    let beam = beam.unwrap_err().to_string();
+                    let row = row.unwrap_err().to_string();
+                    assert!(beam.contains(beam_reason), "{name}: {beam}");
+                    assert!(row.contains(row_reason), "{name}: {row}");
+                }
             }
         }
     }
