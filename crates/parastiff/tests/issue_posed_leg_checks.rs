@@ -168,6 +168,13 @@ fn a_rotation_off_by_more_than_the_tolerance_is_refused_and_within_it_accepted()
     }
 }
 
+/// A named edit of a frame, with the reasons `validate` and `rotation_matrix` give if refused.
+type Case<'a> = (
+    &'a str,
+    &'a dyn Fn(&mut Matrix3<f64>),
+    Option<(&'a str, &'a str)>,
+);
+
 /// Beam rotations ([`PosedLeg::validate`]) and batch orientations
 /// ([`batch::rotation_matrix`]) share one definition of a rotation: every candidate frame is
 /// accepted by both or refused by both, each with its own reason.
@@ -176,7 +183,7 @@ fn beams_and_batch_orientations_agree_on_what_a_rotation_is() {
     let mirror = |m: &mut Matrix3<f64>| m.column_mut(2).neg_mut();
     let scale = |f: f64| move |m: &mut Matrix3<f64>| m.column_mut(2).scale_mut(f);
     let nan = |m: &mut Matrix3<f64>| m[(1, 2)] = f64::NAN;
-    let cases: [(&str, &dyn Fn(&mut Matrix3<f64>), Option<(&str, &str)>); 5] = [
+    let cases: [Case; 5] = [
         ("itself", &|_| {}, None),
         (
             "0.375 tolerances",
