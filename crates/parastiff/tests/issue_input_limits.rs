@@ -84,6 +84,44 @@ fn hand_built_legs_with_huge_subdivisions_are_refused_by_every_solver() {
     );
 }
 
+/// The reason an `elements_per_link` error gives, which must name the limit.
+fn subdivision_reason(r: parastiff::Result<impl std::fmt::Debug>) -> &'static str {
+    match r {
+        Err(Error::InvalidParameter {
+            name: "elements_per_link",
+            reason,
+            ..
+        }) => reason,
+        other => panic!("{other:?}"),
+    }
+}
+
+/// The limit is formatted from [`MAX_ELEMENTS_PER_LINK`] into every message (they hard-coded
+/// "(30)": changing the constant would have left them stating the old limit).
+#[test]
+fn subdivision_messages_state_the_limit_constant() {
+    let limit = format!("MAX_ELEMENTS_PER_LINK ({MAX_ELEMENTS_PER_LINK})");
+    let mut leg = Tripteron::default()
+        .posed_legs([0.5; 3])
+        .unwrap()
+        .swap_remove(0);
+    for e in &mut leg.elements {
+        if let Element::Beam(b) = e {
+            b.elements = MAX_ELEMENTS_PER_LINK + 1;
+        }
+    }
+    for solver in SOLVERS {
+        let reason = subdivision_reason(msa::leg_stiffness(&leg, solver));
+        assert!(reason.contains(&limit), "{solver:?}: {reason}");
+    }
+    let params = TripteronParams {
+        elements_per_link: MAX_ELEMENTS_PER_LINK + 1,
+        ..Default::default()
+    };
+    let reason = subdivision_reason(Tripteron::new(params));
+    assert!(reason.contains(&limit), "Tripteron::new: {reason}");
+}
+
 fn construction_error(params: TripteronParams) -> Error {
     Tripteron::new(params).expect_err("constructed")
 }

@@ -10,9 +10,23 @@ use crate::error::{Error, Result};
 use crate::interop::to_matrix6;
 use crate::leg::PosedLeg;
 
+/// [`DENSE_LIMIT`] as a literal, so that [`TOO_LARGE`] can `concat!` it.
+macro_rules! dense_limit {
+    () => {
+        8000
+    };
+}
+
 /// Largest system the dense path accepts (8000² doubles ≈ 0.5 GB), so that a huge
 /// `elements_per_link` gives an error instead of an aborted allocation.
-const DENSE_LIMIT: usize = 8000;
+const DENSE_LIMIT: usize = dense_limit!();
+
+/// The reason of a system beyond [`DENSE_LIMIT`].
+const TOO_LARGE: &str = concat!(
+    "makes the dense MSA system larger than ",
+    dense_limit!(),
+    " unknowns; use the sparse or chain solver"
+);
 
 struct DenseSink<'a>(&'a mut Mat<f64>);
 
@@ -35,7 +49,7 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, equilibrated: bool) -> Result<Matrix
         return Err(Error::InvalidParameter {
             name: "elements_per_link",
             value: m as f64,
-            reason: "makes the dense MSA system larger than 8000 unknowns; use the sparse or chain solver",
+            reason: TOO_LARGE,
         });
     }
     let mut full = Mat::<f64>::zeros(n, n);
@@ -127,5 +141,18 @@ fn inverse_sqrt_power_of_two(v: f64) -> f64 {
         (-(v.log2() / 2.0).round()).exp2()
     } else {
         1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_size_message_names_the_limit() {
+        assert!(
+            TOO_LARGE.contains(&format!(" {DENSE_LIMIT} ")),
+            "{TOO_LARGE}"
+        );
     }
 }

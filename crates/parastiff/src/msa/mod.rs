@@ -54,6 +54,14 @@ pub use assembly::{Signature, node_count, system_size};
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
 
+/// [`MAX_ELEMENTS_PER_LINK`] as a literal, so that the `&'static str` reasons of
+/// [`Error::InvalidParameter`] can `concat!` it: the number is written once.
+macro_rules! max_elements_per_link {
+    () => {
+        30
+    };
+}
+
 /// The largest number of beam elements per flexible link the MSA solvers accept.
 ///
 /// The LU paths lose accuracy as links are split: the error against the exact chain path at
@@ -64,7 +72,14 @@ use crate::leg::PosedLeg;
 /// result of an Euler–Bernoulli model anyway. Larger values are an
 /// [`Error::InvalidParameter`] (also for the loop lengths, sizes and allocations derived
 /// from it).
-pub const MAX_ELEMENTS_PER_LINK: usize = 30;
+pub const MAX_ELEMENTS_PER_LINK: usize = max_elements_per_link!();
+
+/// The reason of a subdivision beyond [`MAX_ELEMENTS_PER_LINK`].
+pub(crate) const SUBDIVISION_REASON: &str = concat!(
+    "exceeds MAX_ELEMENTS_PER_LINK (",
+    max_elements_per_link!(),
+    "), beyond which the MSA solvers are not known to be accurate"
+);
 
 /// The linear solver MSA uses for `A⁻¹ B`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -119,7 +134,7 @@ pub(crate) fn check_subdivision(leg: &PosedLeg) -> Result<()> {
             return Err(Error::InvalidParameter {
                 name: "elements_per_link",
                 value: b.elements as f64,
-                reason: "exceeds MAX_ELEMENTS_PER_LINK (30), beyond which the MSA solvers are not known to be accurate",
+                reason: SUBDIVISION_REASON,
             });
         }
     }
