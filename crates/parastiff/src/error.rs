@@ -96,6 +96,20 @@ pub enum Error {
         /// What is wrong, in words.
         reason: String,
     },
+    /// A leg has more joint DOF than the inverse kinematics handles
+    /// ([`MAX_DOF`](crate::kinematics::ik::MAX_DOF)), refused when a model is built from
+    /// parts ([`Model::from_parts`](crate::Model::from_parts)); a model file gives an
+    /// [`Error::InvalidModel`] with the chain's key path and line instead, like every file
+    /// problem.
+    #[error("leg {leg} has {dof} joint DOF; the inverse kinematics handles at most {limit}")]
+    TooManyJoints {
+        /// Name of the leg.
+        leg: String,
+        /// Its joint DOF.
+        dof: usize,
+        /// The most the inverse kinematics handles.
+        limit: usize,
+    },
 }
 
 /// A number in `%g` style for messages: plain when it reads well (`0.15`, `8000`), otherwise

@@ -11,6 +11,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use super::chain_spec;
 use super::format::{FrameSpec, KeyPath, LegSpec, ModelFile, SectionSpec, Shape};
 use super::{ChainItem, IkSettings, LegModel, Model, WorkspaceBox};
+use crate::kinematics::ik::MAX_DOF;
 use crate::material::Material;
 use crate::section::Section;
 
@@ -319,6 +320,13 @@ fn leg(spec: &LegSpec, library: &Library, path: &KeyPath) -> Checked<LegModel> {
             &chain_path,
             "the chain has no joint: the leg could not move",
         );
+    }
+    if dof > MAX_DOF {
+        // Refused here, with the chain's line, rather than at every pose.
+        let reason = format!(
+            "the chain has {dof} joint DOF; the inverse kinematics handles at most {MAX_DOF}"
+        );
+        return problem(&chain_path, reason);
     }
     let seed = match &spec.seed {
         None => vec![0.0; dof],

@@ -195,8 +195,9 @@ impl Model {
 impl Model {
     /// A model from already compiled legs (used by `Tripteron::to_model` and by the file
     /// reader after it has checked the file): checks what holds for every model — at least one
-    /// leg, unique non-empty leg names, one seed value per joint DOF, finite frames and seeds —
-    /// and computes the length scale.
+    /// leg, unique non-empty leg names, at most [`MAX_DOF`](crate::kinematics::ik::MAX_DOF)
+    /// joint DOF per leg ([`Error::TooManyJoints`](crate::Error::TooManyJoints)), one seed
+    /// value per joint DOF, finite frames and seeds — and computes the length scale.
     pub fn from_parts(
         name: Option<String>,
         legs: Vec<LegModel>,
@@ -218,6 +219,14 @@ impl Model {
                 return Err(invalid(format!(
                     "legs[{i}]: leg names must be non-empty and unique"
                 )));
+            }
+            // The IK kernels go to `MAX_DOF` joints: a larger leg could never be posed.
+            if leg.dof() > crate::kinematics::ik::MAX_DOF {
+                return Err(Error::TooManyJoints {
+                    leg: leg.name.clone(),
+                    dof: leg.dof(),
+                    limit: crate::kinematics::ik::MAX_DOF,
+                });
             }
             if leg.seed.len() != leg.dof() || leg.seed.iter().any(|v| !v.is_finite()) {
                 return Err(invalid(format!(
