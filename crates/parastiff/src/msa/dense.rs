@@ -81,10 +81,19 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, equilibrated: bool) -> Result<Matrix
         });
     }
     solve::solve_in_place(a.as_ref(), a.as_ref(), perm, x.as_mut(), Par::Seq, stack);
-    let entries = (0..m)
-        .flat_map(|col| (0..m).map(move |row| (row, col, a0[(row, col)])))
-        .filter(|e| e.2 != 0.0);
-    let mut r = super::refine::residual(entries, x.as_ref(), b);
+    // The non-zeros of A, gathered once: the residual walks them once per column of B, and
+    // A is sparse (same entries in the same order as the filtered walk of A: same bits).
+    let entries: Vec<(usize, usize, f64)> = (0..m)
+        .flat_map(|col| {
+            let column = &full.col_as_slice(col)[..m];
+            column
+                .iter()
+                .enumerate()
+                .map(move |(row, v)| (row, col, *v))
+        })
+        .filter(|e| e.2 != 0.0)
+        .collect();
+    let mut r = super::refine::residual(entries.iter().copied(), x.as_ref(), b);
     solve::solve_in_place(a.as_ref(), a.as_ref(), perm, r.as_mut(), Par::Seq, stack);
     x += &r;
     let c = full.as_ref().submatrix(m, 0, 6, m);

@@ -15,17 +15,27 @@ pub(crate) fn residual(
     b: MatRef<'_, f64>,
 ) -> Mat<f64> {
     let (m, k) = (b.nrows(), b.ncols());
-    let mut hi = b.to_owned();
-    let mut lo = Mat::<f64>::zeros(m, k);
+    let mut out = b.to_owned();
+    let mut lo = vec![0.0; m];
+    let mut xj = vec![0.0; x.nrows()];
     for j in 0..k {
+        // Column slices: the walk over the entries is the hot loop of the LU paths.
+        for (v, i) in xj.iter_mut().zip(0..) {
+            *v = x[(i, j)];
+        }
+        lo.fill(0.0);
+        let hi = out.col_as_slice_mut(j);
         for (row, col, value) in entries.clone() {
-            let (p, p_err) = two_product(-value, x[(col, j)]);
-            let (s, s_err) = two_sum(hi[(row, j)], p);
-            hi[(row, j)] = s;
-            lo[(row, j)] += s_err + p_err;
+            let (p, p_err) = two_product(-value, xj[col]);
+            let (s, s_err) = two_sum(hi[row], p);
+            hi[row] = s;
+            lo[row] += s_err + p_err;
+        }
+        for (h, l) in hi.iter_mut().zip(&lo) {
+            *h += l;
         }
     }
-    Mat::from_fn(m, k, |i, j| hi[(i, j)] + lo[(i, j)])
+    out
 }
 
 /// Dekker's error-free product: `a · b = p + e` exactly (barring overflow), with Veltkamp's
