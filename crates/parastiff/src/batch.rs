@@ -27,26 +27,19 @@
 //! # Ok::<(), parastiff::Error>(())
 //! ```
 
-use std::time::{Duration, Instant};
-
 use nalgebra::{Matrix6, Vector6};
-use rayon::prelude::*;
 
 use crate::analysis::{self, Method};
 use crate::error::{Error, Result};
 use crate::kinematics::Mechanism;
-use crate::leg::PosedLeg;
 
+mod chunks;
 mod posing;
 mod rows;
+use chunks::wrong_buffer;
+pub use chunks::{CHUNK_ROWS, Column, GROUP_TARGET, RowOut, run};
 pub(crate) use posing::Posing;
 pub use rows::{Oriented, PoseRows, ROTATION_TOLERANCE, Rotations, rotation_matrix};
-
-/// Rows per parallel work item.
-pub const CHUNK_ROWS: usize = 64;
-
-/// The wall time one group of chunks aims at: the longest wait before `cancel` is asked.
-pub const GROUP_TARGET: Duration = Duration::from_millis(50);
 
 /// What happened to one row of a batch, as stored in the status buffer (`as u8`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -117,171 +110,6 @@ pub enum Outcome {
     Finished(Summary),
     /// `cancel` returned `true`; the buffers hold a partial result and must be discarded.
     Cancelled,
-}
-
-/// One output of a batch: `rows × width` values, row-major.
-#[derive(Debug)]
-pub struct Column<'a> {
-    data: &'a mut [f64],
-    width: usize,
-}
-
-impl<'a> Column<'a> {
-    /// A column of rows of `width` values over `data`.
-    pub fn new(data: &'a mut [f64], width: usize) -> Self {
-        Column { data, width }
-    }
-}
-
-/// The output rows of one batch row, one slice per column, as given to the row function.
-pub struct RowOut<'c, 'a> {
-    parts: &'c mut [(&'a mut [f64], usize)],
-    row: usize,
-}
-
-impl RowOut<'_, '_> {
-    /// Column `k`'s values of this row (length its width).
-    ///
-    /// # Panics
-    /// If `k` is not a column of the batch.
-    pub fn column(&mut self, k: usize) -> &mut [f64] {
-        let (data, width) = &mut self.parts[k];
-        &mut data[self.row * *width..(self.row + 1) * *width]
-    }
-
-    fn fill_nan(&mut self) {
-        for k in 0..self.parts.len() {
-            self.column(k).fill(f64::NAN);
-        }
-    }
-}
-
-/// A chunk of consecutive rows with its parts of every column and its own failure record.
-struct Chunk<'a> {
-    start: usize,
-    status: &'a mut [u8],
-    parts: Vec<(&'a mut [f64], usize)>,
-    failed: usize,
-    first_error: Option<(usize, Error)>,
-}
-
-impl Chunk<'_> {
-    fn evaluate<F>(&mut self, legs: &mut Vec<PosedLeg>, row: &F)
-    where
-        F: Fn(usize, &mut Vec<PosedLeg>, &mut RowOut<'_, '_>) -> Result<()>,
-    {
-        for r in 0..self.status.len() {
-            let mut out = RowOut {
-                parts: &mut self.parts,
-                row: r,
-            };
-            match row(self.start + r, legs, &mut out) {
-                Ok(()) => self.status[r] = RowStatus::Ok as u8,
-                Err(e) => {
-                    out.fill_nan();
-                    self.status[r] = RowStatus::of(&e) as u8;
-                    self.failed += 1;
-                    self.first_error.get_or_insert((self.start + r, e));
-                }
-            }
-        }
-    }
-}
-
-fn wrong_buffer(name: &'static str, len: usize) -> Error {
-    Error::InvalidParameter {
-        name,
-        value: len as f64,
-        reason: "buffer length must be the number of rows times the row width",
-    }
-}
-
-/// Splits the buffers into chunks of [`CHUNK_ROWS`] rows.
-fn chunks<'a>(
-    rows: usize,
-    columns: &'a mut [Column<'_>],
-    status: &'a mut [u8],
-) -> Result<Vec<Chunk<'a>>> {
-    if status.len() != rows {
-        return Err(wrong_buffer("status", status.len()));
-    }
-    let mut splits = Vec::with_capacity(columns.len());
-    for c in columns.iter_mut() {
-        if c.width == 0 || Some(c.data.len()) != rows.checked_mul(c.width) {
-            return Err(wrong_buffer("output", c.data.len()));
-        }
-        splits.push((c.data.chunks_mut(CHUNK_ROWS * c.width), c.width));
-    }
-    let mut out = Vec::with_capacity(rows.div_ceil(CHUNK_ROWS));
-    for (i, st) in status.chunks_mut(CHUNK_ROWS).enumerate() {
-        let parts = splits
-            .iter_mut()
-            .filter_map(|(it, w)| it.next().map(|d| (d, *w)))
-            .collect();
-        out.push(Chunk {
-            start: i * CHUNK_ROWS,
-            status: st,
-            parts,
-            failed: 0,
-            first_error: None,
-        });
-    }
-    Ok(out)
-}
-
-/// Evaluates `row(i, scratch, out)` for every row `i < rows`, in parallel, writing each
-/// row's values into `out.column(k)` and its [`RowStatus`] into `status[i]`.
-///
-/// The machinery under every quantity of this module; use it for per-row work of a specific
-/// mechanism (e.g. its inverse kinematics). `scratch` is a per-thread leg buffer.
-/// Errors only if a buffer's length is not `rows × width` (`status`: `rows`).
-pub fn run<F>(
-    rows: usize,
-    columns: &mut [Column<'_>],
-    status: &mut [u8],
-    cancel: &mut dyn FnMut() -> bool,
-    row: F,
-) -> Result<Outcome>
-where
-    F: Fn(usize, &mut Vec<PosedLeg>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
-{
-    let mut chunks = chunks(rows, columns, status)?;
-    let mut group = rayon::current_num_threads().max(1);
-    let mut at = 0;
-    while at < chunks.len() {
-        if cancel() {
-            return Ok(Outcome::Cancelled);
-        }
-        let end = chunks.len().min(at + group);
-        let started = Instant::now();
-        chunks[at..end]
-            .par_iter_mut()
-            .for_each_init(Vec::new, |legs, c| c.evaluate(legs, &row));
-        group = next_group(group, started.elapsed());
-        at = end;
-    }
-    let mut summary = Summary {
-        failed: 0,
-        first_error: None,
-    };
-    for c in chunks {
-        summary.failed += c.failed;
-        if summary.first_error.is_none() {
-            summary.first_error = c.first_error;
-        }
-    }
-    Ok(Outcome::Finished(summary))
-}
-
-/// Doubles a quick group, halves a slow one, so a group takes about [`GROUP_TARGET`].
-fn next_group(group: usize, took: Duration) -> usize {
-    if took < GROUP_TARGET / 2 {
-        group.saturating_mul(2)
-    } else if took > GROUP_TARGET * 2 {
-        (group / 2).max(1)
-    } else {
-        group
-    }
 }
 
 /// Writes a 6×6 matrix row-major.
