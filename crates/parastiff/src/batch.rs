@@ -27,24 +27,19 @@
 //! # Ok::<(), parastiff::Error>(())
 //! ```
 
-use std::time::{Duration, Instant};
-
 use nalgebra::{Matrix6, Vector6};
-use rayon::prelude::*;
 
-use crate::analysis::{self, Method, stiffness_of_legs};
+use crate::analysis::{self, Method};
 use crate::error::{Error, Result};
 use crate::kinematics::Mechanism;
-use crate::leg::PosedLeg;
 
+mod chunks;
+mod posing;
 mod rows;
+use chunks::wrong_buffer;
+pub use chunks::{CHUNK_ROWS, Column, GROUP_TARGET, RowOut, run};
+pub(crate) use posing::Posing;
 pub use rows::{Oriented, PoseRows, ROTATION_TOLERANCE, Rotations, rotation_matrix};
-
-/// Rows per parallel work item.
-pub const CHUNK_ROWS: usize = 64;
-
-/// The wall time one group of chunks aims at: the longest wait before `cancel` is asked.
-pub const GROUP_TARGET: Duration = Duration::from_millis(50);
 
 /// What happened to one row of a batch, as stored in the status buffer (`as u8`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -117,195 +112,6 @@ pub enum Outcome {
     Cancelled,
 }
 
-/// One output of a batch: `rows × width` values, row-major.
-#[derive(Debug)]
-pub struct Column<'a> {
-    data: &'a mut [f64],
-    width: usize,
-}
-
-impl<'a> Column<'a> {
-    /// A column of rows of `width` values over `data`.
-    pub fn new(data: &'a mut [f64], width: usize) -> Self {
-        Column { data, width }
-    }
-}
-
-/// The output rows of one batch row, one slice per column, as given to the row function.
-pub struct RowOut<'c, 'a> {
-    parts: &'c mut [(&'a mut [f64], usize)],
-    row: usize,
-}
-
-impl RowOut<'_, '_> {
-    /// Column `k`'s values of this row (length its width).
-    ///
-    /// # Panics
-    /// If `k` is not a column of the batch.
-    pub fn column(&mut self, k: usize) -> &mut [f64] {
-        let (data, width) = &mut self.parts[k];
-        &mut data[self.row * *width..(self.row + 1) * *width]
-    }
-
-    fn fill_nan(&mut self) {
-        for k in 0..self.parts.len() {
-            self.column(k).fill(f64::NAN);
-        }
-    }
-}
-
-/// A chunk of consecutive rows with its parts of every column and its own failure record.
-struct Chunk<'a> {
-    start: usize,
-    status: &'a mut [u8],
-    parts: Vec<(&'a mut [f64], usize)>,
-    failed: usize,
-    first_error: Option<(usize, Error)>,
-}
-
-impl Chunk<'_> {
-    fn evaluate<F>(&mut self, legs: &mut Vec<PosedLeg>, row: &F)
-    where
-        F: Fn(usize, &mut Vec<PosedLeg>, &mut RowOut<'_, '_>) -> Result<()>,
-    {
-        for r in 0..self.status.len() {
-            let mut out = RowOut {
-                parts: &mut self.parts,
-                row: r,
-            };
-            match row(self.start + r, legs, &mut out) {
-                Ok(()) => self.status[r] = RowStatus::Ok as u8,
-                Err(e) => {
-                    out.fill_nan();
-                    self.status[r] = RowStatus::of(&e) as u8;
-                    self.failed += 1;
-                    self.first_error.get_or_insert((self.start + r, e));
-                }
-            }
-        }
-    }
-}
-
-fn wrong_buffer(name: &'static str, len: usize) -> Error {
-    Error::InvalidParameter {
-        name,
-        value: len as f64,
-        reason: "buffer length must be the number of rows times the row width",
-    }
-}
-
-/// Splits the buffers into chunks of [`CHUNK_ROWS`] rows.
-fn chunks<'a>(
-    rows: usize,
-    columns: &'a mut [Column<'_>],
-    status: &'a mut [u8],
-) -> Result<Vec<Chunk<'a>>> {
-    if status.len() != rows {
-        return Err(wrong_buffer("status", status.len()));
-    }
-    let mut splits = Vec::with_capacity(columns.len());
-    for c in columns.iter_mut() {
-        if c.width == 0 || Some(c.data.len()) != rows.checked_mul(c.width) {
-            return Err(wrong_buffer("output", c.data.len()));
-        }
-        splits.push((c.data.chunks_mut(CHUNK_ROWS * c.width), c.width));
-    }
-    let mut out = Vec::with_capacity(rows.div_ceil(CHUNK_ROWS));
-    for (i, st) in status.chunks_mut(CHUNK_ROWS).enumerate() {
-        let parts = splits
-            .iter_mut()
-            .filter_map(|(it, w)| it.next().map(|d| (d, *w)))
-            .collect();
-        out.push(Chunk {
-            start: i * CHUNK_ROWS,
-            status: st,
-            parts,
-            failed: 0,
-            first_error: None,
-        });
-    }
-    Ok(out)
-}
-
-/// Evaluates `row(i, scratch, out)` for every row `i < rows`, in parallel, writing each
-/// row's values into `out.column(k)` and its [`RowStatus`] into `status[i]`.
-///
-/// The machinery under every quantity of this module; use it for per-row work of a specific
-/// mechanism (e.g. its inverse kinematics). `scratch` is a per-thread leg buffer.
-/// Errors only if a buffer's length is not `rows × width` (`status`: `rows`).
-pub fn run<F>(
-    rows: usize,
-    columns: &mut [Column<'_>],
-    status: &mut [u8],
-    cancel: &mut dyn FnMut() -> bool,
-    row: F,
-) -> Result<Outcome>
-where
-    F: Fn(usize, &mut Vec<PosedLeg>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
-{
-    let mut chunks = chunks(rows, columns, status)?;
-    let mut group = rayon::current_num_threads().max(1);
-    let mut at = 0;
-    while at < chunks.len() {
-        if cancel() {
-            return Ok(Outcome::Cancelled);
-        }
-        let end = chunks.len().min(at + group);
-        let started = Instant::now();
-        chunks[at..end]
-            .par_iter_mut()
-            .for_each_init(Vec::new, |legs, c| c.evaluate(legs, &row));
-        group = next_group(group, started.elapsed());
-        at = end;
-    }
-    let mut summary = Summary {
-        failed: 0,
-        first_error: None,
-    };
-    for c in chunks {
-        summary.failed += c.failed;
-        if summary.first_error.is_none() {
-            summary.first_error = c.first_error;
-        }
-    }
-    Ok(Outcome::Finished(summary))
-}
-
-/// Doubles a quick group, halves a slow one, so a group takes about [`GROUP_TARGET`].
-fn next_group(group: usize, took: Duration) -> usize {
-    if took < GROUP_TARGET / 2 {
-        group.saturating_mul(2)
-    } else if took > GROUP_TARGET * 2 {
-        (group / 2).max(1)
-    } else {
-        group
-    }
-}
-
-/// Poses the legs of row `i` (the one place that turns a batch row into a mechanism pose).
-fn pose<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
-    mechanism: &M,
-    points: &R,
-    i: usize,
-    legs: &mut Vec<PosedLeg>,
-) -> Result<()> {
-    // A bare point takes the mechanism's default platform orientation.
-    let pose = points.pose(i, &mechanism.default_orientation());
-    mechanism.pose_legs_into(&pose, legs)
-}
-
-/// Row `i`'s stiffness.
-fn stiffness_row<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
-    mechanism: &M,
-    points: &R,
-    method: Method,
-    i: usize,
-    legs: &mut Vec<PosedLeg>,
-) -> Result<Matrix6<f64>> {
-    pose(mechanism, points, i, legs)?;
-    stiffness_of_legs(legs, method)
-}
-
 /// Writes a 6×6 matrix row-major.
 fn write_matrix(m: &Matrix6<f64>, out: &mut [f64]) {
     for (r, row) in out.chunks_exact_mut(6).enumerate() {
@@ -330,9 +136,10 @@ where
     R: PoseRows + ?Sized,
     F: Fn(&Matrix6<f64>) -> Result<Matrix6<f64>> + Sync,
 {
+    let posing = Posing::new(mechanism, points);
     let mut cols = [Column::new(out, 36)];
-    run(points.rows(), &mut cols, status, cancel, |i, legs, o| {
-        let k = stiffness_row(mechanism, points, method, i, legs)?;
+    run(posing.rows(), &mut cols, status, cancel, |i, legs, o| {
+        let k = posing.stiffness(i, method, legs)?;
         write_matrix(&f(&k)?, o.column(0));
         Ok(())
     })
@@ -385,8 +192,9 @@ where
     R: PoseRows + ?Sized,
     F: Fn(usize, &Matrix6<f64>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
 {
-    run(points.rows(), columns, status, cancel, |i, legs, o| {
-        f(i, &stiffness_row(mechanism, points, method, i, legs)?, o)
+    let posing = Posing::new(mechanism, points);
+    run(posing.rows(), columns, status, cancel, |i, legs, o| {
+        f(i, &posing.stiffness(i, method, legs)?, o)
     })
 }
 
@@ -513,7 +321,7 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     match wrenches {
         Wrenches::PerRow(ws) if points.rows() == 1 => {
             // One pose, many wrenches: one stiffness, one Cholesky solve per wrench.
-            let k = stiffness_row(mechanism, points, method, 0, &mut Vec::new());
+            let k = Posing::new(mechanism, points).stiffness(0, method, &mut Vec::new());
             run(ws.len(), &mut cols, status, cancel, |i, _, o| {
                 let k = k.as_ref().map_err(Clone::clone)?;
                 o.column(0)
@@ -548,7 +356,8 @@ pub fn status<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     status: &mut [u8],
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
-    run(points.rows(), &mut [], status, cancel, |i, legs, _| {
-        pose(mechanism, points, i, legs)
+    let posing = Posing::new(mechanism, points);
+    run(posing.rows(), &mut [], status, cancel, |i, legs, _| {
+        posing.pose(i, legs)
     })
 }

@@ -54,6 +54,14 @@ pub use assembly::{Signature, node_count, system_size};
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
 
+/// [`MAX_ELEMENTS_PER_LINK`] as a literal, so that the `&'static str` reasons of
+/// [`Error::InvalidParameter`] can `concat!` it: the number is written once.
+macro_rules! max_elements_per_link {
+    () => {
+        30
+    };
+}
+
 /// The largest number of beam elements per flexible link the MSA solvers accept.
 ///
 /// The LU paths lose accuracy as links are split: the error against the exact chain path at
@@ -64,7 +72,14 @@ use crate::leg::PosedLeg;
 /// result of an Euler–Bernoulli model anyway. Larger values are an
 /// [`Error::InvalidParameter`] (also for the loop lengths, sizes and allocations derived
 /// from it).
-pub const MAX_ELEMENTS_PER_LINK: usize = 30;
+pub const MAX_ELEMENTS_PER_LINK: usize = max_elements_per_link!();
+
+/// The reason of a subdivision beyond [`MAX_ELEMENTS_PER_LINK`].
+pub(crate) const SUBDIVISION_REASON: &str = concat!(
+    "exceeds MAX_ELEMENTS_PER_LINK (",
+    max_elements_per_link!(),
+    "), beyond which the MSA solvers are not known to be accurate"
+);
 
 /// The linear solver MSA uses for `A⁻¹ B`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -119,7 +134,7 @@ pub(crate) fn check_subdivision(leg: &PosedLeg) -> Result<()> {
             return Err(Error::InvalidParameter {
                 name: "elements_per_link",
                 value: b.elements as f64,
-                reason: "exceeds MAX_ELEMENTS_PER_LINK (30), beyond which the MSA solvers are not known to be accurate",
+                reason: SUBDIVISION_REASON,
             });
         }
     }
@@ -141,7 +156,8 @@ pub fn leg_stiffness_estimated(leg: &PosedLeg, solver: MsaSolver) -> Result<Esti
     }
     // The a-posteriori check of an LU result: its distance to the serial condensation of
     // the same leg, which is round-off accurate and costs O(N) next to the LU's O(m^1.5..3).
-    let reference = chain::leg_stiffness(leg)?;
+    let reference = chain::leg_stiffness(leg)
+        .map_err(|e| for_method(e, crate::analysis::Method::Msa(solver).name()))?;
     let check = |k: Matrix6<f64>| Estimated {
         k,
         error: (k - reference).amax(),
@@ -158,6 +174,22 @@ pub fn leg_stiffness_estimated(leg: &PosedLeg, solver: MsaSolver) -> Result<Esti
                 (a, Err(_)) => a,
             },
         },
+    }
+}
+
+/// `error` of the chain reference as an error of `method`, the LU path the caller asked for:
+/// its cause is kept, but a user who asked for `msa-dense` must not read `msa-chain`.
+fn for_method(error: Error, method: &'static str) -> Error {
+    match error {
+        Error::SingularSystem { detail, .. } => Error::SingularSystem { method, detail },
+        Error::IllConditioned {
+            estimate, bound, ..
+        } => Error::IllConditioned {
+            method,
+            estimate,
+            bound,
+        },
+        other => other,
     }
 }
 
