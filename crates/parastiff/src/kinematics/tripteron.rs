@@ -130,7 +130,7 @@ impl TripteronParams {
             return Err(Error::InvalidParameter {
                 name: "elements_per_link",
                 value: self.elements_per_link as f64,
-                reason: "must be <= MAX_ELEMENTS_PER_LINK (30), beyond which the MSA solvers are not known to be accurate",
+                reason: crate::msa::SUBDIVISION_REASON,
             });
         }
         for l in self.link_lengths {
