@@ -20,6 +20,7 @@ pub(crate) trait Lane:
     + SubAssign
 {
     /// Number of lanes.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // only the AVX2 kernels ask
     const WIDTH: usize;
     /// One boolean per lane.
     type Mask: Copy;

@@ -211,11 +211,14 @@ pub fn leg_stiffness(leg: &PosedLeg, solver: MsaSolver) -> Result<Matrix6<f64>> 
 /// error bounds, unverified ([`stiffness`] verifies it).
 pub fn stiffness_estimated(legs: &[PosedLeg], solver: MsaSolver) -> Result<Estimated> {
     if solver.resolved() == MsaSolver::Chain {
-        legs.iter().try_for_each(check_subdivision)?;
-        return Ok(Estimated {
-            k: chain::stiffness(legs)?,
-            error: 0.0,
-        });
+        // The first failing leg's error, as one leg at a time: the legs before a leg that
+        // fails the subdivision check are condensed first.
+        let checked = legs.iter().position(|l| check_subdivision(l).is_err());
+        let k = chain::stiffness(&legs[..checked.unwrap_or(legs.len())])?;
+        if let Some(i) = checked {
+            check_subdivision(&legs[i])?;
+        }
+        return Ok(Estimated { k, error: 0.0 });
     }
     legs.iter().try_fold(
         Estimated {

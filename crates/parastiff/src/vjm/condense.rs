@@ -43,10 +43,7 @@ impl<F: Fn(&PosedBeam) -> Result<(TipCompliance, usize)>> BeamCompliance for F {
 
 /// One leg's stiffness `K_c` (6×6) by serial condensation.
 pub(crate) fn condense_serial(leg: &PosedLeg, beam: impl BeamCompliance) -> Result<Matrix6<f64>> {
-    pulp::Arch::new().dispatch(Condense {
-        legs: &[leg],
-        beam: &beam,
-    })
+    pulp::Arch::new().dispatch(Condense { leg, beam: &beam })
 }
 
 /// `K = Σ K_c` (6×6) of serial legs by serial condensation, four legs at a time where the
@@ -73,7 +70,7 @@ pub(crate) fn condense_legs(legs: &[PosedLeg], beam: impl BeamCompliance) -> Res
 
 /// [`condense_serial`]'s arguments, for [`pulp`]'s run-time dispatch.
 struct Condense<'a, F> {
-    legs: &'a [&'a PosedLeg],
+    leg: &'a PosedLeg,
     beam: &'a F,
 }
 
@@ -82,7 +79,7 @@ impl<F: BeamCompliance> pulp::WithSimd for Condense<'_, F> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        one_leg(self.legs[0], self.beam)
+        one_leg(self.leg, self.beam)
     }
 }
 
@@ -148,12 +145,18 @@ fn condense<L: Lane>(
     let mut passive = [[L::splat(t, 0.0); 6]; 6];
     let mut nq = 0;
     for (index, e) in legs[0].elements.iter().enumerate() {
-        if nq < 6 && matches!(e, Element::Joint(j) if j.stiffness.is_none()) {
-            passive[nq] = gather(t, legs, |leg| {
+        // Every passive joint of the first leg is checked against the other lanes, also past
+        // the six that span `J_q`: `condense_columns` skips passive joints, so a lane with an
+        // elastic joint or a beam there would be left out of its sum.
+        if matches!(e, Element::Joint(j) if j.stiffness.is_none()) {
+            let twist = gather(t, legs, |leg| {
                 let j = joint(leg, index).filter(|j| j.stiffness.is_none())?;
                 Some(j.twist_at(&leg.platform()).into())
             })?;
-            nq += 1;
+            if nq < 6 {
+                passive[nq] = twist;
+                nq += 1;
+            }
         }
     }
     let (n, m) = transmitted_wrenches(t, &passive[..nq])?;
@@ -179,7 +182,8 @@ fn joint(leg: &PosedLeg, index: usize) -> Option<&Joint> {
 }
 
 /// The lanes of `N` numbers, lane `i` from `f(legs[i])`; `Fault::Lanes` if one is `None` (the
-/// legs differ where the first leg's structure is followed).
+/// legs differ where the first leg's structure is followed), an error if one is not finite
+/// (a hand-built leg: a NaN passive twist would otherwise lose its pivot and drop the rank).
 #[inline(always)]
 fn gather<L: Lane, const N: usize>(
     t: L::Token,
@@ -189,6 +193,12 @@ fn gather<L: Lane, const N: usize>(
     let mut values = [[0.0; N]; 4];
     for (v, leg) in values.iter_mut().zip(legs) {
         *v = f(leg).ok_or(Fault::Lanes)?;
+        if !v.iter().all(|x| x.is_finite()) {
+            return Err(Fault::Failed(Error::SingularSystem {
+                method: "vjm",
+                detail: "non-finite leg geometry",
+            }));
+        }
     }
     Ok(transpose(t, &values))
 }
@@ -221,20 +231,25 @@ fn condense_columns<L: Lane, const M: usize>(
     for (index, e) in legs[0].elements.iter().enumerate() {
         match e {
             Element::Joint(j) if j.stiffness.is_some() => {
-                // `[s; k]` of each lane's elastic joint.
-                let sk: [L; 7] = gather(t, legs, |leg| {
-                    let j = joint(leg, index)?;
-                    let s = j.twist_at(&leg.platform());
-                    let k = j.stiffness?;
-                    Some([s[0], s[1], s[2], s[3], s[4], s[5], k])
+                // Each lane's elastic twist `s` and stiffness `k` (not required finite: an
+                // infinitely stiff joint adds nothing).
+                let s: Vec6<L> = gather(t, legs, |leg| {
+                    let j = joint(leg, index).filter(|j| j.stiffness.is_some())?;
+                    Some(j.twist_at(&leg.platform()).into())
                 })?;
-                let s: Vec6<L> = [sk[0], sk[1], sk[2], sk[3], sk[4], sk[5]];
+                let mut ks = [[0.0]; 4];
+                for (k, leg) in ks.iter_mut().zip(legs) {
+                    *k = [joint(leg, index)
+                        .and_then(|j| j.stiffness)
+                        .ok_or(Fault::Lanes)?];
+                }
+                let [k] = transpose::<L, 1>(t, &ks);
                 let mut ns = [zero; M];
                 for (nsa, na) in ns.iter_mut().zip(n) {
                     *nsa = dot6(na, &s);
                 }
                 for a in 0..M {
-                    let w = ns[a] / sk[6];
+                    let w = ns[a] / k;
                     for b in 0..=a {
                         g[a][b] += w * ns[b];
                     }
@@ -458,13 +473,13 @@ mod tests {
         sets
     }
 
-    /// Each lane of a four-leg run equals that leg's one-leg run bit for bit, and the
-    /// mechanism's sum equals the one-leg sums taken in order.
     /// The AVX2 token [`Lanes4`] needs (outside a dispatched kernel its code is merely slow).
     fn simd() -> pulp::x86::V3 {
         pulp::x86::V3::try_new().expect("these tests need AVX2 (the lanes are what they test)")
     }
 
+    /// Each lane of a four-leg run equals that leg's one-leg run bit for bit, and the
+    /// mechanism's sum equals the one-leg sums taken in order.
     #[test]
     fn lanes_equal_one_leg_at_a_time_bit_for_bit() {
         for legs in leg_sets() {

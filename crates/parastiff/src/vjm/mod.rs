@@ -188,11 +188,18 @@ fn finite_difference_jacobians(leg: &PosedLeg) -> (Matrix6xX<f64>, Matrix6xX<f64
 /// `range N`. This form needs no 6×6 inverse, only the small `Nᵀ C N` (3×3 for a Tripteron
 /// leg), and `N` comes from a column-pivoted Householder QR of `J_q`: rank-revealing, so it stays
 /// finite and correct when `J_q` loses rank near a folded leg. Allocation-free. Errors if
-/// `Nᵀ C N` is not positive definite (a leg rigid in a direction it must transmit).
+/// an entry is not finite, or if `Nᵀ C N` is not positive definite (a leg rigid in a
+/// direction it must transmit).
 pub fn eliminate_passive(
     compliance: &Matrix6<f64>,
     passive: &[Vector6<f64>],
 ) -> Result<Matrix6<f64>> {
+    if !(compliance.iter().chain(passive.iter().flatten())).all(|v| v.is_finite()) {
+        return Err(crate::error::Error::SingularSystem {
+            method: "vjm",
+            detail: "non-finite compliance or passive twist",
+        });
+    }
     let mut twists = [[0.0f64; 6]; 6];
     for (t, p) in twists.iter_mut().zip(passive) {
         *t = (*p).into();

@@ -17,7 +17,7 @@ pub(super) const RANK_TOLERANCE: f64 = 1e-14;
 /// dozen transported element compliances, `16ε`.
 const RESTRICTED_ROUNDING: f64 = 16.0 * f64::EPSILON;
 
-/// Six lanes' worth of a 6-vector: entry `r` of the vector of every lane.
+/// A 6-vector whose entries are lanes (entry `r` of every lane's vector).
 pub(super) type Vec6<L> = [L; 6];
 
 /// Why a kernel run over several legs at once stopped: the legs need different code paths
