@@ -745,13 +745,21 @@ def main() -> None:
     for s_ in MSA:
         seq = [(n, t) for n, t in scaling[s_].items() if t]
         drops = [(a, b) for (a, ta), (b, tb) in zip(seq, seq[1:]) if tb < 0.7 * ta]
-        if drops:
+        if drops and s_ == "msa-sparse":
             w(f"**{s_} is not monotone in n**: its time falls from n = {drops[0][0]} to n = "
               f"{drops[0][1]} although the system grows. The likely cause (not verified by "
               "forcing one path): faer's symbolic sparse LU, called with default parameters "
               "(`SupernodalThreshold::AUTO`), picks a simplicial or a supernodal numeric "
               "factorisation from the structure, and the two differ by an order of magnitude on "
               "these block-banded systems; the fit for n ≥ 64 shows the cost above the switch.")
+            w("")
+        elif drops:
+            # No solver switch here (dense LU, or the chain's fixed-size condensation): a drop
+            # is not explained by the method, so it is reported as such.
+            w(f"**{s_} is not monotone in n**: its time falls from n = {drops[0][0]} to n = "
+              f"{drops[0][1]} although the work grows. The method has no size-dependent switch, "
+              "so this is not explained by it; on this shared host, medians of the same binary "
+              "move by up to ±20 % between runs, more at microsecond times.")
             w("")
     w(png_note)
     w("")
