@@ -86,3 +86,14 @@ def test_output_comparison_catches_a_changed_number() -> None:
     assert same_output("[1.2e-06 3.0]\nTrue\n", "[1.2000000000001e-06 3.0]\nTrue\n")
     assert not same_output("[1.2e-06 3.0]\n", "[1.3e-06 3.0]\n")
     assert not same_output("True\n", "False\n")
+
+
+def test_the_package_docstring_examples_run() -> None:
+    """``help(parastiff)``'s examples (the module docstring) give what they show."""
+    import doctest
+
+    import parastiff
+
+    result = doctest.testmod(parastiff, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted >= 10
+    assert result.failed == 0

@@ -26,6 +26,9 @@ Examples
 >>> m, ok = robot.max_deflection([[0.5, 0.5, 0.5], [0.0, 0.0, 0.3]], on_error="nan")
 >>> ok.tolist()
 [True, False]
+>>> m, why = robot.max_deflection([[0.5, 0.5, 0.5], [0.0, 0.0, 0.3]], on_error="status")
+>>> why.tolist()                                  # the core's reason for each row
+['ok', 'singular']
 
 Errors derive from :class:`ParastiffError` (a :class:`ValueError`):
 :class:`UnreachablePoseError`, :class:`SingularPoseError`, :class:`InvalidParameterError`,
