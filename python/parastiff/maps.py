@@ -42,14 +42,13 @@ import numpy as np
 from ._errors import InvalidParameterError
 from .grids import Grid, as_points, grid, paper_grid
 from .pose_status import (
-    FAILED,
     FLAGS,
     OK,
     call_batched,
-    codes_of,
     orientation_kwargs,
     orientation_rows,
     pose_flags,
+    row_codes,
     take_rows,
 )
 
@@ -519,8 +518,7 @@ def worst_case_map(
                 pts[s][ok], wr, **kw, on_error="status", **orientation_kwargs(take_rows(o, ok))
             )
             tw = np.asarray(res[0], dtype=float).reshape(ok.size, 6)
-            got = codes_of(res[-1])
-            got[(got == OK) & ~np.all(np.isfinite(tw), axis=1)] = FAILED
+            got = row_codes(res[-1], tw)
             good = got == OK
             sub[ok[~good]] = got[~good]
             idx = ok[good] + s.start

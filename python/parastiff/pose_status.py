@@ -108,6 +108,15 @@ def codes_of(names: Any) -> np.ndarray:
     return np.array([_CODE[s] for s in names], dtype=np.int8)
 
 
+def row_codes(names: Any, values: np.ndarray) -> np.ndarray:
+    """:func:`codes_of` the status names of an ``on_error="status"`` call, with a row whose
+    ``values`` (one row per status) are not all finite counted as ``"failed"``: not a checked
+    result."""
+    got = codes_of(names)
+    got[(got == OK) & ~np.all(np.isfinite(values), axis=1)] = FAILED
+    return got
+
+
 def _core_status(robot: Any, pts: np.ndarray, orient: np.ndarray | None) -> np.ndarray:
     status = getattr(robot, "status", None)
     if status is not None:
@@ -156,8 +165,7 @@ def call_batched(
     o = take_rows(orient, rows)
     res = call(pts[rows], on_error="status", **orientation_kwargs(o))
     vals = np.asarray(res[0], dtype=float).reshape(rows.size, width)
-    got = codes_of(res[-1])
-    got[(got == OK) & ~np.all(np.isfinite(vals), axis=1)] = FAILED
+    got = row_codes(res[-1], vals)
     good = got == OK
     out[rows[good]] = vals[good]
     codes[rows] = got

@@ -99,7 +99,8 @@ fn message(error: &Error, status: RowStatus, row: Option<Row>) -> String {
             total,
         }) => format!(
             "row {index} ({s}; the first of {failed} failing rows out of {total}): {error}; \
-             pass on_error=\"nan\" to get NaN rows and a validity mask, or see .status()"
+             pass on_error=\"nan\" (NaN rows and a validity mask) or on_error=\"status\" \
+             (NaN rows and each row's reason), or see .status()"
         ),
     }
 }

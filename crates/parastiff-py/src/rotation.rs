@@ -5,7 +5,6 @@ use numpy::PyArray2;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
-use crate::args::rows_arg;
 use crate::errors::invalid;
 
 /// The rotation matrix of URDF roll–pitch–yaw angles (rad), ``R = Rz(yaw)·Ry(pitch)·Rx(roll)``.
@@ -34,11 +33,10 @@ pub fn rpy_matrix<'py>(
     py: Python<'py>,
     rpy: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let arg = rows_arg::<3>(rpy, "rpy")?;
-    let [r, p, y] = match (arg.single, arg.rows::<3>()?) {
-        (true, [angles]) => *angles,
-        _ => return Err(invalid(py, "rpy", "a batch", "must have shape (3,)")),
-    };
+    // Three angles and nothing else: one message whatever the wrong shape.
+    let [r, p, y]: [f64; 3] = rpy
+        .extract()
+        .map_err(|_| invalid(py, "rpy", rpy.clone(), "must be three angles, shape (3,)"))?;
     if let Some(v) = [r, p, y].into_iter().find(|v| !v.is_finite()) {
         return Err(invalid(py, "rpy", v, "must be finite"));
     }

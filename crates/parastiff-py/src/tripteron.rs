@@ -351,7 +351,8 @@ impl PyTripteron {
     /// C : ndarray of float64, shape (6, 6) or (N, 6, 6)
     ///     ``t = C w`` (m/N, m/(N·m), rad/N, rad/(N·m) blocks), exactly symmetric.
     /// ok : bool or ndarray of bool, shape (N,)
-    ///     Only with ``on_error="nan"``.
+    ///     Only with ``on_error="nan"``. With ``on_error="status"``, each row's status name
+    ///     (str, or ndarray of str, shape (N,)) instead.
     ///
     /// Raises
     /// ------
@@ -385,7 +386,8 @@ impl PyTripteron {
     ///     ``λ₁ ≤ … ≤ λ₆``, all ``> 0`` (``K`` is checked positive definite first). Units are
     ///     mixed (N/m and N·m/rad), so the values depend on the unit of length.
     /// ok : bool or ndarray of bool, shape (N,)
-    ///     Only with ``on_error="nan"``.
+    ///     Only with ``on_error="nan"``. With ``on_error="status"``, each row's status name
+    ///     (str, or ndarray of str, shape (N,)) instead.
     ///
     /// Raises
     /// ------
@@ -422,7 +424,8 @@ impl PyTripteron {
     /// t : ndarray of float64, shape (6,) or (N, 6)
     ///     ``[dx, dy, dz, rx, ry, rz]``, m and rad, global frame at the platform point.
     /// ok : bool or ndarray of bool, shape (N,)
-    ///     Only with ``on_error="nan"``.
+    ///     Only with ``on_error="nan"``. With ``on_error="status"``, each row's status name
+    ///     (str, or ndarray of str, shape (N,)) instead.
     ///
     /// Raises
     /// ------
@@ -469,7 +472,8 @@ impl PyTripteron {
     /// deflection : float or ndarray of float64, shape (N,)
     ///     Worst-case deflection, m.
     /// ok : bool or ndarray of bool, shape (N,)
-    ///     Only with ``on_error="nan"``.
+    ///     Only with ``on_error="nan"``. With ``on_error="status"``, each row's status name
+    ///     (str, or ndarray of str, shape (N,)) instead.
     #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, on_error = "raise"),
         text_signature = "(self, /, points, force=1000.0, method='vjm', *, solver=None, on_error='raise')")]
     fn max_deflection<'py>(
@@ -502,7 +506,8 @@ impl PyTripteron {
     /// direction : ndarray of float64, shape (3,) or (N, 3)
     ///     Unit force direction of the worst case, global frame (sign arbitrary).
     /// ok : bool or ndarray of bool, shape (N,)
-    ///     Only with ``on_error="nan"``.
+    ///     Only with ``on_error="nan"``. With ``on_error="status"``, each row's status name
+    ///     (str, or ndarray of str, shape (N,)) instead.
     #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, on_error = "raise"),
         text_signature = "(self, /, points, force=1000.0, method='vjm', *, solver=None, on_error='raise')")]
     fn worst_case<'py>(
@@ -536,7 +541,8 @@ impl PyTripteron {
     ///     Dimensionless, ``>= 1`` (``inf`` if ``K`` is not positive definite). Note that
     ///     ``K`` mixes units (N/m and N·m/rad), so the value depends on the unit of length.
     /// ok : bool or ndarray of bool, shape (N,)
-    ///     Only with ``on_error="nan"``.
+    ///     Only with ``on_error="nan"``. With ``on_error="status"``, each row's status name
+    ///     (str, or ndarray of str, shape (N,)) instead.
     #[pyo3(signature = (points, method = "vjm", *, solver = None, on_error = "raise"))]
     fn condition_number<'py>(
         &self,
@@ -565,7 +571,8 @@ impl PyTripteron {
     ///     One row per leg in the order X, Y, Z; columns ``[d, q1, q2, q3]``: the actuator
     ///     displacement ``d`` (m) and the passive joint angles (rad), ``q3 = -q1 - q2``.
     /// ok : bool or ndarray of bool, shape (N,)
-    ///     Only with ``on_error="nan"``.
+    ///     Only with ``on_error="nan"``. With ``on_error="status"``, each row's status name
+    ///     (str, or ndarray of str, shape (N,)) instead.
     #[pyo3(signature = (points, *, on_error = "raise"))]
     fn inverse_kinematics<'py>(
         &self,
