@@ -362,8 +362,11 @@ fn check_beam(b: &PosedBeam, tol: f64) -> std::result::Result<(), &'static str> 
         None => {}
         Some(RotationFault::NonFinite) => return Err("non-finite beam rotation"),
         Some(RotationFault::NotOrthonormal(_)) => return Err("beam rotation is not orthonormal"),
-        Some(RotationFault::Improper(_)) => {
+        Some(RotationFault::Improper(det)) if det < 0.0 => {
             return Err("beam rotation is a reflection (det R = -1), not a rotation");
+        }
+        Some(RotationFault::Improper(_)) => {
+            return Err("beam rotation is not a rotation (|det R - 1| above the tolerance)");
         }
     }
     let chord = b.end - b.start;

@@ -325,3 +325,17 @@ fn the_default_orientation_is_asked_once_per_batch() {
     });
     assert_eq!(asked, 1, "stiffness map");
 }
+
+/// Regression: the maps took `&[P]` and now take any rows `&R`; a reference to a `Vec`
+/// reference (what `&points` is inside a function given `points: &Vec<_>`) is rows too.
+#[test]
+fn maps_accept_a_reference_to_rows() {
+    fn map(robot: &parastiff::Tripteron, points: &Vec<[f64; 3]>) -> usize {
+        parastiff::workspace::stiffness_map(robot, &points, parastiff::Method::Vjm)
+            .iter()
+            .filter(|k| k.is_ok())
+            .count()
+    }
+    let robot = parastiff::Tripteron::default();
+    assert_eq!(map(&robot, &vec![[0.5, 0.5, 0.5], [0.3, 0.4, 0.5]]), 2);
+}

@@ -183,7 +183,10 @@ fn beams_and_batch_orientations_agree_on_what_a_rotation_is() {
     let mirror = |m: &mut Matrix3<f64>| m.column_mut(2).neg_mut();
     let scale = |f: f64| move |m: &mut Matrix3<f64>| m.column_mut(2).scale_mut(f);
     let nan = |m: &mut Matrix3<f64>| m[(1, 2)] = f64::NAN;
-    let cases: [Case; 5] = [
+    // Orthonormal within the tolerance (‖RᵀR − I‖ ≈ 0.9 tol) but det R ≈ 1 + 1.35 tol: refused,
+    // and not called a reflection.
+    let uniform = |m: &mut Matrix3<f64>| *m *= 1.0 + 0.45 * POSED_TOLERANCE;
+    let cases: [Case; 6] = [
         ("itself", &|_| {}, None),
         (
             "0.375 tolerances",
@@ -197,6 +200,11 @@ fn beams_and_batch_orientations_agree_on_what_a_rotation_is() {
         ),
         ("mirrored", &mirror, Some(("reflection", "proper rotation"))),
         ("NaN", &nan, Some(("non-finite", "finite"))),
+        (
+            "uniformly scaled",
+            &uniform,
+            Some(("|det R - 1|", "proper rotation")),
+        ),
     ];
     assert_eq!(POSED_TOLERANCE, batch::ROTATION_TOLERANCE);
     for leg in valid_legs() {

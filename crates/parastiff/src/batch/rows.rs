@@ -65,6 +65,16 @@ impl<P: IntoPose + Copy + Sync, const N: usize> PoseRows for [P; N] {
     }
 }
 
+/// A reference to rows is the rows (so `&&Vec<_>` is accepted where `&[P]` used to be).
+impl<T: PoseRows + ?Sized> PoseRows for &T {
+    fn rows(&self) -> usize {
+        (**self).rows()
+    }
+    fn pose(&self, i: usize, default: &UnitQuaternion<f64>) -> Isometry3<f64> {
+        (**self).pose(i, default)
+    }
+}
+
 impl<P: IntoPose + Copy + Sync> PoseRows for Vec<P> {
     fn rows(&self) -> usize {
         self.len()

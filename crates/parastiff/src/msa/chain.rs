@@ -37,20 +37,7 @@ pub(crate) fn stiffness(legs: &[PosedLeg]) -> Result<Matrix6<f64>> {
 /// The condensation's error under this method's name: the caller asked for msa-chain, so
 /// keep the cause and name the method.
 fn named(e: Error) -> Error {
-    match e {
-        Error::IllConditioned {
-            estimate, bound, ..
-        } => Error::IllConditioned {
-            method: "msa-chain",
-            estimate,
-            bound,
-        },
-        Error::SingularSystem { detail, .. } => Error::SingularSystem {
-            method: "msa-chain",
-            detail,
-        },
-        other => other,
-    }
+    super::for_method(e, "msa-chain")
 }
 
 /// `K₂₂⁻¹` (local) of one of the beam's elements and the number of elements: each contributes

@@ -179,7 +179,7 @@ pub fn leg_stiffness_estimated(leg: &PosedLeg, solver: MsaSolver) -> Result<Esti
 
 /// `error` of the chain reference as an error of `method`, the LU path the caller asked for:
 /// its cause is kept, but a user who asked for `msa-dense` must not read `msa-chain`.
-fn for_method(error: Error, method: &'static str) -> Error {
+pub(crate) fn for_method(error: Error, method: &'static str) -> Error {
     match error {
         Error::SingularSystem { detail, .. } => Error::SingularSystem { method, detail },
         Error::IllConditioned {
