@@ -10,7 +10,8 @@
 //! - msa-chain checked every leg's subdivision before condensing any, so the error was the
 //!   first leg failing the check, not the first failing leg;
 //! - a NaN in a passive joint of a hand-built leg lost its pivot in the rank-revealing QR
-//!   and returned a finite K as if the leg had no passive joints (`Ok`).
+//!   and returned a finite K as if the leg had no passive joints (`Ok`);
+//! - an empty hand-built leg panicked (`PosedLeg::platform`) instead of an error.
 
 use nalgebra::{Matrix6, Point3, Unit, Vector3};
 use parastiff::{
@@ -141,4 +142,14 @@ fn a_non_finite_passive_joint_is_an_error() {
     let mut expected = Matrix6::identity();
     expected[(0, 0)] = 0.0;
     assert!((fine - expected).amax() <= 1e-15);
+}
+
+#[test]
+fn an_empty_leg_is_an_error_not_a_panic() {
+    let mut legs = legs();
+    legs[1].elements.clear();
+    let err = vjm::stiffness(&legs, Jacobians::Analytic).unwrap_err();
+    assert!(matches!(err, Error::InvalidModel { .. }), "{err:?}");
+    assert!(vjm::leg_stiffness(&legs[1], Jacobians::Analytic).is_err());
+    assert!(msa::stiffness(&legs, MsaSolver::Chain).is_err());
 }

@@ -137,8 +137,16 @@ fn condense<L: Lane>(
     legs: &[&PosedLeg],
     beam: &impl BeamCompliance,
 ) -> std::result::Result<[Vec6<L>; 6], Fault> {
+    // A hand-built leg may be empty (`platform()` needs an element): its validation error.
+    if let Some(Err(e)) = legs
+        .iter()
+        .find(|l| l.elements.is_empty())
+        .map(|l| l.validate())
+    {
+        return Err(Fault::Failed(e));
+    }
     let count = legs[0].elements.len();
-    if legs.iter().any(|leg| leg.elements.len() != count) {
+    if count == 0 || legs.iter().any(|leg| leg.elements.len() != count) {
         return Err(Fault::Lanes);
     }
     let p: [L; 3] = gather(t, legs, |leg| Some(leg.platform().coords.into()))?;
