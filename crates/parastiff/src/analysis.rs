@@ -58,6 +58,35 @@ pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f6
     }
 }
 
+/// [`stiffness_of_legs`] of each leg set into `out[j]` (sets that are `None` are left as they
+/// are): the same bits and errors, with the legs of all the sets condensed together where the
+/// method condenses legs in lanes (analytic VJM, msa-chain), so that a block of batch rows
+/// fills the lanes that one pose leaves idle.
+pub(crate) fn stiffness_of_leg_sets(
+    sets: &[Option<&[PosedLeg]>],
+    method: Method,
+    out: &mut [Result<Matrix6<f64>>],
+) {
+    match method {
+        Method::Vjm => {
+            vjm::stiffness_of_sets(sets, out);
+            for (set, k) in sets.iter().zip(out) {
+                if set.is_some() {
+                    crate::verify::stiffness_in_place(k, 0.0, method);
+                }
+            }
+        }
+        Method::Msa(solver) => msa::stiffness_of_sets(sets, solver, out),
+        Method::VjmFiniteDifference => {
+            for (set, k) in sets.iter().zip(out) {
+                if let Some(legs) = set {
+                    *k = stiffness_of_legs(legs, method);
+                }
+            }
+        }
+    }
+}
+
 /// The Cartesian stiffness `K` (6×6, global frame at the platform point) of `mechanism` at
 /// `pose` (a pose, or a platform point in m with the default orientation).
 pub fn stiffness<M: Mechanism + ?Sized>(

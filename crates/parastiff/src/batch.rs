@@ -36,9 +36,9 @@ use crate::kinematics::Mechanism;
 mod chunks;
 mod posing;
 mod rows;
-use chunks::wrong_buffer;
 pub use chunks::{CHUNK_ROWS, Column, GROUP_TARGET, RowOut, run};
-pub(crate) use posing::Posing;
+use chunks::{run_with, wrong_buffer};
+pub(crate) use posing::{BLOCK_ROWS, Block, Posing};
 pub use rows::{Oriented, PoseRows, ROTATION_TOLERANCE, Rotations, rotation_matrix};
 
 /// What happened to one row of a batch, as stored in the status buffer (`as u8`).
@@ -138,11 +138,18 @@ where
 {
     let posing = Posing::new(mechanism, points);
     let mut cols = [Column::new(out, 36)];
-    run(posing.rows(), &mut cols, status, cancel, |i, legs, o| {
-        let k = posing.stiffness(i, method, legs)?;
-        write_matrix(&f(&k)?, o.column(0));
-        Ok(())
-    })
+    run_with(
+        posing.rows(),
+        &mut cols,
+        status,
+        cancel,
+        Block::default,
+        |i, block, o| {
+            let k = posing.stiffness_in_block(i, method, block)?;
+            write_matrix(&f(k)?, o.column(0));
+            Ok(())
+        },
+    )
 }
 
 /// The stiffness `K` (6×6, row-major, 36 values per row) at every point.
@@ -193,9 +200,14 @@ where
     F: Fn(usize, &Matrix6<f64>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
 {
     let posing = Posing::new(mechanism, points);
-    run(posing.rows(), columns, status, cancel, |i, legs, o| {
-        f(i, &posing.stiffness(i, method, legs)?, o)
-    })
+    run_with(
+        posing.rows(),
+        columns,
+        status,
+        cancel,
+        Block::default,
+        |i, block, o| f(i, posing.stiffness_in_block(i, method, block)?, o),
+    )
 }
 
 /// The eigenvalues of `K`, ascending ([`analysis::eigenvalues`], 6 values per row).

@@ -283,12 +283,33 @@ impl TipCompliance {
     /// Whether `C` is finite and positive definite (its 1×1 and 2×2 diagonal blocks are);
     /// false for a beam built with a zero, negative or non-finite rigidity or length.
     pub fn is_positive_definite(&self) -> bool {
-        let block = |[d0, d1, d2]: [f64; 3]| {
-            d0 > 0.0 && d2 > 0.0 && d0 * d2 - d1 * d1 > 0.0 && d0.is_finite() && d2.is_finite()
-        };
-        let scalar = |d: f64| d > 0.0 && d.is_finite();
-        scalar(self.axial) && scalar(self.torsion) && block(self.bend_z) && block(self.bend_y)
+        terms_positive_definite(&self.terms())
     }
+}
+
+/// [`TipCompliance::is_positive_definite`] of the terms [`TipCompliance::terms`], in every
+/// lane: `a, t > 0` and the 2×2 blocks `[[d₀, d₁], [d₁, d₂]]` have `d₀, d₂ > 0` and
+/// `d₀d₂ − d₁² > 0`, all finite (`d < ∞`, false for a NaN). One place for the test, for one
+/// leg and for the lanes of the condensation kernel (comparisons per lane, no branches).
+#[inline(always)]
+pub(crate) fn terms_positive_definite<L: Lane>(c: &[L; 8]) -> bool {
+    let [a, t, z0, z1, z2, y0, y1, y2] = *c;
+    let zero = L::splat(a.token(), 0.0);
+    // Written out, not with closures: closures do not inherit the kernel's CPU features.
+    let mut all = L::and(positive_finite(a), positive_finite(t));
+    for d in [z0, z2, y0, y2] {
+        all = L::and(all, positive_finite(d));
+    }
+    all = L::and(all, (z0 * z2 - z1 * z1).gt(zero));
+    all = L::and(all, (y0 * y2 - y1 * y1).gt(zero));
+    L::all(all)
+}
+
+/// `0 < d < ∞` per lane (false for a NaN).
+#[inline(always)]
+fn positive_finite<L: Lane>(d: L) -> L::Mask {
+    let t = d.token();
+    L::and(d.gt(L::splat(t, 0.0)), L::splat(t, f64::INFINITY).gt(d))
 }
 
 /// `C x` for the terms [`TipCompliance::terms`] of `C`, in every lane (10 multiplications

@@ -65,8 +65,22 @@ pub const SYMMETRY_BOUND: f64 = ACCURACY_BOUND;
 /// assert!(verify::stiffness(-k, 0.0, Method::Vjm).is_err());
 /// ```
 pub fn stiffness(k: Matrix6<f64>, error: f64, method: Method) -> Result<Matrix6<f64>> {
+    check(&k, error, method)?;
+    Ok(k)
+}
+
+/// [`stiffness`]'s checks of `k` in place: a `K` that fails them becomes its error (a batch
+/// row's stiffness is verified where it is stored, not copied out and back).
+pub(crate) fn stiffness_in_place(k: &mut Result<Matrix6<f64>>, error: f64, method: Method) {
+    if let Some(e) = k.as_ref().ok().and_then(|k| check(k, error, method).err()) {
+        *k = Err(e);
+    }
+}
+
+/// The checks of [`stiffness`].
+fn check(k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
     let (name, bound) = (method.name(), bound(method));
-    let (scale, asymmetry) = scale_and_asymmetry(&k);
+    let (scale, asymmetry) = scale_and_asymmetry(k);
     if !scale.is_finite() {
         return Err(Error::SingularSystem {
             method: name,
@@ -81,13 +95,13 @@ pub fn stiffness(k: Matrix6<f64>, error: f64, method: Method) -> Result<Matrix6<
         });
     }
     accuracy(scale, error, name, bound)?;
-    if !positive_definite(&k) {
+    if !positive_definite(k) {
         return Err(Error::SingularSystem {
             method: name,
             detail: "stiffness matrix is not positive definite",
         });
     }
-    Ok(k)
+    Ok(())
 }
 
 /// `max |K|` (NaN or ∞ if an entry is not finite) and `max |K − Kᵀ|`, in one pass over

@@ -13,7 +13,7 @@ use nalgebra::{Matrix6, Point3, Vector6};
 use rayon::prelude::*;
 
 use crate::analysis::{self, Method, WorstCase};
-use crate::batch::{PoseRows, Posing};
+use crate::batch::{BLOCK_ROWS, Block, PoseRows, Posing};
 use crate::error::Result;
 use crate::kinematics::Mechanism;
 
@@ -29,9 +29,16 @@ where
     F: Fn(&Matrix6<f64>) -> Result<T> + Sync,
 {
     let posing = Posing::new(mechanism, poses);
-    (0..posing.rows())
+    let rows = posing.rows();
+    // Whole blocks per work item, so that no block is evaluated by two workers.
+    (0..rows.div_ceil(BLOCK_ROWS))
         .into_par_iter()
-        .map_init(Vec::new, |legs, i| f(&posing.stiffness(i, method, legs)?))
+        .map_init(Block::default, |block, b| {
+            (b * BLOCK_ROWS..rows.min((b + 1) * BLOCK_ROWS))
+                .map(|i| f(posing.stiffness_in_block(i, method, block)?))
+                .collect::<Vec<_>>()
+        })
+        .flatten_iter()
         .collect()
 }
 

@@ -62,16 +62,16 @@ struct Chunk<'a> {
 }
 
 impl Chunk<'_> {
-    fn evaluate<F>(&mut self, legs: &mut Vec<PosedLeg>, row: &F)
+    fn evaluate<S, F>(&mut self, scratch: &mut S, row: &F)
     where
-        F: Fn(usize, &mut Vec<PosedLeg>, &mut RowOut<'_, '_>) -> Result<()>,
+        F: Fn(usize, &mut S, &mut RowOut<'_, '_>) -> Result<()>,
     {
         for r in 0..self.status.len() {
             let mut out = RowOut {
                 parts: &mut self.parts,
                 row: r,
             };
-            match row(self.start + r, legs, &mut out) {
+            match row(self.start + r, scratch, &mut out) {
                 Ok(()) => self.status[r] = RowStatus::Ok as u8,
                 Err(e) => {
                     out.fill_nan();
@@ -142,6 +142,24 @@ pub fn run<F>(
 where
     F: Fn(usize, &mut Vec<PosedLeg>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
 {
+    run_with(rows, columns, status, cancel, Vec::new, row)
+}
+
+/// [`run`] with a per-thread scratch of any type, made by `scratch` (rows are visited in
+/// increasing order within each chunk of [`CHUNK_ROWS`], chunks are aligned on multiples of
+/// it, and a scratch is used by one thread at a time).
+pub(crate) fn run_with<S, F>(
+    rows: usize,
+    columns: &mut [Column<'_>],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+    scratch: fn() -> S,
+    row: F,
+) -> Result<Outcome>
+where
+    S: Send,
+    F: Fn(usize, &mut S, &mut RowOut<'_, '_>) -> Result<()> + Sync,
+{
     let mut chunks = chunks(rows, columns, status)?;
     let mut group = rayon::current_num_threads().max(1);
     let mut at = 0;
@@ -153,7 +171,7 @@ where
         let started = Instant::now();
         chunks[at..end]
             .par_iter_mut()
-            .for_each_init(Vec::new, |legs, c| c.evaluate(legs, &row));
+            .for_each_init(scratch, |s, c| c.evaluate(s, &row));
         group = next_group(group, started.elapsed());
         at = end;
     }

@@ -3,7 +3,7 @@
 use nalgebra::{Matrix6, UnitQuaternion};
 
 use super::PoseRows;
-use crate::analysis::{Method, stiffness_of_legs};
+use crate::analysis::{Method, stiffness_of_leg_sets, stiffness_of_legs};
 use crate::error::Result;
 use crate::kinematics::Mechanism;
 use crate::leg::PosedLeg;
@@ -50,5 +50,54 @@ impl<'a, M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'a, M, R> {
     ) -> Result<Matrix6<f64>> {
         self.pose(i, legs)?;
         stiffness_of_legs(legs, method)
+    }
+}
+
+/// Rows posed together and their legs condensed together: a block of [`BLOCK_ROWS`] fills
+/// the lanes of the condensation across poses (leg 0 of every row, then leg 1, …), where one
+/// Tripteron pose leaves one of four lanes idle. Row `i`'s block starts at the multiple of
+/// [`BLOCK_ROWS`] below it, so blocks never straddle the batch's chunks.
+pub(crate) const BLOCK_ROWS: usize = 8;
+
+/// The per-thread scratch of [`Posing::stiffness_in_block`]: the legs of one block of rows
+/// and their stiffnesses (the same bits and errors as [`Posing::stiffness`] row by row).
+#[derive(Debug, Default)]
+pub(crate) struct Block {
+    start: usize,
+    legs: Vec<Vec<PosedLeg>>,
+    k: Vec<Result<Matrix6<f64>>>,
+}
+
+impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
+    /// Row `i`'s stiffness by `method`, as [`stiffness`](Self::stiffness), from `block`: its
+    /// whole block of rows is evaluated the first time one of them is asked.
+    pub(crate) fn stiffness_in_block<'b>(
+        &self,
+        i: usize,
+        method: Method,
+        block: &'b mut Block,
+    ) -> Result<&'b Matrix6<f64>> {
+        let start = i - i % BLOCK_ROWS;
+        if block.k.is_empty() || block.start != start {
+            self.fill(start, method, block);
+        }
+        block.k[i - start].as_ref().map_err(Clone::clone)
+    }
+
+    /// Poses rows `start..start + BLOCK_ROWS` (or to the last row) and condenses their legs.
+    fn fill(&self, start: usize, method: Method, block: &mut Block) {
+        let rows = BLOCK_ROWS.min(self.rows() - start);
+        block.start = start;
+        block.legs.resize_with(rows, Vec::new);
+        block.k.clear();
+        for (j, legs) in block.legs.iter_mut().enumerate() {
+            let posed = self.pose(start + j, legs);
+            block.k.push(posed.map(|()| Matrix6::zeros()));
+        }
+        let mut sets: [Option<&[PosedLeg]>; BLOCK_ROWS] = [None; BLOCK_ROWS];
+        for ((set, legs), k) in sets.iter_mut().zip(&block.legs).zip(&block.k) {
+            *set = k.is_ok().then_some(legs.as_slice());
+        }
+        stiffness_of_leg_sets(&sets[..rows], method, &mut block.k);
     }
 }

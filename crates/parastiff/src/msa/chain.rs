@@ -22,7 +22,7 @@ use nalgebra::Matrix6;
 use crate::beam::{PosedBeam, TipCompliance};
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
-use crate::vjm::{condense_legs, condense_serial};
+use crate::vjm::{condense_legs, condense_serial, condense_sets};
 
 /// One leg's stiffness by node-by-node condensation.
 pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
@@ -32,6 +32,13 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
 /// `K = Σ K_leg` of the legs by node-by-node condensation (several legs at once).
 pub(crate) fn stiffness(legs: &[PosedLeg]) -> Result<Matrix6<f64>> {
     condense_legs(legs, beam_compliance).map_err(named)
+}
+
+/// `K` of each leg set into `out[j]` (`None` sets are left as they are), all the sets' legs
+/// condensed together: the same bits and errors as [`super::stiffness_estimated`] of each set
+/// alone (the first leg failing [`super::check_subdivision`] ends its set's legs).
+pub(crate) fn stiffness_of_sets(sets: &[Option<&[PosedLeg]>], out: &mut [Result<Matrix6<f64>>]) {
+    condense_sets(sets, beam_compliance, super::check_subdivision, named, out);
 }
 
 /// The condensation's error under this method's name: the caller asked for msa-chain, so

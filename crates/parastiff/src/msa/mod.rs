@@ -242,6 +242,30 @@ pub fn stiffness(legs: &[PosedLeg], solver: MsaSolver) -> Result<Matrix6<f64>> {
     crate::verify::stiffness(e.k, e.error, crate::analysis::Method::Msa(solver))
 }
 
+/// [`stiffness`] of each leg set into `out[j]` (sets that are `None` are left as they are);
+/// with the chain solver, the legs of all the sets are condensed together (the same bits).
+pub(crate) fn stiffness_of_sets(
+    sets: &[Option<&[PosedLeg]>],
+    solver: MsaSolver,
+    out: &mut [Result<Matrix6<f64>>],
+) {
+    if solver.resolved() == MsaSolver::Chain {
+        chain::stiffness_of_sets(sets, out);
+        let method = crate::analysis::Method::Msa(solver);
+        for (set, k) in sets.iter().zip(out) {
+            if set.is_some() {
+                crate::verify::stiffness_in_place(k, 0.0, method);
+            }
+        }
+        return;
+    }
+    for (set, k) in sets.iter().zip(out) {
+        if let Some(legs) = set {
+            *k = stiffness(legs, solver);
+        }
+    }
+}
+
 /// Number of sparse symbolic analyses held by the process-wide cache: one per distinct leg
 /// structure ([`Signature`]) solved by [`MsaSolver::Sparse`] so far.
 pub fn cached_structures() -> usize {

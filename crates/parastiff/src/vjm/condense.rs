@@ -27,10 +27,12 @@
 // Index loops over the small fixed arrays read as the formulas they compute.
 #![allow(clippy::needless_range_loop)]
 
+use std::borrow::Borrow;
+
 use nalgebra::Matrix6;
 
 use super::passive::{Fault, Vec6, stiffness_from_restricted_compliance, transmitted_wrenches};
-use crate::beam::{PosedBeam, TipCompliance, apply_terms};
+use crate::beam::{PosedBeam, TipCompliance, apply_terms, terms_positive_definite};
 use crate::error::{Error, Result};
 use crate::lane::Lane;
 #[cfg(target_arch = "x86_64")]
@@ -50,6 +52,27 @@ pub(crate) fn condense_serial(leg: &PosedLeg, beam: impl BeamCompliance) -> Resu
 /// CPU has AVX2; the sum is taken in leg order and the error is the first leg's that fails,
 /// as one leg at a time.
 pub(crate) fn condense_legs(legs: &[PosedLeg], beam: impl BeamCompliance) -> Result<Matrix6<f64>> {
+    let mut sum = Ok(Matrix6::zeros());
+    condense_each(legs, beam, |_, k| {
+        if let Ok(s) = &mut sum {
+            match k {
+                Ok(k) => *s += k,
+                Err(e) => sum = Err(e),
+            }
+        }
+    });
+    sum
+}
+
+/// Each leg's `K_c` (6×6), in leg order, given to `sink(i, K_c of legs[i])`: four legs at a
+/// time where the CPU has AVX2 (lane `i` is bit for bit the one-leg result of its leg); legs
+/// that cannot share the lanes, or that fail, are redone one by one, so each has its own
+/// result. The legs may belong to different mechanisms or poses.
+pub(crate) fn condense_each<T: Borrow<PosedLeg>>(
+    legs: &[T],
+    beam: impl BeamCompliance,
+    mut sink: impl FnMut(usize, Result<Matrix6<f64>>),
+) {
     #[cfg(target_arch = "x86_64")]
     if let Some(simd) = pulp::x86::V3::try_new() {
         return pulp::Simd::vectorize(
@@ -58,14 +81,13 @@ pub(crate) fn condense_legs(legs: &[PosedLeg], beam: impl BeamCompliance) -> Res
                 simd,
                 legs,
                 beam: &beam,
+                sink: &mut sink,
             },
         );
     }
-    let mut sum = Matrix6::zeros();
-    for leg in legs {
-        sum += condense_serial(leg, &beam)?;
+    for (i, leg) in legs.iter().enumerate() {
+        sink(i, condense_serial(leg.borrow(), &beam));
     }
-    Ok(sum)
 }
 
 /// [`condense_serial`]'s arguments, for [`pulp`]'s run-time dispatch.
@@ -90,24 +112,31 @@ fn one_leg(leg: &PosedLeg, beam: &impl BeamCompliance) -> Result<Matrix6<f64>> {
     Ok(Matrix6::from_fn(|r, c| k[r][c]))
 }
 
-/// [`condense_legs`]'s arguments, for the AVX2 variant only ([`Lanes4`] needs it).
+/// [`condense_each`]'s arguments, for the AVX2 variant only ([`Lanes4`] needs it).
 #[cfg(target_arch = "x86_64")]
-struct InLanes<'a, F> {
+struct InLanes<'a, T, F, K> {
     simd: pulp::x86::V3,
-    legs: &'a [PosedLeg],
+    legs: &'a [T],
     beam: &'a F,
+    sink: &'a mut K,
 }
 
 #[cfg(target_arch = "x86_64")]
-impl<F: BeamCompliance> pulp::WithSimd for InLanes<'_, F> {
-    type Output = Result<Matrix6<f64>>;
+impl<T, F, K> pulp::WithSimd for InLanes<'_, T, F, K>
+where
+    T: Borrow<PosedLeg>,
+    F: BeamCompliance,
+    K: FnMut(usize, Result<Matrix6<f64>>),
+{
+    type Output = ();
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        let mut sum = Matrix6::zeros();
-        for group in self.legs.chunks(Lanes4::WIDTH) {
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        for (g, group) in self.legs.chunks(Lanes4::WIDTH).enumerate() {
+            let first = g * Lanes4::WIDTH;
             // A lone leg, or a group padded with copies of its first leg (results unused).
-            let lanes: [&PosedLeg; 4] = std::array::from_fn(|i| group.get(i).unwrap_or(&group[0]));
+            let lanes: [&PosedLeg; 4] =
+                std::array::from_fn(|i| group.get(i).unwrap_or(&group[0]).borrow());
             let together = if group.len() > 1 {
                 condense::<Lanes4>(self.simd, &lanes, self.beam)
             } else {
@@ -116,17 +145,19 @@ impl<F: BeamCompliance> pulp::WithSimd for InLanes<'_, F> {
             match together {
                 Ok(k) => {
                     for lane in 0..group.len() {
-                        sum += Matrix6::from_fn(|r, c| k[r][c].lane(lane));
+                        (self.sink)(
+                            first + lane,
+                            Ok(Matrix6::from_fn(|r, c| k[r][c].lane(lane))),
+                        );
                     }
                 }
                 Err(_) => {
-                    for leg in group {
-                        sum += one_leg(leg, self.beam)?;
+                    for (i, leg) in group.iter().enumerate() {
+                        (self.sink)(first + i, one_leg(leg.borrow(), self.beam));
                     }
                 }
             }
         }
-        Ok(sum)
     }
 }
 
@@ -311,14 +342,6 @@ fn place_beam<L: Lane>(
             return Err(Fault::Lanes);
         };
         let (terms, count) = beam(b)?;
-        // `Beam`'s fields are public, so `Beam::new`'s checks may have been bypassed: a
-        // compliance that is not positive definite is refused here, for every caller.
-        if !terms.is_positive_definite() {
-            return Err(Fault::Failed(Error::SingularSystem {
-                method: "vjm",
-                detail: "beam element block K22 is not positive definite",
-            }));
-        }
         if *pieces.get_or_insert(count) != count {
             return Err(Fault::Lanes);
         }
@@ -344,6 +367,15 @@ fn place_beam<L: Lane>(
         ];
     }
     let c = transpose(t, &c);
+    // `Beam`'s fields are public, so `Beam::new`'s checks may have been bypassed: a
+    // compliance that is not positive definite is refused here, for every caller (in lanes,
+    // any lane's failure sends the legs one by one, where each gets its own error).
+    if !terms_positive_definite(&c) {
+        return Err(Fault::Failed(Error::SingularSystem {
+            method: "vjm",
+            detail: "beam element block K22 is not positive definite",
+        }));
+    }
     let geometry: [L; 15] = transpose(t, &geometry);
     let pieces = pieces.unwrap_or(1);
     let rt = [

@@ -235,3 +235,89 @@ fn mutated_legs_agree_with_one_leg_at_a_time() {
     // Both outcomes were exercised.
     assert!(compared[0] > 1000 && compared[1] > 200, "{compared:?}");
 }
+
+/// What the output of an absent set holds before and after.
+fn absent() -> Error {
+    Error::InvalidParameter {
+        name: "absent",
+        value: 0.0,
+        reason: "not a set",
+    }
+}
+
+/// Blocks of mutated leg sets (some absent) condensed together, leg-major: each set gets what
+/// its legs give one at a time in leg order, the same bits or the same first error, with a
+/// precheck that ends a set's legs at its first failing leg (as msa-chain's subdivision
+/// check does) and a renaming of the condensation's errors only.
+#[test]
+fn sets_condensed_together_agree_with_each_set_alone() {
+    let robot = Tripteron::default();
+    let hexapod = Model::preset("gough-stewart").expect("preset");
+    let sources = [
+        robot
+            .pose_legs(&Isometry3::translation(0.3, 0.4, 0.5))
+            .unwrap(),
+        hexapod
+            .pose_legs(&Isometry3::translation(0.0, 0.0, 1.0))
+            .unwrap(),
+    ];
+    // Refuses a leg whose element count was changed by a mutation.
+    let precheck = |leg: &PosedLeg| {
+        if leg.elements.len() % 2 == 1 {
+            Err(Error::InvalidParameter {
+                name: "elements",
+                value: leg.elements.len() as f64,
+                reason: "odd",
+            })
+        } else {
+            Ok(())
+        }
+    };
+    let rename = |e: Error| crate::msa::for_method(e, "renamed");
+    let spring = springs()[1];
+    let mut s = 5u64;
+    let mut compared = [0usize; 3];
+    for _ in 0..400 {
+        let source = &sources[(uniform(&mut s) * 2.0) as usize % 2];
+        let rows = 1 + (uniform(&mut s) * 9.0) as usize;
+        let mut block: Vec<Option<Vec<PosedLeg>>> = Vec::new();
+        for _ in 0..rows {
+            let mut legs = source.clone();
+            for _ in 0..(uniform(&mut s) * 1.6) as usize {
+                let k = (uniform(&mut s) * legs.len() as f64) as usize % legs.len();
+                mutate(&mut legs[k], &mut s);
+            }
+            block.push((uniform(&mut s) > 0.15).then_some(legs));
+        }
+        let sets: Vec<Option<&[PosedLeg]>> = block.iter().map(|b| b.as_deref()).collect();
+        let mut out: Vec<Result<Matrix6<f64>>> = vec![Err(absent()); rows];
+        crate::vjm::condense_sets(&sets, spring, precheck, rename, &mut out);
+        for (set, got) in sets.iter().zip(&out) {
+            let Some(legs) = set else {
+                assert_eq!(got, &Err(absent()), "an absent set is left as it was");
+                compared[2] += 1;
+                continue;
+            };
+            let alone: Result<Matrix6<f64>> = legs.iter().try_fold(Matrix6::zeros(), |sum, leg| {
+                precheck(leg)?;
+                Ok(sum + condense_serial(leg, spring).map_err(rename)?)
+            });
+            match (got, &alone) {
+                (Ok(a), Ok(b)) => {
+                    assert!(
+                        a.iter()
+                            .zip(b.iter())
+                            .all(|(x, y)| x.to_bits() == y.to_bits())
+                    );
+                    compared[0] += 1;
+                }
+                (Err(a), Err(b)) => {
+                    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+                    compared[1] += 1;
+                }
+                _ => panic!("together {got:?} against alone {alone:?}"),
+            }
+        }
+    }
+    assert!(compared.iter().all(|&c| c > 100), "{compared:?}");
+}

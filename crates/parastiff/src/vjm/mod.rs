@@ -21,8 +21,10 @@ use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
 
 mod condense;
 mod passive;
+mod sets;
 
 pub(crate) use condense::{condense_legs, condense_serial};
+pub(crate) use sets::condense_sets;
 
 use crate::beam::{PosedBeam, TipCompliance};
 use crate::error::Result;
@@ -261,6 +263,13 @@ pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>
         k += leg_stiffness(leg, jacobians)?;
     }
     Ok(k)
+}
+
+/// Analytic VJM `K = Σ K_c` of each leg set into `out[j]` (sets that are `None` are left as
+/// they are), the legs of all the sets condensed together ([`condense_sets`]): the same bits
+/// and errors as [`stiffness`] of each set alone.
+pub(crate) fn stiffness_of_sets(sets: &[Option<&[PosedLeg]>], out: &mut [Result<Matrix6<f64>>]) {
+    condense_sets(sets, tip_compliance, |_| Ok(()), |e| e, out);
 }
 
 /// Finite-difference VJM `K` with its a-posteriori error estimate: its distance (largest
