@@ -1,7 +1,7 @@
 """Type stubs of the native module ``parastiff._parastiff`` (see the runtime docstrings)."""
 
 import os
-from typing import Any, Literal, TypedDict, final, overload
+from typing import Any, Literal, Protocol, TypedDict, final, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -313,7 +313,14 @@ class _Workspace(TypedDict):
     max: tuple[float, float, float]
     rpy: tuple[float, float, float]
 
-_Orientation = ArrayLike | Any | None
+class _AsMatrix(Protocol):
+    """Anything with ``.as_matrix()`` giving (3, 3) or (N, 3, 3) rotations (a scipy ``Rotation``)."""
+
+    def as_matrix(self) -> ArrayLike: ...
+
+# What `orientation=` accepts (crates/parastiff-py/src/args.rs `orientation_arg`): None, a
+# (3, 3) or (N, 3, 3) array-like of rotation matrices, or an object with `.as_matrix()`.
+_Orientation = ArrayLike | _AsMatrix | None
 
 @final
 class Model:
@@ -337,6 +344,7 @@ class Model:
     def __eq__(self, other: object, /) -> bool: ...
     def __hash__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[str]]: ...
+    @overload
     def stiffness(
         self,
         points: ArrayLike,
@@ -344,8 +352,29 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan", "status"] = "raise",
-    ) -> Any: ...
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
     def compliance(
         self,
         points: ArrayLike,
@@ -353,8 +382,29 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan", "status"] = "raise",
-    ) -> Any: ...
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
     def eigenvalues(
         self,
         points: ArrayLike,
@@ -362,8 +412,29 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan", "status"] = "raise",
-    ) -> Any: ...
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
     def condition_number(
         self,
         points: ArrayLike,
@@ -371,8 +442,29 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan", "status"] = "raise",
-    ) -> Any: ...
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats | float: ...
+    @overload
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Mask | bool]: ...
+    @overload
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Statuses]: ...
+    @overload
     def deflection(
         self,
         points: ArrayLike,
@@ -381,8 +473,31 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan", "status"] = "raise",
-    ) -> Any: ...
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
     def max_deflection(
         self,
         points: ArrayLike,
@@ -391,8 +506,31 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan", "status"] = "raise",
-    ) -> Any: ...
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats | float: ...
+    @overload
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Mask | bool]: ...
+    @overload
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Statuses]: ...
+    @overload
     def worst_case(
         self,
         points: ArrayLike,
@@ -401,18 +539,57 @@ class Model:
         *,
         solver: _Solver | None = None,
         orientation: _Orientation = None,
-        on_error: Literal["raise", "nan", "status"] = "raise",
-    ) -> Any: ...
+        on_error: Literal["raise"] = "raise",
+    ) -> tuple[_Floats | float, _Floats]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Floats, _Mask | bool]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Floats, _Statuses]: ...
     def status(
         self, points: ArrayLike, *, orientation: _Orientation = None
     ) -> NDArray[np.str_] | _Status: ...
+    @overload
     def inverse_kinematics(
         self,
         points: ArrayLike,
         orientation: _Orientation = None,
         *,
-        on_error: Literal["raise", "nan", "status"] = "raise",
-    ) -> Any: ...
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def inverse_kinematics(
+        self,
+        points: ArrayLike,
+        orientation: _Orientation = None,
+        *,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def inverse_kinematics(
+        self,
+        points: ArrayLike,
+        orientation: _Orientation = None,
+        *,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
     def posed_legs(self, point: ArrayLike, orientation: _Orientation = None) -> list[_Leg]: ...
     def plot(
         self, point: ArrayLike, orientation: _Orientation = None, ax: Any = None, **kw: Any
