@@ -3,12 +3,13 @@
 use nalgebra::Point3;
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use parastiff::Method;
+use parastiff::batch::rotation_matrix;
 use parastiff::names;
 use pyo3::exceptions::{PyOverflowError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyInt, PyTuple};
 
-use crate::errors::{invalid, name_error};
+use crate::errors::{Row, argument_row_error, invalid, name_error};
 
 /// What a batch does with a failing row.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -237,19 +238,20 @@ pub fn points_arg<'py>(obj: &Bound<'py, PyAny>) -> PyResult<RowsArg<'py>> {
     rows_arg::<3>(obj, "points")
 }
 
-/// Rejects a non-finite wrench before any work: it is an argument error, whatever `on_error`.
-pub fn check_wrenches(py: Python<'_>, wrenches: &[[f64; 6]], single: bool) -> PyResult<()> {
-    for (i, w) in wrenches.iter().enumerate() {
-        if let Some(v) = w.iter().find(|v| !v.is_finite()) {
-            let at = if single {
-                String::new()
-            } else {
-                format!(" (row {i})")
-            };
-            return Err(invalid(py, "wrench", *v, &format!("must be finite{at}")));
-        }
+/// Rejects a non-finite wrench given once for every row, before any work: it would make
+/// every row invalid, so it is an argument error of the call, whatever `on_error`. A
+/// non-finite wrench of a per-row array is not checked here: the core makes that row
+/// [`RowStatus::Invalid`](parastiff::batch::RowStatus::Invalid), like a non-finite point.
+fn check_common_wrench(py: Python<'_>, wrench: &[f64; 6]) -> PyResult<()> {
+    match wrench.iter().find(|v| !v.is_finite()) {
+        Some(v) => Err(invalid(
+            py,
+            "wrench",
+            *v,
+            "must be finite (it applies to every row)",
+        )),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// One point of shape `(3,)`.
@@ -320,7 +322,30 @@ pub fn orientation_arg<'py>(
         }
     };
     let flat = array.call_method1("reshape", ((-1i64, 9i64),))?;
-    Ok(Some((rows_arg::<9>(&flat, "orientation")?, one)))
+    let matrices = rows_arg::<9>(&flat, "orientation")?;
+    if !one {
+        check_rotation_rows(py, matrices.rows::<9>()?)?;
+    }
+    Ok(Some((matrices, one)))
+}
+
+/// Rejects per-row matrices of which one is not a rotation (the check of the core's
+/// [`rotation_matrix`]), naming the first bad row and how many there are: the core's
+/// `Oriented::new` rejects them too, but without a row.
+fn check_rotation_rows(py: Python<'_>, matrices: &[[f64; 9]]) -> PyResult<()> {
+    let mut bad = matrices
+        .iter()
+        .enumerate()
+        .filter_map(|(i, m)| rotation_matrix(m).err().map(|e| (i, e)));
+    let Some((index, error)) = bad.next() else {
+        return Ok(());
+    };
+    let row = Row {
+        index,
+        failed: 1 + bad.count(),
+        total: matrices.len(),
+    };
+    Err(argument_row_error(py, &error, row))
 }
 
 /// The rows of a deflection batch: `(rows, single, wrenches)` for `n_points` points and the
@@ -333,7 +358,9 @@ pub fn wrenches_arg<'a>(
 ) -> PyResult<(usize, bool, parastiff::batch::Wrenches<'a>)> {
     use parastiff::batch::Wrenches;
     let wrench_rows = ws.rows::<6>()?;
-    check_wrenches(py, wrench_rows, ws.single)?;
+    if let (true, [w]) = (ws.single, wrench_rows) {
+        check_common_wrench(py, w)?;
+    }
     let (n, single) = match (points_single, ws.single) {
         (_, true) => (n_points, points_single),
         (true, false) => (wrench_rows.len(), false),

@@ -83,8 +83,9 @@ pub struct Row {
     pub total: usize,
 }
 
-/// The message of a core error, prefixed with its place in a batch.
-fn message(error: &Error, status: RowStatus, row: Option<Row>) -> String {
+/// The message of a core error, prefixed with its place in a batch; with `hint`, a batch
+/// with several failing rows points to the policies that keep the valid rows.
+fn message(error: &Error, status: RowStatus, row: Option<Row>, hint: bool) -> String {
     let s = status.name();
     match row {
         None => error.to_string(),
@@ -97,18 +98,43 @@ fn message(error: &Error, status: RowStatus, row: Option<Row>) -> String {
             index,
             failed,
             total,
-        }) => format!(
+        }) if hint => format!(
             "row {index} ({s}; the first of {failed} failing rows out of {total}): {error}; \
              pass on_error=\"nan\" (NaN rows and a validity mask) or on_error=\"status\" \
              (NaN rows and each row's reason), or see .status()"
         ),
+        Some(Row {
+            index,
+            failed,
+            total,
+        }) => {
+            format!("row {index} ({s}; the first of {failed} failing rows out of {total}): {error}")
+        }
     }
 }
 
 /// Maps a core [`Error`] to its Python exception; `row` names the first failing row of a batch.
 pub fn core_error(py: Python<'_>, error: &Error, row: Option<Row>) -> PyErr {
     let status = RowStatus::of(error);
-    let message = message(error, status, row);
+    convert(py, error, row, message(error, status, row, true))
+}
+
+/// The error of a per-row argument whose bad row rejects the whole call, whatever
+/// `on_error` (a per-row orientation that is not a rotation): the core error, named by its
+/// first bad row, without the hint to pass `on_error` (which would not help).
+pub fn argument_row_error(py: Python<'_>, error: &Error, row: Row) -> PyErr {
+    let status = RowStatus::of(error);
+    convert(
+        py,
+        error,
+        Some(row),
+        message(error, status, Some(row), false),
+    )
+}
+
+/// The Python exception of `error` with `message`; `row` fills the position attributes.
+fn convert(py: Python<'_>, error: &Error, row: Option<Row>, message: String) -> PyErr {
+    let status = RowStatus::of(error);
     let position = |kw: &Bound<'_, PyDict>| -> PyResult<()> {
         kw.set_item("index", row.map(|r| r.index))?;
         kw.set_item("failed", row.map(|r| r.failed))?;

@@ -21,8 +21,10 @@ use crate::legs::{legs_to_py, plot_forward};
 /// model's default platform orientation), a ``(3, 3)`` rotation matrix for every point, an
 /// ``(N, 3, 3)`` array (one per point), or any object with ``.as_matrix()`` (a scipy
 /// ``Rotation``). Each matrix must be a rotation (``|RᵀR − I| <= 1e-9``, ``det R = +1``),
-/// else :class:`InvalidParameterError`. A ``Model`` is immutable, compares by its content,
-/// hashes by its TOML text and pickles.
+/// else :class:`InvalidParameterError` for the whole call, whatever ``on_error`` (for an
+/// ``(N, 3, 3)`` array the message and ``index`` name the first bad row, ``failed`` counts
+/// them). A ``Model`` is immutable, compares by its content, hashes by its TOML text and
+/// pickles.
 ///
 /// Examples
 /// --------
@@ -261,6 +263,10 @@ impl PyModel {
     }
 
     /// The deflection twists ``t = K⁻¹ w``: as ``Tripteron.deflection``, plus ``orientation``.
+    ///
+    /// A non-finite row of a per-row wrench array makes that row ``"invalid"`` (NaN with
+    /// ``on_error="nan"``/``"status"``, raised naming the row with ``"raise"``); one wrench
+    /// of shape ``(6,)`` that is not finite is an argument error, whatever ``on_error``.
     #[pyo3(signature = (points, wrench, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
     #[allow(clippy::too_many_arguments)]
     fn deflection<'py>(

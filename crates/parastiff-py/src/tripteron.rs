@@ -416,8 +416,13 @@ impl PyTripteron {
     ///     ``[fx, fy, fz, mx, my, mz]``, N and N·m, global frame at the platform point. One
     ///     wrench applies to every point; ``(N, 6)`` gives one wrench per point; one point with
     ///     ``(M, 6)`` wrenches gives ``M`` twists of the same pose (one stiffness).
-    /// method, solver, on_error
+    /// method, solver
     ///     As in :meth:`stiffness`.
+    /// on_error : {"raise", "nan", "status"}, default "raise"
+    ///     As in :meth:`stiffness`. A row of an ``(N, 6)`` or ``(M, 6)`` wrench array with a
+    ///     non-finite value is a failing row like a non-finite point: status ``"invalid"``,
+    ///     NaN values with ``"nan"``/``"status"``, an :class:`InvalidParameterError` naming
+    ///     the row with ``"raise"``.
     ///
     /// Returns
     /// -------
@@ -430,8 +435,8 @@ impl PyTripteron {
     /// Raises
     /// ------
     /// SingularPoseError, UnreachablePoseError, InvalidParameterError
-    ///     As in :meth:`stiffness`; also for a non-finite wrench (whatever ``on_error``) or
-    ///     mismatched row counts.
+    ///     As in :meth:`stiffness`; also for a wrench of shape ``(6,)`` (one for every row)
+    ///     that is not finite, whatever ``on_error``, and for mismatched row counts.
     #[pyo3(signature = (points, wrench, method = "vjm", *, solver = None, on_error = "raise"))]
     fn deflection<'py>(
         &self,

@@ -339,3 +339,60 @@ fn maps_accept_a_reference_to_rows() {
     let robot = parastiff::Tripteron::default();
     assert_eq!(map(&robot, &vec![[0.5, 0.5, 0.5], [0.3, 0.4, 0.5]]), 2);
 }
+
+/// A non-finite value in a per-row wrench makes that row `Invalid` (NaN, its index the first
+/// error), as `RowStatus::Invalid` says, in both row layouts (one wrench per point; one point
+/// with many wrenches); the other rows solve `K t = w`.
+#[test]
+fn a_non_finite_row_wrench_is_that_rows_invalid_status() {
+    let robot = Tripteron::default();
+    let many: Vec<[f64; 3]> = points(6).into_iter().take(6).collect();
+    let one = [[0.4, 0.6, 0.5]];
+    let mut ws: Vec<[f64; 6]> = (0..6)
+        .map(|i| std::array::from_fn(|j| ((i * 6 + j) as f64).cos() * 1e3))
+        .collect();
+    ws[2][4] = f64::NAN;
+    ws[4][0] = f64::NEG_INFINITY;
+    for pts in [&many[..], &one[..]] {
+        let mut t = vec![0.0; 6 * ws.len()];
+        let mut st = vec![0; ws.len()];
+        let s = finished(
+            batch::deflection(
+                &robot,
+                pts,
+                Wrenches::PerRow(&ws),
+                Method::Vjm,
+                &mut t,
+                &mut st,
+                &mut || false,
+            )
+            .unwrap(),
+        );
+        assert_eq!(s.failed, 2);
+        match s.first_error {
+            Some((
+                2,
+                Error::InvalidParameter {
+                    name: "wrench",
+                    value,
+                    ..
+                },
+            )) => {
+                assert!(value.is_nan())
+            }
+            other => panic!("{other:?}"),
+        }
+        for (i, (w, t)) in ws.iter().zip(t.chunks(6)).enumerate() {
+            if i == 2 || i == 4 {
+                assert_eq!(st[i], RowStatus::Invalid as u8, "row {i}");
+                assert!(t.iter().all(|v| v.is_nan()), "row {i}: {t:?}");
+                continue;
+            }
+            assert_eq!(st[i], RowStatus::Ok as u8, "row {i}");
+            let p = pts[if pts.len() == 1 { 0 } else { i }];
+            let k = robot.stiffness(p, Method::Vjm).unwrap();
+            let r = k * Vector6::from_column_slice(t) - Vector6::from(*w);
+            assert!(r.amax() < 1e-9 * Vector6::from(*w).amax(), "row {i}");
+        }
+    }
+}
