@@ -199,3 +199,38 @@ def test_gough_stewart_preset_from_python_is_gosselins_strut_mapping():
         for p, r, k in zip(points, rots, ks):
             ref = _gosselin(robot, p, r)
             assert np.abs(k - ref).max() <= 1e-10 * np.abs(ref).max(), (method, solver, p)
+
+
+def _one_leg_model(passive_revolutes: int) -> str:
+    """A one-leg model file whose chain has `passive_revolutes` revolutes, then an actuator
+    and a link: ``passive_revolutes + 1`` joint DOF (the core's issue_leg_dof_limit test)."""
+    revolutes = '  { joint = "revolute", axis = [0, 0, 1] },\n' * passive_revolutes
+    return (
+        "[materials.steel]\nyoung_modulus = 2.1e11\nshear_modulus = 8.1e10\n"
+        '[sections.rod]\nshape = "circle"\ndiameter = 0.02\n'
+        '[[legs]]\nname = "A"\nbase = { xyz = [0, 0, 0] }\nattach = { xyz = [0, 0, 0] }\n'
+        "chain = [\n"
+        f"{revolutes}"
+        '  { joint = "prismatic", axis = [0, 0, 1], stiffness = 1e6 },\n'
+        '  { link = [0, 0, 0.5], material = "steel", section = "rod" },\n'
+        "]\n"
+    )
+
+
+def test_a_leg_beyond_the_ik_limit_is_a_model_error(tmp_path) -> None:
+    """A 13-DOF leg (the IK handles 12) is refused when the model is read, as an
+    ``InvalidModelError`` naming the chain and its line. (The core's ``TooManyJoints``, of a
+    model built from parts, maps to the same class; no Python call builds a model from
+    parts, so a file is the reachable path.)"""
+    assert ps.Model.from_toml(_one_leg_model(11)).legs[0]["dof"] == 12
+    text = _one_leg_model(12)
+    f = tmp_path / "long_leg.toml"
+    f.write_text(text)
+    for build, source in (
+        (lambda: ps.Model.from_toml(text), None),
+        (lambda: ps.Model.from_file(f), str(f)),
+    ):
+        with pytest.raises(ps.InvalidModelError) as e:
+            build()
+        assert (e.value.source, e.value.path, e.value.line) == (source, "legs[0].chain", 11)
+        assert "13 joint DOF" in e.value.reason and "at most 12" in e.value.reason

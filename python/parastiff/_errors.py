@@ -198,7 +198,8 @@ class InvalidParameterError(ParastiffError):
 
 class InvalidModelError(ParastiffError):
     """A model file or text is invalid: a TOML syntax error, a missing or unknown key, a value
-    out of its domain, or a mechanism that cannot be assembled.
+    out of its domain, or a mechanism that cannot be assembled (such as a leg with more joint
+    DOF than the inverse kinematics handles, 12).
 
     The message names the source, the key path and the line, e.g.
     ``"robot.toml: legs[2].chain[3].axis: line 41: must be a non-zero vector"``.

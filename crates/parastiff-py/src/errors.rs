@@ -211,7 +211,55 @@ fn convert(py: Python<'_>, error: &Error, row: Option<Row>, message: String) -> 
             kw.set_item("reason", reason)?;
             position(kw)
         }),
+        // Refused when a model is built from parts: a model error, like a model file's
+        // (which reports the same limit as an `InvalidModel` at the leg's chain).
+        Error::TooManyJoints { .. } => make_error(py, "InvalidModelError", message, |kw| {
+            kw.set_item("reason", error.to_string())?;
+            position(kw)
+        }),
         // `Error` is non-exhaustive: a future variant still becomes a catchable error.
         _ => make_error(py, "ParastiffError", message, position),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Makes `parastiff._errors` importable from the checkout's `python/parastiff` without
+    /// the package's `__init__` (which needs the built extension module).
+    fn errors_package(py: Python<'_>) -> PyResult<()> {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../python/parastiff");
+        let package = py
+            .import("types")?
+            .getattr("ModuleType")?
+            .call1(("parastiff",))?;
+        package.setattr("__path__", vec![dir])?;
+        py.import("sys")?
+            .getattr("modules")?
+            .set_item("parastiff", package)
+    }
+
+    /// `Error::TooManyJoints` (a model built from parts) is an `InvalidModelError`, the
+    /// class a model file's too long leg raises; no Python call reaches it, hence this test.
+    #[test]
+    fn too_many_joints_is_an_invalid_model_error() {
+        Python::initialize();
+        Python::attach(|py| {
+            errors_package(py).unwrap();
+            let error = Error::TooManyJoints {
+                leg: "Y".into(),
+                dof: 13,
+                limit: 12,
+            };
+            let e = core_error(py, &error, None);
+            let class = e.get_type(py);
+            assert_eq!(class.name().unwrap().to_string(), "InvalidModelError");
+            let value = e.value(py);
+            let reason: String = value.getattr("reason").unwrap().extract().unwrap();
+            assert_eq!(reason, error.to_string());
+            assert!(value.getattr("path").unwrap().is_none());
+            assert_eq!(value.str().unwrap().to_string(), error.to_string());
+        });
     }
 }
