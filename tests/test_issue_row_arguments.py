@@ -226,3 +226,30 @@ def test_one_bad_orientation_for_all_rows_has_no_row() -> None:
         with pytest.raises(ps.InvalidParameterError, match=r"^invalid parameter orientation") as e:
             m.stiffness(pts, orientation=orientation)
         assert e.value.index is None and "orthonormal" in e.value.reason
+
+
+def test_maps_and_pose_flags_name_the_bad_orientation_row_of_all_their_points() -> None:
+    """The maps (finite points only) name the row of their points; ``pose_flags`` poses only
+    the finite points, and the row the core names is renumbered as a row of all the points,
+    not of that subset."""
+    m, pts = _model_points()
+    orientation = _forms(bad_row=7)["matrices"]
+    with_nan = pts.copy()
+    with_nan[[1, 2]] = np.nan  # skipped by the core call: the rows after them shift by two
+    calls = {
+        "deflection_map": lambda: ps.deflection_map(m, pts, np.ones(6), orientation=orientation),
+        "worst_case_map": lambda: ps.worst_case_map(m, pts, orientation=orientation),
+        "pose_flags": lambda: ps.pose_flags(m, pts, orientation),
+        "pose_flags with NaN points": lambda: ps.pose_flags(m, with_nan, orientation),
+    }
+    for name, call in calls.items():
+        with pytest.raises(ps.InvalidParameterError) as e:
+            call()
+        assert str(e.value).startswith(f"row 7 of {N} (invalid): invalid parameter "), name
+        assert (e.value.index, e.value.failed, e.value.name) == (7, 1, "orientation"), name
+        assert "orthonormal" in e.value.reason
+    orientation[[4, 9]] = np.diag([1.0, -1.0, 1.0])
+    with pytest.raises(ps.InvalidParameterError) as e:
+        ps.pose_flags(m, with_nan, orientation)
+    assert str(e.value).startswith(f"row 4 (invalid; the first of 3 failing rows out of {N}): ")
+    assert "det R = +1" in str(e.value) and e.value.index == 4

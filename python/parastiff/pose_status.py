@@ -131,7 +131,9 @@ def pose_flags(robot: Any, points: Any, orientation: Any = None) -> np.ndarray:
     Codes: ``0`` ok, ``1`` singular, ``2`` unreachable, ``3`` invalid (a NaN or infinite
     coordinate), ``4`` failed. Computes no stiffness. ``points`` is a :class:`Grid`, one point
     ``(3,)`` or ``(N, 3)``; ``orientation`` (models only) as in the robot's methods. ``None``,
-    non-numeric points or a wrong shape raise :class:`InvalidParameterError`.
+    non-numeric points or a wrong shape raise :class:`InvalidParameterError`, as does a
+    per-point orientation that is not a rotation (its message and ``index`` name its row of
+    ``points``; the orientations of non-finite points are not checked).
     """
     pts, _ = as_points(points, finite=False)
     orient = orientation_rows(orientation, pts.shape[0])
@@ -139,8 +141,36 @@ def pose_flags(robot: Any, points: Any, orientation: Any = None) -> np.ndarray:
     codes = np.full(pts.shape[0], INVALID, dtype=np.int8)
     rows = np.flatnonzero(finite)
     if rows.size:
-        codes[rows] = _core_status(robot, pts[rows], take_rows(orient, rows))
+        try:
+            codes[rows] = _core_status(robot, pts[rows], take_rows(orient, rows))
+        except InvalidParameterError as e:
+            raise _renumbered(e, rows, pts.shape[0]) from None
     return codes
+
+
+def _renumbered(e: InvalidParameterError, rows: np.ndarray, total: int) -> InvalidParameterError:
+    """``e``, raised by a call over the points ``rows`` of ``total``, with its row (a bad
+    orientation row rejects the whole call) renumbered as a row of all the points."""
+    if e.index is None or rows.size == total:
+        return e
+    index = int(rows[e.index])
+    # The core's message is "row i of n (status): error" or "row i (status; the first of k
+    # failing rows out of n): error" (crates/parastiff-py/src/errors.rs).
+    error = str(e).split("): ", 1)[-1]
+    where = (
+        f"row {index} of {total} ({e.status})"
+        if e.failed == 1
+        else f"row {index} ({e.status}; the first of {e.failed} failing rows out of {total})"
+    )
+    return InvalidParameterError(
+        f"{where}: {error}",
+        name=e.name,
+        value=e.value,
+        reason=e.reason,
+        index=index,
+        failed=e.failed,
+        status=e.status,
+    )
 
 
 def call_batched(
