@@ -264,9 +264,10 @@ impl PyModel {
 
     /// The deflection twists ``t = K⁻¹ w``: as ``Tripteron.deflection``, plus ``orientation``.
     ///
-    /// A non-finite row of a per-row wrench array makes that row ``"invalid"`` (NaN with
-    /// ``on_error="nan"``/``"status"``, raised naming the row with ``"raise"``); one wrench
-    /// of shape ``(6,)`` that is not finite is an argument error, whatever ``on_error``.
+    /// A non-finite row of a per-row wrench array makes that row ``"invalid"`` (the pose's
+    /// own status if its pose fails too; NaN with ``on_error="nan"``/``"status"``, raised
+    /// naming the row with ``"raise"``); one wrench of shape ``(6,)`` that is not finite is
+    /// an argument error, whatever ``on_error``.
     #[pyo3(signature = (points, wrench, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
     #[allow(clippy::too_many_arguments)]
     fn deflection<'py>(

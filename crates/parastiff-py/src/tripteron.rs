@@ -420,9 +420,10 @@ impl PyTripteron {
     ///     As in :meth:`stiffness`.
     /// on_error : {"raise", "nan", "status"}, default "raise"
     ///     As in :meth:`stiffness`. A row of an ``(N, 6)`` or ``(M, 6)`` wrench array with a
-    ///     non-finite value is a failing row like a non-finite point: status ``"invalid"``,
-    ///     NaN values with ``"nan"``/``"status"``, an :class:`InvalidParameterError` naming
-    ///     the row with ``"raise"``.
+    ///     non-finite value is a failing row like a non-finite point: status ``"invalid"``
+    ///     (the pose's own status if its pose fails too), NaN values with
+    ///     ``"nan"``/``"status"``, an :class:`InvalidParameterError` naming the row with
+    ///     ``"raise"``.
     ///
     /// Returns
     /// -------
