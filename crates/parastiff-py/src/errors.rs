@@ -83,8 +83,9 @@ pub struct Row {
     pub total: usize,
 }
 
-/// The message of a core error, prefixed with its place in a batch.
-fn message(error: &Error, status: RowStatus, row: Option<Row>) -> String {
+/// The message of a core error, prefixed with its place in a batch; with `hint`, a batch
+/// with several failing rows points to the policies that keep the valid rows.
+fn message(error: &Error, status: RowStatus, row: Option<Row>, hint: bool) -> String {
     let s = status.name();
     match row {
         None => error.to_string(),
@@ -97,18 +98,43 @@ fn message(error: &Error, status: RowStatus, row: Option<Row>) -> String {
             index,
             failed,
             total,
-        }) => format!(
+        }) if hint => format!(
             "row {index} ({s}; the first of {failed} failing rows out of {total}): {error}; \
              pass on_error=\"nan\" (NaN rows and a validity mask) or on_error=\"status\" \
              (NaN rows and each row's reason), or see .status()"
         ),
+        Some(Row {
+            index,
+            failed,
+            total,
+        }) => {
+            format!("row {index} ({s}; the first of {failed} failing rows out of {total}): {error}")
+        }
     }
 }
 
 /// Maps a core [`Error`] to its Python exception; `row` names the first failing row of a batch.
 pub fn core_error(py: Python<'_>, error: &Error, row: Option<Row>) -> PyErr {
     let status = RowStatus::of(error);
-    let message = message(error, status, row);
+    convert(py, error, row, message(error, status, row, true))
+}
+
+/// The error of a per-row argument whose bad row rejects the whole call, whatever
+/// `on_error` (a per-row orientation that is not a rotation): the core error, named by its
+/// first bad row, without the hint to pass `on_error` (which would not help).
+pub fn argument_row_error(py: Python<'_>, error: &Error, row: Row) -> PyErr {
+    let status = RowStatus::of(error);
+    convert(
+        py,
+        error,
+        Some(row),
+        message(error, status, Some(row), false),
+    )
+}
+
+/// The Python exception of `error` with `message`; `row` fills the position attributes.
+fn convert(py: Python<'_>, error: &Error, row: Option<Row>, message: String) -> PyErr {
+    let status = RowStatus::of(error);
     let position = |kw: &Bound<'_, PyDict>| -> PyResult<()> {
         kw.set_item("index", row.map(|r| r.index))?;
         kw.set_item("failed", row.map(|r| r.failed))?;
@@ -185,7 +211,55 @@ pub fn core_error(py: Python<'_>, error: &Error, row: Option<Row>) -> PyErr {
             kw.set_item("reason", reason)?;
             position(kw)
         }),
+        // Refused when a model is built from parts: a model error, like a model file's
+        // (which reports the same limit as an `InvalidModel` at the leg's chain).
+        Error::TooManyJoints { .. } => make_error(py, "InvalidModelError", message, |kw| {
+            kw.set_item("reason", error.to_string())?;
+            position(kw)
+        }),
         // `Error` is non-exhaustive: a future variant still becomes a catchable error.
         _ => make_error(py, "ParastiffError", message, position),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Makes `parastiff._errors` importable from the checkout's `python/parastiff` without
+    /// the package's `__init__` (which needs the built extension module).
+    fn errors_package(py: Python<'_>) -> PyResult<()> {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../python/parastiff");
+        let package = py
+            .import("types")?
+            .getattr("ModuleType")?
+            .call1(("parastiff",))?;
+        package.setattr("__path__", vec![dir])?;
+        py.import("sys")?
+            .getattr("modules")?
+            .set_item("parastiff", package)
+    }
+
+    /// `Error::TooManyJoints` (a model built from parts) is an `InvalidModelError`, the
+    /// class a model file's too long leg raises; no Python call reaches it, hence this test.
+    #[test]
+    fn too_many_joints_is_an_invalid_model_error() {
+        Python::initialize();
+        Python::attach(|py| {
+            errors_package(py).unwrap();
+            let error = Error::TooManyJoints {
+                leg: "Y".into(),
+                dof: 13,
+                limit: 12,
+            };
+            let e = core_error(py, &error, None);
+            let class = e.get_type(py);
+            assert_eq!(class.name().unwrap().to_string(), "InvalidModelError");
+            let value = e.value(py);
+            let reason: String = value.getattr("reason").unwrap().extract().unwrap();
+            assert_eq!(reason, error.to_string());
+            assert!(value.getattr("path").unwrap().is_none());
+            assert_eq!(value.str().unwrap().to_string(), error.to_string());
+        });
     }
 }
