@@ -70,11 +70,7 @@ pub(crate) fn stiffness_of_leg_sets(
     match method {
         Method::Vjm => {
             vjm::stiffness_of_sets(sets, out);
-            for (set, k) in sets.iter().zip(out) {
-                if set.is_some() {
-                    crate::verify::stiffness_in_place(k, 0.0, method);
-                }
-            }
+            crate::verify::stiffnesses_in_place(out, 0.0, method);
         }
         Method::Msa(solver) => msa::stiffness_of_sets(sets, solver, out),
         Method::VjmFiniteDifference => {

@@ -39,6 +39,8 @@ pub(crate) trait Lane:
     fn from_lanes(token: Self::Token, x: [f64; 4]) -> Self;
     /// `√x` per lane.
     fn sqrt(self) -> Self;
+    /// `|x|` per lane (the sign bit cleared, as [`f64::abs`]).
+    fn abs(self) -> Self;
     /// [`f64::max`] per lane (a NaN operand yields the other).
     fn max(self, other: Self) -> Self;
     /// [`f64::min`] per lane.
@@ -59,6 +61,8 @@ pub(crate) trait Lane:
     fn all(mask: Self::Mask) -> bool;
     /// The first lane where `mask` holds.
     fn first(mask: Self::Mask) -> Option<usize>;
+    /// Whether `mask` holds in lane `i`.
+    fn holds(mask: Self::Mask, i: usize) -> bool;
 }
 
 impl Lane for f64 {
@@ -83,6 +87,10 @@ impl Lane for f64 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
     }
     #[inline(always)]
     fn max(self, other: Self) -> Self {
@@ -123,6 +131,10 @@ impl Lane for f64 {
     #[inline(always)]
     fn first(mask: bool) -> Option<usize> {
         mask.then_some(0)
+    }
+    #[inline(always)]
+    fn holds(mask: bool, _i: usize) -> bool {
+        mask
     }
 }
 
@@ -241,6 +253,11 @@ mod avx {
             self.with(self.simd.avx._mm256_sqrt_pd(self.v))
         }
         #[inline(always)]
+        fn abs(self) -> Self {
+            let sign = self.simd.avx._mm256_set1_pd(-0.0);
+            self.with(self.simd.avx._mm256_andnot_pd(sign, self.v))
+        }
+        #[inline(always)]
         fn max(self, other: Self) -> Self {
             self.nan_aware(other, self.simd.avx._mm256_max_pd(other.v, self.v))
         }
@@ -285,6 +302,10 @@ mod avx {
         fn first(mask: Mask4) -> Option<usize> {
             let bits = Lanes4::bits(mask);
             (bits != 0).then(|| bits.trailing_zeros() as usize)
+        }
+        #[inline(always)]
+        fn holds(mask: Mask4, i: usize) -> bool {
+            Lanes4::bits(mask) >> i & 1 == 1
         }
     }
 }

@@ -23,6 +23,12 @@ use nalgebra::Matrix6;
 
 use crate::analysis::Method;
 use crate::error::{Error, Result};
+use crate::lane::Lane;
+
+#[cfg(target_arch = "x86_64")]
+mod lanes;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use lanes::stiffnesses_in_place;
 
 /// The largest accepted relative a-posteriori error bound of a returned stiffness,
 /// `max |δK| / max |K|`. VJM and the chain condensation agree to ~1e-13 wherever the
@@ -77,10 +83,31 @@ pub(crate) fn stiffness_in_place(k: &mut Result<Matrix6<f64>>, error: f64, metho
     }
 }
 
+/// [`stiffness_in_place`] of every entry (one at a time on this target).
+#[cfg(not(target_arch = "x86_64"))]
+pub(crate) fn stiffnesses_in_place(ks: &mut [Result<Matrix6<f64>>], error: f64, method: Method) {
+    for k in ks {
+        stiffness_in_place(k, error, method);
+    }
+}
+
 /// The checks of [`stiffness`].
 fn check(k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
-    let (name, bound) = (method.name(), bound(method));
     let (scale, asymmetry) = scale_and_asymmetry(k);
+    decide(scale, asymmetry, || positive_definite(k), error, method)
+}
+
+/// [`stiffness`]'s verdict from `max |K|`, `max |K − Kᵀ|` and whether `K` is positive
+/// definite (asked last): one place for the order of the checks and their errors, for one
+/// matrix and for the lanes of `stiffnesses_in_place`.
+fn decide(
+    scale: f64,
+    asymmetry: f64,
+    definite: impl FnOnce() -> bool,
+    error: f64,
+    method: Method,
+) -> Result<()> {
+    let (name, bound) = (method.name(), bound(method));
     if !scale.is_finite() {
         return Err(Error::SingularSystem {
             method: name,
@@ -95,7 +122,7 @@ fn check(k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
         });
     }
     accuracy(scale, error, name, bound)?;
-    if !positive_definite(k) {
+    if !definite() {
         return Err(Error::SingularSystem {
             method: name,
             detail: "stiffness matrix is not positive definite",
@@ -108,25 +135,45 @@ fn check(k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
 /// the entries with one accumulator per column, so that the six reductions are independent
 /// (a single running sum or maximum over 36 entries is a chain of 36 dependent operations).
 fn scale_and_asymmetry(k: &Matrix6<f64>) -> (f64, f64) {
-    let (mut scale, mut asymmetry, mut sum) = ([0.0f64; 6], [0.0f64; 6], [0.0f64; 6]);
-    for c in 0..6 {
-        for r in 0..6 {
-            let v = k[(r, c)];
-            sum[c] += v;
-            scale[c] = larger(scale[c], v.abs());
-            if r > c {
-                asymmetry[c] = larger(asymmetry[c], (v - k[(c, r)]).abs());
-            }
-        }
-    }
-    let total: f64 = sum.iter().sum();
+    let (scale, asymmetry, total) = sweep::<f64>(&k.data.0);
     // A NaN or ∞ entry makes its column's sum, hence the total, non-finite (`larger` may
     // drop a NaN). A total that overflows with finite entries is decided entry by entry.
     if !total.is_finite() && !k.iter().all(|v| v.is_finite()) {
         return (f64::NAN, f64::NAN);
     }
-    let fold = |a: [f64; 6]| a.iter().fold(0.0f64, |m, &v| larger(m, v));
-    (fold(scale), fold(asymmetry))
+    (scale, asymmetry)
+}
+
+/// `max |K|`, `max |K − Kᵀ|` and `Σ K` per lane, `k` by columns (`k[c][r] = K_rc`), with
+/// [`larger`]'s comparison.
+#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
+#[inline(always)]
+fn sweep<L: Lane>(k: &[[L; 6]; 6]) -> (L, L, L) {
+    let zero = L::splat(k[0][0].token(), 0.0);
+    let (mut scale, mut asymmetry, mut sum) = ([zero; 6], [zero; 6], [zero; 6]);
+    for c in 0..6 {
+        for r in 0..6 {
+            let v = k[c][r];
+            sum[c] += v;
+            scale[c] = larger_lanes(scale[c], v.abs());
+            if r > c {
+                asymmetry[c] = larger_lanes(asymmetry[c], (v - k[r][c]).abs());
+            }
+        }
+    }
+    let (mut s, mut a, mut total) = (zero, zero, zero);
+    for c in 0..6 {
+        s = larger_lanes(s, scale[c]);
+        a = larger_lanes(a, asymmetry[c]);
+        total += sum[c];
+    }
+    (s, a, total)
+}
+
+/// [`larger`] per lane.
+#[inline(always)]
+fn larger_lanes<L: Lane>(a: L, b: L) -> L {
+    L::select(a.gt(b), a, b)
 }
 
 /// The larger of `a` and `b` in one comparison (one `maxsd`; `f64::max`'s NaN rule costs
@@ -138,29 +185,40 @@ pub(crate) fn larger(a: f64, b: f64) -> f64 {
 /// Whether the symmetric `k` (lower triangle read) is positive definite: every pivot
 /// `dⱼ` of its `L D Lᵀ` factorisation is `> 0` (the same test as a Cholesky factorisation,
 /// without its square roots: one division per column). `false` for any NaN.
-#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
 fn positive_definite(k: &Matrix6<f64>) -> bool {
+    pivots_positive::<f64>(&k.data.0)
+}
+
+/// [`positive_definite`] per lane, `k` by columns (`k[c][r] = K_rc`, the lower triangle read).
+#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
+#[inline(always)]
+fn pivots_positive<L: Lane>(k: &[[L; 6]; 6]) -> L::Mask {
+    let t = k[0][0].token();
+    let (zero, one) = (L::splat(t, 0.0), L::splat(t, 1.0));
     // `w[i][j] = L_ij · d_j` (j < i) and `inv[j] = 1/d_j`.
-    let mut w = [[0.0f64; 6]; 6];
-    let mut inv = [0.0f64; 6];
+    let mut w = [[zero; 6]; 6];
+    let mut inv = [zero; 6];
+    let mut positive = one.gt(zero);
     for j in 0..6 {
-        let mut d = k[(j, j)];
+        let mut d = k[j][j];
         for p in 0..j {
             d -= w[j][p] * w[j][p] * inv[p];
         }
-        if d.is_nan() || d <= 0.0 {
-            return false;
+        // `d > 0` is false for a NaN; a lane that failed goes on with meaningless numbers.
+        positive = L::and(positive, d.gt(zero));
+        if !L::any(positive) {
+            return positive;
         }
-        inv[j] = 1.0 / d;
+        inv[j] = one / d;
         for i in j + 1..6 {
-            let mut s = k[(i, j)];
+            let mut s = k[j][i];
             for p in 0..j {
                 s -= w[i][p] * w[j][p] * inv[p];
             }
             w[i][j] = s;
         }
     }
-    true
+    positive
 }
 
 /// Checks an absolute error estimate `error` against `bound` relative to `scale` (the
@@ -228,5 +286,52 @@ mod tests {
         // Finite entries whose sum overflows are still finite.
         let big = Matrix6::from_element(f64::MAX);
         assert_eq!(scale_and_asymmetry(&big), (f64::MAX, 0.0));
+    }
+
+    /// Four rows at a time in lanes give each row its one-row verdict: definite, indefinite,
+    /// asymmetric, NaN, infinite, overflowing, and rows that are already errors.
+    #[test]
+    fn rows_in_lanes_get_their_one_row_verdict() {
+        let mut kinds = [0usize; 4];
+        for seed in 0..600u64 {
+            let ks: Vec<Result<Matrix6<f64>>> = (0..1 + seed as usize % 9)
+                .map(|j| {
+                    let a = matrix(seed * 16 + j as u64);
+                    let mut k = a * a.transpose() * 1e6 + Matrix6::identity() * (j as f64 - 2.0);
+                    match (seed + j as u64) % 9 {
+                        0 => k[(4, 1)] += 1e-3 * k.amax(),
+                        1 => k[(2, 2)] = f64::NAN,
+                        2 => k[(5, 0)] = f64::INFINITY,
+                        3 => k = Matrix6::from_element(f64::MAX),
+                        4 => {
+                            return Err(Error::InvalidParameter {
+                                name: "row",
+                                value: j as f64,
+                                reason: "posing failed",
+                            });
+                        }
+                        5 => k = -k,
+                        _ => {}
+                    }
+                    Ok(k)
+                })
+                .collect();
+            for (error, method) in [(0.0, Method::Vjm), (1e-3, Method::VjmFiniteDifference)] {
+                let mut together = ks.clone();
+                stiffnesses_in_place(&mut together, error, method);
+                for (row, alone) in together.iter().zip(&ks) {
+                    let mut alone = alone.clone();
+                    stiffness_in_place(&mut alone, error, method);
+                    assert_eq!(format!("{row:?}"), format!("{alone:?}"), "seed {seed}");
+                    kinds[match row {
+                        Ok(_) => 0,
+                        Err(Error::SingularSystem { .. }) => 1,
+                        Err(Error::IllConditioned { .. }) => 2,
+                        Err(_) => 3,
+                    }] += 1;
+                }
+            }
+        }
+        assert!(kinds.iter().all(|&n| n > 50), "{kinds:?}");
     }
 }

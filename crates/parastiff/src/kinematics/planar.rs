@@ -87,6 +87,44 @@ pub enum TwoLinkReach {
 /// assert!((s.sin_q2 / REF - 1.0).abs() < 1e-15);
 /// ```
 pub fn solve_two_link(x: f64, y: f64, l1: f64, l2: f64, elbow: Elbow) -> TwoLinkReach {
+    // Compiled for x86-64-v3 too, picked at run time: its exact products are one FMA each.
+    pulp::Arch::new().dispatch(TwoLink {
+        x,
+        y,
+        l1,
+        l2,
+        elbow,
+    })
+}
+
+/// [`solve_two_link`]'s arguments, for [`pulp`]'s run-time dispatch.
+struct TwoLink {
+    x: f64,
+    y: f64,
+    l1: f64,
+    l2: f64,
+    elbow: Elbow,
+}
+
+impl pulp::WithSimd for TwoLink {
+    type Output = TwoLinkReach;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> TwoLinkReach {
+        let TwoLink {
+            x,
+            y,
+            l1,
+            l2,
+            elbow,
+        } = self;
+        solve(x, y, l1, l2, elbow)
+    }
+}
+
+/// [`solve_two_link`] itself.
+#[inline(always)]
+fn solve(x: f64, y: f64, l1: f64, l2: f64, elbow: Elbow) -> TwoLinkReach {
     let r2 = DoubleDouble::square(x).add(DoubleDouble::square(y));
     let outer = DoubleDouble::square_of_sum(l1, l2).sub(r2); // (l₁+l₂)² − r²
     let inner = r2.sub(DoubleDouble::square_of_sum(l1, -l2)); // r² − (l₁−l₂)²
@@ -119,6 +157,7 @@ pub fn solve_two_link(x: f64, y: f64, l1: f64, l2: f64, elbow: Elbow) -> TwoLink
 /// `|(x, y)| · |(a, b)|`: `√((x² + y²)(a² + b²))` (one square root instead of two calls
 /// of the C library's `hypot`, several times the cost), or the `hypot` form when the
 /// squares overflow or underflow (extreme lengths).
+#[inline(always)]
 fn product_of_norms(x: f64, y: f64, a: f64, b: f64) -> f64 {
     let squared = (x * x + y * y) * (a * a + b * b);
     if squared.is_normal() {
@@ -137,29 +176,39 @@ struct DoubleDouble {
 }
 
 impl DoubleDouble {
-    /// `v²`, exactly.
+    /// `v²`, exactly (barring overflow): `fma(v, v, −hi)` rounds `v² − hi` once, and it is
+    /// representable. In the x86-64-v3 build of [`solve_two_link`] that is one instruction;
+    /// elsewhere a C library call, exact too.
+    #[inline(always)]
     fn square(v: f64) -> Self {
-        let (hi, lo) = crate::msa::refine::two_product(v, v);
-        DoubleDouble { hi, lo }
+        let hi = v * v;
+        DoubleDouble {
+            hi,
+            lo: v.mul_add(v, -hi),
+        }
     }
 
     /// `(u + v)²` to double-double accuracy (`u + v` itself carried exactly).
+    #[inline(always)]
     fn square_of_sum(u: f64, v: f64) -> Self {
         let (s, e) = crate::msa::refine::two_sum(u, v);
         // (s + e)² = s² + 2se + e², the last term below the double-double precision.
         DoubleDouble::square(s).add_f64(2.0 * s * e)
     }
 
+    #[inline(always)]
     fn add_f64(self, v: f64) -> Self {
         let (s, e) = crate::msa::refine::two_sum(self.hi, v);
         DoubleDouble::normalised(s, e + self.lo)
     }
 
+    #[inline(always)]
     fn add(self, other: Self) -> Self {
         let (s, e) = crate::msa::refine::two_sum(self.hi, other.hi);
         DoubleDouble::normalised(s, e + self.lo + other.lo)
     }
 
+    #[inline(always)]
     fn sub(self, other: Self) -> Self {
         self.add(DoubleDouble {
             hi: -other.hi,
@@ -167,6 +216,7 @@ impl DoubleDouble {
         })
     }
 
+    #[inline(always)]
     fn normalised(hi: f64, lo: f64) -> Self {
         let s = hi + lo;
         DoubleDouble {
@@ -175,6 +225,7 @@ impl DoubleDouble {
         }
     }
 
+    #[inline(always)]
     fn value(self) -> f64 {
         self.hi + self.lo
     }

@@ -252,11 +252,7 @@ pub(crate) fn stiffness_of_sets(
     if solver.resolved() == MsaSolver::Chain {
         chain::stiffness_of_sets(sets, out);
         let method = crate::analysis::Method::Msa(solver);
-        for (set, k) in sets.iter().zip(out) {
-            if set.is_some() {
-                crate::verify::stiffness_in_place(k, 0.0, method);
-            }
-        }
+        crate::verify::stiffnesses_in_place(out, 0.0, method);
         return;
     }
     for (set, k) in sets.iter().zip(out) {
