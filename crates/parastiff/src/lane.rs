@@ -33,6 +33,9 @@ pub(crate) trait Lane:
     fn token(self) -> Self::Token;
     /// Lane `i`.
     fn lane(self, i: usize) -> f64;
+    /// The lanes as an array (the first `WIDTH` meaningful).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // only the AVX2 kernels ask
+    fn to_lanes(self) -> [f64; 4];
     /// The first `WIDTH` of `x`, one per lane. Built in registers: writing lanes one by one
     /// through memory and reading the vector back stalls the store forwarding (measured:
     /// a third of the kernel's time went there).
@@ -79,6 +82,10 @@ impl Lane for f64 {
     #[inline(always)]
     fn lane(self, _i: usize) -> f64 {
         self
+    }
+    #[inline(always)]
+    fn to_lanes(self) -> [f64; 4] {
+        [self, 0.0, 0.0, 0.0]
     }
     #[inline(always)]
     fn from_lanes(_token: (), x: [f64; 4]) -> Self {
@@ -240,6 +247,10 @@ mod avx {
         #[inline(always)]
         fn lane(self, i: usize) -> f64 {
             cast::<__m256d, [f64; 4]>(self.v)[i]
+        }
+        #[inline(always)]
+        fn to_lanes(self) -> [f64; 4] {
+            cast::<__m256d, [f64; 4]>(self.v)
         }
         #[inline(always)]
         fn from_lanes(simd: V3, x: [f64; 4]) -> Self {

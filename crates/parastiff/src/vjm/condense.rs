@@ -52,26 +52,64 @@ pub(crate) fn condense_serial(leg: &PosedLeg, beam: impl BeamCompliance) -> Resu
 /// CPU has AVX2; the sum is taken in leg order and the error is the first leg's that fails,
 /// as one leg at a time.
 pub(crate) fn condense_legs(legs: &[PosedLeg], beam: impl BeamCompliance) -> Result<Matrix6<f64>> {
-    let mut sum = Ok(Matrix6::zeros());
-    condense_each(legs, beam, |_, k| {
-        if let Ok(s) = &mut sum {
-            match k {
-                Ok(k) => *s += k,
-                Err(e) => sum = Err(e),
-            }
-        }
-    });
-    sum
+    let mut sum = Sum(Ok(Matrix6::zeros()));
+    condense_each(legs, beam, &mut sum);
+    sum.0
 }
 
-/// Each leg's `K_c` (6×6), in leg order, given to `sink(i, K_c of legs[i])`: four legs at a
-/// time where the CPU has AVX2 (lane `i` is bit for bit the one-leg result of its leg); legs
-/// that cannot share the lanes, or that fail, are redone one by one, so each has its own
-/// result. The legs may belong to different mechanisms or poses.
+/// Where [`condense_each`] puts each leg's `K_c`.
+pub(crate) trait LegSink {
+    /// Leg `i`'s `K_c`, or why it failed.
+    fn leg(&mut self, i: usize, k: Result<Matrix6<f64>>);
+
+    /// The `K_c` of legs `first..first + count`, condensed together: entry `(r, c)` of leg
+    /// `first + j` is `k[6r + c][j]` (taken from the lanes once, not once per leg).
+    fn lanes(&mut self, first: usize, count: usize, k: &[[f64; 4]; 36]) {
+        for j in 0..count {
+            self.leg(first + j, Ok(Matrix6::from_fn(|r, c| k[6 * r + c][j])));
+        }
+    }
+}
+
+/// `K = Σ K_c` in leg order, or the first failing leg's error.
+struct Sum(Result<Matrix6<f64>>);
+
+impl LegSink for Sum {
+    fn leg(&mut self, _i: usize, k: Result<Matrix6<f64>>) {
+        if let Ok(s) = &mut self.0 {
+            match k {
+                Ok(k) => *s += k,
+                Err(e) => self.0 = Err(e),
+            }
+        }
+    }
+
+    fn lanes(&mut self, _first: usize, count: usize, k: &[[f64; 4]; 36]) {
+        if let Ok(s) = &mut self.0 {
+            for j in 0..count {
+                add_lane(s, k, j);
+            }
+        }
+    }
+}
+
+/// `sum += K_c` of lane `j` of `k` (laid out as in [`LegSink::lanes`]).
+pub(crate) fn add_lane(sum: &mut Matrix6<f64>, k: &[[f64; 4]; 36], j: usize) {
+    for r in 0..6 {
+        for c in 0..6 {
+            sum[(r, c)] += k[6 * r + c][j];
+        }
+    }
+}
+
+/// Each leg's `K_c` (6×6), in leg order, given to `sink`: four legs at a time where the CPU
+/// has AVX2 (lane `i` is bit for bit the one-leg result of its leg); legs that cannot share
+/// the lanes, or that fail, are redone one by one, so each has its own result. The legs may
+/// belong to different mechanisms or poses.
 pub(crate) fn condense_each<T: Borrow<PosedLeg>>(
     legs: &[T],
     beam: impl BeamCompliance,
-    mut sink: impl FnMut(usize, Result<Matrix6<f64>>),
+    sink: &mut impl LegSink,
 ) {
     #[cfg(target_arch = "x86_64")]
     if let Some(simd) = pulp::x86::V3::try_new() {
@@ -81,12 +119,12 @@ pub(crate) fn condense_each<T: Borrow<PosedLeg>>(
                 simd,
                 legs,
                 beam: &beam,
-                sink: &mut sink,
+                sink,
             },
         );
     }
     for (i, leg) in legs.iter().enumerate() {
-        sink(i, condense_serial(leg.borrow(), &beam));
+        sink.leg(i, condense_serial(leg.borrow(), &beam));
     }
 }
 
@@ -126,7 +164,7 @@ impl<T, F, K> pulp::WithSimd for InLanes<'_, T, F, K>
 where
     T: Borrow<PosedLeg>,
     F: BeamCompliance,
-    K: FnMut(usize, Result<Matrix6<f64>>),
+    K: LegSink,
 {
     type Output = ();
 
@@ -144,16 +182,17 @@ where
             };
             match together {
                 Ok(k) => {
-                    for lane in 0..group.len() {
-                        (self.sink)(
-                            first + lane,
-                            Ok(Matrix6::from_fn(|r, c| k[r][c].lane(lane))),
-                        );
+                    let mut entries = [[0.0; 4]; 36];
+                    for r in 0..6 {
+                        for c in 0..6 {
+                            entries[6 * r + c] = k[r][c].to_lanes();
+                        }
                     }
+                    self.sink.lanes(first, group.len(), &entries);
                 }
                 Err(_) => {
                     for (i, leg) in group.iter().enumerate() {
-                        (self.sink)(first + i, one_leg(leg.borrow(), self.beam));
+                        self.sink.leg(first + i, one_leg(leg.borrow(), self.beam));
                     }
                 }
             }

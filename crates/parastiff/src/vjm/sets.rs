@@ -4,7 +4,7 @@
 
 use nalgebra::Matrix6;
 
-use super::condense::{BeamCompliance, condense_each};
+use super::condense::{BeamCompliance, LegSink, add_lane, condense_each};
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
 
@@ -47,18 +47,46 @@ pub(crate) fn condense_sets(
             *k = Ok(Matrix6::zeros());
         }
     }
-    condense_each(&legs, beam, |i, k| {
-        let sum = &mut out[owner[i]];
-        if let Ok(s) = sum {
-            match k {
-                Ok(k) => *s += k,
-                Err(e) => *sum = Err(rename(e)),
-            }
-        }
-    });
+    condense_each(
+        &legs,
+        beam,
+        &mut Sums {
+            owner: &owner,
+            out,
+            rename,
+        },
+    );
     for (k, (_, cut)) in out.iter_mut().zip(usable) {
         if let (Ok(_), Some(e)) = (&k, cut) {
             *k = Err(e);
+        }
+    }
+}
+
+/// Each leg's `K_c` added to its set's sum (`out[owner[i]]`), in leg order, or the set's
+/// first error (renamed).
+struct Sums<'a, F> {
+    owner: &'a [usize],
+    out: &'a mut [Result<Matrix6<f64>>],
+    rename: F,
+}
+
+impl<F: Fn(Error) -> Error> LegSink for Sums<'_, F> {
+    fn leg(&mut self, i: usize, k: Result<Matrix6<f64>>) {
+        let sum = &mut self.out[self.owner[i]];
+        if let Ok(s) = sum {
+            match k {
+                Ok(k) => *s += k,
+                Err(e) => *sum = Err((self.rename)(e)),
+            }
+        }
+    }
+
+    fn lanes(&mut self, first: usize, count: usize, k: &[[f64; 4]; 36]) {
+        for j in 0..count {
+            if let Ok(s) = &mut self.out[self.owner[first + j]] {
+                add_lane(s, k, j);
+            }
         }
     }
 }
