@@ -47,7 +47,8 @@ mod tests;
 
 use nalgebra::{Isometry3, Matrix6, SMatrix, Translation3, Vector6};
 
-use self::closure::{CompiledLeg, Evaluation, Frame};
+pub(crate) use self::closure::{Axis, Frame};
+use self::closure::{CompiledLeg, Evaluation};
 use self::kernels::LegKernel;
 pub(crate) use self::kernels::LegKernels;
 use super::chain::platform_of;

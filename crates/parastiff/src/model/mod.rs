@@ -27,8 +27,11 @@ mod build;
 mod chain_spec;
 mod describe;
 mod format;
+#[cfg(test)]
+mod placement_tests;
 mod pose;
 mod presets;
+mod soundness;
 
 pub use build::{AXIS_NORM_TOLERANCE, MAX_ELEMENTS_PER_LINK, MIN_LINK_LENGTH};
 
@@ -151,6 +154,8 @@ pub struct Model {
     pub(crate) description: Description,
     /// The legs compiled for the IK, seeds evaluated (a function of `legs` and `size`).
     pub(crate) kernels: crate::kinematics::ik::LegKernels,
+    /// Per leg: valid when posed by construction (a function of `legs`; see `soundness`).
+    pub(crate) sound: Vec<bool>,
 }
 
 /// The parsed model file behind a [`Model`]. Two models are equal when their compiled
@@ -263,6 +268,7 @@ impl Model {
         Ok(Model {
             name,
             kernels: crate::kinematics::ik::LegKernels::new(&legs, size),
+            sound: legs.iter().map(soundness::sound_by_construction).collect(),
             legs,
             workspace,
             ik,

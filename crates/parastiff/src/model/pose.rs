@@ -8,13 +8,13 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Matrix6, Point3, Rotation3, UnitQuaternion, Vector6};
+use nalgebra::{Isometry3, Matrix6, Point3, Rotation3, Unit, UnitQuaternion, Vector6};
 
-use super::{ChainItem, LegModel, Model};
+use super::{ChainItem, LegModel, Model, soundness};
 use crate::analysis::{self, Method, WorstCase};
 use crate::beam::PosedBeam;
 use crate::error::Result;
-use crate::kinematics::chain::advance;
+use crate::kinematics::ik::{Axis, Frame};
 use crate::kinematics::{IntoPose, Mechanism, checked_pose, pose_of};
 use crate::leg::{Element, Joint, JointKind, PosedLeg};
 
@@ -28,7 +28,7 @@ impl Mechanism for Model {
         });
         for (i, (out, leg)) in legs.iter_mut().zip(&self.legs).enumerate() {
             let solution = self.kernels.solve(i, leg, pose, self.size, &self.ik)?;
-            place_leg(leg, solution.joints(), pose, out)?;
+            place_leg(leg, self.sound[i], solution.joints(), pose, out)?;
         }
         Ok(())
     }
@@ -45,36 +45,51 @@ impl Mechanism for Model {
 /// joints (world axis and origin; a prismatic joint followed by a rigid element over its
 /// displacement), beams (end points, local frame `R_F · local`, elements),
 /// rigid offsets, then the rigid element from the attachment point to the platform point;
-/// validated ([`PosedLeg::validate`]).
-fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLeg) -> Result<()> {
+/// checked ([`checked_placement`]).
+///
+/// The frame `F` is walked as the IK's [`Frame`] (a 3×3 rotation by columns and an origin,
+/// turned by [`Axis::turn`]), so a beam's rotation is `R_F` itself, not a quaternion
+/// converted per link, and a revolute joint about a coordinate axis turns two columns.
+fn place_leg(
+    leg: &LegModel,
+    sound: bool,
+    q: &[f64],
+    pose: &Isometry3<f64>,
+    out: &mut PosedLeg,
+) -> Result<()> {
     if *out.name != *leg.name {
         out.name = Arc::from(leg.name.as_str());
     }
     out.elements.clear();
-    let mut f = leg.base;
+    let mut f = Frame::of(&leg.base);
     let mut i = 0;
     for item in &leg.chain {
-        let here = Point3::from(f.translation.vector);
+        let here = Point3::from(f.t);
         match item {
             ChainItem::Joint(j) => {
                 // A joint element has zero length: a prismatic joint sits at its proximal
                 // point and a rigid element carries its displacement `q a` (a translation
                 // compliance does not depend on where it acts); a revolute joint keeps the
                 // origin and its axis.
+                let axis = Axis::of(&j.axis);
+                let world = axis.in_world(&f);
                 out.elements.push(Element::Joint(Joint {
                     kind: j.kind,
-                    axis: f.rotation * j.axis,
+                    axis: Unit::new_unchecked(world),
                     point: here,
                     stiffness: j.stiffness,
                 }));
-                advance(&mut f, j, q[i]);
-                i += 1;
-                if j.kind == JointKind::Prismatic {
-                    out.elements.push(Element::Rigid {
-                        from: here,
-                        to: Point3::from(f.translation.vector),
-                    });
+                match j.kind {
+                    JointKind::Prismatic => {
+                        f.t += world * q[i];
+                        out.elements.push(Element::Rigid {
+                            from: here,
+                            to: Point3::from(f.t),
+                        });
+                    }
+                    JointKind::Revolute => axis.turn(&mut f, q[i]),
                 }
+                i += 1;
             }
             ChainItem::Link {
                 to,
@@ -82,8 +97,8 @@ fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLe
                 elements,
                 local,
             } => {
-                let end = here + f.rotation * to;
-                let frame = f.rotation.to_rotation_matrix();
+                let end = here + f.rotate(to);
+                let frame = f.rotation();
                 out.elements.push(Element::Beam(PosedBeam {
                     start: here,
                     end,
@@ -96,21 +111,38 @@ fn place_leg(leg: &LegModel, q: &[f64], pose: &Isometry3<f64>, out: &mut PosedLe
                     beam: *beam,
                     elements: *elements,
                 }));
-                f.translation.vector = end.coords;
+                f.t = end.coords;
             }
             ChainItem::Rigid(g) => {
-                f *= g;
+                f.compose(g);
                 out.elements.push(Element::Rigid {
                     from: here,
-                    to: Point3::from(f.translation.vector),
+                    to: Point3::from(f.t),
                 });
             }
         }
     }
     out.elements.push(Element::Rigid {
-        from: Point3::from(f.translation.vector),
+        from: Point3::from(f.t),
         to: Point3::from(pose.translation.vector),
     });
+    checked_placement(out, sound, q)
+}
+
+/// [`PosedLeg::validate`] of a leg placed by [`place_leg`], paying only for what its
+/// construction does not guarantee. For a leg sound by construction
+/// ([`soundness::sound_by_construction`]) every element starts where the previous one ends
+/// (the same numbers are written), every axis and beam rotation is a product of rotations
+/// orthonormal to rounding and every beam's chord is `R_F · to`, `|to| = L`; what is left is
+/// that every number is finite, which holds when `Σ|qᵢ| ≤` [`soundness::MAX_REACH`] (every
+/// node is within the chain's fixed reach plus `Σ|qᵢ|` of the origin; the pose is finite,
+/// checked before). Any other leg gets the full check (as do debug builds, which assert
+/// that it agrees).
+pub(super) fn checked_placement(out: &PosedLeg, sound: bool, q: &[f64]) -> Result<()> {
+    if sound && q.iter().map(|v| v.abs()).sum::<f64>() <= soundness::MAX_REACH {
+        debug_assert_eq!(out.validate(), Ok(()));
+        return Ok(());
+    }
     out.validate()
 }
 

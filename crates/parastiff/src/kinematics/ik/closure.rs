@@ -28,7 +28,7 @@ use crate::model::{ChainItem, LegModel};
 
 /// A frame in the world: rotation matrix by columns and origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Frame {
+pub(crate) struct Frame {
     /// The frame's axes (columns of `R`), world.
     pub r: [Vector3<f64>; 3],
     /// The frame's origin, world, m.
@@ -52,13 +52,13 @@ impl Frame {
     }
 
     /// `R` as a rotation (not re-orthonormalised).
-    fn rotation(&self) -> Rotation3<f64> {
+    pub fn rotation(&self) -> Rotation3<f64> {
         Rotation3::from_matrix_unchecked(Matrix3::from_columns(&self.r))
     }
 
     /// `R v`.
     #[inline]
-    fn rotate(&self, v: &Vector3<f64>) -> Vector3<f64> {
+    pub fn rotate(&self, v: &Vector3<f64>) -> Vector3<f64> {
         self.r[0] * v.x + self.r[1] * v.y + self.r[2] * v.z
     }
 
@@ -73,6 +73,13 @@ impl Frame {
                 self.r = r.map(|col| self.rotate(&col));
             }
         }
+    }
+}
+
+impl Frame {
+    /// `F ← F · g` for a rigid offset `g` (identity and pure translations recognised).
+    pub fn compose(&mut self, g: &Isometry3<f64>) {
+        self.then(&Motion::of(g));
     }
 }
 
@@ -139,7 +146,7 @@ impl Motion {
 /// A joint axis in its current frame: a signed coordinate axis (its world axis is a column
 /// of `R`, its rotation touches the other two) or any other vector.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Axis {
+pub(crate) enum Axis {
     /// `±x` (the sign).
     X(f64),
     /// `±y`.
@@ -151,7 +158,8 @@ enum Axis {
 }
 
 impl Axis {
-    fn of(a: &Vector3<f64>) -> Self {
+    /// The axis `a` (current frame), signed coordinate axes recognised exactly.
+    pub fn of(a: &Vector3<f64>) -> Self {
         match (a.x, a.y, a.z) {
             (x, 0.0, 0.0) if x.abs() == 1.0 => Axis::X(x),
             (0.0, y, 0.0) if y.abs() == 1.0 => Axis::Y(y),
@@ -162,7 +170,7 @@ impl Axis {
 
     /// The axis in the world, `R a`.
     #[inline]
-    fn in_world(&self, f: &Frame) -> Vector3<f64> {
+    pub fn in_world(&self, f: &Frame) -> Vector3<f64> {
         match *self {
             Axis::X(sign) => f.r[0] * sign,
             Axis::Y(sign) => f.r[1] * sign,
@@ -173,7 +181,7 @@ impl Axis {
 
     /// `R ← R · Rot(a, q)`.
     #[inline(always)]
-    fn turn(&self, f: &mut Frame, q: f64) {
+    pub fn turn(&self, f: &mut Frame, q: f64) {
         let (s, c) = sin_cos(q);
         // Rot(±e_k, q) = Rot(e_k, ±q) turns the two columns after k (cyclically).
         let [x, y, z] = &mut f.r;
