@@ -23,7 +23,16 @@
 //! residual `‖e_t‖ + ‖e_r‖ ≤ tolerance` (which `ẽ` bounds from below, so only candidates pay
 //! for it), and that is the residual returned.
 //! Every pose starts from the seed, so a result never depends on other poses, the chunking
-//! or the thread count. If the continuation stalls, a damped (Levenberg–Marquardt)
+//! or the thread count.
+//!
+//! **Planar legs** (three revolutes about one coordinate axis of their current frames, at
+//! most one prismatic joint along it: the Tripteron's legs) first try
+//! a closed-form start on the seed's elbow, closed by the same corrector to the same
+//! tolerance; only if that fails do they take the continuation. The two give the same
+//! solution wherever the continuation keeps the seed's elbow; where its straight path passes
+//! through a fold (possible outside a Tripteron's unit cube) the start keeps the seed's elbow,
+//! as the closed-form [`Tripteron`](crate::Tripteron) does, and the continuation would not
+//! (a test compares both over a grid). If the continuation stalls, a damped (Levenberg–Marquardt)
 //! least-squares descent of `‖e‖²` at the target gives the residual reported by
 //! [`Error::Unreachable`].
 //!
@@ -41,6 +50,7 @@
 mod closure;
 mod gram;
 mod kernels;
+mod planar_start;
 pub(crate) mod sincos;
 #[cfg(test)]
 mod tests;
@@ -97,6 +107,8 @@ struct Solver<'a, const N: usize> {
     seed: &'a Point<N>,
     /// The Gauss–Newton factor at the seed ([`gram::Factor::new`] of its twists).
     seed_factor: Option<gram::Factor<N>>,
+    /// The closed-form start of a planar leg ([`planar_start`]).
+    start: Option<&'a planar_start::PlanarStart>,
     dof: usize,
 }
 
@@ -226,11 +238,21 @@ impl<const N: usize> Solver<'_, N> {
     fn solve(&self, target: &Isometry3<f64>, settings: &IkSettings) -> Result<LegSolution> {
         let (leg, tolerance) = (self.leg, settings.tolerance);
         let seed = self.seed;
+        let goal = leg_goal(target, leg);
+        // A planar leg's closed-form start on the seed's elbow, if the corrector closes it.
+        if let Some(q) = self.start.and_then(|s| s.guess::<N>(&goal)) {
+            let mut pts = [self.point(q), Point::blank()];
+            if let Some((solved, residual)) =
+                self.correct(&mut pts, 0, &Frame::of(&goal), tolerance)
+            {
+                return self.finish(&pts[solved], residual, settings);
+            }
+        }
         // P₀ = F(seed) · attach⁻¹, needed only when the full step fails.
         let mut start = None;
         let mut goal_at = |sigma: f64| {
             if sigma >= 1.0 {
-                return Frame::of(&leg_goal(target, leg));
+                return Frame::of(&goal);
             }
             let from = *start.get_or_insert_with(|| platform_of(leg, &seed.at.end.to_isometry()));
             Frame::of(&(interpolate(&from, target, sigma) * leg.attach))
@@ -275,6 +297,11 @@ impl<const N: usize> Solver<'_, N> {
                 residual
             }
         };
+        self.finish(here, residual, settings)
+    }
+
+    /// The solution `here` (closed with `residual`) after the singularity test.
+    fn finish(&self, here: &Point<N>, residual: f64, settings: &IkSettings) -> Result<LegSolution> {
         self.check_regular(&here.at.jac, settings.singularity_tolerance)?;
         let mut q = [0.0; MAX_DOF];
         q[..self.dof].copy_from_slice(&here.q[..self.dof]);

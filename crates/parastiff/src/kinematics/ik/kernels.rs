@@ -5,6 +5,7 @@ use nalgebra::Isometry3;
 
 use super::closure::CompiledLeg;
 use super::gram::Factor;
+use super::planar_start::PlanarStart;
 use super::{LegSolution, MAX_DOF, Point, Solver, solve_leg};
 use crate::error::{Error, Result};
 use crate::model::{IkSettings, LegModel};
@@ -16,17 +17,21 @@ pub(super) struct Kernel<const N: usize> {
     seed: Point<N>,
     /// The Gauss–Newton factor of the seed's twists (`None`: not positive definite).
     seed_factor: Option<Factor<N>>,
+    /// The closed-form start of a planar leg.
+    start: Option<PlanarStart>,
 }
 
 impl<const N: usize> Kernel<N> {
-    /// `leg` (at most `N` joints, one seed value per joint) with length scale `size`.
-    fn new(leg: &LegModel, size: f64) -> Self {
+    /// `leg` (at most `N` joints, one seed value per joint) with length scale `size`; with
+    /// its closed-form start if `planar` and the leg has one.
+    fn new(leg: &LegModel, size: f64, planar: bool) -> Self {
         let compiled = CompiledLeg::new(leg, size);
         let mut q = [0.0; N];
         q[..leg.seed.len()].copy_from_slice(&leg.seed);
         let at = compiled.evaluate(&q);
         Kernel {
             seed_factor: Factor::new(&at.jac, 0.0),
+            start: PlanarStart::recognise(leg).filter(|_| planar),
             compiled,
             seed: Point { q, at },
         }
@@ -43,6 +48,7 @@ impl<const N: usize> Kernel<N> {
             compiled: &self.compiled,
             seed: &self.seed,
             seed_factor: self.seed_factor,
+            start: self.start.as_ref(),
             dof: leg.seed.len(),
         };
         solver.solve(target, settings)
@@ -71,6 +77,27 @@ impl LegKernel {
     /// [`Error::InvalidModel`] for a leg with more than [`MAX_DOF`] joints or a seed of the
     /// wrong length.
     pub(super) fn new(leg: &LegModel, size: f64) -> Result<Self> {
+        Self::build(leg, size, true)
+    }
+
+    /// [`new`](Self::new) without the closed-form start (the continuation from the seed
+    /// only, which the start must agree with).
+    #[cfg(test)]
+    pub(super) fn from_seed_only(leg: &LegModel, size: f64) -> Result<Self> {
+        Self::build(leg, size, false)
+    }
+
+    /// Whether the leg has a closed-form start.
+    #[cfg(test)]
+    pub(super) fn has_start(&self) -> bool {
+        match self {
+            LegKernel::D3(k) => k.start.is_some(),
+            LegKernel::D4(k) => k.start.is_some(),
+            _ => false,
+        }
+    }
+
+    fn build(leg: &LegModel, size: f64, planar: bool) -> Result<Self> {
         let dof = leg.dof();
         if dof > MAX_DOF || leg.seed.len() != dof {
             return Err(Error::InvalidModel {
@@ -83,14 +110,14 @@ impl LegKernel {
             });
         }
         Ok(match dof {
-            0 => LegKernel::D0(Kernel::new(leg, size)),
-            1 => LegKernel::D1(Kernel::new(leg, size)),
-            2 => LegKernel::D2(Kernel::new(leg, size)),
-            3 => LegKernel::D3(Kernel::new(leg, size)),
-            4 => LegKernel::D4(Kernel::new(leg, size)),
-            5 => LegKernel::D5(Kernel::new(leg, size)),
-            6 => LegKernel::D6(Kernel::new(leg, size)),
-            _ => LegKernel::Padded(Box::new(Kernel::new(leg, size))),
+            0 => LegKernel::D0(Kernel::new(leg, size, planar)),
+            1 => LegKernel::D1(Kernel::new(leg, size, planar)),
+            2 => LegKernel::D2(Kernel::new(leg, size, planar)),
+            3 => LegKernel::D3(Kernel::new(leg, size, planar)),
+            4 => LegKernel::D4(Kernel::new(leg, size, planar)),
+            5 => LegKernel::D5(Kernel::new(leg, size, planar)),
+            6 => LegKernel::D6(Kernel::new(leg, size, planar)),
+            _ => LegKernel::Padded(Box::new(Kernel::new(leg, size, planar))),
         })
     }
 

@@ -115,3 +115,182 @@ fn a_seven_joint_leg_is_solved_by_the_padded_kernel() {
         assert_eq!(check_pose(&model, &target), 1, "{q:?}");
     }
 }
+
+/// A planar leg unlike the Tripteron's: revolute axes of both signs, links with components
+/// along and out of the plane, a rigid translation first and the prismatic joint last.
+fn odd_planar_leg() -> LegModel {
+    use crate::leg::JointKind;
+    use crate::model::{ChainItem, ChainJoint};
+    let template = Tripteron::default().to_model().legs()[0].clone();
+    let ChainItem::Link {
+        beam,
+        elements,
+        local,
+        ..
+    } = template.chain[2]
+    else {
+        panic!("the Tripteron's third item is a link")
+    };
+    let link = |x: f64, y: f64, z: f64| ChainItem::Link {
+        to: Vector3::new(x, y, z),
+        beam,
+        elements,
+        local,
+    };
+    let joint = |kind, sign: f64| {
+        ChainItem::Joint(ChainJoint {
+            kind,
+            axis: nalgebra::Unit::new_unchecked(Vector3::z() * sign),
+            stiffness: None,
+        })
+    };
+    LegModel {
+        name: "odd".into(),
+        base: Isometry3::new(Vector3::new(0.2, -0.1, 0.3), Vector3::new(0.3, -0.5, 0.2)),
+        attach: Isometry3::new(Vector3::new(0.05, 0.0, 0.02), Vector3::new(0.0, 0.0, 0.4)),
+        seed: vec![0.3, 1.2, -0.4, 0.2],
+        chain: vec![
+            ChainItem::Rigid(Isometry3::translation(0.1, -0.2, 0.05)),
+            joint(JointKind::Revolute, -1.0),
+            link(0.6, 0.45, 0.1),
+            joint(JointKind::Revolute, 1.0),
+            link(0.2, -0.7, 0.0),
+            joint(JointKind::Revolute, -1.0),
+            link(0.1, 0.05, -0.02),
+            joint(JointKind::Prismatic, -1.0),
+        ],
+    }
+}
+
+#[test]
+fn planar_legs_have_a_closed_form_start_and_others_not() {
+    use super::kernels::LegKernel;
+    let tripteron = Tripteron::default().to_model();
+    for leg in tripteron.legs() {
+        assert!(
+            LegKernel::new(leg, tripteron.size()).unwrap().has_start(),
+            "{}",
+            leg.name
+        );
+        assert!(
+            !LegKernel::from_seed_only(leg, tripteron.size())
+                .unwrap()
+                .has_start()
+        );
+    }
+    assert!(LegKernel::new(&odd_planar_leg(), 1.0).unwrap().has_start());
+    let hexapod = Model::preset("gough-stewart").unwrap();
+    let arm = Model::from_toml_str(ARM).unwrap();
+    for leg in hexapod.legs().iter().chain(arm.legs()) {
+        assert!(
+            !LegKernel::new(leg, 1.0).unwrap().has_start(),
+            "{}",
+            leg.name
+        );
+    }
+}
+
+/// Solves `leg` at `target` with the closed-form start and by the continuation from the seed
+/// only: both succeed with the same joint values, or both fail with the same error kind, or
+/// the continuation crossed a fold (its elbow is not the seed's) and the start kept the
+/// seed's elbow. The start's solution, and whether the continuation crossed a fold.
+fn start_agrees_with_continuation(
+    leg: &LegModel,
+    target: &Isometry3<f64>,
+    size: f64,
+) -> (Option<Vec<f64>>, bool) {
+    use super::kernels::LegKernel;
+    use super::planar_start::PlanarStart;
+    let settings = crate::model::IkSettings::default();
+    let started = LegKernel::new(leg, size)
+        .unwrap()
+        .solve(leg, target, &settings);
+    let continued = LegKernel::from_seed_only(leg, size)
+        .unwrap()
+        .solve(leg, target, &settings);
+    let planar = PlanarStart::recognise(leg).unwrap();
+    let seed_elbow = planar.sin_beta(&leg.seed).signum();
+    match (&started, &continued) {
+        (Ok(a), Ok(b)) => {
+            let error = closure_error(leg, a.joints(), target, size);
+            assert!(
+                error <= settings.tolerance,
+                "{}: closure off by {error:e}",
+                leg.name
+            );
+            assert_eq!(
+                planar.sin_beta(a.joints()).signum(),
+                seed_elbow,
+                "{}",
+                leg.name
+            );
+            if planar.sin_beta(b.joints()).signum() != seed_elbow {
+                return (Some(a.joints().to_vec()), true);
+            }
+            for (x, y) in a.joints().iter().zip(b.joints()) {
+                assert!(
+                    (x - y).abs() <= 1e-9,
+                    "{}: {:?} vs {:?} at {target:?}",
+                    leg.name,
+                    a.joints(),
+                    b.joints()
+                );
+            }
+            (Some(a.joints().to_vec()), false)
+        }
+        (Err(a), Err(b)) => {
+            assert_eq!(
+                std::mem::discriminant(a),
+                std::mem::discriminant(b),
+                "{a:?} vs {b:?}"
+            );
+            (None, false)
+        }
+        _ => panic!("{}: {started:?} vs {continued:?} at {target:?}", leg.name),
+    }
+}
+
+#[test]
+fn the_closed_form_start_finds_the_continuations_solution() {
+    // Beyond the unit cube some straight paths from the seed's pose pass through a leg's
+    // folded configuration (its plane's origin) and the continuation changes elbow there;
+    // the start keeps the seed's, as the closed-form Tripteron (its elbow parameter) does.
+    let robot = Tripteron::default();
+    let tripteron = robot.to_model();
+    let (mut solved, mut crossed) = (0, 0);
+    for p in crate::workspace::grid([-0.1; 3], [1.1; 3], 13) {
+        let target = Isometry3::translation(p.x, p.y, p.z);
+        let closed = robot.inverse_kinematics(p);
+        for (i, leg) in tripteron.legs().iter().enumerate() {
+            let (q, fold) = start_agrees_with_continuation(leg, &target, tripteron.size());
+            let inside = p.coords.iter().all(|v| (0.0..=1.0).contains(v));
+            assert!(!(fold && inside), "{p:?}: a fold crossed inside the cube");
+            crossed += usize::from(fold);
+            let Some(q) = q else { continue };
+            solved += 1;
+            if let Ok(closed) = &closed {
+                let c = &closed[i];
+                let reference = [c.d, c.q[0], c.q[1], c.q[2]];
+                // The same actuator value and the same angles up to full turns.
+                let turns = |a: f64| a.sin().abs() + (1.0 - a.cos());
+                let off = (q[0] - reference[0]).abs()
+                    + (1..4).map(|k| turns(q[k] - reference[k])).sum::<f64>();
+                assert!(off <= 1e-9, "{p:?} {}: {q:?} vs {reference:?}", leg.name);
+            }
+        }
+    }
+    eprintln!("tripteron: {solved} solved, {crossed} continuations across a fold");
+    assert!(solved >= 13 * 13 * 13 * 3 * 3 / 4, "{solved}");
+    let leg = odd_planar_leg();
+    let mut rng = Lcg(3);
+    let (mut solved, mut crossed) = (0, 0);
+    for _ in 0..200 {
+        let q: Vec<f64> = leg.seed.iter().map(|s| s + 0.6 * rng.next()).collect();
+        let target = platform_of(&leg, &forward(&leg, &q));
+        let (q, fold) = start_agrees_with_continuation(&leg, &target, 1.0);
+        solved += usize::from(q.is_some());
+        crossed += usize::from(fold);
+    }
+    eprintln!("odd leg: {solved} solved, {crossed} continuations across a fold");
+    assert!(solved >= 190 && crossed <= 2, "{solved} {crossed}");
+}
