@@ -35,6 +35,9 @@ pub(super) struct PlanarStart {
     axes: [usize; 3],
     /// In-plane fixed translations `d₀ … d₃`.
     d: [Vector2<f64>; 4],
+    /// `|d₁|`, `|d₂|` and `∠d₂ − ∠d₁` (pose-independent).
+    lengths: [f64; 2],
+    offset: f64,
     /// Sum of the fixed translations along `k`.
     c: f64,
     /// Chain indices and axis signs of the three revolutes.
@@ -124,6 +127,8 @@ impl PlanarStart {
         let mut start = PlanarStart {
             base_inverse: leg.base.inverse(),
             axes: plane,
+            lengths: [d[1].norm(), d[2].norm()],
+            offset: angle(&d[2]) - angle(&d[1]),
             d,
             c,
             revolute,
@@ -145,7 +150,7 @@ impl PlanarStart {
 
     /// `β = θ₂ + ∠d₂ − ∠d₁`.
     fn beta(&self, theta2: f64) -> f64 {
-        theta2 + angle(&self.d[2]) - angle(&self.d[1])
+        theta2 + self.offset
     }
 
     /// The joint values (chain order) closing the leg at end frame `goal` (world) on the
@@ -155,17 +160,23 @@ impl PlanarStart {
         let [k, i, j] = self.axes;
         let rotation = local.rotation.to_rotation_matrix();
         let r = rotation.matrix();
-        let phi = r[(j, i)].atan2(r[(i, i)]);
+        let (cos_phi, sin_phi) = (r[(i, i)], r[(j, i)]);
+        let phi = sin_phi.atan2(cos_phi);
         let t = local.translation.vector;
         let [d0, d1, d2, d3] = &self.d;
-        let w = Vector2::new(t[i], t[j]) - d0 - turned(d3, phi);
-        let (n1, n2) = (d1.norm(), d2.norm());
+        // R(φ) d₃ from the rotation's column (exact for a rotation about k).
+        let d3_turned = Vector2::new(
+            cos_phi * d3.x - sin_phi * d3.y,
+            sin_phi * d3.x + cos_phi * d3.y,
+        );
+        let w = Vector2::new(t[i], t[j]) - d0 - d3_turned;
+        let [n1, n2] = self.lengths;
         let cos_beta = (w.norm_squared() - n1 * n1 - n2 * n2) / (2.0 * n1 * n2);
         if cos_beta.is_nan() || cos_beta.abs() > 1.0 {
             return None;
         }
         let beta = self.elbow * cos_beta.acos();
-        let theta2 = beta - angle(d2) + angle(d1);
+        let theta2 = beta - self.offset;
         let theta1 = angle(&w) - angle(&(d1 + turned(d2, theta2)));
         let theta3 = phi - theta1 - theta2;
         let mut q = [0.0; N];
