@@ -177,7 +177,9 @@ impl PlanarStart {
         }
         let beta = self.elbow * cos_beta.acos();
         let theta2 = beta - self.offset;
-        let theta1 = angle(&w) - angle(&(d1 + turned(d2, theta2)));
+        // θ₁ = ∠W − ∠v for v = d₁ + R(θ₂) d₂, as one angle between the two.
+        let v = d1 + turned(d2, theta2);
+        let theta1 = (v.x * w.y - v.y * w.x).atan2(v.dot(&w));
         let theta3 = phi - theta1 - theta2;
         let mut q = [0.0; N];
         for ((index, sign), theta) in self.revolute.iter().zip([theta1, theta2, theta3]) {
