@@ -26,9 +26,10 @@
 //! or the thread count.
 //!
 //! **Planar legs** (three revolutes about one coordinate axis of their current frames, at
-//! most one prismatic joint along it: the Tripteron's legs) first try
-//! a closed-form start on the seed's elbow, closed by the same corrector to the same
-//! tolerance; only if that fails do they take the continuation. The two give the same
+//! most one prismatic joint along it: the Tripteron's legs) and **strut legs** (universal,
+//! prismatic strut, spherical: the Gough–Stewart platform's) first try a closed-form start
+//! on the seed's branch (elbow; strut, universal and spherical signs), closed by the same
+//! corrector to the same tolerance; only if that fails do they take the continuation. The two give the same
 //! solution wherever the continuation keeps the seed's elbow; where its straight path passes
 //! through a fold (possible outside a Tripteron's unit cube) the start keeps the seed's elbow,
 //! as the closed-form [`Tripteron`](crate::Tripteron) does, and the continuation would not
@@ -52,6 +53,8 @@ mod gram;
 mod kernels;
 mod planar_start;
 pub(crate) mod sincos;
+mod start;
+mod strut_start;
 #[cfg(test)]
 mod tests;
 
@@ -107,8 +110,8 @@ struct Solver<'a, const N: usize> {
     seed: &'a Point<N>,
     /// The Gauss–Newton factor at the seed ([`gram::Factor::new`] of its twists).
     seed_factor: Option<gram::Factor<N>>,
-    /// The closed-form start of a planar leg ([`planar_start`]).
-    start: Option<&'a planar_start::PlanarStart>,
+    /// The closed-form start of a leg of a recognised shape ([`start`]).
+    start: Option<&'a start::Start>,
     dof: usize,
 }
 
@@ -239,7 +242,7 @@ impl<const N: usize> Solver<'_, N> {
         let (leg, tolerance) = (self.leg, settings.tolerance);
         let seed = self.seed;
         let goal = leg_goal(target, leg);
-        // A planar leg's closed-form start on the seed's elbow, if the corrector closes it.
+        // A recognised leg's closed-form start on the seed's branch, if the corrector closes it.
         if let Some(q) = self.start.and_then(|s| s.guess::<N>(&goal)) {
             let mut pts = [self.point(q), Point::blank()];
             if let Some((solved, residual)) =

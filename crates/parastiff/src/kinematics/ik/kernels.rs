@@ -5,7 +5,7 @@ use nalgebra::Isometry3;
 
 use super::closure::CompiledLeg;
 use super::gram::Factor;
-use super::planar_start::PlanarStart;
+use super::start::Start;
 use super::{LegSolution, MAX_DOF, Point, Solver, solve_leg};
 use crate::error::{Error, Result};
 use crate::model::{IkSettings, LegModel};
@@ -17,21 +17,21 @@ pub(super) struct Kernel<const N: usize> {
     seed: Point<N>,
     /// The Gauss–Newton factor of the seed's twists (`None`: not positive definite).
     seed_factor: Option<Factor<N>>,
-    /// The closed-form start of a planar leg.
-    start: Option<PlanarStart>,
+    /// The closed-form start of a leg of a recognised shape.
+    start: Option<Start>,
 }
 
 impl<const N: usize> Kernel<N> {
     /// `leg` (at most `N` joints, one seed value per joint) with length scale `size`; with
-    /// its closed-form start if `planar` and the leg has one.
-    fn new(leg: &LegModel, size: f64, planar: bool) -> Self {
+    /// its closed-form start if `closed_form` and the leg has one.
+    fn new(leg: &LegModel, size: f64, closed_form: bool) -> Self {
         let compiled = CompiledLeg::new(leg, size);
         let mut q = [0.0; N];
         q[..leg.seed.len()].copy_from_slice(&leg.seed);
         let at = compiled.evaluate(&q);
         Kernel {
             seed_factor: Factor::new(&at.jac, 0.0),
-            start: PlanarStart::recognise(leg).filter(|_| planar),
+            start: Start::recognise(leg).filter(|_| closed_form),
             compiled,
             seed: Point { q, at },
         }
@@ -93,11 +93,24 @@ impl LegKernel {
         match self {
             LegKernel::D3(k) => k.start.is_some(),
             LegKernel::D4(k) => k.start.is_some(),
+            LegKernel::D6(k) => k.start.is_some(),
             _ => false,
         }
     }
 
-    fn build(leg: &LegModel, size: f64, planar: bool) -> Result<Self> {
+    /// The closed-form start's joint values for platform pose `target`, if any.
+    #[cfg(test)]
+    pub(super) fn guess(&self, leg: &LegModel, target: &Isometry3<f64>) -> Option<Vec<f64>> {
+        let goal = target * leg.attach;
+        match self {
+            LegKernel::D3(k) => k.start?.guess::<3>(&goal).map(|q| q.to_vec()),
+            LegKernel::D4(k) => k.start?.guess::<4>(&goal).map(|q| q.to_vec()),
+            LegKernel::D6(k) => k.start?.guess::<6>(&goal).map(|q| q.to_vec()),
+            _ => None,
+        }
+    }
+
+    fn build(leg: &LegModel, size: f64, closed_form: bool) -> Result<Self> {
         let dof = leg.dof();
         if dof > MAX_DOF || leg.seed.len() != dof {
             return Err(Error::InvalidModel {
@@ -110,14 +123,14 @@ impl LegKernel {
             });
         }
         Ok(match dof {
-            0 => LegKernel::D0(Kernel::new(leg, size, planar)),
-            1 => LegKernel::D1(Kernel::new(leg, size, planar)),
-            2 => LegKernel::D2(Kernel::new(leg, size, planar)),
-            3 => LegKernel::D3(Kernel::new(leg, size, planar)),
-            4 => LegKernel::D4(Kernel::new(leg, size, planar)),
-            5 => LegKernel::D5(Kernel::new(leg, size, planar)),
-            6 => LegKernel::D6(Kernel::new(leg, size, planar)),
-            _ => LegKernel::Padded(Box::new(Kernel::new(leg, size, planar))),
+            0 => LegKernel::D0(Kernel::new(leg, size, closed_form)),
+            1 => LegKernel::D1(Kernel::new(leg, size, closed_form)),
+            2 => LegKernel::D2(Kernel::new(leg, size, closed_form)),
+            3 => LegKernel::D3(Kernel::new(leg, size, closed_form)),
+            4 => LegKernel::D4(Kernel::new(leg, size, closed_form)),
+            5 => LegKernel::D5(Kernel::new(leg, size, closed_form)),
+            6 => LegKernel::D6(Kernel::new(leg, size, closed_form)),
+            _ => LegKernel::Padded(Box::new(Kernel::new(leg, size, closed_form))),
         })
     }
 

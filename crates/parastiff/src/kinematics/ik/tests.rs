@@ -116,6 +116,22 @@ fn a_seven_joint_leg_is_solved_by_the_padded_kernel() {
     }
 }
 
+/// The closed-form start of `leg` at `target` is within `1e-9` of the solution `q` (the
+/// corrector only polishes it).
+fn assert_guess_is_close(leg: &LegModel, target: &Isometry3<f64>, q: &[f64]) {
+    let guess = super::kernels::LegKernel::new(leg, 1.0)
+        .unwrap()
+        .guess(leg, target)
+        .expect("a closed-form start");
+    for (g, x) in guess.iter().zip(q) {
+        assert!(
+            (g - x).abs() <= 1e-9,
+            "{}: guess {guess:?} vs {q:?}",
+            leg.name
+        );
+    }
+}
+
 /// A planar leg unlike the Tripteron's: revolute axes of both signs, links with components
 /// along and out of the plane, a rigid translation first and the prismatic joint last.
 fn odd_planar_leg() -> LegModel {
@@ -163,7 +179,7 @@ fn odd_planar_leg() -> LegModel {
 }
 
 #[test]
-fn planar_legs_have_a_closed_form_start_and_others_not() {
+fn planar_and_strut_legs_have_a_closed_form_start_and_others_not() {
     use super::kernels::LegKernel;
     let tripteron = Tripteron::default().to_model();
     for leg in tripteron.legs() {
@@ -180,13 +196,136 @@ fn planar_legs_have_a_closed_form_start_and_others_not() {
     }
     assert!(LegKernel::new(&odd_planar_leg(), 1.0).unwrap().has_start());
     let hexapod = Model::preset("gough-stewart").unwrap();
-    let arm = Model::from_toml_str(ARM).unwrap();
-    for leg in hexapod.legs().iter().chain(arm.legs()) {
+    for leg in hexapod.legs() {
         assert!(
-            !LegKernel::new(leg, 1.0).unwrap().has_start(),
+            LegKernel::new(leg, 1.0).unwrap().has_start(),
             "{}",
             leg.name
         );
+    }
+    let arm = Model::from_toml_str(ARM).unwrap();
+    assert!(!LegKernel::new(&arm.legs()[0], 1.0).unwrap().has_start());
+}
+
+#[test]
+fn the_strut_start_finds_the_continuations_solution() {
+    use super::kernels::LegKernel;
+    let hexapod = Model::preset("gough-stewart").unwrap();
+    let settings = hexapod.ik_settings();
+    let mut rng = Lcg(17);
+    let mut solved = 0;
+    for _ in 0..300 {
+        // Up to twice the preset's workspace and 0.5 rad about a random axis.
+        let t = Vector3::new(0.2 * rng.next(), 0.2 * rng.next(), 0.8 + 0.2 * rng.next());
+        let axis = Vector3::new(rng.next(), rng.next(), rng.next()).normalize();
+        let r = UnitQuaternion::from_scaled_axis(axis * 0.5 * rng.next());
+        let target = Isometry3::from_parts(Translation3::from(t), r);
+        for leg in hexapod.legs() {
+            let size = hexapod.size();
+            let started = LegKernel::new(leg, size)
+                .unwrap()
+                .solve(leg, &target, settings);
+            let continued = LegKernel::from_seed_only(leg, size)
+                .unwrap()
+                .solve(leg, &target, settings);
+            let (a, b) = (started.unwrap(), continued.unwrap());
+            for (x, y) in a.joints().iter().zip(b.joints()) {
+                assert!(
+                    (x - y).abs() <= 1e-9,
+                    "{}: {:?} vs {:?}",
+                    leg.name,
+                    a.joints(),
+                    b.joints()
+                );
+            }
+            assert_guess_is_close(leg, &target, a.joints());
+            let error = closure_error(leg, a.joints(), &target, size);
+            assert!(
+                error <= settings.tolerance,
+                "{}: closure off by {error:e}",
+                leg.name
+            );
+            solved += 1;
+        }
+    }
+    assert_eq!(solved, 300 * 6);
+}
+
+/// A strut leg unlike the preset's: a translation before the universal joint, axes in
+/// another order and of both signs, the prismatic joint first in the strut, a z-y-x
+/// spherical joint.
+fn odd_strut_leg() -> LegModel {
+    use crate::leg::JointKind;
+    use crate::model::{ChainItem, ChainJoint};
+    let hexapod = Model::preset("gough-stewart").unwrap();
+    let template = hexapod.legs()[0].clone();
+    let ChainItem::Link {
+        beam,
+        elements,
+        local,
+        ..
+    } = template.chain[2]
+    else {
+        panic!("the preset's third item is a link")
+    };
+    let joint = |kind, axis: Vector3<f64>| {
+        ChainItem::Joint(ChainJoint {
+            kind,
+            axis: nalgebra::Unit::new_unchecked(axis),
+            stiffness: None,
+        })
+    };
+    LegModel {
+        name: "odd strut".into(),
+        base: template.base,
+        attach: template.attach,
+        seed: vec![0.1, -0.2, 0.05, 0.3, -0.1, 0.2],
+        chain: vec![
+            ChainItem::Rigid(Isometry3::translation(0.02, -0.01, 0.03)),
+            joint(JointKind::Revolute, -Vector3::y()),
+            joint(JointKind::Revolute, Vector3::z()),
+            joint(JointKind::Prismatic, -Vector3::x()),
+            ChainItem::Link {
+                to: Vector3::new(0.7, 0.0, 0.0),
+                beam,
+                elements,
+                local,
+            },
+            joint(JointKind::Revolute, Vector3::z()),
+            joint(JointKind::Revolute, -Vector3::y()),
+            joint(JointKind::Revolute, Vector3::x()),
+        ],
+    }
+}
+
+#[test]
+fn the_strut_start_closes_an_odd_strut_leg_like_the_continuation() {
+    use super::kernels::LegKernel;
+    let leg = odd_strut_leg();
+    assert!(LegKernel::new(&leg, 1.0).unwrap().has_start());
+    let settings = crate::model::IkSettings::default();
+    let mut rng = Lcg(23);
+    for _ in 0..200 {
+        let q: Vec<f64> = leg.seed.iter().map(|s| s + 0.3 * rng.next()).collect();
+        let target = platform_of(&leg, &forward(&leg, &q));
+        let a = LegKernel::new(&leg, 1.0)
+            .unwrap()
+            .solve(&leg, &target, &settings)
+            .unwrap();
+        let b = LegKernel::from_seed_only(&leg, 1.0)
+            .unwrap()
+            .solve(&leg, &target, &settings)
+            .unwrap();
+        for (x, y) in a.joints().iter().zip(b.joints()) {
+            assert!(
+                (x - y).abs() <= 1e-9,
+                "{:?} vs {:?}",
+                a.joints(),
+                b.joints()
+            );
+        }
+        assert!(closure_error(&leg, a.joints(), &target, 1.0) <= settings.tolerance);
+        assert_guess_is_close(&leg, &target, a.joints());
     }
 }
 
@@ -224,6 +363,7 @@ fn start_agrees_with_continuation(
                 "{}",
                 leg.name
             );
+            assert_guess_is_close(leg, target, a.joints());
             if planar.sin_beta(b.joints()).signum() != seed_elbow {
                 return (Some(a.joints().to_vec()), true);
             }

@@ -1,0 +1,36 @@
+//! Closed-form starting points of the IK for legs of a recognised shape: planar legs
+//! ([`planar_start`](super::planar_start)) and strut legs
+//! ([`strut_start`](super::strut_start)). A start is a guess on the seed's branch that the
+//! corrector must close; any other leg starts from its seed.
+
+use nalgebra::Isometry3;
+
+use super::planar_start::PlanarStart;
+use super::strut_start::StrutStart;
+use crate::model::LegModel;
+
+/// The closed-form start of a leg.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Start {
+    /// Three revolutes about one axis, at most one prismatic along it.
+    Planar(PlanarStart),
+    /// Universal, prismatic strut, spherical.
+    Strut(StrutStart),
+}
+
+impl Start {
+    /// The start of `leg`, if its shape is recognised.
+    pub fn recognise(leg: &LegModel) -> Option<Self> {
+        PlanarStart::recognise(leg)
+            .map(Start::Planar)
+            .or_else(|| StrutStart::recognise(leg).map(Start::Strut))
+    }
+
+    /// The joint values (chain order) for the end frame `goal`, if the closed form has them.
+    pub fn guess<const N: usize>(&self, goal: &Isometry3<f64>) -> Option<[f64; N]> {
+        match self {
+            Start::Planar(s) => s.guess(goal),
+            Start::Strut(s) => s.guess(goal),
+        }
+    }
+}
