@@ -27,7 +27,7 @@
 
 use std::f64::consts::TAU;
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use crate::leg::JointKind;
 use crate::model::{ChainItem, LegModel};
@@ -73,6 +73,17 @@ fn sign(x: f64) -> f64 {
 /// `x + 2πn` within `π` of `near`.
 fn near(x: f64, near: f64) -> f64 {
     x + TAU * ((near - x) / TAU).round()
+}
+
+/// `Rot(e_k, θ)` from `cos θ` and `sin θ`.
+fn turn(k: usize, cos: f64, sin: f64) -> Matrix3<f64> {
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let mut r = Matrix3::identity();
+    r[(i, i)] = cos;
+    r[(j, j)] = cos;
+    r[(j, i)] = sin;
+    r[(i, j)] = -sin;
+    r
 }
 
 /// A pure translation of the chain (a link or a rigid offset without rotation).
@@ -166,16 +177,18 @@ impl StrutStart {
         let p = self.centre_inverse * nalgebra::Point3::from(goal.translation.vector);
         let l = p.coords.norm();
         let u = p.coords * (strut / l);
-        let theta2 = (parity(b, c) * u[a]).atan2(kappa * u[b].hypot(u[c]));
-        let theta1 = (kappa * parity(a, c) * u[b]).atan2(kappa * u[c]);
-        let axis = |k: usize| Unit::new_unchecked(Vector3::ith(k, 1.0));
-        let r_u = self.base_rotation
-            * Rotation3::from_axis_angle(&axis(a), theta1).matrix()
-            * Rotation3::from_axis_angle(&axis(b), theta2).matrix();
+        // cos θ₂ and sin θ₂, cos θ₁ and sin θ₁ straight from u (no sin/cos of the angles).
+        let across = (u[b] * u[b] + u[c] * u[c]).sqrt();
+        let (sin2, cos2) = (parity(b, c) * u[a], kappa * across);
+        let (sin1, cos1) = (kappa * parity(a, c) * u[b] / across, kappa * u[c] / across);
+        let theta2 = sin2.atan2(cos2);
+        let theta1 = sin1.atan2(cos1);
+        let r_u = self.base_rotation * turn(a, cos1, sin1) * turn(b, cos2, sin2);
         let r = r_u.transpose() * goal.rotation.to_rotation_matrix().matrix();
         let [(i, si), (j, sj), (k, sk)] = self.s;
         let e = parity(i, j);
-        let beta = (e * r[(i, k)]).atan2(mu * r[(i, i)].hypot(r[(i, j)]));
+        let beta =
+            (e * r[(i, k)]).atan2(mu * (r[(i, i)] * r[(i, i)] + r[(i, j)] * r[(i, j)]).sqrt());
         let alpha = (-e * mu * r[(j, k)]).atan2(mu * r[(k, k)]);
         let gamma = (-e * mu * r[(i, j)]).atan2(mu * r[(i, i)]);
         let values = [

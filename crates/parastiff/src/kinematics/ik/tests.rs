@@ -301,11 +301,20 @@ fn odd_strut_leg() -> LegModel {
 #[test]
 fn the_strut_start_closes_an_odd_strut_leg_like_the_continuation() {
     use super::kernels::LegKernel;
-    let leg = odd_strut_leg();
-    assert!(LegKernel::new(&leg, 1.0).unwrap().has_start());
+    use std::f64::consts::PI;
+    // The second seed has the other branches: cos θ₂ < 0, cos β < 0, a negative strut.
+    let seeds = [
+        vec![0.1, -0.2, 0.05, 0.3, -0.1, 0.2],
+        vec![0.1, PI - 0.2, 1.5, 0.3, PI + 0.1, 0.2],
+    ];
     let settings = crate::model::IkSettings::default();
     let mut rng = Lcg(23);
-    for _ in 0..200 {
+    for k in 0..400 {
+        let leg = LegModel {
+            seed: seeds[k % 2].clone(),
+            ..odd_strut_leg()
+        };
+        assert!(LegKernel::new(&leg, 1.0).unwrap().has_start());
         let q: Vec<f64> = leg.seed.iter().map(|s| s + 0.3 * rng.next()).collect();
         let target = platform_of(&leg, &forward(&leg, &q));
         let a = LegKernel::new(&leg, 1.0)
