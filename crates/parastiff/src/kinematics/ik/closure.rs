@@ -374,7 +374,7 @@ impl Misclosure {
 
     /// `‖e_t‖ + ‖e_r‖` of [`exact`](Self::exact).
     pub fn residual(&self) -> f64 {
-        self.t.norm() + self.rotation.angle()
+        self.t.norm() + rotation_angle(&self.rotation)
     }
 
     /// The Newton error `[e_t; 2 sin(θ/2) n]`: the same zero and the same derivative there
@@ -393,5 +393,44 @@ impl Misclosure {
         }
         let residual = self.residual();
         (residual <= tolerance).then_some(residual)
+    }
+}
+
+/// The angle `θ = 2 atan2(|v|, |w|)` of a unit quaternion `(w, v)` (`UnitQuaternion::angle`).
+/// The residual is computed for accepted candidates, whose angles are tiny: for
+/// `x = |v|/|w| ≤ 10⁻³`, `atan x = x − x³/3 + x⁵/5 − x⁷/7` to a relative `x⁸/9 < 10⁻²⁴`,
+/// without the C library's `atan2`.
+fn rotation_angle(q: &UnitQuaternion<f64>) -> f64 {
+    let x = q.imag().norm() / q.w.abs();
+    if x <= 1e-3 {
+        let z = x * x;
+        2.0 * x * (1.0 - z * (1.0 / 3.0 - z * (1.0 / 5.0 - z / 7.0)))
+    } else {
+        q.angle()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    use super::rotation_angle;
+
+    #[test]
+    fn the_short_angle_is_nalgebras_to_rounding() {
+        let axis = Vector3::new(0.3, -0.8, 0.5).normalize();
+        for e in 0..=400 {
+            // Angles from 2e-3 down to 1e-19, and a few beyond the short path.
+            let theta = 2e-3 * 10f64.powf(-f64::from(e) / 25.0);
+            for theta in [theta, theta * 1.7, 0.1, 2.5] {
+                let q = UnitQuaternion::from_scaled_axis(axis * theta);
+                let (short, reference) = (rotation_angle(&q), q.angle());
+                assert!(
+                    (short - reference).abs() <= 4.0 * f64::EPSILON * reference,
+                    "{theta:e}: {short:e} vs {reference:e}"
+                );
+            }
+        }
+        assert_eq!(rotation_angle(&UnitQuaternion::identity()), 0.0);
     }
 }
