@@ -48,7 +48,10 @@ impl Method {
 pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f64>> {
     match method {
         Method::Vjm => {
-            crate::verify::stiffness(vjm::stiffness(legs, Jacobians::Analytic)?, 0.0, method)
+            // Verified where it lies (a 6×6 result is not copied in and out of the check).
+            let mut k = vjm::stiffness(legs, Jacobians::Analytic);
+            crate::verify::stiffness_in_place(&mut k, 0.0, method);
+            k
         }
         Method::VjmFiniteDifference => {
             let (k, error) = vjm::finite_difference_stiffness_estimated(legs)?;
@@ -58,8 +61,8 @@ pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f6
     }
 }
 
-/// [`stiffness_of_legs`] of each leg set into `out[j]` (sets that are `None` are left as they
-/// are): the same bits and errors, with the legs of all the sets condensed together where the
+/// [`stiffness_of_legs`] of each leg set into `out[j]` (the `out[j]` of a set that is `None`
+/// must be an error, which is left as it is): the same bits and errors, with the legs of all the sets condensed together where the
 /// method condenses legs in lanes (analytic VJM, msa-chain), so that a block of batch rows
 /// fills the lanes that one pose leaves idle.
 pub(crate) fn stiffness_of_leg_sets(

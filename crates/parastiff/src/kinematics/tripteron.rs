@@ -478,9 +478,9 @@ impl Tripteron {
         out: &PosedLeg,
     ) -> Result<()> {
         let [l1, l2] = self.params.link_lengths;
-        let scale = [carriage, elbow, p]
-            .iter()
-            .fold(1.0f64, |m, v| m.max(v.coords.amax()));
+        let scale = [carriage, elbow, p].iter().fold(1.0f64, |m, v| {
+            m.max(v.x.abs()).max(v.y.abs()).max(v.z.abs())
+        });
         let tol = POSED_LENGTH_TOLERANCE * scale;
         let first = ((elbow - carriage).norm() - l1).abs();
         let second = ((p - elbow).norm() - l2).abs();

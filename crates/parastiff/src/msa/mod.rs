@@ -242,7 +242,8 @@ pub fn stiffness(legs: &[PosedLeg], solver: MsaSolver) -> Result<Matrix6<f64>> {
     crate::verify::stiffness(e.k, e.error, crate::analysis::Method::Msa(solver))
 }
 
-/// [`stiffness`] of each leg set into `out[j]` (sets that are `None` are left as they are);
+/// [`stiffness`] of each leg set into `out[j]` (the `out[j]` of a set that is `None` must be an
+/// error, which is left as it is);
 /// with the chain solver, the legs of all the sets are condensed together (the same bits).
 pub(crate) fn stiffness_of_sets(
     sets: &[Option<&[PosedLeg]>],
