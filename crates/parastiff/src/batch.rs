@@ -6,7 +6,10 @@
 //! ever built. Per row, a [`RowStatus`] code records what happened; a failing row is NaN in
 //! every column, and the first error (lowest row) is kept with the count of failing rows.
 //!
-//! Rows are evaluated in parallel (rayon) in chunks of [`CHUNK_ROWS`]; chunks run in groups
+//! Rows are evaluated in parallel (rayon) in chunks of [`CHUNK_ROWS`]. Within a chunk, the
+//! stiffness quantities pose a block of rows at a time and condense their legs together, so that the
+//! SIMD lanes of the condensation are filled across poses; each row is still bit for bit what
+//! the per-pose API gives for it alone, with its own error. Chunks run in groups
 //! whose size adapts so that one group takes about [`GROUP_TARGET`]. Between groups, on the
 //! calling thread, the `cancel` hook is asked whether to stop (the Python bindings check for
 //! Ctrl-C there); a cancelled batch returns [`Outcome::Cancelled`] and its buffers must be

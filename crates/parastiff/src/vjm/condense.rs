@@ -17,7 +17,8 @@
 //! once; MSA's chain condensation passes each element's `K₂₂⁻¹`.
 //!
 //! A mechanism's legs are condensed four at a time, one leg per lane of [`Lanes4`] (the
-//! Tripteron's three legs, the hexapod's six in two groups): the kernel is the same code as
+//! Tripteron's three legs, the hexapod's six in two groups; in a batch, the legs of a block of
+//! rows, see [`super::condense_sets`]): the kernel is the same code as
 //! for one leg, and lane `i` of its result is bit for bit the one-leg result of leg `i`. Legs
 //! that cannot share the lanes (different element kinds, passive ranks or subdivisions) or
 //! that fail are redone one by one, which gives each leg its own error. The code is compiled
