@@ -59,6 +59,10 @@ impl<'a, M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'a, M, R> {
 /// [`BLOCK_ROWS`] below it, so blocks never straddle the batch's chunks.
 pub(crate) const BLOCK_ROWS: usize = 8;
 
+// A block inside one chunk: otherwise two workers would evaluate its rows (the results would
+// be the same, the work doubled).
+const _: () = assert!(super::CHUNK_ROWS.is_multiple_of(BLOCK_ROWS));
+
 /// The per-thread scratch of [`Posing::stiffness_in_block`]: the legs of one block of rows
 /// and their stiffnesses (the same bits and errors as [`Posing::stiffness`] row by row).
 #[derive(Debug, Default)]

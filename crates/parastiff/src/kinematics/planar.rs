@@ -176,9 +176,11 @@ struct DoubleDouble {
 }
 
 impl DoubleDouble {
-    /// `v²`, exactly (barring overflow): `fma(v, v, −hi)` rounds `v² − hi` once, and it is
-    /// representable. In the x86-64-v3 build of [`solve_two_link`] that is one instruction;
-    /// elsewhere a C library call, exact too.
+    /// `v²`, exactly (barring overflow, and underflow of the low part below |v| ≈ 1e-147):
+    /// `fma(v, v, −hi)` rounds `v² − hi` once, and it is representable. In the x86-64-v3
+    /// build of [`solve_two_link`] that is one instruction; elsewhere a C library call, exact
+    /// too. (Dekker's split product, used before, gives the same bits wherever both are exact;
+    /// they differ only for lengths below ~1e-147 m.)
     #[inline(always)]
     fn square(v: f64) -> Self {
         let hi = v * v;

@@ -7,11 +7,15 @@
 //! on the pose: they are checked here once, with the model, and a pose only has to check
 //! that its joint values are moderate (the placement's `checked_placement`).
 //!
-//! The item checks are 1000 times stricter than `validate`'s tolerances
-//! ([`POSED_TOLERANCE`](crate::leg::POSED_TOLERANCE) = 1e-9 on rotations and axes,
-//! [`POSED_LENGTH_TOLERANCE`](crate::leg::POSED_LENGTH_TOLERANCE) = 1e-7 on lengths relative
-//! to the leg's extent), so that the rounding of a placement (a few units of `2⁻⁵²` per
-//! composed rotation, at most [`MAX_ITEMS`] of them) cannot take a sound leg past them. A
+//! The item checks are strict enough that what a placement composes cannot take a sound leg
+//! past `validate`'s tolerances ([`POSED_TOLERANCE`](crate::leg::POSED_TOLERANCE) = 1e-9 on
+//! rotations and axes, [`POSED_LENGTH_TOLERANCE`](crate::leg::POSED_LENGTH_TOLERANCE) = 1e-7
+//! on lengths relative to the leg's extent): each of at most [`MAX_ITEMS`] items may be
+//! [`ITEM_TOLERANCE`] off (a quaternion's norm², an axis's norm), and those deviations add up
+//! along the chain, about `4 · MAX_ITEMS · ITEM_TOLERANCE = 4e-11` on `RᵀR − I` at worst (a
+//! Rodrigues turn about a slightly long axis counts twice), plus a few units of `2⁻⁵²` of
+//! rounding per composed rotation: 25 times below 1e-9. (With 1e-12 per item, 998 offsets
+//! each 0.99e-12 off took a beam rotation past it: `tests/issue_soundness_accumulation.rs`.) A
 //! model built from parts with an inconsistent item (a beam length that is not `|to|`, a
 //! non-unit axis) is not sound: its legs get the full `validate` at every pose, which reports
 //! the element.
@@ -20,8 +24,10 @@ use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use super::{ChainItem, LegModel};
 
-/// Relative tolerance of the item checks (1000 times below `validate`'s).
-const ITEM_TOLERANCE: f64 = 1e-12;
+/// Relative tolerance of the item checks: `4 · MAX_ITEMS` of them stay 25 times below
+/// `validate`'s 1e-9 (see the module documentation). Items made by parastiff (normalised
+/// axes, quaternions from angles) are within a few 1e-16.
+const ITEM_TOLERANCE: f64 = 1e-14;
 
 /// The most chain items of a sound leg (bounds the rounding of composed rotations).
 pub(super) const MAX_ITEMS: usize = 1000;

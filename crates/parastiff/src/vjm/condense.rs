@@ -33,6 +33,7 @@ use std::borrow::Borrow;
 use nalgebra::Matrix6;
 
 use super::passive::{Fault, Vec6, stiffness_from_restricted_compliance, transmitted_wrenches};
+use super::sink::{LegSink, Sum};
 use crate::beam::{PosedBeam, TipCompliance, apply_terms, terms_positive_definite};
 use crate::error::{Error, Result};
 use crate::lane::Lane;
@@ -56,51 +57,6 @@ pub(crate) fn condense_legs(legs: &[PosedLeg], beam: impl BeamCompliance) -> Res
     let mut sum = Sum(Ok(Matrix6::zeros()));
     condense_each(legs, beam, &mut sum);
     sum.0
-}
-
-/// Where [`condense_each`] puts each leg's `K_c`.
-pub(crate) trait LegSink {
-    /// Leg `i`'s `K_c`, or why it failed.
-    fn leg(&mut self, i: usize, k: Result<Matrix6<f64>>);
-
-    /// The `K_c` of legs `first..first + count`, condensed together: entry `(r, c)` of leg
-    /// `first + j` is `k[6r + c][j]` (taken from the lanes once, not once per leg).
-    fn lanes(&mut self, first: usize, count: usize, k: &[[f64; 4]; 36]) {
-        for j in 0..count {
-            self.leg(first + j, Ok(Matrix6::from_fn(|r, c| k[6 * r + c][j])));
-        }
-    }
-}
-
-/// `K = Σ K_c` in leg order, or the first failing leg's error.
-struct Sum(Result<Matrix6<f64>>);
-
-impl LegSink for Sum {
-    fn leg(&mut self, _i: usize, k: Result<Matrix6<f64>>) {
-        if let Ok(s) = &mut self.0 {
-            match k {
-                Ok(k) => *s += k,
-                Err(e) => self.0 = Err(e),
-            }
-        }
-    }
-
-    fn lanes(&mut self, _first: usize, count: usize, k: &[[f64; 4]; 36]) {
-        if let Ok(s) = &mut self.0 {
-            for j in 0..count {
-                add_lane(s, k, j);
-            }
-        }
-    }
-}
-
-/// `sum += K_c` of lane `j` of `k` (laid out as in [`LegSink::lanes`]).
-pub(crate) fn add_lane(sum: &mut Matrix6<f64>, k: &[[f64; 4]; 36], j: usize) {
-    for r in 0..6 {
-        for c in 0..6 {
-            sum[(r, c)] += k[6 * r + c][j];
-        }
-    }
 }
 
 /// Each leg's `K_c` (6×6), in leg order, given to `sink`: four legs at a time where the CPU

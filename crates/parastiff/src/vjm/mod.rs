@@ -22,6 +22,7 @@ use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
 mod condense;
 mod passive;
 mod sets;
+mod sink;
 
 pub(crate) use condense::{condense_legs, condense_serial};
 pub(crate) use sets::condense_sets;

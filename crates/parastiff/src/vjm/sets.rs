@@ -4,7 +4,8 @@
 
 use nalgebra::Matrix6;
 
-use super::condense::{BeamCompliance, LegSink, add_lane, condense_each};
+use super::condense::{BeamCompliance, condense_each};
+use super::sink::{LegSink, add_lane};
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
 
