@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use crate::analysis::{self, Method, WorstCase};
 use crate::batch::{BLOCK_ROWS, Block, PoseRows, Posing};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::kinematics::Mechanism;
 
 /// Evaluates `f(K)` at every pose, in parallel; `K` is the stiffness by `method`.
@@ -29,17 +29,28 @@ where
     F: Fn(&Matrix6<f64>) -> Result<T> + Sync,
 {
     let posing = Posing::new(mechanism, poses);
-    let rows = posing.rows();
-    // Whole blocks per work item, so that no block is evaluated by two workers.
-    (0..rows.div_ceil(BLOCK_ROWS))
-        .into_par_iter()
-        .map_init(Block::default, |block, b| {
-            (b * BLOCK_ROWS..rows.min((b + 1) * BLOCK_ROWS))
-                .map(|i| f(posing.stiffness_in_block(i, method, block)?))
-                .collect::<Vec<_>>()
-        })
-        .flatten_iter()
-        .collect()
+    // Written in place, whole blocks per work item (no block is evaluated by two workers, and
+    // the results are not gathered and copied again).
+    let mut out: Vec<Result<T>> = (0..posing.rows()).map(|_| Err(pending())).collect();
+    out.par_chunks_mut(BLOCK_ROWS)
+        .enumerate()
+        .for_each_init(Block::default, |block, (b, rows)| {
+            for (k, row) in rows.iter_mut().enumerate() {
+                *row = posing
+                    .stiffness_in_block(b * BLOCK_ROWS + k, method, block)
+                    .and_then(&f);
+            }
+        });
+    out
+}
+
+/// What a row of a map holds until it is evaluated (every row is).
+fn pending() -> Error {
+    Error::InvalidParameter {
+        name: "row",
+        value: f64::NAN,
+        reason: "not evaluated",
+    }
 }
 
 /// Stiffness matrices (6×6) at every point.
