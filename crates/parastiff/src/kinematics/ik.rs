@@ -56,7 +56,7 @@ pub(crate) mod sincos;
 mod start;
 mod strut_start;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 use nalgebra::{Isometry3, Matrix6, SMatrix, Translation3, Vector6};
 

@@ -10,21 +10,9 @@ use super::pose::checked_placement;
 use super::{ChainItem, IkSettings, Model};
 use crate::error::Error;
 use crate::kinematics::chain::{PlacedJoint, forward_placing};
+use crate::kinematics::ik::tests::Lcg;
 use crate::leg::{Element, JointKind, PosedLeg};
 use crate::{Mechanism, Tripteron};
-
-/// A small deterministic generator of numbers in `[-1, 1)`.
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
 
 /// Poses `model` at `pose`; when it is reachable and regular, checks every leg against the
 /// full validation and the quaternion walk of its joint values. Whether it was posed.

@@ -179,20 +179,25 @@ fn mutate(leg: &mut PosedLeg, s: &mut u64) {
     }
 }
 
-/// Randomly mutated legs, in groups of one to six: the lanes give what one leg at a time
-/// gives, the same bits or the same first error, and never panic.
-#[test]
-fn mutated_legs_agree_with_one_leg_at_a_time() {
+/// The legs the randomized tests mutate: a Tripteron pose's three and a hexapod pose's six.
+fn mutation_sources() -> [Vec<PosedLeg>; 2] {
     let robot = Tripteron::default();
     let hexapod = Model::preset("gough-stewart").expect("preset");
-    let sources = [
+    [
         robot
             .pose_legs(&Isometry3::translation(0.3, 0.4, 0.5))
             .unwrap(),
         hexapod
             .pose_legs(&Isometry3::translation(0.0, 0.0, 1.0))
             .unwrap(),
-    ];
+    ]
+}
+
+/// Randomly mutated legs, in groups of one to six: the lanes give what one leg at a time
+/// gives, the same bits or the same first error, and never panic.
+#[test]
+fn mutated_legs_agree_with_one_leg_at_a_time() {
+    let sources = mutation_sources();
     let chain: Spring = |b| {
         let parts = b.elements.max(1);
         let piece = b.beam.with_length(b.beam.length / parts as f64);
@@ -251,16 +256,7 @@ fn absent() -> Error {
 /// check does) and a renaming of the condensation's errors only.
 #[test]
 fn sets_condensed_together_agree_with_each_set_alone() {
-    let robot = Tripteron::default();
-    let hexapod = Model::preset("gough-stewart").expect("preset");
-    let sources = [
-        robot
-            .pose_legs(&Isometry3::translation(0.3, 0.4, 0.5))
-            .unwrap(),
-        hexapod
-            .pose_legs(&Isometry3::translation(0.0, 0.0, 1.0))
-            .unwrap(),
-    ];
+    let sources = mutation_sources();
     // Refuses a leg whose element count was changed by a mutation.
     let precheck = |leg: &PosedLeg| {
         if leg.elements.len() % 2 == 1 {

@@ -11,11 +11,11 @@ use crate::kinematics::chain::{forward, platform_of};
 use crate::model::LegModel;
 use crate::{Model, Tripteron};
 
-/// A small deterministic generator of numbers in `[-1, 1)`.
-struct Lcg(u64);
+/// A small deterministic generator of numbers in `[-1, 1)` (also the placement tests').
+pub(crate) struct Lcg(pub(crate) u64);
 
 impl Lcg {
-    fn next(&mut self) -> f64 {
+    pub(crate) fn next(&mut self) -> f64 {
         self.0 = self
             .0
             .wrapping_mul(6364136223846793005)
