@@ -322,30 +322,25 @@ pub fn orientation_arg<'py>(
         }
     };
     let flat = array.call_method1("reshape", ((-1i64, 9i64),))?;
-    let matrices = rows_arg::<9>(&flat, "orientation")?;
-    if !one {
-        check_rotation_rows(py, matrices.rows::<9>()?)?;
-    }
-    Ok(Some((matrices, one)))
+    Ok(Some((rows_arg::<9>(&flat, "orientation")?, one)))
 }
 
-/// Rejects per-row matrices of which one is not a rotation (the check of the core's
-/// [`rotation_matrix`]), naming the first bad row and how many there are: the core's
-/// `Oriented::new` rejects them too, but without a row.
-fn check_rotation_rows(py: Python<'_>, matrices: &[[f64; 9]]) -> PyResult<()> {
+/// The error of per-row matrices that the core's `Oriented::new` refused, named by the first
+/// row that is not a rotation (the core's [`rotation_matrix`]) and how many are not: the
+/// core's error has no row. Only asked once the core has refused them, so a good batch is
+/// checked once. `None` if every matrix is a rotation (the refusal was something else).
+pub fn rotation_row_error(py: Python<'_>, matrices: &[[f64; 9]]) -> Option<PyErr> {
     let mut bad = matrices
         .iter()
         .enumerate()
         .filter_map(|(i, m)| rotation_matrix(m).err().map(|e| (i, e)));
-    let Some((index, error)) = bad.next() else {
-        return Ok(());
-    };
+    let (index, error) = bad.next()?;
     let row = Row {
         index,
         failed: 1 + bad.count(),
         total: matrices.len(),
     };
-    Err(argument_row_error(py, &error, row))
+    Some(argument_row_error(py, &error, row))
 }
 
 /// The rows of a deflection batch: `(rows, single, wrenches)` for `n_points` points and the

@@ -9,7 +9,9 @@ use parastiff::kinematics::Mechanism;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::args::{Real, force_arg, on_error_arg, one_point, orientation_arg, points_arg};
+use crate::args::{
+    Real, force_arg, on_error_arg, one_point, orientation_arg, points_arg, rotation_row_error,
+};
 use crate::batch::{self, Call, Quantity};
 use crate::errors::core_error;
 use crate::legs::{legs_to_py, plot_forward};
@@ -54,7 +56,12 @@ fn oriented<'py, T>(
         ),
         Some((m, false)) => Rotations::PerRow(m.rows::<9>()?),
     };
-    let poses = Oriented::new(rows, rotations).map_err(|e| core_error(py, &e, None))?;
+    let poses = Oriented::new(rows, rotations).map_err(|e| match rotations {
+        Rotations::PerRow(ms) => {
+            rotation_row_error(py, ms).unwrap_or_else(|| core_error(py, &e, None))
+        }
+        Rotations::One(_) => core_error(py, &e, None),
+    })?;
     f(&poses, pts.single)
 }
 
