@@ -28,9 +28,15 @@ pub(crate) fn condense_sets(
     let mut usable = Vec::with_capacity(sets.len());
     for set in sets {
         let legs = set.unwrap_or(&[]);
-        let cut = legs.iter().map(&precheck).position(|r| r.is_err());
-        let error = cut.and_then(|i| precheck(&legs[i]).err());
-        usable.push((&legs[..cut.unwrap_or(legs.len())], error));
+        let first_refused = legs
+            .iter()
+            .enumerate()
+            .find_map(|(i, leg)| precheck(leg).err().map(|e| (i, e)));
+        let (cut, error) = match first_refused {
+            Some((i, e)) => (i, Some(e)),
+            None => (legs.len(), None),
+        };
+        usable.push((&legs[..cut], error));
     }
     let depth = usable.iter().map(|(legs, _)| legs.len()).max().unwrap_or(0);
     let mut legs: Vec<&PosedLeg> = Vec::with_capacity(depth * sets.len());
