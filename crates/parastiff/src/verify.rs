@@ -27,6 +27,7 @@ use crate::lane::Lane;
 
 #[cfg(target_arch = "x86_64")]
 mod lanes;
+pub(crate) mod ldlt;
 #[cfg(target_arch = "x86_64")]
 pub(crate) use lanes::stiffnesses_in_place;
 
@@ -186,39 +187,7 @@ pub(crate) fn larger(a: f64, b: f64) -> f64 {
 /// `dⱼ` of its `L D Lᵀ` factorisation is `> 0` (the same test as a Cholesky factorisation,
 /// without its square roots: one division per column). `false` for any NaN.
 fn positive_definite(k: &Matrix6<f64>) -> bool {
-    pivots_positive::<f64>(&k.data.0)
-}
-
-/// [`positive_definite`] per lane, `k` by columns (`k[c][r] = K_rc`, the lower triangle read).
-#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
-#[inline(always)]
-fn pivots_positive<L: Lane>(k: &[[L; 6]; 6]) -> L::Mask {
-    let t = k[0][0].token();
-    let (zero, one) = (L::splat(t, 0.0), L::splat(t, 1.0));
-    // `w[i][j] = L_ij · d_j` (j < i) and `inv[j] = 1/d_j`.
-    let mut w = [[zero; 6]; 6];
-    let mut inv = [zero; 6];
-    let mut positive = one.gt(zero);
-    for j in 0..6 {
-        let mut d = k[j][j];
-        for p in 0..j {
-            d -= w[j][p] * w[j][p] * inv[p];
-        }
-        // `d > 0` is false for a NaN; a lane that failed goes on with meaningless numbers.
-        positive = L::and(positive, d.gt(zero));
-        if !L::any(positive) {
-            return positive;
-        }
-        inv[j] = one / d;
-        for i in j + 1..6 {
-            let mut s = k[j][i];
-            for p in 0..j {
-                s -= w[i][p] * w[j][p] * inv[p];
-            }
-            w[i][j] = s;
-        }
-    }
-    positive
+    ldlt::factor::<f64>(&k.data.0).1
 }
 
 /// Checks an absolute error estimate `error` against `bound` relative to `scale` (the

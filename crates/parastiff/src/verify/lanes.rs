@@ -1,10 +1,10 @@
 //! [`super::stiffness_in_place`] of a block's rows four at a time, one row per lane of
-//! [`Lanes4`]: the same sweeps and pivots ([`super::sweep`], [`super::pivots_positive`]) and the
+//! [`Lanes4`]: the same sweeps and pivots ([`super::sweep`], [`super::ldlt::factor`]) and the
 //! same verdict ([`super::decide`]) per lane, so each row gets exactly its one-row result.
 
 use nalgebra::Matrix6;
 
-use super::{decide, pivots_positive, stiffness_in_place, sweep};
+use super::{decide, ldlt, stiffness_in_place, sweep};
 use crate::analysis::Method;
 use crate::error::Result;
 use crate::lane::{Lane, Lanes4};
@@ -62,7 +62,7 @@ impl pulp::WithSimd for InLanes<'_> {
                 }
             }
             let (scale, asymmetry, total) = sweep(&k);
-            let definite = pivots_positive(&k);
+            let definite = ldlt::factor(&k).1;
             for (lane, row) in group.iter_mut().enumerate() {
                 if !total.lane(lane).is_finite() {
                     // A non-finite entry, or finite entries whose sum overflows: decided
