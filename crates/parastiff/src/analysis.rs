@@ -12,6 +12,7 @@ use crate::error::{Error, Result, finite, positive};
 use crate::kinematics::{IntoPose, Mechanism, pose_of};
 use crate::leg::PosedLeg;
 use crate::msa::{self, MsaSolver};
+use crate::verify::ldlt::{self, Ldlt};
 use crate::vjm::{self, Jacobians};
 
 /// Which stiffness model to evaluate.
@@ -116,7 +117,7 @@ fn with_leg_buffer<T>(f: impl FnOnce(&mut Vec<PosedLeg>) -> T) -> T {
 }
 
 /// The platform twist `t = K⁻¹ w` (m, rad) of `mechanism` under the wrench `w` (N, N·m) at
-/// `pose`, by a Cholesky solve.
+/// `pose`, by a Cholesky solve ([`deflection`]).
 pub fn deflection_at<M: Mechanism + ?Sized>(
     mechanism: &M,
     pose: impl IntoPose,
@@ -153,7 +154,9 @@ fn not_positive_definite() -> Error {
     }
 }
 
-/// The twist `t` (6) solving `K t = w` by Cholesky (no explicit inverse).
+/// The twist `t` (6) solving `K t = w` by an `L D Lᵀ` (Cholesky) factorisation of `K`'s
+/// lower triangle (no explicit inverse): the factorisation the verification's
+/// positive-definiteness test runs, on the stack, with no copy of `K`.
 ///
 /// # Example
 /// ```
@@ -163,15 +166,50 @@ fn not_positive_definite() -> Error {
 /// assert!((t - Vector6::repeat(0.5)).amax() < 1e-15);
 /// ```
 pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
-    for v in wrench.iter() {
-        finite("wrench", *v)?;
+    // Compiled for x86-64-v3 too, picked at run time: its three-operand instructions spare
+    // the baseline's register copies (the same IEEE operations, hence the same bits: Rust
+    // contracts nothing into FMAs).
+    pulp::Arch::new().dispatch(Deflection { k, wrench })
+}
+
+/// [`deflection`]'s arguments, for [`pulp`]'s run-time dispatch.
+struct Deflection<'a> {
+    k: &'a Matrix6<f64>,
+    wrench: &'a Vector6<f64>,
+}
+
+impl pulp::WithSimd for Deflection<'_> {
+    type Output = Result<Vector6<f64>>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        solve(self.k, self.wrench)
     }
-    let chol = k.cholesky().ok_or_else(not_positive_definite)?;
-    let t = chol.solve(wrench);
-    if !t.iter().all(|v| v.is_finite()) {
-        return Err(overflow("wrench", wrench.amax()));
+}
+
+/// [`deflection`] itself (no closures: they would not inherit the dispatched CPU features).
+#[inline(always)]
+fn solve(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+    for &v in wrench.iter() {
+        finite("wrench", v)?;
     }
-    Ok(t)
+    let t = factor(k)?.solve(wrench.data.0[0]);
+    for v in t {
+        if !v.is_finite() {
+            return Err(overflow("wrench", wrench.amax()));
+        }
+    }
+    Ok(Vector6::from(t))
+}
+
+/// The `L D Lᵀ` factorisation of `k`, or the error of a `k` that is not positive definite.
+/// Inlined, so that the factor stays in registers rather than being returned through memory.
+#[inline(always)]
+fn factor(k: &Matrix6<f64>) -> Result<Ldlt<f64>> {
+    match ldlt::factor::<f64>(&k.data.0) {
+        (f, true) => Ok(f),
+        (_, false) => Err(not_positive_definite()),
+    }
 }
 
 /// A load so large that the deflection overflows.
@@ -183,13 +221,17 @@ fn overflow(name: &'static str, value: f64) -> Error {
     }
 }
 
-/// The translational compliance block `C_tt` (3×3, m/N) of `C = K⁻¹`, by a Cholesky solve of
-/// `K X = [I₃; 0]`.
+/// The translational compliance block `C_tt` (3×3, m/N) of `C = K⁻¹`, by an `L D Lᵀ`
+/// (Cholesky) solve of `K X = [I₃; 0]` (as [`deflection`]).
 pub fn translational_compliance(k: &Matrix6<f64>) -> Result<Matrix3<f64>> {
-    let chol = k.cholesky().ok_or_else(not_positive_definite)?;
-    let mut rhs = nalgebra::Matrix6x3::zeros();
-    rhs.fixed_view_mut::<3, 3>(0, 0).fill_with_identity();
-    Ok(chol.solve(&rhs).fixed_view::<3, 3>(0, 0).into_owned())
+    let f = factor(k)?;
+    let column = |j: usize| {
+        let mut e = [0.0; 6];
+        e[j] = 1.0;
+        let x = f.solve(e);
+        Vector3::new(x[0], x[1], x[2])
+    };
+    Ok(Matrix3::from_columns(&[column(0), column(1), column(2)]))
 }
 
 /// The worst case over force directions (SPEC §2).

@@ -1,6 +1,8 @@
 //! The `L D Lᵀ` factorisation of a symmetric 6×6 (its lower triangle read), per
 //! [`Lane`]: the positive-definiteness test of the verification (every pivot `dⱼ > 0`, the
-//! test of a Cholesky factorisation without its square roots).
+//! test of a Cholesky factorisation without its square roots) and the solve `K t = w` of
+//! [`crate::analysis::deflection`], one implementation for both. Allocation- and copy-free:
+//! the factor lives on the stack, read where the matrix lies.
 
 use crate::lane::Lane;
 
@@ -57,4 +59,109 @@ pub(crate) fn factor<L: Lane>(k: &[[L; 6]; 6]) -> (Ldlt<L>, L::Mask) {
         }
     }
     (f, positive)
+}
+
+impl<L: Lane> Ldlt<L> {
+    /// `x` solving `L D Lᵀ x = b`: `L y = b` forward (with `z = D⁻¹ y` formed on the way,
+    /// since `L_ip y_p = w_ip z_p`), then `Lᵀ x = z` backward (`L_pi = w_pi / d_i`).
+    #[allow(clippy::needless_range_loop)] // index form of a small dense kernel
+    #[inline(always)]
+    pub(crate) fn solve(&self, b: [L; 6]) -> [L; 6] {
+        // Constant trip counts, as in [`factor`].
+        let mut z = b;
+        for i in 0..6 {
+            for p in 0..6 {
+                if p < i {
+                    z[i] -= self.w[i][p] * z[p];
+                }
+            }
+            z[i] = z[i] * self.inv[i];
+        }
+        let mut x = z;
+        for i in (0..5).rev() {
+            let mut s = self.w[i + 1][i] * x[i + 1];
+            for p in 0..6 {
+                if p > i + 1 {
+                    s += self.w[p][i] * x[p];
+                }
+            }
+            x[i] = z[i] - s * self.inv[i];
+        }
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix6, Vector6};
+
+    use super::*;
+
+    /// A deterministic generator of `f64` in [−1, 1).
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// A random symmetric positive definite `Q diag(λ) Qᵀ` with eigenvalues spread
+    /// log-uniformly over `[1, condition]` times a random scale, `Q` orthogonal.
+    fn spd(rng: &mut Lcg, condition: f64) -> Matrix6<f64> {
+        let a = Matrix6::from_fn(|_, _| rng.next());
+        let q = a.qr().q();
+        let scale = 10f64.powf(12.0 * rng.next());
+        let l = Vector6::from_fn(|_, _| scale * condition.powf(0.5 + 0.5 * rng.next()));
+        let k = q * Matrix6::from_diagonal(&l) * q.transpose();
+        0.5 * (k + k.transpose())
+    }
+
+    /// The solve is backward stable: `‖K x − b‖ ≤ c ε ‖K‖ ‖x‖` on random SPD matrices of
+    /// condition 1 to 1e14 and random scale, and it agrees with nalgebra's LU solve to
+    /// within the condition number.
+    #[test]
+    fn solve_has_a_residual_at_machine_precision_and_agrees_with_lu() {
+        let mut rng = Lcg(7);
+        let mut worst = 0.0f64;
+        for n in 0..3000 {
+            let condition = 10f64.powi(n % 15);
+            let k = spd(&mut rng, condition);
+            let b = Vector6::from_fn(|_, _| rng.next() * 10f64.powf(6.0 * rng.next()));
+            let (f, positive) = factor::<f64>(&k.data.0);
+            if !positive {
+                // Rounding may make the factorisation of the worst conditioned ones fail.
+                assert!(condition > 1e12, "{n}: condition {condition:e} refused");
+                continue;
+            }
+            let x = Vector6::from(f.solve(b.data.0[0]));
+            let residual = (k * x - b).norm() / (k.norm() * x.norm());
+            worst = worst.max(residual);
+            assert!(residual < 1e-15, "{n}: residual {residual:e}");
+            let reference = k.lu().solve(&b).unwrap();
+            let relative = (x - reference).norm() / reference.norm();
+            assert!(relative < 1e-14 * condition, "{n}: {relative:e}");
+        }
+        assert!(worst > 1e-18, "{worst:e}");
+    }
+
+    #[test]
+    fn solve_is_exact_on_a_closed_form_system() {
+        // K = L D Lᵀ with L unit lower bidiagonal (ones below the diagonal) and D = 2, 4, 8 …:
+        // every intermediate is a small integer or dyadic, so the solve is exact.
+        let mut l = Matrix6::identity();
+        for i in 1..6 {
+            l[(i, i - 1)] = 1.0;
+        }
+        let d = Matrix6::from_diagonal(&Vector6::new(2.0, 4.0, 8.0, 16.0, 32.0, 64.0));
+        let k = l * d * l.transpose();
+        let x = Vector6::new(1.0, -2.0, 0.5, 3.0, -0.25, 1.5);
+        let (f, positive) = factor::<f64>(&(k.data.0));
+        assert!(positive);
+        assert_eq!(Vector6::from(f.solve((k * x).data.0[0])), x);
+    }
 }
