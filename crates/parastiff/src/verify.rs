@@ -26,6 +26,8 @@ use crate::error::{Error, Result};
 use crate::lane::Lane;
 
 #[cfg(target_arch = "x86_64")]
+mod columns;
+#[cfg(target_arch = "x86_64")]
 mod lanes;
 pub(crate) mod ldlt;
 #[cfg(target_arch = "x86_64")]
@@ -92,8 +94,12 @@ pub(crate) fn stiffnesses_in_place(ks: &mut [Result<Matrix6<f64>>], error: f64, 
     }
 }
 
-/// The checks of [`stiffness`].
+/// The checks of [`stiffness`]: in AVX2 where the CPU has it ([`columns`]), else scalar.
 fn check(k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return columns::check(simd, k, error, method);
+    }
     let (scale, asymmetry) = scale_and_asymmetry(k);
     decide(scale, asymmetry, || positive_definite(k), error, method)
 }
@@ -101,6 +107,7 @@ fn check(k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
 /// [`stiffness`]'s verdict from `max |K|`, `max |K − Kᵀ|` and whether `K` is positive
 /// definite (asked last): one place for the order of the checks and their errors, for one
 /// matrix and for the lanes of `stiffnesses_in_place`.
+#[inline(always)]
 fn decide(
     scale: f64,
     asymmetry: f64,
@@ -135,8 +142,15 @@ fn decide(
 /// `max |K|` (NaN or ∞ if an entry is not finite) and `max |K − Kᵀ|`, in one pass over
 /// the entries with one accumulator per column, so that the six reductions are independent
 /// (a single running sum or maximum over 36 entries is a chain of 36 dependent operations).
+#[inline(always)]
 fn scale_and_asymmetry(k: &Matrix6<f64>) -> (f64, f64) {
-    let (scale, asymmetry, total) = sweep::<f64>(&k.data.0);
+    finite_or_nan(k, sweep::<f64>(&k.data.0))
+}
+
+/// `max |K|` and `max |K − Kᵀ|` from a sweep's `(max |K|, max |K − Kᵀ|, Σ K)` of `k`, both
+/// NaN if an entry is not finite.
+#[inline(always)]
+fn finite_or_nan(k: &Matrix6<f64>, (scale, asymmetry, total): (f64, f64, f64)) -> (f64, f64) {
     // A NaN or ∞ entry makes its column's sum, hence the total, non-finite (`larger` may
     // drop a NaN). A total that overflows with finite entries is decided entry by entry.
     if !total.is_finite() && !k.iter().all(|v| v.is_finite()) {
@@ -186,6 +200,7 @@ pub(crate) fn larger(a: f64, b: f64) -> f64 {
 /// Whether the symmetric `k` (lower triangle read) is positive definite: every pivot
 /// `dⱼ` of its `L D Lᵀ` factorisation is `> 0` (the same test as a Cholesky factorisation,
 /// without its square roots: one division per column). `false` for any NaN.
+#[inline(always)]
 fn positive_definite(k: &Matrix6<f64>) -> bool {
     ldlt::factor::<f64>(&k.data.0).1
 }
@@ -209,7 +224,7 @@ mod tests {
     use super::*;
 
     /// A deterministic matrix `A` with entries in [−1, 1).
-    fn matrix(seed: u64) -> Matrix6<f64> {
+    pub(super) fn matrix(seed: u64) -> Matrix6<f64> {
         let mut state = seed;
         Matrix6::from_fn(|_, _| {
             state = state

@@ -1,0 +1,201 @@
+//! [`super::check`] of one matrix in AVX2, its columns in registers: the sweep's maxima
+//! from six rows in two registers per column and two 4×4 transposes (instead of 36 scalar
+//! entries one at a time), the pivots and the verdict as everywhere ([`super::ldlt::factor`],
+//! [`super::decide`]), all compiled with the AVX2 features.
+
+use std::arch::x86_64::__m256d;
+
+use nalgebra::Matrix6;
+use pulp::bytemuck::cast;
+use pulp::x86::V3;
+
+use super::{decide, finite_or_nan, positive_definite};
+use crate::analysis::Method;
+use crate::error::Result;
+
+/// [`super::check`] where the CPU has AVX2 (`simd`): the same verdicts and errors.
+pub(super) fn check(simd: V3, k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
+    pulp::Simd::vectorize(
+        simd,
+        Check {
+            simd,
+            k,
+            error,
+            method,
+        },
+    )
+}
+
+/// [`check`]'s arguments, for the AVX2 variant.
+struct Check<'a> {
+    simd: V3,
+    k: &'a Matrix6<f64>,
+    error: f64,
+    method: Method,
+}
+
+impl pulp::WithSimd for Check<'_> {
+    type Output = Result<()>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Result<()> {
+        let (scale, asymmetry) = finite_or_nan(self.k, sweep(self.simd, &self.k.data.0));
+        // `decide` and the closure are inlined here, so that they are compiled with the
+        // dispatched CPU features (a closure left out of line would not be).
+        decide(
+            scale,
+            asymmetry,
+            || positive_definite(self.k),
+            self.error,
+            self.method,
+        )
+    }
+}
+
+/// `(max |K|, max |K − Kᵀ|, a sum of the entries)` of `k` by columns (`k[c][r] = K_rc`).
+///
+/// Where every entry is finite the maxima are [`super::sweep`]'s (a maximum is exact in any
+/// order, and `|K_rc − K_cr| = |K_cr − K_rc|`); where one is not the sum is not finite
+/// either (the maxima are then meaningless, as there). The sum adds rows 2 and 3 twice: it
+/// only tells finite entries, and the caller decides a sum that overflows entry by entry.
+#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
+#[inline(always)]
+pub(super) fn sweep(simd: V3, k: &[[f64; 6]; 6]) -> (f64, f64, f64) {
+    let avx = simd.avx;
+    let zero = avx._mm256_setzero_pd();
+    // Column `c` as rows 0..4 (`lo`) and rows 2..6 (`hi`).
+    let (mut lo, mut hi) = ([zero; 6], [zero; 6]);
+    for c in 0..6 {
+        lo[c] = cast([k[c][0], k[c][1], k[c][2], k[c][3]]);
+        hi[c] = cast([k[c][2], k[c][3], k[c][4], k[c][5]]);
+    }
+    let (mut scale, mut sum) = ([zero; 2], [zero; 2]);
+    for c in 0..6 {
+        scale[0] = avx._mm256_max_pd(scale[0], abs(simd, lo[c]));
+        scale[1] = avx._mm256_max_pd(scale[1], abs(simd, hi[c]));
+        sum[0] = avx._mm256_add_pd(sum[0], lo[c]);
+        sum[1] = avx._mm256_add_pd(sum[1], hi[c]);
+    }
+    // Every pair `r > c` lies within rows and columns 0..4 (block `a`), within 2..6 (block
+    // `b`), or has `r ∈ {4, 5}`, `c ∈ {0, 1}` (the corner).
+    let a = transpose(simd, [lo[0], lo[1], lo[2], lo[3]]);
+    let b = transpose(simd, [hi[2], hi[3], hi[4], hi[5]]);
+    let mut asymmetry = [zero; 2];
+    for i in 0..4 {
+        asymmetry[0] = avx._mm256_max_pd(asymmetry[0], abs(simd, avx._mm256_sub_pd(lo[i], a[i])));
+        let d = avx._mm256_sub_pd(hi[i + 2], b[i]);
+        asymmetry[1] = avx._mm256_max_pd(asymmetry[1], abs(simd, d));
+    }
+    // (K₄₀, K₅₀, K₄₁, K₅₁) against (K₀₄, K₀₅, K₁₄, K₁₅).
+    let below = avx._mm256_permute2f128_pd::<0x31>(hi[0], hi[1]);
+    let right = avx._mm256_permute2f128_pd::<0x20>(lo[4], lo[5]);
+    let right = simd.avx2._mm256_permute4x64_pd::<0b11_01_10_00>(right);
+    let corner = abs(simd, avx._mm256_sub_pd(below, right));
+    asymmetry[0] = avx._mm256_max_pd(asymmetry[0], corner);
+    let scale = avx._mm256_max_pd(scale[0], scale[1]);
+    let asymmetry = avx._mm256_max_pd(asymmetry[0], asymmetry[1]);
+    let sum = avx._mm256_add_pd(sum[0], sum[1]);
+    (
+        max_of_lanes(simd, scale),
+        max_of_lanes(simd, asymmetry),
+        sum_of_lanes(simd, sum),
+    )
+}
+
+/// `|v|` per lane (the sign bits cleared).
+#[inline(always)]
+fn abs(simd: V3, v: __m256d) -> __m256d {
+    simd.avx._mm256_andnot_pd(simd.avx._mm256_set1_pd(-0.0), v)
+}
+
+/// The rows of the 4×4 block whose columns are `c`.
+#[inline(always)]
+fn transpose(simd: V3, c: [__m256d; 4]) -> [__m256d; 4] {
+    let avx = simd.avx;
+    let (t0, t1) = (
+        avx._mm256_unpacklo_pd(c[0], c[1]),
+        avx._mm256_unpackhi_pd(c[0], c[1]),
+    );
+    let (t2, t3) = (
+        avx._mm256_unpacklo_pd(c[2], c[3]),
+        avx._mm256_unpackhi_pd(c[2], c[3]),
+    );
+    [
+        avx._mm256_permute2f128_pd::<0x20>(t0, t2),
+        avx._mm256_permute2f128_pd::<0x20>(t1, t3),
+        avx._mm256_permute2f128_pd::<0x31>(t0, t2),
+        avx._mm256_permute2f128_pd::<0x31>(t1, t3),
+    ]
+}
+
+/// The largest of the four lanes of `v` (`maxpd`: exact, a NaN may be dropped).
+#[inline(always)]
+fn max_of_lanes(simd: V3, v: __m256d) -> f64 {
+    let sse2 = simd.sse2;
+    let avx = simd.avx;
+    let half = sse2._mm_max_pd(
+        avx._mm256_castpd256_pd128(v),
+        avx._mm256_extractf128_pd::<1>(v),
+    );
+    sse2._mm_cvtsd_f64(sse2._mm_max_pd(half, sse2._mm_unpackhi_pd(half, half)))
+}
+
+/// The sum of the four lanes of `v`.
+#[inline(always)]
+fn sum_of_lanes(simd: V3, v: __m256d) -> f64 {
+    let sse2 = simd.sse2;
+    let avx = simd.avx;
+    let half = sse2._mm_add_pd(
+        avx._mm256_castpd256_pd128(v),
+        avx._mm256_extractf128_pd::<1>(v),
+    );
+    sse2._mm_cvtsd_f64(sse2._mm_add_pd(half, sse2._mm_unpackhi_pd(half, half)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::verify::tests::matrix;
+    use crate::verify::{check as any_check, scale_and_asymmetry};
+
+    /// The AVX2 sweep and check against the scalar ones (the reference kept in
+    /// `super::scale_and_asymmetry` and `super::decide`), on symmetric, asymmetric, NaN,
+    /// infinite and overflowing matrices.
+    #[test]
+    fn columns_give_the_scalar_sweep_and_verdict() {
+        let Some(simd) = V3::try_new() else {
+            return;
+        };
+        let mut kinds = [0usize; 3];
+        for seed in 0..4000u64 {
+            let a = matrix(seed);
+            let mut k = a * a.transpose() * 1e6 + Matrix6::identity() * ((seed % 5) as f64 - 2.0);
+            let (r, c) = ((seed / 9 % 6) as usize, (seed / 54 % 6) as usize);
+            match seed % 9 {
+                0 => k[(r, c)] += 1e-3 * k.amax(),
+                1 => k[(r, c)] += 1e-10 * k.amax(),
+                2 => k[(r, c)] = f64::NAN,
+                3 => k[(r, c)] = f64::NEG_INFINITY,
+                4 => k = Matrix6::from_element(f64::MAX),
+                5 => k = -k,
+                6 => k[(r, c)] = -k[(c, r)],
+                _ => {}
+            }
+            let scalar = scale_and_asymmetry(&k);
+            let columns = finite_or_nan(&k, sweep(simd, &k.data.0));
+            assert_eq!(format!("{scalar:?}"), format!("{columns:?}"), "seed {seed}");
+            for (error, method) in [(0.0, Method::Vjm), (1e-3, Method::VjmFiniteDifference)] {
+                let reference = decide(scalar.0, scalar.1, || positive_definite(&k), error, method);
+                let verdict = check(simd, &k, error, method);
+                assert_eq!(verdict, reference, "seed {seed}");
+                assert_eq!(any_check(&k, error, method), reference, "seed {seed}");
+                kinds[match verdict {
+                    Ok(()) => 0,
+                    Err(crate::Error::SingularSystem { .. }) => 1,
+                    Err(_) => 2,
+                }] += 1;
+            }
+        }
+        assert!(kinds.iter().all(|&n| n > 500), "{kinds:?}");
+    }
+}
