@@ -1,7 +1,8 @@
 //! [`super::check`] of one matrix in AVX2, its columns in registers: the sweep's maxima
 //! from six rows in two registers per column and two 4×4 transposes (instead of 36 scalar
-//! entries one at a time), the pivots and the verdict as everywhere ([`super::ldlt::factor`],
-//! [`super::decide`]), all compiled with the AVX2 features.
+//! entries one at a time), the pivots of [`super::ldlt::factor`] with the rows 2..6 of a
+//! column in one register (the same operations per entry), and the verdict as everywhere
+//! ([`super::decide`]).
 
 use std::arch::x86_64::__m256d;
 
@@ -9,7 +10,7 @@ use nalgebra::Matrix6;
 use pulp::bytemuck::cast;
 use pulp::x86::V3;
 
-use super::{decide, finite_or_nan, positive_definite};
+use super::{decide, finite_or_nan};
 use crate::analysis::Method;
 use crate::error::Result;
 
@@ -45,7 +46,7 @@ impl pulp::WithSimd for Check<'_> {
         decide(
             scale,
             asymmetry,
-            || positive_definite(self.k),
+            || pivots_positive(self.simd, &self.k.data.0),
             self.error,
             self.method,
         )
@@ -102,6 +103,65 @@ pub(super) fn sweep(simd: V3, k: &[[f64; 6]; 6]) -> (f64, f64, f64) {
     )
 }
 
+/// Whether every pivot of [`super::ldlt::factor`] is `> 0`, with the same operations in
+/// the same order per entry, hence the same pivots: column `j`'s rows 2..6 are updated in
+/// one register, `s ← s − (w_p · w_jp) · (1/d_p)` for `p < j`, where the scalar factor
+/// updates them one at a time (`d_j` is lane `j − 2` of the same update, for `j ≥ 2`; the
+/// lanes of rows `< j` are computed and ignored).
+#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
+#[inline(always)]
+fn pivots_positive(simd: V3, k: &[[f64; 6]; 6]) -> bool {
+    let avx = simd.avx;
+    // `w[p]` = (w_2p, w_3p, w_4p, w_5p), `w_ip = L_ip · d_p`; `inv[p]` = 1/d_p.
+    let mut w = [avx._mm256_setzero_pd(); 6];
+    let mut inv = [0.0; 6];
+    // Columns 0 and 1, whose pivots lie above the register's rows.
+    let d = k[0][0];
+    if !(d > 0.0) {
+        return false;
+    }
+    inv[0] = 1.0 / d;
+    w[0] = rows_2_to_6(&k[0]);
+    let w10 = k[0][1];
+    let d = k[1][1] - w10 * w10 * inv[0];
+    if !(d > 0.0) {
+        return false;
+    }
+    inv[1] = 1.0 / d;
+    w[1] = update(simd, rows_2_to_6(&k[1]), w[0], w10, inv[0]);
+    for j in 2..6 {
+        let mut s = rows_2_to_6(&k[j]);
+        // Constant trip counts, as in the scalar factor.
+        for p in 0..6 {
+            if p < j {
+                let wjp = cast::<__m256d, [f64; 4]>(w[p])[j - 2];
+                s = update(simd, s, w[p], wjp, inv[p]);
+            }
+        }
+        let d = cast::<__m256d, [f64; 4]>(s)[j - 2];
+        if !(d > 0.0) {
+            return false;
+        }
+        inv[j] = 1.0 / d;
+        w[j] = s;
+    }
+    true
+}
+
+/// Rows 2..6 of a column.
+#[inline(always)]
+fn rows_2_to_6(c: &[f64; 6]) -> __m256d {
+    cast([c[2], c[3], c[4], c[5]])
+}
+
+/// `s − (w · wjp) · inv` per lane.
+#[inline(always)]
+fn update(simd: V3, s: __m256d, w: __m256d, wjp: f64, inv: f64) -> __m256d {
+    let avx = simd.avx;
+    let product = avx._mm256_mul_pd(w, avx._mm256_set1_pd(wjp));
+    avx._mm256_sub_pd(s, avx._mm256_mul_pd(product, avx._mm256_set1_pd(inv)))
+}
+
 /// `|v|` per lane (the sign bits cleared).
 #[inline(always)]
 fn abs(simd: V3, v: __m256d) -> __m256d {
@@ -156,7 +216,7 @@ fn sum_of_lanes(simd: V3, v: __m256d) -> f64 {
 mod tests {
     use super::*;
     use crate::verify::tests::matrix;
-    use crate::verify::{check as any_check, scale_and_asymmetry};
+    use crate::verify::{check as any_check, positive_definite, scale_and_asymmetry};
 
     /// The AVX2 sweep and check against the scalar ones (the reference kept in
     /// `super::scale_and_asymmetry` and `super::decide`), on symmetric, asymmetric, NaN,
@@ -197,5 +257,39 @@ mod tests {
             }
         }
         assert!(kinds.iter().all(|&n| n > 500), "{kinds:?}");
+    }
+
+    /// The pivots in registers against the scalar factor's, on matrices at every distance
+    /// from the boundary of definiteness: shifted by their smallest eigenvalue and a tiny
+    /// relative amount, the rounding decides, and both must round alike.
+    #[test]
+    fn columns_give_the_scalar_pivots_at_the_boundary() {
+        let Some(simd) = V3::try_new() else {
+            return;
+        };
+        let mut definite = 0;
+        for seed in 0..6000u64 {
+            let a = matrix(seed);
+            let k = a * a.transpose();
+            let lowest = k.symmetric_eigenvalues().min();
+            let nudge = [0.0, 1e-16, -1e-16, 1e-13, -1e-13, 1e-3][seed as usize % 6];
+            let k = k - Matrix6::identity() * (lowest * (1.0 - nudge));
+            let reference = positive_definite(&k);
+            assert_eq!(pivots_positive(simd, &k.data.0), reference, "seed {seed}");
+            definite += reference as usize;
+        }
+        assert!(definite > 1000 && definite < 5000, "{definite}");
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -1.0] {
+            for (r, c) in [(0, 0), (1, 0), (1, 1), (5, 2), (5, 5), (3, 4)] {
+                let mut k = Matrix6::identity() * 4.0;
+                k[(r, c)] = bad;
+                let reference = positive_definite(&k);
+                assert_eq!(
+                    pivots_positive(simd, &k.data.0),
+                    reference,
+                    "{bad} at {r},{c}"
+                );
+            }
+        }
     }
 }
