@@ -117,14 +117,14 @@ fn pivots_positive(simd: V3, k: &[[f64; 6]; 6]) -> bool {
     let mut inv = [0.0; 6];
     // Columns 0 and 1, whose pivots lie above the register's rows.
     let d = k[0][0];
-    if !(d > 0.0) {
+    if !is_positive(d) {
         return false;
     }
     inv[0] = 1.0 / d;
     w[0] = rows_2_to_6(&k[0]);
     let w10 = k[0][1];
     let d = k[1][1] - w10 * w10 * inv[0];
-    if !(d > 0.0) {
+    if !is_positive(d) {
         return false;
     }
     inv[1] = 1.0 / d;
@@ -139,13 +139,19 @@ fn pivots_positive(simd: V3, k: &[[f64; 6]; 6]) -> bool {
             }
         }
         let d = cast::<__m256d, [f64; 4]>(s)[j - 2];
-        if !(d > 0.0) {
+        if !is_positive(d) {
             return false;
         }
         inv[j] = 1.0 / d;
         w[j] = s;
     }
     true
+}
+
+/// `d > 0` (false for a NaN), the scalar factor's test of a pivot.
+#[inline(always)]
+fn is_positive(d: f64) -> bool {
+    d > 0.0
 }
 
 /// Rows 2..6 of a column.
