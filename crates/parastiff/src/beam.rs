@@ -214,15 +214,36 @@ impl Beam {
     /// ```
     pub fn tip_compliance_terms(&self) -> TipCompliance {
         let Rigidity { ea, ei_y, ei_z, gj } = self.rigidity;
-        let l = self.length;
-        let (fy, fz) = (l / ei_y, l / ei_z); // θ/m of bending about y and z
+        let [axial, torsion, z0, z1, z2, y0, y1, y2] =
+            tip_compliance_terms(self.length, ea, ei_y, ei_z, gj);
         TipCompliance {
-            axial: l / ea,
-            torsion: l / gj,
-            bend_z: [fz * l * l / 3.0, fz * l / 2.0, fz],
-            bend_y: [fy * l * l / 3.0, -fy * l / 2.0, fy],
+            axial,
+            torsion,
+            bend_z: [z0, z1, z2],
+            bend_y: [y0, y1, y2],
         }
     }
+}
+
+/// The terms [`TipCompliance::terms`] of the cantilever tip compliance of a beam of length
+/// `l` and rigidities `EA, EI_y, EI_z, GJ`, in every lane: the one place its closed form
+/// ([`Beam::tip_compliance`]) is written, for one beam and for the lanes of the condensation
+/// kernel (which evaluates four legs' beams at once).
+#[inline(always)]
+pub(crate) fn tip_compliance_terms<L: Lane>(l: L, ea: L, ei_y: L, ei_z: L, gj: L) -> [L; 8] {
+    let t = l.token();
+    let (two, three) = (L::splat(t, 2.0), L::splat(t, 3.0));
+    let (fy, fz) = (l / ei_y, l / ei_z); // θ/m of bending about y and z
+    [
+        l / ea,
+        l / gj,
+        fz * l * l / three,
+        fz * l / two,
+        fz,
+        fy * l * l / three,
+        -fy * l / two,
+        fy,
+    ]
 }
 
 /// The cantilever tip compliance `K₂₂⁻¹` of a beam by its non-zero entries (local frame,

@@ -19,7 +19,6 @@
 
 use nalgebra::Matrix6;
 
-use crate::beam::{PosedBeam, TipCompliance};
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
 use crate::vjm::{condense_legs, condense_serial, condense_sets};
@@ -47,13 +46,11 @@ fn named(e: Error) -> Error {
     super::for_method(e, "msa-chain")
 }
 
-/// `K₂₂⁻¹` (local) of one of the beam's elements and the number of elements: each contributes
-/// it at its distal node. `K₂₂⁻¹` of an element of length `L/n` is exactly its cantilever tip
-/// compliance, taken in closed form ([`crate::beam::Beam::tip_compliance_terms`]; tested equal
-/// to the Cholesky inverse of `K₂₂` at random beams).
-fn beam_compliance(b: &PosedBeam) -> Result<(TipCompliance, usize)> {
-    let parts = b.elements.max(1);
-    let piece = b.beam.with_length(b.beam.length / parts as f64);
-    // Definiteness is checked by the condensation itself, for VJM and the chain alike.
-    Ok((piece.tip_compliance_terms(), parts))
+/// The beam's elements, each contributing its `K₂₂⁻¹` (local) at its distal node: `K₂₂⁻¹` of
+/// an element of length `L/n` is exactly its cantilever tip compliance, taken in closed form
+/// ([`crate::beam::Beam::tip_compliance_terms`]; tested equal to the Cholesky inverse of
+/// `K₂₂` at random beams). Definiteness is checked by the condensation itself, for VJM and
+/// the chain alike.
+fn beam_compliance(elements: usize) -> usize {
+    elements.max(1)
 }

@@ -34,16 +34,20 @@ use nalgebra::Matrix6;
 
 use super::passive::{Fault, Vec6, stiffness_from_restricted_compliance, transmitted_wrenches};
 use super::sink::{LegSink, Sum};
-use crate::beam::{PosedBeam, TipCompliance, apply_terms, terms_positive_definite};
+use crate::beam::{Beam, PosedBeam, apply_terms, terms_positive_definite, tip_compliance_terms};
 use crate::error::{Error, Result};
 use crate::lane::Lane;
 #[cfg(target_arch = "x86_64")]
 use crate::lane::Lanes4;
-use crate::leg::{Element, Joint, PosedLeg};
+use crate::leg::{Element, Joint, JointKind, PosedLeg};
 
-/// A beam's local compliance and the number of equal pieces it is applied at.
-pub(crate) trait BeamCompliance: Fn(&PosedBeam) -> Result<(TipCompliance, usize)> {}
-impl<F: Fn(&PosedBeam) -> Result<(TipCompliance, usize)>> BeamCompliance for F {}
+/// How a beam enters the condensation: as the cantilever tip compliance of one of `pieces`
+/// equal pieces (`pieces` from the number of elements MSA splits its link into,
+/// [`PosedBeam::elements`]), applied at the end of each piece. Analytic VJM takes one piece
+/// (the whole beam's tip compliance); MSA's chain condensation one per element (each
+/// element's `K₂₂⁻¹`).
+pub(crate) trait BeamCompliance: Fn(usize) -> usize {}
+impl<F: Fn(usize) -> usize> BeamCompliance for F {}
 
 /// One leg's stiffness `K_c` (6×6) by serial condensation.
 pub(crate) fn condense_serial(leg: &PosedLeg, beam: impl BeamCompliance) -> Result<Matrix6<f64>> {
@@ -183,11 +187,10 @@ fn condense<L: Lane>(
         // Every passive joint of the first leg is checked against the other lanes, also past
         // the six that span `J_q`: `condense_columns` skips passive joints, so a lane with an
         // elastic joint or a beam there would be left out of its sum.
-        if matches!(e, Element::Joint(j) if j.stiffness.is_none()) {
-            let twist = gather(t, legs, |leg| {
-                let j = joint(leg, index).filter(|j| j.stiffness.is_none())?;
-                Some(j.twist_at(&leg.platform()).into())
-            })?;
+        if let Element::Joint(j) = e
+            && j.stiffness.is_none()
+        {
+            let twist = joint_twists(t, legs, index, j, &p)?;
             if nq < 6 {
                 passive[nq] = twist;
                 nq += 1;
@@ -216,6 +219,56 @@ fn joint(leg: &PosedLeg, index: usize) -> Option<&Joint> {
     }
 }
 
+/// The twists at the platform point `p` of the joints at element `index` of every leg, one
+/// per lane (`[a × (p − q); a]` revolute, `[a; 0]` prismatic, as [`Joint::twist_at`]),
+/// computed in the lanes from each joint's axis `a` and point `q`. `Fault::Lanes` unless every
+/// leg has there a joint of `first`'s kind, passive or elastic as `first` is; an error if a
+/// twist is not finite (as [`gather`]: a NaN passive twist would lose its pivot).
+#[inline(always)]
+fn joint_twists<L: Lane>(
+    t: L::Token,
+    legs: &[&PosedLeg],
+    index: usize,
+    first: &Joint,
+    p: &[L; 3],
+) -> std::result::Result<Vec6<L>, Fault> {
+    let (kind, passive) = (first.kind, first.stiffness.is_none());
+    let mut values = [[0.0; 6]; 4];
+    for (v, leg) in values.iter_mut().zip(legs) {
+        let j = joint(leg, index)
+            .filter(|j| j.kind == kind && j.stiffness.is_none() == passive)
+            .ok_or(Fault::Lanes)?;
+        let (a, q) = (j.axis.as_ref(), &j.point);
+        *v = [a.x, a.y, a.z, q.x, q.y, q.z];
+    }
+    let [ax, ay, az, qx, qy, qz] = transpose(t, &values);
+    let zero = L::splat(t, 0.0);
+    let twist = match kind {
+        JointKind::Revolute => {
+            let v = cross(&[ax, ay, az], &[p[0] - qx, p[1] - qy, p[2] - qz]);
+            [v[0], v[1], v[2], ax, ay, az]
+        }
+        JointKind::Prismatic => [ax, ay, az, zero, zero, zero],
+    };
+    // `0·x` is 0 for a finite `x` and NaN otherwise, so the sum is 0 only if all are finite.
+    let mut probe = zero;
+    for x in twist {
+        probe += x * zero;
+    }
+    if !L::all(probe.gt(L::splat(t, -1.0))) {
+        return Err(non_finite_geometry());
+    }
+    Ok(twist)
+}
+
+/// The error of a leg whose geometry is not finite (a hand-built leg).
+fn non_finite_geometry() -> Fault {
+    Fault::Failed(Error::SingularSystem {
+        method: "vjm",
+        detail: "non-finite leg geometry",
+    })
+}
+
 /// The lanes of `N` numbers, lane `i` from `f(legs[i])`; `Fault::Lanes` if one is `None` (the
 /// legs differ where the first leg's structure is followed), an error if one is not finite
 /// (a hand-built leg: a NaN passive twist would otherwise lose its pivot and drop the rank).
@@ -229,10 +282,7 @@ fn gather<L: Lane, const N: usize>(
     for (v, leg) in values.iter_mut().zip(legs) {
         *v = f(leg).ok_or(Fault::Lanes)?;
         if !v.iter().all(|x| x.is_finite()) {
-            return Err(Fault::Failed(Error::SingularSystem {
-                method: "vjm",
-                detail: "non-finite leg geometry",
-            }));
+            return Err(non_finite_geometry());
         }
     }
     Ok(transpose(t, &values))
@@ -268,10 +318,7 @@ fn condense_columns<L: Lane, const M: usize>(
             Element::Joint(j) if j.stiffness.is_some() => {
                 // Each lane's elastic twist `s` and stiffness `k` (not required finite: an
                 // infinitely stiff joint adds nothing).
-                let s: Vec6<L> = gather(t, legs, |leg| {
-                    let j = joint(leg, index).filter(|j| j.stiffness.is_some())?;
-                    Some(j.twist_at(&leg.platform()).into())
-                })?;
+                let s = joint_twists(t, legs, index, j, p)?;
                 let mut ks = [[0.0]; 4];
                 for (k, leg) in ks.iter_mut().zip(legs) {
                     *k = [joint(leg, index)
@@ -330,39 +377,42 @@ fn place_beam<L: Lane>(
     p: &[L; 3],
     beam: &impl BeamCompliance,
 ) -> std::result::Result<PlacedBeam<L>, Fault> {
-    let mut pieces = None;
-    let mut c = [[0.0; 8]; 4];
-    let mut geometry = [[0.0; 15]; 4];
-    for (lane, leg) in legs.iter().enumerate() {
-        let Element::Beam(b) = &leg.elements[index] else {
+    let mut beams = [None; 4];
+    for (b, leg) in beams.iter_mut().zip(legs) {
+        let Element::Beam(posed) = &leg.elements[index] else {
             return Err(Fault::Lanes);
         };
-        let (terms, count) = beam(b)?;
-        if *pieces.get_or_insert(count) != count {
-            return Err(Fault::Lanes);
-        }
-        c[lane] = terms.terms();
-        let r = b.rotation.matrix();
-        let (s, e) = (b.start, b.end);
-        geometry[lane] = [
-            r[(0, 0)],
-            r[(1, 0)],
-            r[(2, 0)],
-            r[(0, 1)],
-            r[(1, 1)],
-            r[(2, 1)],
-            r[(0, 2)],
-            r[(1, 2)],
-            r[(2, 2)],
-            s.x,
-            s.y,
-            s.z,
-            e.x - s.x,
-            e.y - s.y,
-            e.z - s.z,
-        ];
+        *b = Some(posed);
     }
-    let c = transpose(t, &c);
+    let Some(first) = beams[0] else {
+        return Err(Fault::Lanes); // no leg: never
+    };
+    let pieces = beam(first.elements);
+    if beams.iter().flatten().any(|b| beam(b.elements) != pieces) {
+        return Err(Fault::Lanes);
+    }
+    // Built lane by lane, not zeroed first and overwritten (a `memset` per beam);
+    // written out, since `array::from_fn`'s closure is not inlined into the kernel.
+    let geometry = [
+        beam_numbers(beams[0]),
+        beam_numbers(beams[1]),
+        beam_numbers(beams[2]),
+        beam_numbers(beams[3]),
+    ];
+    let beams = beams.map(|b| b.map(|b| &b.beam));
+    let [length, ea, ei_y, ei_z, gj]: [L; 5] = transpose(
+        t,
+        &[
+            beam_rigidity(beams[0]),
+            beam_rigidity(beams[1]),
+            beam_rigidity(beams[2]),
+            beam_rigidity(beams[3]),
+        ],
+    );
+    let geometry: [L; 15] = transpose(t, &geometry);
+    // One piece's length: `L/1 = L` exactly for VJM's single piece.
+    let piece = length / L::splat(t, pieces as f64);
+    let c = tip_compliance_terms(piece, ea, ei_y, ei_z, gj);
     // `Beam`'s fields are public, so `Beam::new`'s checks may have been bypassed: a
     // compliance that is not positive definite is refused here, for every caller (in lanes,
     // any lane's failure sends the legs one by one, where each gets its own error).
@@ -372,8 +422,6 @@ fn place_beam<L: Lane>(
             detail: "beam element block K22 is not positive definite",
         }));
     }
-    let geometry: [L; 15] = transpose(t, &geometry);
-    let pieces = pieces.unwrap_or(1);
     let rt = [
         [geometry[0], geometry[1], geometry[2]],
         [geometry[3], geometry[4], geometry[5]],
@@ -389,6 +437,45 @@ fn place_beam<L: Lane>(
         ),
         c,
         pieces,
+    })
+}
+
+/// What [`place_beam`] takes from one lane's beam: `R` by columns, the start and
+/// `end − start` (zeros for a lane without a leg).
+#[inline(always)]
+fn beam_numbers(b: Option<&PosedBeam>) -> [f64; 15] {
+    let Some(b) = b else {
+        return [0.0; 15];
+    };
+    let r = b.rotation.matrix();
+    let (s, e) = (b.start, b.end);
+    [
+        r[(0, 0)],
+        r[(1, 0)],
+        r[(2, 0)],
+        r[(0, 1)],
+        r[(1, 1)],
+        r[(2, 1)],
+        r[(0, 2)],
+        r[(1, 2)],
+        r[(2, 2)],
+        s.x,
+        s.y,
+        s.z,
+        e.x - s.x,
+        e.y - s.y,
+        e.z - s.z,
+    ]
+}
+
+/// The length and rigidities `EA, EI_y, EI_z, GJ` of one lane's beam (zeros for a lane
+/// without a leg). Apart from [`beam_numbers`], so that neither lanes array is large enough
+/// to be zeroed by a `memset` call.
+#[inline(always)]
+fn beam_rigidity(b: Option<&Beam>) -> [f64; 5] {
+    b.map_or([0.0; 5], |b| {
+        let k = &b.rigidity;
+        [b.length, k.ea, k.ei_y, k.ei_z, k.gj]
     })
 }
 

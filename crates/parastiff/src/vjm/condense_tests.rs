@@ -7,17 +7,11 @@ use crate::kinematics::Mechanism;
 use crate::{Model, Tripteron};
 
 /// A beam callback as a plain function.
-type Spring = fn(&PosedBeam) -> Result<(TipCompliance, usize)>;
+type Spring = fn(usize) -> usize;
 
 /// Analytic VJM's beam spring and MSA's chain pieces (2 per beam).
 fn springs() -> [Spring; 2] {
-    [
-        |b| Ok((b.beam.tip_compliance_terms(), 1)),
-        |b| {
-            let piece = b.beam.with_length(b.beam.length / 2.0);
-            Ok((piece.tip_compliance_terms(), 2))
-        },
-    ]
+    [|_| 1, |_| 2]
 }
 
 /// Posed legs of the paper's Tripteron, its model and the hexapod preset at a few poses.
@@ -198,11 +192,7 @@ fn mutation_sources() -> [Vec<PosedLeg>; 2] {
 #[test]
 fn mutated_legs_agree_with_one_leg_at_a_time() {
     let sources = mutation_sources();
-    let chain: Spring = |b| {
-        let parts = b.elements.max(1);
-        let piece = b.beam.with_length(b.beam.length / parts as f64);
-        Ok((piece.tip_compliance_terms(), parts))
-    };
+    let chain: Spring = |elements| elements.max(1);
     let mut s = 11u64;
     let mut compared = [0usize; 2];
     for _ in 0..3000 {

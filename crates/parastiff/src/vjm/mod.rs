@@ -27,7 +27,6 @@ mod sink;
 pub(crate) use condense::{condense_legs, condense_serial};
 pub(crate) use sets::condense_sets;
 
-use crate::beam::{PosedBeam, TipCompliance};
 use crate::error::Result;
 use crate::leg::{Element, PosedLeg};
 use crate::spatial::{rotate6, twist_transport};
@@ -249,9 +248,9 @@ pub fn leg_stiffness(leg: &PosedLeg, jacobians: Jacobians) -> Result<Matrix6<f64
     }
 }
 
-/// VJM's beam spring: the cantilever tip compliance, once at the beam's end.
-fn tip_compliance(b: &PosedBeam) -> Result<(TipCompliance, usize)> {
-    Ok((b.beam.tip_compliance_terms(), 1))
+/// VJM's beam spring: the cantilever tip compliance of the whole beam, once at its end.
+fn tip_compliance(_elements: usize) -> usize {
+    1
 }
 
 /// The mechanism's VJM Cartesian stiffness `K = Σ K_c` (6×6) from its posed legs.
