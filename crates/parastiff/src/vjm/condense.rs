@@ -32,7 +32,9 @@ use std::borrow::Borrow;
 
 use nalgebra::Matrix6;
 
-use super::passive::{Fault, Vec6, stiffness_from_restricted_compliance, transmitted_wrenches};
+use super::passive::{
+    Fault, LaneStiffnesses, Vec6, stiffness_from_restricted_compliance, transmitted_wrenches,
+};
 use super::sink::{LegSink, Sum};
 use crate::beam::{Beam, PosedBeam, apply_terms, terms_positive_definite, tip_compliance_terms};
 use crate::error::{Error, Result};
@@ -107,8 +109,9 @@ impl<F: BeamCompliance> pulp::WithSimd for Condense<'_, F> {
 /// One leg at width 1.
 #[inline(always)]
 fn one_leg(leg: &PosedLeg, beam: &impl BeamCompliance) -> Result<Matrix6<f64>> {
-    let k = condense::<f64>((), &[leg], beam).map_err(Fault::into_error)?;
-    Ok(Matrix6::from_fn(|r, c| k[r][c]))
+    let mut k = [[0.0; 4]; 36];
+    condense::<f64>((), &[leg], beam, &mut k).map_err(Fault::into_error)?;
+    Ok(Matrix6::from_fn(|r, c| k[6 * r + c][0]))
 }
 
 /// [`condense_each`]'s arguments, for the AVX2 variant only ([`Lanes4`] needs it).
@@ -131,26 +134,19 @@ where
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let mut entries = [[0.0; 4]; 36];
         for (g, group) in self.legs.chunks(Lanes4::WIDTH).enumerate() {
             let first = g * Lanes4::WIDTH;
             // A lone leg, or a group padded with copies of its first leg (results unused).
             let lanes: [&PosedLeg; 4] =
                 std::array::from_fn(|i| group.get(i).unwrap_or(&group[0]).borrow());
             let together = if group.len() > 1 {
-                condense::<Lanes4>(self.simd, &lanes, self.beam)
+                condense::<Lanes4>(self.simd, &lanes, self.beam, &mut entries)
             } else {
                 Err(Fault::Lanes)
             };
             match together {
-                Ok(k) => {
-                    let mut entries = [[0.0; 4]; 36];
-                    for r in 0..6 {
-                        for c in 0..6 {
-                            entries[6 * r + c] = k[r][c].to_lanes();
-                        }
-                    }
-                    self.sink.lanes(first, group.len(), &entries);
-                }
+                Ok(()) => self.sink.lanes(first, group.len(), &entries),
                 Err(_) => {
                     for (i, leg) in group.iter().enumerate() {
                         self.sink.leg(first + i, one_leg(leg.borrow(), self.beam));
@@ -161,13 +157,15 @@ where
     }
 }
 
-/// The condensation of `L::WIDTH` legs, one per lane (both triangles of each `K_c`).
+/// The condensation of `L::WIDTH` legs, one per lane (both triangles of each `K_c`, into
+/// `out`; on an error `out` holds nothing meaningful).
 #[inline(always)]
 fn condense<L: Lane>(
     t: L::Token,
     legs: &[&PosedLeg],
     beam: &impl BeamCompliance,
-) -> std::result::Result<[Vec6<L>; 6], Fault> {
+    out: &mut LaneStiffnesses,
+) -> std::result::Result<(), Fault> {
     // A hand-built leg may be empty (`platform()` needs an element): its validation error.
     if let Some(Err(e)) = legs
         .iter()
@@ -197,16 +195,17 @@ fn condense<L: Lane>(
             }
         }
     }
-    let (n, m) = transmitted_wrenches(t, &passive[..nq])?;
-    // The count `m` as a constant, so that the loops over the columns of `N` unroll.
-    match m {
-        0 => condense_columns::<L, 0>(t, legs, &n, &p, beam),
-        1 => condense_columns::<L, 1>(t, legs, &n, &p, beam),
-        2 => condense_columns::<L, 2>(t, legs, &n, &p, beam),
-        3 => condense_columns::<L, 3>(t, legs, &n, &p, beam),
-        4 => condense_columns::<L, 4>(t, legs, &n, &p, beam),
-        5 => condense_columns::<L, 5>(t, legs, &n, &p, beam),
-        _ => condense_columns::<L, 6>(t, legs, &n, &p, beam),
+    let rank = transmitted_wrenches(t, &mut passive, nq)?;
+    let n = &passive[rank..];
+    // The count `6 − rank` of `N`'s columns as a constant, so that the loops over them unroll.
+    match 6 - rank {
+        0 => condense_columns::<L, 0>(t, legs, n, &p, beam, out),
+        1 => condense_columns::<L, 1>(t, legs, n, &p, beam, out),
+        2 => condense_columns::<L, 2>(t, legs, n, &p, beam, out),
+        3 => condense_columns::<L, 3>(t, legs, n, &p, beam, out),
+        4 => condense_columns::<L, 4>(t, legs, n, &p, beam, out),
+        5 => condense_columns::<L, 5>(t, legs, n, &p, beam, out),
+        _ => condense_columns::<L, 6>(t, legs, n, &p, beam, out),
     }
 }
 
@@ -303,13 +302,14 @@ fn transpose<L: Lane, const N: usize>(t: L::Token, values: &[[f64; N]; 4]) -> [L
 fn condense_columns<L: Lane, const M: usize>(
     t: L::Token,
     legs: &[&PosedLeg],
-    n: &[Vec6<L>; 6],
+    n: &[Vec6<L>],
     p: &[L; 3],
     beam: &impl BeamCompliance,
-) -> std::result::Result<[Vec6<L>; 6], Fault> {
+    out: &mut LaneStiffnesses,
+) -> std::result::Result<(), Fault> {
     let zero = L::splat(t, 0.0);
     let Some(n) = n.first_chunk::<M>() else {
-        return Err(Fault::Lanes); // `M ≤ 6`: never
+        return Err(Fault::Lanes); // `n` has `M` columns: never
     };
     // Lower triangle of G.
     let mut g = [[zero; M]; M];
@@ -354,7 +354,7 @@ fn condense_columns<L: Lane, const M: usize>(
             }
         }
     }
-    stiffness_from_restricted_compliance(t, n, &g)
+    stiffness_from_restricted_compliance(t, n, &g, out)
 }
 
 /// What [`add_beam`] needs of each lane's beam: `Rᵀ` by rows, the arm `P − start`, the piece

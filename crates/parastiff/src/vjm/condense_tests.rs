@@ -57,13 +57,12 @@ fn lanes_equal_one_leg_at_a_time_bit_for_bit() {
             for group in legs.chunks(4) {
                 let lanes: [&PosedLeg; 4] =
                     std::array::from_fn(|i| group.get(i).unwrap_or(&group[0]));
-                let k4 = condense::<Lanes4>(simd(), &lanes, &spring).expect("lanes agree");
+                let (mut k4, mut k1) = ([[0.0; 4]; 36], [[0.0; 4]; 36]);
+                condense::<Lanes4>(simd(), &lanes, &spring, &mut k4).expect("lanes agree");
                 for (lane, leg) in group.iter().enumerate() {
-                    let k1 = condense::<f64>((), &[leg], &spring).expect("one leg");
-                    for r in 0..6 {
-                        for c in 0..6 {
-                            assert_eq!(k4[r][c].lane(lane).to_bits(), k1[r][c].to_bits());
-                        }
+                    condense::<f64>((), &[leg], &spring, &mut k1).expect("one leg");
+                    for (e4, e1) in k4.iter().zip(&k1) {
+                        assert_eq!(e4[lane].to_bits(), e1[0].to_bits());
                     }
                 }
             }
@@ -93,7 +92,7 @@ fn mixed_and_failing_legs_fall_back_to_one_at_a_time() {
     let spring = springs()[0];
     let lanes: [&PosedLeg; 4] = std::array::from_fn(|i| &legs[i]);
     assert!(matches!(
-        condense::<Lanes4>(simd(), &lanes, &spring),
+        condense::<Lanes4>(simd(), &lanes, &spring, &mut [[0.0; 4]; 36]),
         Err(Fault::Lanes)
     ));
     let mut sum = Matrix6::zeros();

@@ -206,26 +206,32 @@ pub fn eliminate_passive(
     for (t, p) in twists.iter_mut().zip(passive) {
         *t = (*p).into();
     }
-    let (n, m) = passive::transmitted_wrenches((), &twists[..passive.len().min(6)])
+    let rank = passive::transmitted_wrenches((), &mut twists, passive.len())
         .map_err(passive::Fault::into_error)?;
-    let k = match m {
-        0 => restricted::<0>(compliance, &n),
-        1 => restricted::<1>(compliance, &n),
-        2 => restricted::<2>(compliance, &n),
-        3 => restricted::<3>(compliance, &n),
-        4 => restricted::<4>(compliance, &n),
-        5 => restricted::<5>(compliance, &n),
-        _ => restricted::<6>(compliance, &n),
+    let n = &twists[rank..];
+    let mut k = [[0.0; 4]; 36];
+    match 6 - rank {
+        0 => restricted::<0>(compliance, n, &mut k),
+        1 => restricted::<1>(compliance, n, &mut k),
+        2 => restricted::<2>(compliance, n, &mut k),
+        3 => restricted::<3>(compliance, n, &mut k),
+        4 => restricted::<4>(compliance, n, &mut k),
+        5 => restricted::<5>(compliance, n, &mut k),
+        _ => restricted::<6>(compliance, n, &mut k),
     }
     .map_err(passive::Fault::into_error)?;
-    Ok(Matrix6::from_fn(|r, c| k[r][c]))
+    Ok(Matrix6::from_fn(|r, c| k[6 * r + c][0]))
 }
 
 /// [`eliminate_passive`] once the count `M` of transmitted wrenches (the first of `n`) is known.
 fn restricted<const M: usize>(
     compliance: &Matrix6<f64>,
-    n: &[[f64; 6]; 6],
-) -> std::result::Result<[[f64; 6]; 6], passive::Fault> {
+    n: &[[f64; 6]],
+    out: &mut [[f64; 4]; 36],
+) -> std::result::Result<(), passive::Fault> {
+    let Some(n) = n.first_chunk::<M>() else {
+        return Err(passive::Fault::Lanes); // `n` has `M` columns: never
+    };
     let mut g = [[0.0f64; M]; M];
     for i in 0..M {
         let cn = compliance * Vector6::from(n[i]);
@@ -233,8 +239,7 @@ fn restricted<const M: usize>(
             g[i][j] = Vector6::from(n[j]).dot(&cn);
         }
     }
-    let n: [[f64; 6]; M] = std::array::from_fn(|i| n[i]);
-    passive::stiffness_from_restricted_compliance((), &n, &g)
+    passive::stiffness_from_restricted_compliance((), n, &g, out)
 }
 
 /// A leg's VJM Cartesian stiffness `K_c` (6×6).

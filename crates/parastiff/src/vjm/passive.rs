@@ -20,6 +20,11 @@ const RESTRICTED_ROUNDING: f64 = 16.0 * f64::EPSILON;
 /// A 6-vector whose entries are lanes (entry `r` of every lane's vector).
 pub(super) type Vec6<L> = [L; 6];
 
+/// The `K_c` of up to four legs as plain numbers: entry `(r, c)` of lane `j`'s 6×6 matrix
+/// is `k[6r + c][j]` (the layout [`super::sink::LegSink::lanes`] reads; a width-1 run
+/// fills lane 0). The kernels write their result here, straight from the registers.
+pub(super) type LaneStiffnesses = [[f64; 4]; 36];
+
 /// Why a kernel run over several legs at once stopped: the legs need different code paths
 /// (their passive twists have different ranks, their elements differ in kind or count), or a
 /// leg failed. Either way the caller runs the legs one by one, which gives each its own error.
@@ -51,11 +56,13 @@ impl Fault {
     }
 }
 
-/// An orthonormal basis `N` (first `m` entries) of the complement of the span of the
-/// `passive` twists (at most 6 used), i.e. of the wrenches the passive joints transmit, by
+/// An orthonormal basis `N` of the complement of the span of the first `count` passive
+/// twists in `cols` (at most 6), i.e. of the wrenches the passive joints transmit, by
 /// Householder QR with column pivoting: a column whose remainder falls below
 /// `RANK_TOLERANCE` × the largest column norm counts as dependent (rank-revealing). `N` is
-/// the trailing `6 − rank` columns of the orthogonal factor `Q = H₀ H₁ ⋯`.
+/// the trailing `6 − rank` columns of the orthogonal factor `Q = H₀ H₁ ⋯`. Returns the rank;
+/// `N` is then `cols[rank..]` (the factorisation runs in place: `cols[k]` becomes the `k`-th
+/// reflector, and the columns past the rank, no longer needed, become `N`).
 ///
 /// The pivot is chosen by conditional swaps (the first column with the largest remainder
 /// ends up in front), so lanes may pivot differently; lanes whose ranks differ give
@@ -63,19 +70,18 @@ impl Fault {
 #[inline(always)]
 pub(super) fn transmitted_wrenches<L: Lane>(
     t: L::Token,
-    passive: &[Vec6<L>],
-) -> std::result::Result<([Vec6<L>; 6], usize), Fault> {
+    cols: &mut [Vec6<L>; 6],
+    count: usize,
+) -> std::result::Result<usize, Fault> {
     let zero = L::splat(t, 0.0);
-    let count = passive.len().min(6);
-    let mut cols = [[zero; 6]; 6];
-    cols[..count].copy_from_slice(&passive[..count]);
+    let count = count.min(6);
     let mut scale2 = zero;
     for c in &cols[..count] {
         scale2 = scale2.max(tail2(c, 0));
     }
     let tol2 = L::splat(t, RANK_TOLERANCE * RANK_TOLERANCE) * scale2;
-    // Each reflector `v` with its factor `2/β` (`β = vᵀv`).
-    let mut reflectors = [([zero; 6], zero); 6];
+    // Each reflector's factor `2/β` (`β = vᵀv`); the reflector `v` itself replaces its column.
+    let mut taus = [zero; 6];
     let mut rank = 0;
     for k in 0..count {
         let mut best = tail2(&cols[k], k);
@@ -99,28 +105,29 @@ pub(super) fn transmitted_wrenches<L: Lane>(
             return Err(Fault::Lanes);
         }
         let norm = best.sqrt();
-        let mut v = cols[k];
+        let (done, rest) = cols.split_at_mut(k + 1);
+        let v = &mut done[k];
         for vi in &mut v[..k] {
             *vi = zero;
         }
         v[k] -= L::select(v[k].gt(zero), -norm, norm);
-        let tau = L::splat(t, 2.0) / tail2(&v, k);
-        for c in &mut cols[k + 1..count] {
-            reflect(c, &v, tau);
+        let tau = L::splat(t, 2.0) / tail2(v, k);
+        for c in &mut rest[..count - k - 1] {
+            reflect(c, v, tau);
         }
-        reflectors[k] = (v, tau);
+        taus[k] = tau;
         rank += 1;
     }
-    let mut n = [[zero; 6]; 6];
-    for (i, q) in n.iter_mut().enumerate().take(6 - rank) {
+    let (reflectors, n) = cols.split_at_mut(rank);
+    for (i, q) in n.iter_mut().enumerate() {
         let mut e = [zero; 6];
         e[rank + i] = L::splat(t, 1.0);
-        for (v, tau) in reflectors[..rank].iter().rev() {
+        for (v, tau) in reflectors.iter().zip(&taus).rev() {
             reflect(&mut e, v, *tau);
         }
         *q = e;
     }
-    Ok((n, 6 - rank))
+    Ok(rank)
 }
 
 /// `Σ_{i ≥ k} c_i²` (`k < 6`).
@@ -147,9 +154,10 @@ fn reflect<L: Lane>(x: &mut Vec6<L>, v: &Vec6<L>, tau: L) {
     }
 }
 
-/// `K_c = N G⁻¹ Nᵀ` (6×6, both triangles) for the `M` orthonormal wrench directions
-/// `n` and `G = Nᵀ C N` (its lower triangle is read), as `Z Zᵀ` with `Z = N L⁻ᵀ`,
-/// `G = L Lᵀ` (Cholesky); only the lower triangle of `K_c` is summed, then mirrored.
+/// `K_c = N G⁻¹ Nᵀ` (6×6, both triangles, into `out`) for the `M` orthonormal wrench
+/// directions `n` and `G = Nᵀ C N` (its lower triangle is read), as `Z Zᵀ` with
+/// `Z = N L⁻ᵀ`, `G = L Lᵀ` (Cholesky); only the lower triangle of `K_c` is summed, then
+/// mirrored.
 ///
 /// Errors ([`Error::SingularSystem`]) if `G` is not positive definite (a leg rigid in a
 /// direction it must transmit) and ([`Error::IllConditioned`]) if the rounding of `G`,
@@ -159,7 +167,8 @@ pub(super) fn stiffness_from_restricted_compliance<L: Lane, const M: usize>(
     t: L::Token,
     n: &[Vec6<L>; M],
     g: &[[L; M]; M],
-) -> std::result::Result<[Vec6<L>; 6], Fault> {
+    out: &mut LaneStiffnesses,
+) -> std::result::Result<(), Fault> {
     let zero = L::splat(t, 0.0);
     let m = M;
     let mut l = [[zero; M]; M];
@@ -217,18 +226,18 @@ pub(super) fn stiffness_from_restricted_compliance<L: Lane, const M: usize>(
             *zr = vr * inv;
         }
     }
-    let mut k = [[zero; 6]; 6];
-    for zi in &z {
-        for r in 0..6 {
-            for c in 0..=r {
-                k[r][c] += zi[r] * zi[c];
-            }
-        }
-    }
+    // Entry by entry (each sum over `Z`'s columns in their order), written out mirrored:
+    // no 6×6 array of lanes is zeroed, accumulated and copied out.
     for r in 0..6 {
-        for c in r + 1..6 {
-            k[r][c] = k[c][r];
+        for c in 0..=r {
+            let mut v = zero;
+            for zi in &z {
+                v += zi[r] * zi[c];
+            }
+            let v = v.to_lanes();
+            out[6 * r + c] = v;
+            out[6 * c + r] = v;
         }
     }
-    Ok(k)
+    Ok(())
 }
