@@ -7,17 +7,11 @@ use crate::kinematics::Mechanism;
 use crate::{Model, Tripteron};
 
 /// A beam callback as a plain function.
-type Spring = fn(&PosedBeam) -> Result<(TipCompliance, usize)>;
+type Spring = fn(usize) -> usize;
 
 /// Analytic VJM's beam spring and MSA's chain pieces (2 per beam).
 fn springs() -> [Spring; 2] {
-    [
-        |b| Ok((b.beam.tip_compliance_terms(), 1)),
-        |b| {
-            let piece = b.beam.with_length(b.beam.length / 2.0);
-            Ok((piece.tip_compliance_terms(), 2))
-        },
-    ]
+    [|_| 1, |_| 2]
 }
 
 /// Posed legs of the paper's Tripteron, its model and the hexapod preset at a few poses.
@@ -63,13 +57,12 @@ fn lanes_equal_one_leg_at_a_time_bit_for_bit() {
             for group in legs.chunks(4) {
                 let lanes: [&PosedLeg; 4] =
                     std::array::from_fn(|i| group.get(i).unwrap_or(&group[0]));
-                let k4 = condense::<Lanes4>(simd(), &lanes, &spring).expect("lanes agree");
+                let (mut k4, mut k1) = ([[0.0; 4]; 36], [[0.0; 4]; 36]);
+                condense::<Lanes4>(simd(), &lanes, &spring, &mut k4).expect("lanes agree");
                 for (lane, leg) in group.iter().enumerate() {
-                    let k1 = condense::<f64>((), &[leg], &spring).expect("one leg");
-                    for r in 0..6 {
-                        for c in 0..6 {
-                            assert_eq!(k4[r][c].lane(lane).to_bits(), k1[r][c].to_bits());
-                        }
+                    condense::<f64>((), &[leg], &spring, &mut k1).expect("one leg");
+                    for (e4, e1) in k4.iter().zip(&k1) {
+                        assert_eq!(e4[lane].to_bits(), e1[0].to_bits());
                     }
                 }
             }
@@ -99,7 +92,7 @@ fn mixed_and_failing_legs_fall_back_to_one_at_a_time() {
     let spring = springs()[0];
     let lanes: [&PosedLeg; 4] = std::array::from_fn(|i| &legs[i]);
     assert!(matches!(
-        condense::<Lanes4>(simd(), &lanes, &spring),
+        condense::<Lanes4>(simd(), &lanes, &spring, &mut [[0.0; 4]; 36]),
         Err(Fault::Lanes)
     ));
     let mut sum = Matrix6::zeros();
@@ -198,11 +191,7 @@ fn mutation_sources() -> [Vec<PosedLeg>; 2] {
 #[test]
 fn mutated_legs_agree_with_one_leg_at_a_time() {
     let sources = mutation_sources();
-    let chain: Spring = |b| {
-        let parts = b.elements.max(1);
-        let piece = b.beam.with_length(b.beam.length / parts as f64);
-        Ok((piece.tip_compliance_terms(), parts))
-    };
+    let chain: Spring = |elements| elements.max(1);
     let mut s = 11u64;
     let mut compared = [0usize; 2];
     for _ in 0..3000 {
