@@ -87,71 +87,102 @@ pub enum TwoLinkReach {
 /// assert!((s.sin_q2 / REF - 1.0).abs() < 1e-15);
 /// ```
 pub fn solve_two_link(x: f64, y: f64, l1: f64, l2: f64, elbow: Elbow) -> TwoLinkReach {
-    // Compiled for x86-64-v3 too, picked at run time: its exact products are one FMA each.
-    pulp::Arch::new().dispatch(TwoLink {
-        x,
-        y,
-        l1,
-        l2,
-        elbow,
-    })
+    let [reach] = TwoLinkChain::new(l1, l2, elbow).solve_each([(x, y)]);
+    reach
 }
 
-/// [`solve_two_link`]'s arguments, for [`pulp`]'s run-time dispatch.
-struct TwoLink {
-    x: f64,
-    y: f64,
-    l1: f64,
+/// A planar 2R chain (links `l₁`, `l₂`, one elbow branch) with the terms of
+/// [`solve_two_link`] that depend only on the chain, formed once: a mechanism that solves
+/// the same chain at every pose keeps one (the per-target arithmetic, and so every bit of the
+/// solution, is [`solve_two_link`]'s).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TwoLinkChain {
+    /// `l₂`, m.
     l2: f64,
-    elbow: Elbow,
+    /// [`Elbow::sign`] of the branch.
+    sign: f64,
+    /// `2 l₁ l₂`.
+    two_l1l2: f64,
+    /// `2 l₁`.
+    two_l1: f64,
+    /// `(l₁ + l₂)²`, double-double.
+    stretched: DoubleDouble,
+    /// `(l₁ − l₂)²`, double-double.
+    folded: DoubleDouble,
+    /// `l₁²`, double-double.
+    l1_squared: DoubleDouble,
+    /// `l₂²`, double-double.
+    l2_squared: DoubleDouble,
 }
 
-impl pulp::WithSimd for TwoLink {
-    type Output = TwoLinkReach;
+impl TwoLinkChain {
+    /// The chain with links `l1`, `l2` on branch `elbow`. (Its squares are exact: a C library
+    /// `fma` each, outside the x86-64-v3 kernel.)
+    pub(crate) fn new(l1: f64, l2: f64, elbow: Elbow) -> Self {
+        TwoLinkChain {
+            l2,
+            sign: elbow.sign(),
+            two_l1l2: 2.0 * l1 * l2,
+            two_l1: 2.0 * l1,
+            stretched: DoubleDouble::square_of_sum(l1, l2),
+            folded: DoubleDouble::square_of_sum(l1, -l2),
+            l1_squared: DoubleDouble::square(l1),
+            l2_squared: DoubleDouble::square(l2),
+        }
+    }
+
+    /// [`solve_two_link`] for each target `(x, y)`, in one run-time dispatch: compiled for
+    /// x86-64-v3 too, where its exact products are one FMA each.
+    pub(crate) fn solve_each<const N: usize>(&self, targets: [(f64, f64); N]) -> [TwoLinkReach; N] {
+        pulp::Arch::new().dispatch(SolveEach {
+            chain: self,
+            targets,
+        })
+    }
+
+    /// [`solve_two_link`] for the target `(x, y)` (inlined into [`SolveEach`]'s kernel).
+    #[inline(always)]
+    fn solve(&self, x: f64, y: f64) -> TwoLinkReach {
+        let r2 = DoubleDouble::square(x).add(DoubleDouble::square(y));
+        let outer = self.stretched.sub(r2); // (l₁+l₂)² − r²
+        let inner = r2.sub(self.folded); // r² − (l₁−l₂)²
+        if !(outer.value() >= 0.0 && inner.value() >= 0.0) {
+            return TwoLinkReach::OutOfReach;
+        }
+        let two_l1l2 = self.two_l1l2;
+        let cos_q2 =
+            (r2.sub(self.l1_squared).sub(self.l2_squared).value() / two_l1l2).clamp(-1.0, 1.0);
+        let sin_q2 = self.sign * (outer.value().sqrt() * inner.value().sqrt() / two_l1l2);
+        let a = r2.add(self.l1_squared).sub(self.l2_squared).value() / self.two_l1;
+        let b = self.l2 * sin_q2;
+        let norm = product_of_norms(x, y, a, b);
+        TwoLinkReach::Reached(TwoLinkSolution {
+            cos_q1: (x * a + y * b) / norm,
+            sin_q1: (y * a - x * b) / norm,
+            cos_q2,
+            sin_q2,
+        })
+    }
+}
+
+/// [`TwoLinkChain::solve_each`]'s arguments, for [`pulp`]'s run-time dispatch.
+struct SolveEach<'a, const N: usize> {
+    chain: &'a TwoLinkChain,
+    targets: [(f64, f64); N],
+}
+
+impl<const N: usize> pulp::WithSimd for SolveEach<'_, N> {
+    type Output = [TwoLinkReach; N];
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> TwoLinkReach {
-        let TwoLink {
-            x,
-            y,
-            l1,
-            l2,
-            elbow,
-        } = self;
-        solve(x, y, l1, l2, elbow)
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> [TwoLinkReach; N] {
+        // A loop, not a closure: closures are not compiled with the kernel's target features.
+        let mut out = [TwoLinkReach::OutOfReach; N];
+        for (reach, &(x, y)) in out.iter_mut().zip(&self.targets) {
+            *reach = self.chain.solve(x, y);
+        }
+        out
     }
-}
-
-/// [`solve_two_link`] itself.
-#[inline(always)]
-fn solve(x: f64, y: f64, l1: f64, l2: f64, elbow: Elbow) -> TwoLinkReach {
-    let r2 = DoubleDouble::square(x).add(DoubleDouble::square(y));
-    let outer = DoubleDouble::square_of_sum(l1, l2).sub(r2); // (l₁+l₂)² − r²
-    let inner = r2.sub(DoubleDouble::square_of_sum(l1, -l2)); // r² − (l₁−l₂)²
-    if !(outer.value() >= 0.0 && inner.value() >= 0.0) {
-        return TwoLinkReach::OutOfReach;
-    }
-    let two_l1l2 = 2.0 * l1 * l2;
-    let cos_q2 = (r2
-        .sub(DoubleDouble::square(l1))
-        .sub(DoubleDouble::square(l2))
-        .value()
-        / two_l1l2)
-        .clamp(-1.0, 1.0);
-    let sin_q2 = elbow.sign() * (outer.value().sqrt() * inner.value().sqrt() / two_l1l2);
-    let a = r2
-        .add(DoubleDouble::square(l1))
-        .sub(DoubleDouble::square(l2))
-        .value()
-        / (2.0 * l1);
-    let b = l2 * sin_q2;
-    let norm = product_of_norms(x, y, a, b);
-    TwoLinkReach::Reached(TwoLinkSolution {
-        cos_q1: (x * a + y * b) / norm,
-        sin_q1: (y * a - x * b) / norm,
-        cos_q2,
-        sin_q2,
-    })
 }
 
 /// `|(x, y)| · |(a, b)|`: `√((x² + y²)(a² + b²))` (one square root instead of two calls

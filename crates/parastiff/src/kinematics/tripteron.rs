@@ -1,21 +1,22 @@
 //! The Tripteron of the paper: three orthogonal P-R-R-R legs (SPEC §2, paper eqs. 1–7, 9–10).
 
 use std::f64::consts::FRAC_PI_2;
-use std::sync::Arc;
 
 use nalgebra::{
-    Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3, Vector6,
+    Isometry3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3, Vector6,
 };
 
-use super::planar::{Elbow, TwoLinkReach, TwoLinkSolution, solve_two_link};
-use super::{IntoPose, Mechanism, checked_pose};
+use super::planar::{Elbow, TwoLinkChain, TwoLinkReach, TwoLinkSolution};
+use super::{IntoPose, Mechanism};
 use crate::analysis::{self, Method, WorstCase};
-use crate::beam::{Beam, PosedBeam};
+use crate::beam::Beam;
 use crate::error::{Error, Result, TwoLinkDetail, finite, positive};
-use crate::leg::{Element, Joint, JointKind, POSED_LENGTH_TOLERANCE, PosedLeg};
+use crate::leg::{JointKind, PosedLeg};
 use crate::material::Material;
 use crate::model::{ChainItem, ChainJoint, IkSettings, LegModel, Model};
 use crate::section::Section;
+
+mod posing;
 
 /// One of the Tripteron's legs, named after its actuator axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -177,6 +178,8 @@ pub struct Tripteron {
     /// [`TripteronLeg::base`] and [`TripteronLeg::axis`] of legs X, Y, Z, computed once
     /// (posing reads them per pose).
     frames: [(Isometry3<f64>, Unit<Vector3<f64>>); 3],
+    /// The legs' planar 2R chain, formed once from the link lengths and the elbow branch.
+    chain: TwoLinkChain,
 }
 
 impl Default for Tripteron {
@@ -207,6 +210,7 @@ impl Tripteron {
         Ok(Tripteron {
             links: [link(params.link_lengths[0])?, link(params.link_lengths[1])?],
             frames: TripteronLeg::ALL.map(|leg| (leg.base(), leg.axis())),
+            chain: TwoLinkChain::new(params.link_lengths[0], params.link_lengths[1], params.elbow),
             params,
         })
     }
@@ -248,39 +252,71 @@ impl Tripteron {
     /// The actuator displacement and the planar solution of one leg, checked for reach and
     /// singularity.
     fn leg_solution(&self, leg: TripteronLeg, p: &Point3<f64>) -> Result<(f64, TwoLinkSolution)> {
-        let local = self.base(leg).inverse_transform_point(p);
+        let local = self.local(leg, p);
+        let [reach] = self.chain.solve_each([(local.x, local.y)]);
+        self.checked_solution(leg, &local, reach)
+    }
+
+    /// The platform point `p` in the base frame of `leg`.
+    fn local(&self, leg: TripteronLeg, p: &Point3<f64>) -> Point3<f64> {
+        self.base(leg).inverse_transform_point(p)
+    }
+
+    /// The actuator displacement and the planar solution `reach` of `leg` at the platform
+    /// point `local` (leg frame), checked for reach and singularity.
+    fn checked_solution(
+        &self,
+        leg: TripteronLeg,
+        local: &Point3<f64>,
+        reach: TwoLinkReach,
+    ) -> Result<(f64, TwoLinkSolution)> {
+        let solution = match reach {
+            TwoLinkReach::Reached(s) => s,
+            TwoLinkReach::OutOfReach => return Err(self.out_of_reach(leg, local)),
+        };
+        if solution.sin_q2.abs() <= self.params.singularity_tolerance {
+            return Err(self.singular(leg, local, solution.sin_q2));
+        }
+        Ok((local.z, solution))
+    }
+
+    /// The error of a leg whose platform point, `local` in its base frame, is out of the
+    /// planar chain's reach.
+    #[cold]
+    fn out_of_reach(&self, leg: TripteronLeg, local: &Point3<f64>) -> Error {
+        let detail = self.two_link_detail(local, f64::NAN);
         let [l1, l2] = self.params.link_lengths;
-        let distance = (local.x * local.x + local.y * local.y).sqrt();
-        let detail = |sin_q2| TwoLinkDetail {
-            distance,
+        // The least-squares residual of the closure: how far outside the annulus, over the
+        // length scale of the equivalent model.
+        let excess = (detail.distance - (l1 + l2)).max((l1 - l2).abs() - detail.distance);
+        Error::Unreachable {
+            leg: leg.name().to_owned(),
+            residual: excess / self.size(),
+            tolerance: IkSettings::default().tolerance,
+            detail: Some(detail),
+        }
+    }
+
+    /// The error of a leg whose planar chain is singular (`|sin q₂|` within the tolerance).
+    #[cold]
+    fn singular(&self, leg: TripteronLeg, local: &Point3<f64>, sin_q2: f64) -> Error {
+        Error::Singular {
+            leg: leg.name().to_owned(),
+            measure: sin_q2.abs(),
+            tolerance: self.params.singularity_tolerance,
+            detail: Some(self.two_link_detail(local, sin_q2)),
+        }
+    }
+
+    /// The planar chain's diagnosis for an error, at the platform point `local` (leg frame).
+    fn two_link_detail(&self, local: &Point3<f64>, sin_q2: f64) -> TwoLinkDetail {
+        let [l1, l2] = self.params.link_lengths;
+        TwoLinkDetail {
+            distance: (local.x * local.x + local.y * local.y).sqrt(),
             inner_reach: (l1 - l2).abs(),
             reach: l1 + l2,
             sin_q2,
-        };
-        let solution = match solve_two_link(local.x, local.y, l1, l2, self.params.elbow) {
-            TwoLinkReach::Reached(s) => s,
-            TwoLinkReach::OutOfReach => {
-                // The least-squares residual of the closure: how far outside the annulus,
-                // over the length scale of the equivalent model.
-                let excess = (distance - (l1 + l2)).max((l1 - l2).abs() - distance);
-                return Err(Error::Unreachable {
-                    leg: leg.name().to_owned(),
-                    residual: excess / self.size(),
-                    tolerance: IkSettings::default().tolerance,
-                    detail: Some(detail(f64::NAN)),
-                });
-            }
-        };
-        let tolerance = self.params.singularity_tolerance;
-        if solution.sin_q2.abs() <= tolerance {
-            return Err(Error::Singular {
-                leg: leg.name().to_owned(),
-                measure: solution.sin_q2.abs(),
-                tolerance,
-                detail: Some(detail(solution.sin_q2)),
-            });
         }
-        Ok((local.z, solution))
     }
 
     /// Leg forward kinematics (eq. 1):
@@ -404,93 +440,6 @@ impl Tripteron {
         }
     }
 
-    fn pose_leg(&self, leg: TripteronLeg, p: &Point3<f64>, out: &mut PosedLeg) -> Result<()> {
-        let (d, s) = self.leg_solution(leg, p)?;
-        let (base, axis) = self.frames[leg as usize];
-        let l1 = self.params.link_lengths[0];
-        let carriage = base * Point3::new(0.0, 0.0, d);
-        let elbow = carriage + base.rotation * Vector3::new(l1 * s.cos_q1, l1 * s.sin_q1, 0.0);
-        let joint = |point: Point3<f64>, stiffness: Option<f64>| {
-            Element::Joint(Joint {
-                kind: if stiffness.is_some() {
-                    JointKind::Prismatic
-                } else {
-                    JointKind::Revolute
-                },
-                axis,
-                point,
-                stiffness,
-            })
-        };
-        let link = |start: Point3<f64>, end: Point3<f64>, beam: Beam| {
-            // Along the actual chord, so the frame is orthonormal even where the planar IK
-            // places the elbow only to ~1e-8 m (near a fold).
-            let x = (end - start).normalize();
-            let y = axis.cross(&x);
-            Element::Beam(PosedBeam {
-                start,
-                end,
-                rotation: Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
-                    x,
-                    y,
-                    axis.into_inner(),
-                ])),
-                beam,
-                elements: self.params.elements_per_link,
-            })
-        };
-        if *out.name != *leg.name() {
-            out.name = Arc::from(leg.name());
-        }
-        out.elements.clear();
-        out.elements.extend([
-            joint(carriage, Some(self.params.actuator_stiffness)),
-            Element::Rigid {
-                from: carriage,
-                to: carriage,
-            },
-            joint(carriage, None),
-            link(carriage, elbow, self.links[0]),
-            joint(elbow, None),
-            link(elbow, *p, self.links[1]),
-            joint(*p, None),
-            Element::Rigid { from: *p, to: *p },
-        ]);
-        self.check_chords(&carriage, &elbow, p, out)
-    }
-
-    /// The per-pose part of [`PosedLeg::validate`] for a closed-form leg. Everything else it
-    /// checks holds by construction in [`pose_leg`](Self::pose_leg): consecutive elements
-    /// share their nodes, the axes are the unit actuator axis, the stiffness was validated
-    /// with the parameters, and each beam frame `[x, a × x, a]` is orthonormal because the
-    /// chord `x` is normalised and lies in the leg's plane (perpendicular to `a`). What the
-    /// construction does not guarantee is the chord lengths: 1e-4 m from a fold the planar IK
-    /// places the elbow only to ~1e-8 m. They are checked against the link lengths with
-    /// validate's tolerance ([`POSED_LENGTH_TOLERANCE`] × the leg's extent); a leg that fails
-    /// gets validate's own diagnosis. (`tests/issue_posed_leg_checks.rs` runs the full
-    /// [`PosedLeg::validate`] on closed-form legs over the grid, near folds and at random
-    /// parameters.)
-    fn check_chords(
-        &self,
-        carriage: &Point3<f64>,
-        elbow: &Point3<f64>,
-        p: &Point3<f64>,
-        out: &PosedLeg,
-    ) -> Result<()> {
-        let [l1, l2] = self.params.link_lengths;
-        let scale = [carriage, elbow, p].iter().fold(1.0f64, |m, v| {
-            m.max(v.x.abs()).max(v.y.abs()).max(v.z.abs())
-        });
-        let tol = POSED_LENGTH_TOLERANCE * scale;
-        let first = ((elbow - carriage).norm() - l1).abs();
-        let second = ((p - elbow).norm() - l2).abs();
-        if first <= tol && second <= tol {
-            debug_assert_eq!(out.validate(), Ok(()));
-            return Ok(());
-        }
-        out.validate()
-    }
-
     /// The Cartesian stiffness `K` (6×6, N/m, N/rad, N·m/rad; global frame at the platform
     /// point) at platform point `p` (m), by `method`.
     pub fn stiffness(&self, pose: impl IntoPose, method: Method) -> Result<nalgebra::Matrix6<f64>> {
@@ -523,33 +472,6 @@ impl Tripteron {
     /// [`analysis::condition_number`]).
     pub fn condition_number(&self, pose: impl IntoPose, method: Method) -> Result<f64> {
         analysis::condition_number_at(self, pose, method)
-    }
-}
-
-impl Mechanism for Tripteron {
-    /// The closed-form posing. The platform only translates: a pose whose orientation is not
-    /// the identity (beyond the IK tolerance, in rad) is unreachable for leg X.
-    fn pose_legs_into(&self, pose: &Isometry3<f64>, legs: &mut Vec<PosedLeg>) -> Result<()> {
-        checked_pose(pose)?;
-        let tolerance = IkSettings::default().tolerance;
-        let angle = pose.rotation.angle();
-        if angle > tolerance {
-            return Err(Error::Unreachable {
-                leg: TripteronLeg::X.name().to_owned(),
-                residual: angle,
-                tolerance,
-                detail: None,
-            });
-        }
-        let p = Point3::from(pose.translation.vector);
-        legs.resize_with(3, || PosedLeg {
-            name: Arc::from(""),
-            elements: Vec::with_capacity(8),
-        });
-        for (out, leg) in legs.iter_mut().zip(TripteronLeg::ALL) {
-            self.pose_leg(leg, &p, out)?;
-        }
-        Ok(())
     }
 }
 

@@ -1,0 +1,185 @@
+//! The closed-form posing of the [`Tripteron`]'s legs: its [`Mechanism`] implementation.
+
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Unit, Vector3};
+
+use super::{Tripteron, TripteronLeg};
+use crate::beam::{Beam, PosedBeam};
+use crate::error::{Error, Result};
+use crate::kinematics::planar::TwoLinkSolution;
+use crate::kinematics::{Mechanism, checked_pose};
+use crate::leg::{Element, Joint, JointKind, POSED_LENGTH_TOLERANCE, PosedLeg};
+use crate::model::IkSettings;
+
+/// The elements of one closed-form leg: `P R link R link R` and two zero-length rigid
+/// offsets (see [`Tripteron::pose_leg`]).
+const LEG_ELEMENTS: usize = 8;
+
+impl Mechanism for Tripteron {
+    /// The closed-form posing. The platform only translates: a pose whose orientation is not
+    /// the identity (beyond the IK tolerance, in rad) is unreachable for leg X.
+    fn pose_legs_into(&self, pose: &Isometry3<f64>, legs: &mut Vec<PosedLeg>) -> Result<()> {
+        checked_pose(pose)?;
+        let tolerance = IkSettings::default().tolerance;
+        let angle = pose.rotation.angle();
+        if angle > tolerance {
+            return Err(Error::Unreachable {
+                leg: TripteronLeg::X.name().to_owned(),
+                residual: angle,
+                tolerance,
+                detail: None,
+            });
+        }
+        let p = Point3::from(pose.translation.vector);
+        if legs.len() != TripteronLeg::ALL.len() {
+            legs.resize_with(TripteronLeg::ALL.len(), || PosedLeg {
+                name: Arc::from(""),
+                elements: Vec::with_capacity(LEG_ELEMENTS),
+            });
+        }
+        // The three planar solves in one run-time dispatch; each leg's errors in leg order
+        // (the solves have no side effect).
+        let locals = TripteronLeg::ALL.map(|leg| self.local(leg, &p));
+        let reaches = self.chain.solve_each(locals.map(|l| (l.x, l.y)));
+        for (((out, leg), local), reach) in legs
+            .iter_mut()
+            .zip(TripteronLeg::ALL)
+            .zip(&locals)
+            .zip(reaches)
+        {
+            let (d, s) = self.checked_solution(leg, local, reach)?;
+            self.pose_leg(leg, d, &s, &p, out)?;
+        }
+        Ok(())
+    }
+}
+
+impl Tripteron {
+    /// Places `leg` at platform point `p`, from its actuator displacement `d` and planar
+    /// solution `s`, written into `out` in place (its name and element storage reused): the
+    /// actuator joint, a zero-length offset, the three revolute joints
+    /// with the two links between them, and a zero-length offset at the platform.
+    fn pose_leg(
+        &self,
+        leg: TripteronLeg,
+        d: f64,
+        s: &TwoLinkSolution,
+        p: &Point3<f64>,
+        out: &mut PosedLeg,
+    ) -> Result<()> {
+        let (base, axis) = self.frames[leg as usize];
+        let l1 = self.params.link_lengths[0];
+        let carriage = base * Point3::new(0.0, 0.0, d);
+        let elbow = carriage + base.rotation * Vector3::new(l1 * s.cos_q1, l1 * s.sin_q1, 0.0);
+        if *out.name != *leg.name() {
+            out.name = Arc::from(leg.name());
+        }
+        let elements = &mut out.elements;
+        if elements.len() != LEG_ELEMENTS {
+            elements.clear();
+            elements.resize(LEG_ELEMENTS, Element::Rigid { from: *p, to: *p });
+        }
+        // Written in place (building the array and copying it in cost a memcpy per leg).
+        let slots: &mut [Element; LEG_ELEMENTS] = elements
+            .as_mut_slice()
+            .try_into()
+            .expect("the leg has its elements");
+        let pieces = self.params.elements_per_link;
+        slots[0] = joint(&axis, carriage, Some(self.params.actuator_stiffness));
+        slots[1] = Element::Rigid {
+            from: carriage,
+            to: carriage,
+        };
+        slots[2] = joint(&axis, carriage, None);
+        slots[3] = link(&axis, carriage, elbow, self.links[0], pieces);
+        slots[4] = joint(&axis, elbow, None);
+        slots[5] = link(&axis, elbow, *p, self.links[1], pieces);
+        slots[6] = joint(&axis, *p, None);
+        slots[7] = Element::Rigid { from: *p, to: *p };
+        self.check_chords(&carriage, &elbow, p, out)
+    }
+
+    /// The per-pose part of [`PosedLeg::validate`] for a closed-form leg. Everything else it
+    /// checks holds by construction in [`pose_leg`](Self::pose_leg): consecutive elements
+    /// share their nodes, the axes are the unit actuator axis, the stiffness was validated
+    /// with the parameters, and each beam frame `[x, a × x, a]` is orthonormal because the
+    /// chord `x` is normalised and lies in the leg's plane (perpendicular to `a`). What the
+    /// construction does not guarantee is the chord lengths: 1e-4 m from a fold the planar IK
+    /// places the elbow only to ~1e-8 m. They are checked against the link lengths with
+    /// validate's tolerance ([`POSED_LENGTH_TOLERANCE`] × the leg's extent); a leg that fails
+    /// gets validate's own diagnosis. (`tests/issue_posed_leg_checks.rs` runs the full
+    /// [`PosedLeg::validate`] on closed-form legs over the grid, near folds and at random
+    /// parameters.)
+    fn check_chords(
+        &self,
+        carriage: &Point3<f64>,
+        elbow: &Point3<f64>,
+        p: &Point3<f64>,
+        out: &PosedLeg,
+    ) -> Result<()> {
+        let [l1, l2] = self.params.link_lengths;
+        let first = ((elbow - carriage).norm() - l1).abs();
+        let second = ((p - elbow).norm() - l2).abs();
+        // The extent is at least 1 m, so the bare tolerance is at most the scaled one
+        // (rounding is monotone): passing it spares the extent.
+        let passes = |tol: f64| first <= tol && second <= tol;
+        if passes(POSED_LENGTH_TOLERANCE)
+            || passes(POSED_LENGTH_TOLERANCE * extent([carriage, elbow, p]))
+        {
+            debug_assert_eq!(out.validate(), Ok(()));
+            return Ok(());
+        }
+        out.validate()
+    }
+}
+
+/// A joint on `axis` through `point`: the elastic actuator (prismatic) when it has a
+/// stiffness, else a passive revolute joint.
+#[inline(always)]
+fn joint(axis: &Unit<Vector3<f64>>, point: Point3<f64>, stiffness: Option<f64>) -> Element {
+    Element::Joint(Joint {
+        kind: if stiffness.is_some() {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        },
+        axis: *axis,
+        point,
+        stiffness,
+    })
+}
+
+/// The link `beam` (cut into `elements` pieces) from `start` to `end`, in the frame
+/// `[x, axis × x, axis]`.
+fn link(
+    axis: &Unit<Vector3<f64>>,
+    start: Point3<f64>,
+    end: Point3<f64>,
+    beam: Beam,
+    elements: usize,
+) -> Element {
+    // Along the actual chord, so the frame is orthonormal even where the planar IK places
+    // the elbow only to ~1e-8 m (near a fold).
+    let x = (end - start).normalize();
+    let y = axis.cross(&x);
+    Element::Beam(PosedBeam {
+        start,
+        end,
+        rotation: Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+            x,
+            y,
+            axis.into_inner(),
+        ])),
+        beam,
+        elements,
+    })
+}
+
+/// The leg's extent as [`PosedLeg::validate`] measures it: the largest coordinate magnitude
+/// of its nodes, at least 1 m.
+fn extent(nodes: [&Point3<f64>; 3]) -> f64 {
+    nodes.iter().fold(1.0f64, |m, v| {
+        m.max(v.x.abs()).max(v.y.abs()).max(v.z.abs())
+    })
+}
