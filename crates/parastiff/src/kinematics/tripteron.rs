@@ -258,6 +258,7 @@ impl Tripteron {
     }
 
     /// The platform point `p` in the base frame of `leg`.
+    #[inline]
     fn local(&self, leg: TripteronLeg, p: &Point3<f64>) -> Point3<f64> {
         self.base(leg).inverse_transform_point(p)
     }

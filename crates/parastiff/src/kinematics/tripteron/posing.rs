@@ -68,7 +68,7 @@ impl Tripteron {
         p: &Point3<f64>,
         out: &mut PosedLeg,
     ) -> Result<()> {
-        let (base, axis) = self.frames[leg as usize];
+        let (base, axis) = &self.frames[leg as usize];
         let l1 = self.params.link_lengths[0];
         let carriage = base * Point3::new(0.0, 0.0, d);
         let elbow = carriage + base.rotation * Vector3::new(l1 * s.cos_q1, l1 * s.sin_q1, 0.0);
@@ -85,19 +85,26 @@ impl Tripteron {
             .as_mut_slice()
             .try_into()
             .expect("the leg has its elements");
+        // Along the actual chords, so the frames are orthonormal even where the planar IK
+        // places the elbow only to ~1e-8 m (near a fold); their lengths are checked below.
+        let (first, second) = (elbow - carriage, p - elbow);
+        let lengths = [first.norm(), second.norm()];
         let pieces = self.params.elements_per_link;
-        slots[0] = joint(&axis, carriage, Some(self.params.actuator_stiffness));
+        slots[0] = joint(axis, carriage, Some(self.params.actuator_stiffness));
         slots[1] = Element::Rigid {
             from: carriage,
             to: carriage,
         };
-        slots[2] = joint(&axis, carriage, None);
-        slots[3] = link(&axis, carriage, elbow, self.links[0], pieces);
-        slots[4] = joint(&axis, elbow, None);
-        slots[5] = link(&axis, elbow, *p, self.links[1], pieces);
-        slots[6] = joint(&axis, *p, None);
+        slots[2] = joint(axis, carriage, None);
+        // `unscale` by the norm is `normalize`, the norm computed once.
+        let x = first.unscale(lengths[0]);
+        slots[3] = link(axis, carriage, elbow, x, self.links[0], pieces);
+        slots[4] = joint(axis, elbow, None);
+        let x = second.unscale(lengths[1]);
+        slots[5] = link(axis, elbow, *p, x, self.links[1], pieces);
+        slots[6] = joint(axis, *p, None);
         slots[7] = Element::Rigid { from: *p, to: *p };
-        self.check_chords(&carriage, &elbow, p, out)
+        self.check_chords(lengths, [&carriage, &elbow, p], out)
     }
 
     /// The per-pose part of [`PosedLeg::validate`] for a closed-form leg. Everything else it
@@ -111,22 +118,22 @@ impl Tripteron {
     /// gets validate's own diagnosis. (`tests/issue_posed_leg_checks.rs` runs the full
     /// [`PosedLeg::validate`] on closed-form legs over the grid, near folds and at random
     /// parameters.)
+    ///
+    /// `lengths` are the two chords' lengths, `nodes` the carriage, the elbow and the platform
+    /// point.
     fn check_chords(
         &self,
-        carriage: &Point3<f64>,
-        elbow: &Point3<f64>,
-        p: &Point3<f64>,
+        lengths: [f64; 2],
+        nodes: [&Point3<f64>; 3],
         out: &PosedLeg,
     ) -> Result<()> {
         let [l1, l2] = self.params.link_lengths;
-        let first = ((elbow - carriage).norm() - l1).abs();
-        let second = ((p - elbow).norm() - l2).abs();
+        let first = (lengths[0] - l1).abs();
+        let second = (lengths[1] - l2).abs();
         // The extent is at least 1 m, so the bare tolerance is at most the scaled one
         // (rounding is monotone): passing it spares the extent.
         let passes = |tol: f64| first <= tol && second <= tol;
-        if passes(POSED_LENGTH_TOLERANCE)
-            || passes(POSED_LENGTH_TOLERANCE * extent([carriage, elbow, p]))
-        {
+        if passes(POSED_LENGTH_TOLERANCE) || passes(POSED_LENGTH_TOLERANCE * extent(nodes)) {
             debug_assert_eq!(out.validate(), Ok(()));
             return Ok(());
         }
@@ -151,17 +158,15 @@ fn joint(axis: &Unit<Vector3<f64>>, point: Point3<f64>, stiffness: Option<f64>) 
 }
 
 /// The link `beam` (cut into `elements` pieces) from `start` to `end`, in the frame
-/// `[x, axis × x, axis]`.
+/// `[x, axis × x, axis]` (`x` the unit chord).
 fn link(
     axis: &Unit<Vector3<f64>>,
     start: Point3<f64>,
     end: Point3<f64>,
+    x: Vector3<f64>,
     beam: Beam,
     elements: usize,
 ) -> Element {
-    // Along the actual chord, so the frame is orthonormal even where the planar IK places
-    // the elbow only to ~1e-8 m (near a fold).
-    let x = (end - start).normalize();
     let y = axis.cross(&x);
     Element::Beam(PosedBeam {
         start,
