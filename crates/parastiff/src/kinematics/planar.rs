@@ -1,5 +1,7 @@
 //! Inverse kinematics of the planar two-link (2R) chain (paper eqs. 3–7).
 
+use crate::lane::Lane;
+
 /// Which of the two elbow solutions to take.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Elbow {
@@ -117,7 +119,7 @@ pub(crate) struct TwoLinkChain {
 
 impl TwoLinkChain {
     /// The chain with links `l1`, `l2` on branch `elbow`. (Its squares are exact: a C library
-    /// `fma` each, outside the x86-64-v3 kernel.)
+    /// `fma` each, outside the x86-64-v3 kernels.)
     pub(crate) fn new(l1: f64, l2: f64, elbow: Elbow) -> Self {
         TwoLinkChain {
             l2,
@@ -131,38 +133,125 @@ impl TwoLinkChain {
         }
     }
 
-    /// [`solve_two_link`] for each target `(x, y)`, in one run-time dispatch: compiled for
-    /// x86-64-v3 too, where its exact products are one FMA each.
+    /// [`solve_two_link`] for each target `(x, y)`, in one run-time dispatch: several targets
+    /// in the four lanes of an AVX2 register where the CPU has it (lane `i` is bit for bit the
+    /// one-target solution: the same IEEE operations), else one by one, compiled for
+    /// x86-64-v3 too (its exact products one FMA each).
     pub(crate) fn solve_each<const N: usize>(&self, targets: [(f64, f64); N]) -> [TwoLinkReach; N] {
+        #[cfg(target_arch = "x86_64")]
+        if N > 1
+            && let Some(simd) = pulp::x86::V3::try_new()
+        {
+            return pulp::Simd::vectorize(
+                simd,
+                SolveInLanes {
+                    simd,
+                    chain: self,
+                    targets,
+                },
+            );
+        }
         pulp::Arch::new().dispatch(SolveEach {
             chain: self,
             targets,
         })
     }
 
-    /// [`solve_two_link`] for the target `(x, y)` (inlined into [`SolveEach`]'s kernel).
+    /// [`solve_two_link`] for the target `(x, y)` (inlined into the kernels).
     #[inline(always)]
     fn solve(&self, x: f64, y: f64) -> TwoLinkReach {
-        let r2 = DoubleDouble::square(x).add(DoubleDouble::square(y));
-        let outer = self.stretched.sub(r2); // (l₁+l₂)² − r²
-        let inner = r2.sub(self.folded); // r² − (l₁−l₂)²
-        if !(outer.value() >= 0.0 && inner.value() >= 0.0) {
+        let parts = self.parts((), x, y);
+        if !parts.reached {
             return TwoLinkReach::OutOfReach;
         }
-        let two_l1l2 = self.two_l1l2;
-        let cos_q2 =
-            (r2.sub(self.l1_squared).sub(self.l2_squared).value() / two_l1l2).clamp(-1.0, 1.0);
-        let sin_q2 = self.sign * (outer.value().sqrt() * inner.value().sqrt() / two_l1l2);
-        let a = r2.add(self.l1_squared).sub(self.l2_squared).value() / self.two_l1;
-        let b = self.l2 * sin_q2;
-        let norm = product_of_norms(x, y, a, b);
+        let (squared, normal) = squared_norms(x, y, parts.a, parts.b);
+        // `|(x, y)| · |(a, b)|` by one square root, or by the C library's `hypot` (several
+        // times the cost) when the squares overflow or underflow (extreme lengths).
+        let norm = if normal {
+            squared.sqrt()
+        } else {
+            x.hypot(y) * parts.a.hypot(parts.b)
+        };
+        let (cos_q1, sin_q1) = parts.shoulder(x, y, norm);
         TwoLinkReach::Reached(TwoLinkSolution {
-            cos_q1: (x * a + y * b) / norm,
-            sin_q1: (y * a - x * b) / norm,
-            cos_q2,
-            sin_q2,
+            cos_q1,
+            sin_q1,
+            cos_q2: parts.cos_q2,
+            sin_q2: parts.sin_q2,
         })
     }
+
+    /// Everything of the solution at the target `(x, y)` but `q₁` (per lane).
+    #[inline(always)]
+    fn parts<T: PlanarLane>(&self, token: T::Token, x: T, y: T) -> Parts<T> {
+        let r2 = DoubleDouble::square(x).add(DoubleDouble::square(y));
+        let outer = self.stretched.splat(token).sub(r2); // (l₁+l₂)² − r²
+        let inner = r2.sub(self.folded.splat(token)); // r² − (l₁−l₂)²
+        let reached = T::and(non_negative(outer.value()), non_negative(inner.value()));
+        let (l1_squared, l2_squared) = (self.l1_squared.splat(token), self.l2_squared.splat(token));
+        let two_l1l2 = T::splat(token, self.two_l1l2);
+        let cos_q2 = clamp_unit(r2.sub(l1_squared).sub(l2_squared).value() / two_l1l2);
+        let sin_q2 =
+            T::splat(token, self.sign) * (outer.value().sqrt() * inner.value().sqrt() / two_l1l2);
+        let a = r2.add(l1_squared).sub(l2_squared).value() / T::splat(token, self.two_l1);
+        Parts {
+            reached,
+            cos_q2,
+            sin_q2,
+            a,
+            b: T::splat(token, self.l2) * sin_q2,
+        }
+    }
+}
+
+/// The solution at a target but the shoulder angle, and whether the target is in reach
+/// (per lane; the numbers of a lane out of reach are meaningless).
+struct Parts<T: Lane> {
+    reached: T::Mask,
+    cos_q2: T,
+    sin_q2: T,
+    /// `a = (r² + l₁² − l₂²) / (2 l₁)`.
+    a: T,
+    /// `b = l₂ sin q₂`.
+    b: T,
+}
+
+impl<T: Lane> Parts<T> {
+    /// `(cos q₁, sin q₁) = (x a + y b, y a − x b) / norm`, `norm = |(x, y)| |(a, b)|`.
+    #[inline(always)]
+    fn shoulder(&self, x: T, y: T, norm: T) -> (T, T) {
+        let (a, b) = (self.a, self.b);
+        ((x * a + y * b) / norm, (y * a - x * b) / norm)
+    }
+}
+
+/// `(x² + y²)(a² + b²)`, and whether it is a normal number (neither overflowed nor
+/// underflowed; it is never negative, so normal means `MIN_POSITIVE ≤ · < ∞`), per lane.
+#[inline(always)]
+fn squared_norms<T: Lane>(x: T, y: T, a: T, b: T) -> (T, T::Mask) {
+    const LARGEST_SUBNORMAL: f64 = f64::from_bits(0x000F_FFFF_FFFF_FFFF);
+    let squared = (x * x + y * y) * (a * a + b * b);
+    let token = x.token();
+    let normal = T::and(
+        squared.gt(T::splat(token, LARGEST_SUBNORMAL)),
+        T::splat(token, f64::INFINITY).gt(squared),
+    );
+    (squared, normal)
+}
+
+/// `v ≥ 0` per lane (false for NaN: [`Lane::max`] with `−∞` replaces a NaN by `−∞`).
+#[inline(always)]
+fn non_negative<T: Lane>(v: T) -> T::Mask {
+    let token = v.token();
+    T::not(T::splat(token, 0.0).gt(v.max(T::splat(token, f64::NEG_INFINITY))))
+}
+
+/// [`f64::clamp`]`(v, −1, 1)` per lane (a NaN stays NaN).
+#[inline(always)]
+fn clamp_unit<T: Lane>(v: T) -> T {
+    let token = v.token();
+    let (low, high) = (T::splat(token, -1.0), T::splat(token, 1.0));
+    T::select(low.gt(v), low, T::select(v.gt(high), high, v))
 }
 
 /// [`TwoLinkChain::solve_each`]'s arguments, for [`pulp`]'s run-time dispatch.
@@ -185,59 +274,139 @@ impl<const N: usize> pulp::WithSimd for SolveEach<'_, N> {
     }
 }
 
-/// `|(x, y)| · |(a, b)|`: `√((x² + y²)(a² + b²))` (one square root instead of two calls
-/// of the C library's `hypot`, several times the cost), or the `hypot` form when the
-/// squares overflow or underflow (extreme lengths).
-#[inline(always)]
-fn product_of_norms(x: f64, y: f64, a: f64, b: f64) -> f64 {
-    let squared = (x * x + y * y) * (a * a + b * b);
-    if squared.is_normal() {
-        squared.sqrt()
-    } else {
-        x.hypot(y) * a.hypot(b)
+/// [`TwoLinkChain::solve_each`]'s arguments for the AVX2 kernel: four targets per pass.
+#[cfg(target_arch = "x86_64")]
+struct SolveInLanes<'a, const N: usize> {
+    simd: pulp::x86::V3,
+    chain: &'a TwoLinkChain,
+    targets: [(f64, f64); N],
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<const N: usize> pulp::NullaryFnOnce for SolveInLanes<'_, N> {
+    type Output = [TwoLinkReach; N];
+
+    #[inline(always)]
+    fn call(self) -> [TwoLinkReach; N] {
+        let mut out = [TwoLinkReach::OutOfReach; N];
+        for (reaches, targets) in out.chunks_mut(4).zip(self.targets.chunks(4)) {
+            solve_four(self.simd, self.chain, targets, reaches);
+        }
+        out
     }
 }
 
-/// An unevaluated sum `hi + lo` (|lo| ≤ ulp(hi)/2): about 32 significant digits, enough to
-/// form differences of squares that cancel all but a few of the leading digits.
+/// Up to four targets in the lanes of one AVX2 register (unused lanes solve `(0, 0)`). A
+/// lane out of reach, or whose norms overflow or underflow, is solved alone: its error, or
+/// its `hypot` form, is the one-target path's.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn solve_four(
+    simd: pulp::x86::V3,
+    chain: &TwoLinkChain,
+    targets: &[(f64, f64)],
+    reaches: &mut [TwoLinkReach],
+) {
+    use crate::lane::Lanes4;
+    let (mut xs, mut ys) = ([0.0; 4], [0.0; 4]);
+    for (i, &(x, y)) in targets.iter().enumerate() {
+        (xs[i], ys[i]) = (x, y);
+    }
+    let (x, y) = (Lanes4::from_lanes(simd, xs), Lanes4::from_lanes(simd, ys));
+    let parts = chain.parts(simd, x, y);
+    let (squared, normal) = squared_norms(x, y, parts.a, parts.b);
+    let solved = Lanes4::and(parts.reached, normal);
+    let (cos_q1, sin_q1) = parts.shoulder(x, y, squared.sqrt());
+    let (cos_q1, sin_q1) = (cos_q1.to_lanes(), sin_q1.to_lanes());
+    let (cos_q2, sin_q2) = (parts.cos_q2.to_lanes(), parts.sin_q2.to_lanes());
+    for (i, reach) in reaches.iter_mut().enumerate() {
+        *reach = if Lanes4::holds(solved, i) {
+            TwoLinkReach::Reached(TwoLinkSolution {
+                cos_q1: cos_q1[i],
+                sin_q1: sin_q1[i],
+                cos_q2: cos_q2[i],
+                sin_q2: sin_q2[i],
+            })
+        } else {
+            chain.solve(xs[i], ys[i])
+        };
+    }
+}
+
+/// The lanes the planar solve runs on: a [`Lane`] with the exact error of a square.
+trait PlanarLane: Lane {
+    /// `v² − hi` exactly, for `hi = v · v` rounded (representable): `fma(v, v, −hi)`, one
+    /// instruction per lane in the x86-64-v3 kernels, a C library call (exact too)
+    /// elsewhere. (Dekker's split product, used before, gives the same bits wherever both
+    /// are exact; they differ only for lengths below ~1e-147 m.)
+    fn square_error(self, hi: Self) -> Self;
+}
+
+impl PlanarLane for f64 {
+    #[inline(always)]
+    fn square_error(self, hi: f64) -> f64 {
+        self.mul_add(self, -hi)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl PlanarLane for crate::lane::Lanes4 {
+    #[inline(always)]
+    fn square_error(self, hi: Self) -> Self {
+        let (v, h) = (self.to_lanes(), hi.to_lanes());
+        let mut e = [0.0; 4];
+        for i in 0..4 {
+            e[i] = v[i].square_error(h[i]);
+        }
+        Self::from_lanes(self.token(), e)
+    }
+}
+
+/// An unevaluated sum `hi + lo` (|lo| ≤ ulp(hi)/2) per lane: about 32 significant digits,
+/// enough to form differences of squares that cancel all but a few of the leading digits.
 #[derive(Debug, Clone, Copy)]
-struct DoubleDouble {
-    hi: f64,
-    lo: f64,
+struct DoubleDouble<T = f64> {
+    hi: T,
+    lo: T,
 }
 
 impl DoubleDouble {
-    /// `v²`, exactly (barring overflow, and underflow of the low part below |v| ≈ 1e-147):
-    /// `fma(v, v, −hi)` rounds `v² − hi` once, and it is representable. In the x86-64-v3
-    /// build of [`solve_two_link`] that is one instruction; elsewhere a C library call, exact
-    /// too. (Dekker's split product, used before, gives the same bits wherever both are exact;
-    /// they differ only for lengths below ~1e-147 m.)
-    #[inline(always)]
-    fn square(v: f64) -> Self {
-        let hi = v * v;
-        DoubleDouble {
-            hi,
-            lo: v.mul_add(v, -hi),
-        }
-    }
-
     /// `(u + v)²` to double-double accuracy (`u + v` itself carried exactly).
-    #[inline(always)]
     fn square_of_sum(u: f64, v: f64) -> Self {
-        let (s, e) = crate::msa::refine::two_sum(u, v);
+        let (s, e) = two_sum(u, v);
         // (s + e)² = s² + 2se + e², the last term below the double-double precision.
         DoubleDouble::square(s).add_f64(2.0 * s * e)
     }
 
-    #[inline(always)]
     fn add_f64(self, v: f64) -> Self {
-        let (s, e) = crate::msa::refine::two_sum(self.hi, v);
+        let (s, e) = two_sum(self.hi, v);
         DoubleDouble::normalised(s, e + self.lo)
+    }
+
+    /// This value in every lane.
+    #[inline(always)]
+    fn splat<T: Lane>(self, token: T::Token) -> DoubleDouble<T> {
+        DoubleDouble {
+            hi: T::splat(token, self.hi),
+            lo: T::splat(token, self.lo),
+        }
+    }
+}
+
+impl<T: PlanarLane> DoubleDouble<T> {
+    /// `v²`, exactly (barring overflow, and underflow of the low part below |v| ≈ 1e-147).
+    #[inline(always)]
+    fn square(v: T) -> Self {
+        let hi = v * v;
+        DoubleDouble {
+            hi,
+            lo: v.square_error(hi),
+        }
     }
 
     #[inline(always)]
     fn add(self, other: Self) -> Self {
-        let (s, e) = crate::msa::refine::two_sum(self.hi, other.hi);
+        let (s, e) = two_sum(self.hi, other.hi);
         DoubleDouble::normalised(s, e + self.lo + other.lo)
     }
 
@@ -250,7 +419,7 @@ impl DoubleDouble {
     }
 
     #[inline(always)]
-    fn normalised(hi: f64, lo: f64) -> Self {
+    fn normalised(hi: T, lo: T) -> Self {
         let s = hi + lo;
         DoubleDouble {
             hi: s,
@@ -259,7 +428,18 @@ impl DoubleDouble {
     }
 
     #[inline(always)]
-    fn value(self) -> f64 {
+    fn value(self) -> T {
         self.hi + self.lo
     }
 }
+
+/// Knuth's error-free sum `a + b = s + e` ([`crate::msa::refine::two_sum`]) per lane.
+#[inline(always)]
+fn two_sum<T: Lane>(a: T, b: T) -> (T, T) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+#[cfg(test)]
+mod tests;
