@@ -40,8 +40,13 @@ impl Mechanism for Tripteron {
         }
         // The three planar solves in one run-time dispatch; each leg's errors in leg order
         // (the solves have no side effect).
-        let locals = TripteronLeg::ALL.map(|leg| self.local(leg, &p));
-        let reaches = self.chain.solve_each(locals.map(|l| (l.x, l.y)));
+        // Written out: `array::map`'s closure was not inlined (200 instructions per pose).
+        let [x, y, z] = TripteronLeg::ALL;
+        let locals = [self.local(x, &p), self.local(y, &p), self.local(z, &p)];
+        let planar = |l: &Point3<f64>| (l.x, l.y);
+        let reaches = self
+            .chain
+            .solve_each([planar(&locals[0]), planar(&locals[1]), planar(&locals[2])]);
         for (((out, leg), local), reach) in legs
             .iter_mut()
             .zip(TripteronLeg::ALL)
