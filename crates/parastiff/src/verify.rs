@@ -16,7 +16,7 @@
 //!
 //! Otherwise a typed error says which check failed, with the numbers:
 //! [`Error::SingularSystem`] for 1 and 3, [`Error::IllConditioned`] for 2 and 4. The checks
-//! cost a 6×6 `L D Lᵀ` and a symmetry sweep (about 3% of a one-pose VJM, in AVX2); the
+//! cost a 6×6 `L D Lᵀ` and a symmetry sweep (about a twentieth of a one-pose VJM, in AVX2); the
 //! error bound itself is computed by the solver that knows its system.
 
 use nalgebra::Matrix6;
