@@ -44,9 +44,9 @@ impl Mechanism for Tripteron {
         let [x, y, z] = TripteronLeg::ALL;
         let locals = [self.local(x, &p), self.local(y, &p), self.local(z, &p)];
         let planar = |l: &Point3<f64>| (l.x, l.y);
-        let reaches = self
-            .chain
-            .solve_each([planar(&locals[0]), planar(&locals[1]), planar(&locals[2])]);
+        let reaches =
+            self.chain
+                .solve_each([planar(&locals[0]), planar(&locals[1]), planar(&locals[2])]);
         for (((out, leg), local), reach) in legs
             .iter_mut()
             .zip(TripteronLeg::ALL)
