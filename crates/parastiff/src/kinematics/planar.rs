@@ -1,6 +1,7 @@
 //! Inverse kinematics of the planar two-link (2R) chain (paper eqs. 3–7).
 
 use crate::lane::Lane;
+use crate::msa::refine::two_sum;
 
 /// Which of the two elbow solutions to take.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -431,14 +432,6 @@ impl<T: PlanarLane> DoubleDouble<T> {
     fn value(self) -> T {
         self.hi + self.lo
     }
-}
-
-/// Knuth's error-free sum `a + b = s + e` ([`crate::msa::refine::two_sum`]) per lane.
-#[inline(always)]
-fn two_sum<T: Lane>(a: T, b: T) -> (T, T) {
-    let s = a + b;
-    let bb = s - a;
-    (s, (a - (s - bb)) + (b - bb))
 }
 
 #[cfg(test)]

@@ -8,6 +8,8 @@
 
 use faer::{Mat, MatRef};
 
+use crate::lane::Lane;
+
 /// `R = B − A X` (m×k) in double-double, with `A` given by its entries `(row, col, value)`.
 pub(crate) fn residual(
     entries: impl Iterator<Item = (usize, usize, f64)> + Clone,
@@ -52,9 +54,10 @@ pub(crate) fn two_product(a: f64, b: f64) -> (f64, f64) {
     (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
 }
 
-/// Knuth's error-free sum: `a + b = s + e` exactly.
+/// Knuth's error-free sum: `a + b = s + e` exactly, per lane (the planar IK's double-double
+/// arithmetic runs it on four legs at once).
 #[inline(always)]
-pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
+pub(crate) fn two_sum<L: Lane>(a: L, b: L) -> (L, L) {
     let s = a + b;
     let bb = s - a;
     (s, (a - (s - bb)) + (b - bb))
