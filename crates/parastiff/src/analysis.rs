@@ -193,7 +193,11 @@ fn solve(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
     for &v in wrench.iter() {
         finite("wrench", v)?;
     }
-    let t = factor(k)?.solve(wrench.data.0[0]);
+    let (f, scale) = factor(k)?;
+    let mut t = f.solve(wrench.data.0[0]);
+    if scale != 1.0 {
+        t = t.map(|v| v * scale);
+    }
     for v in t {
         if !v.is_finite() {
             return Err(overflow("wrench", wrench.amax()));
@@ -202,14 +206,41 @@ fn solve(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
     Ok(Vector6::from(t))
 }
 
-/// The `L D Lᵀ` factorisation of `k`, or the error of a `k` that is not positive definite.
+/// The `L D Lᵀ` factorisation of `σ k` and the power of two `σ` (`K⁻¹ = σ (σK)⁻¹`), or the
+/// error of a `k` that is not positive definite. `σ = 1` unless `k`'s largest diagonal entry
+/// lies outside `[2⁻⁵⁰⁰, 2⁵⁰⁰]`; then `σ` brings it near 1, exactly (a power of two), so
+/// that a `k` of subnormal or near-overflowing scale is factorised as well as any other.
 /// Inlined, so that the factor stays in registers rather than being returned through memory.
 #[inline(always)]
-fn factor(k: &Matrix6<f64>) -> Result<Ldlt<f64>> {
-    match ldlt::factor::<f64>(&k.data.0) {
-        (f, true) => Ok(f),
+fn factor(k: &Matrix6<f64>) -> Result<(Ldlt<f64>, f64)> {
+    let largest = (0..6).fold(0.0f64, |m, i| m.max(k[(i, i)].abs()));
+    let scale = if (SCALED_BELOW..=SCALED_ABOVE).contains(&largest) || !largest.is_finite() {
+        1.0
+    } else {
+        power_of_two_inverse(largest)
+    };
+    let factored = if scale == 1.0 {
+        ldlt::factor::<f64>(&k.data.0)
+    } else {
+        ldlt::factor::<f64>(&(k * scale).data.0)
+    };
+    match factored {
+        (f, true) => Ok((f, scale)),
         (_, false) => Err(not_positive_definite()),
     }
+}
+
+/// The diagonal scale below which [`factor`] equilibrates (`2⁻⁵⁰⁰ ≈ 3e-151`).
+const SCALED_BELOW: f64 = 3.054936363499605e-151;
+/// The diagonal scale above which [`factor`] equilibrates (`2⁵⁰⁰ ≈ 3e150`).
+const SCALED_ABOVE: f64 = 3.273390607896142e150;
+
+/// `2⁻ᵉ` for `x` in `[2ᵉ, 2ᵉ⁺¹)` (`e` clamped to `±1000`, so that the result is a normal
+/// number), `x` positive and finite.
+fn power_of_two_inverse(x: f64) -> f64 {
+    let e = ((x.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+    let e = e.clamp(-1000, 1000);
+    f64::from_bits(((1023 - e) as u64) << 52)
 }
 
 /// A load so large that the deflection overflows.
@@ -224,14 +255,23 @@ fn overflow(name: &'static str, value: f64) -> Error {
 /// The translational compliance block `C_tt` (3×3, m/N) of `C = K⁻¹`, by an `L D Lᵀ`
 /// (Cholesky) solve of `K X = [I₃; 0]` (as [`deflection`]).
 pub fn translational_compliance(k: &Matrix6<f64>) -> Result<Matrix3<f64>> {
-    let f = factor(k)?;
+    let (f, scale) = factor(k)?;
     let column = |j: usize| {
         let mut e = [0.0; 6];
         e[j] = 1.0;
         let x = f.solve(e);
-        Vector3::new(x[0], x[1], x[2])
+        Vector3::new(x[0], x[1], x[2]) * scale
     };
-    Ok(Matrix3::from_columns(&[column(0), column(1), column(2)]))
+    let c = Matrix3::from_columns(&[column(0), column(1), column(2)]);
+    if !c.iter().all(|v| v.is_finite()) {
+        // A definite `K` so small (or so ill-conditioned) that its inverse overflows; the
+        // eigen-solver of `worst_case_deflection` would otherwise be handed ∞ entries.
+        return Err(Error::SingularSystem {
+            method: "deflection",
+            detail: "the compliance overflows (stiffness too small or too ill-conditioned)",
+        });
+    }
+    Ok(c)
 }
 
 /// The worst case over force directions (SPEC §2).

@@ -65,7 +65,7 @@ pub(crate) trait Lane:
     /// The first lane where `mask` holds.
     fn first(mask: Self::Mask) -> Option<usize>;
     /// Whether `mask` holds in lane `i`.
-    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // only the AVX2 checks ask
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // only the AVX2 paths ask (checks, planar solves)
     fn holds(mask: Self::Mask, i: usize) -> bool;
 }
 

@@ -105,7 +105,7 @@ pub(super) fn sweep(simd: V3, k: &[[f64; 6]; 6]) -> (f64, f64, f64) {
 
 /// Whether every pivot of [`super::ldlt::factor`] is `> 0`, with the same operations in
 /// the same order per entry, hence the same pivots: column `j`'s rows 2..6 are updated in
-/// one register, `s ← s − (w_p · w_jp) · (1/d_p)` for `p < j`, where the scalar factor
+/// one register, `s ← s − w_p · (w_jp · (1/d_p))` for `p < j`, where the scalar factor
 /// updates them one at a time (`d_j` is lane `j − 2` of the same update, for `j ≥ 2`; the
 /// lanes of rows `< j` are computed and ignored).
 #[allow(clippy::needless_range_loop)] // index form of a small dense kernel
@@ -123,7 +123,7 @@ fn pivots_positive(simd: V3, k: &[[f64; 6]; 6]) -> bool {
     inv[0] = 1.0 / d;
     w[0] = rows_2_to_6(&k[0]);
     let w10 = k[0][1];
-    let d = k[1][1] - w10 * w10 * inv[0];
+    let d = k[1][1] - w10 * (w10 * inv[0]);
     if !is_positive(d) {
         return false;
     }
@@ -160,12 +160,13 @@ fn rows_2_to_6(c: &[f64; 6]) -> __m256d {
     cast([c[2], c[3], c[4], c[5]])
 }
 
-/// `s − (w · wjp) · inv` per lane.
+/// `s − w · (wjp · inv)` per lane (the scalar factor's association: `L_jp = w_jp / d_p`
+/// first).
 #[inline(always)]
 fn update(simd: V3, s: __m256d, w: __m256d, wjp: f64, inv: f64) -> __m256d {
     let avx = simd.avx;
-    let product = avx._mm256_mul_pd(w, avx._mm256_set1_pd(wjp));
-    avx._mm256_sub_pd(s, avx._mm256_mul_pd(product, avx._mm256_set1_pd(inv)))
+    let l = avx._mm256_set1_pd(wjp * inv);
+    avx._mm256_sub_pd(s, avx._mm256_mul_pd(w, l))
 }
 
 /// `|v|` per lane (the sign bits cleared).

@@ -30,6 +30,10 @@ pub(crate) fn factor<L: Lane>(k: &[[L; 6]; 6]) -> (Ldlt<L>, L::Mask) {
         inv: [zero; 6],
     };
     let mut positive = one.gt(zero);
+    // Each update is `w_ip · L_jp` with `L_jp = w_jp / d_p` formed first: a product of the
+    // size of `K`'s entries. `(w_ip · w_jp) / d_p` squared them first, which underflowed to 0
+    // for entries below ~1e-162 (a tiny indefinite `K` then passed the test, and a definite
+    // one was solved 3% off) and overflowed above ~1e154 (a definite `K` refused).
     // Every loop runs over all six indices and skips the ones outside the triangle: with
     // constant trip counts the compiler unrolls the nest completely and keeps the factor in
     // registers (triangular bounds `0..j` left it rolled, with the factor in memory).
@@ -37,7 +41,7 @@ pub(crate) fn factor<L: Lane>(k: &[[L; 6]; 6]) -> (Ldlt<L>, L::Mask) {
         let mut d = k[j][j];
         for p in 0..6 {
             if p < j {
-                d -= f.w[j][p] * f.w[j][p] * f.inv[p];
+                d -= f.w[j][p] * (f.w[j][p] * f.inv[p]);
             }
         }
         // `d > 0` is false for a NaN; a lane that failed goes on with meaningless numbers.
@@ -51,7 +55,7 @@ pub(crate) fn factor<L: Lane>(k: &[[L; 6]; 6]) -> (Ldlt<L>, L::Mask) {
                 let mut s = k[j][i];
                 for p in 0..6 {
                     if p < j {
-                        s -= f.w[i][p] * f.w[j][p] * f.inv[p];
+                        s -= f.w[i][p] * (f.w[j][p] * f.inv[p]);
                     }
                 }
                 f.w[i][j] = s;
