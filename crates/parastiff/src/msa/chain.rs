@@ -25,19 +25,19 @@ use crate::vjm::{condense_legs, condense_serial, condense_sets};
 
 /// One leg's stiffness by node-by-node condensation.
 pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
-    condense_serial(leg, beam_compliance).map_err(named)
+    condense_serial(leg, element_pieces).map_err(named)
 }
 
 /// `K = Σ K_leg` of the legs by node-by-node condensation (several legs at once).
 pub(crate) fn stiffness(legs: &[PosedLeg]) -> Result<Matrix6<f64>> {
-    condense_legs(legs, beam_compliance).map_err(named)
+    condense_legs(legs, element_pieces).map_err(named)
 }
 
 /// `K` of each leg set into `out[j]` (`None` sets are left as they are), all the sets' legs
 /// condensed together: the same bits and errors as [`super::stiffness_estimated`] of each set
 /// alone (the first leg failing [`super::check_subdivision`] ends its set's legs).
 pub(crate) fn stiffness_of_sets(sets: &[Option<&[PosedLeg]>], out: &mut [Result<Matrix6<f64>>]) {
-    condense_sets(sets, beam_compliance, super::check_subdivision, named, out);
+    condense_sets(sets, element_pieces, super::check_subdivision, named, out);
 }
 
 /// The condensation's error under this method's name: the caller asked for msa-chain, so
@@ -46,11 +46,12 @@ fn named(e: Error) -> Error {
     super::for_method(e, "msa-chain")
 }
 
-/// The beam's elements, each contributing its `K₂₂⁻¹` (local) at its distal node: `K₂₂⁻¹` of
+/// One piece per beam element (at least one), each contributing its `K₂₂⁻¹` (local) at its
+/// distal node: `K₂₂⁻¹` of
 /// an element of length `L/n` is exactly its cantilever tip compliance, taken in closed form
 /// ([`crate::beam::Beam::tip_compliance_terms`]; tested equal to the Cholesky inverse of
 /// `K₂₂` at random beams). Definiteness is checked by the condensation itself, for VJM and
 /// the chain alike.
-fn beam_compliance(elements: usize) -> usize {
+fn element_pieces(elements: usize) -> usize {
     elements.max(1)
 }

@@ -100,19 +100,7 @@ mod tests {
     use nalgebra::{Matrix6, Vector6};
 
     use super::*;
-
-    /// A deterministic generator of `f64` in [−1, 1).
-    struct Lcg(u64);
-
-    impl Lcg {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-    }
+    use crate::kinematics::ik::tests::Lcg;
 
     /// A random symmetric positive definite `Q diag(λ) Qᵀ` with eigenvalues spread
     /// log-uniformly over `[1, condition]` times a random scale, `Q` orthogonal.

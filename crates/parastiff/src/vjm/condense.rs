@@ -2,8 +2,9 @@
 //! element by element without forming the 6×6 compliance `C` at the platform point `P`.
 //!
 //! `N` (6×m) spans the wrenches the passive joints transmit ([`super::eliminate_passive`]).
-//! An elastic joint adds `(Nᵀs)(Nᵀs)ᵀ/k`. A beam callback gives a local cantilever compliance
-//! `c` and a count `pieces`: the beam contributes `c` at each of the points
+//! An elastic joint adds `(Nᵀs)(Nᵀs)ᵀ/k`. A beam is cut into `pieces` equal pieces (a rule of the
+//! method, [`BeamPieces`]) of cantilever tip compliance `c`: the beam contributes `c` at each of
+//! the points
 //! `start + (end − start)·k/pieces`, `k = 1…pieces`, i.e. `Yᵀ c Y` with `Y` the columns of
 //! `N` moved to that point and rotated into the beam's frame,
 //!
@@ -48,20 +49,20 @@ use crate::leg::{Element, Joint, JointKind, PosedLeg};
 /// [`PosedBeam::elements`]), applied at the end of each piece. Analytic VJM takes one piece
 /// (the whole beam's tip compliance); MSA's chain condensation one per element (each
 /// element's `K₂₂⁻¹`).
-pub(crate) trait BeamCompliance: Fn(usize) -> usize {}
-impl<F: Fn(usize) -> usize> BeamCompliance for F {}
+pub(crate) trait BeamPieces: Fn(usize) -> usize {}
+impl<F: Fn(usize) -> usize> BeamPieces for F {}
 
 /// One leg's stiffness `K_c` (6×6) by serial condensation.
-pub(crate) fn condense_serial(leg: &PosedLeg, beam: impl BeamCompliance) -> Result<Matrix6<f64>> {
-    pulp::Arch::new().dispatch(Condense { leg, beam: &beam })
+pub(crate) fn condense_serial(leg: &PosedLeg, rule: impl BeamPieces) -> Result<Matrix6<f64>> {
+    pulp::Arch::new().dispatch(Condense { leg, rule: &rule })
 }
 
 /// `K = Σ K_c` (6×6) of serial legs by serial condensation, four legs at a time where the
 /// CPU has AVX2; the sum is taken in leg order and the error is the first leg's that fails,
 /// as one leg at a time.
-pub(crate) fn condense_legs(legs: &[PosedLeg], beam: impl BeamCompliance) -> Result<Matrix6<f64>> {
+pub(crate) fn condense_legs(legs: &[PosedLeg], rule: impl BeamPieces) -> Result<Matrix6<f64>> {
     let mut sum = Sum(Ok(Matrix6::zeros()));
-    condense_each(legs, beam, &mut sum);
+    condense_each(legs, rule, &mut sum);
     sum.0
 }
 
@@ -71,7 +72,7 @@ pub(crate) fn condense_legs(legs: &[PosedLeg], beam: impl BeamCompliance) -> Res
 /// belong to different mechanisms or poses.
 pub(crate) fn condense_each<T: Borrow<PosedLeg>>(
     legs: &[T],
-    beam: impl BeamCompliance,
+    rule: impl BeamPieces,
     sink: &mut impl LegSink,
 ) {
     #[cfg(target_arch = "x86_64")]
@@ -81,36 +82,36 @@ pub(crate) fn condense_each<T: Borrow<PosedLeg>>(
             InLanes {
                 simd,
                 legs,
-                beam: &beam,
+                rule: &rule,
                 sink,
             },
         );
     }
     for (i, leg) in legs.iter().enumerate() {
-        sink.leg(i, condense_serial(leg.borrow(), &beam));
+        sink.leg(i, condense_serial(leg.borrow(), &rule));
     }
 }
 
 /// [`condense_serial`]'s arguments, for [`pulp`]'s run-time dispatch.
 struct Condense<'a, F> {
     leg: &'a PosedLeg,
-    beam: &'a F,
+    rule: &'a F,
 }
 
-impl<F: BeamCompliance> pulp::WithSimd for Condense<'_, F> {
+impl<F: BeamPieces> pulp::WithSimd for Condense<'_, F> {
     type Output = Result<Matrix6<f64>>;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        one_leg(self.leg, self.beam)
+        one_leg(self.leg, self.rule)
     }
 }
 
 /// One leg at width 1.
 #[inline(always)]
-fn one_leg(leg: &PosedLeg, beam: &impl BeamCompliance) -> Result<Matrix6<f64>> {
+fn one_leg(leg: &PosedLeg, rule: &impl BeamPieces) -> Result<Matrix6<f64>> {
     let mut k = [[0.0; 4]; 36];
-    condense::<f64>((), &[leg], beam, &mut k).map_err(Fault::into_error)?;
+    condense::<f64>((), &[leg], rule, &mut k).map_err(Fault::into_error)?;
     Ok(Matrix6::from_fn(|r, c| k[6 * r + c][0]))
 }
 
@@ -119,7 +120,7 @@ fn one_leg(leg: &PosedLeg, beam: &impl BeamCompliance) -> Result<Matrix6<f64>> {
 struct InLanes<'a, T, F, K> {
     simd: pulp::x86::V3,
     legs: &'a [T],
-    beam: &'a F,
+    rule: &'a F,
     sink: &'a mut K,
 }
 
@@ -127,7 +128,7 @@ struct InLanes<'a, T, F, K> {
 impl<T, F, K> pulp::WithSimd for InLanes<'_, T, F, K>
 where
     T: Borrow<PosedLeg>,
-    F: BeamCompliance,
+    F: BeamPieces,
     K: LegSink,
 {
     type Output = ();
@@ -141,7 +142,7 @@ where
             let lanes: [&PosedLeg; 4] =
                 std::array::from_fn(|i| group.get(i).unwrap_or(&group[0]).borrow());
             let together = if group.len() > 1 {
-                condense::<Lanes4>(self.simd, &lanes, self.beam, &mut entries)
+                condense::<Lanes4>(self.simd, &lanes, self.rule, &mut entries)
             } else {
                 Err(Fault::Lanes)
             };
@@ -149,7 +150,7 @@ where
                 Ok(()) => self.sink.lanes(first, group.len(), &entries),
                 Err(_) => {
                     for (i, leg) in group.iter().enumerate() {
-                        self.sink.leg(first + i, one_leg(leg.borrow(), self.beam));
+                        self.sink.leg(first + i, one_leg(leg.borrow(), self.rule));
                     }
                 }
             }
@@ -163,7 +164,7 @@ where
 fn condense<L: Lane>(
     t: L::Token,
     legs: &[&PosedLeg],
-    beam: &impl BeamCompliance,
+    rule: &impl BeamPieces,
     out: &mut LaneStiffnesses,
 ) -> std::result::Result<(), Fault> {
     // A hand-built leg may be empty (`platform()` needs an element): its validation error.
@@ -199,13 +200,13 @@ fn condense<L: Lane>(
     let n = &passive[rank..];
     // The count `6 − rank` of `N`'s columns as a constant, so that the loops over them unroll.
     match 6 - rank {
-        0 => condense_columns::<L, 0>(t, legs, n, &p, beam, out),
-        1 => condense_columns::<L, 1>(t, legs, n, &p, beam, out),
-        2 => condense_columns::<L, 2>(t, legs, n, &p, beam, out),
-        3 => condense_columns::<L, 3>(t, legs, n, &p, beam, out),
-        4 => condense_columns::<L, 4>(t, legs, n, &p, beam, out),
-        5 => condense_columns::<L, 5>(t, legs, n, &p, beam, out),
-        _ => condense_columns::<L, 6>(t, legs, n, &p, beam, out),
+        0 => condense_columns::<L, 0>(t, legs, n, &p, rule, out),
+        1 => condense_columns::<L, 1>(t, legs, n, &p, rule, out),
+        2 => condense_columns::<L, 2>(t, legs, n, &p, rule, out),
+        3 => condense_columns::<L, 3>(t, legs, n, &p, rule, out),
+        4 => condense_columns::<L, 4>(t, legs, n, &p, rule, out),
+        5 => condense_columns::<L, 5>(t, legs, n, &p, rule, out),
+        _ => condense_columns::<L, 6>(t, legs, n, &p, rule, out),
     }
 }
 
@@ -304,7 +305,7 @@ fn condense_columns<L: Lane, const M: usize>(
     legs: &[&PosedLeg],
     n: &[Vec6<L>],
     p: &[L; 3],
-    beam: &impl BeamCompliance,
+    rule: &impl BeamPieces,
     out: &mut LaneStiffnesses,
 ) -> std::result::Result<(), Fault> {
     let zero = L::splat(t, 0.0);
@@ -341,7 +342,7 @@ fn condense_columns<L: Lane, const M: usize>(
                 // Passive: already in `N`; the other lanes' kinds were checked there.
             }
             Element::Beam(_) => {
-                let placed = place_beam(t, legs, index, p, beam)?;
+                let placed = place_beam(t, legs, index, p, rule)?;
                 add_beam(&mut g, n, &placed);
             }
             Element::Rigid { .. } => {
@@ -367,7 +368,7 @@ struct PlacedBeam<L> {
     pieces: usize,
 }
 
-/// Lane `i` of the beam at element `index` of every leg, with its compliance from `beam`;
+/// Lane `i` of the beam at element `index` of every leg, cut into the pieces of `rule`;
 /// `Fault::Lanes` if the legs' elements there are not all beams or their piece counts differ.
 #[inline(always)]
 fn place_beam<L: Lane>(
@@ -375,7 +376,7 @@ fn place_beam<L: Lane>(
     legs: &[&PosedLeg],
     index: usize,
     p: &[L; 3],
-    beam: &impl BeamCompliance,
+    rule: &impl BeamPieces,
 ) -> std::result::Result<PlacedBeam<L>, Fault> {
     let mut beams = [None; 4];
     for (b, leg) in beams.iter_mut().zip(legs) {
@@ -387,8 +388,8 @@ fn place_beam<L: Lane>(
     let Some(first) = beams[0] else {
         return Err(Fault::Lanes); // no leg: never
     };
-    let pieces = beam(first.elements);
-    if beams.iter().flatten().any(|b| beam(b.elements) != pieces) {
+    let pieces = rule(first.elements);
+    if beams.iter().flatten().any(|b| rule(b.elements) != pieces) {
         return Err(Fault::Lanes);
     }
     // Built lane by lane, not zeroed first and overwritten (a `memset` per beam);

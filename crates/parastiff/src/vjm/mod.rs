@@ -248,20 +248,21 @@ fn restricted<const M: usize>(
 /// spring compliances `Σ J_k K_k⁻¹ J_kᵀ` directly, on the stack.
 pub fn leg_stiffness(leg: &PosedLeg, jacobians: Jacobians) -> Result<Matrix6<f64>> {
     match jacobians {
-        Jacobians::Analytic => condense_serial(leg, tip_compliance),
+        Jacobians::Analytic => condense_serial(leg, whole_beam),
         Jacobians::FiniteDifference => VjmLeg::new(leg, jacobians).stiffness(leg),
     }
 }
 
-/// VJM's beam spring: the cantilever tip compliance of the whole beam, once at its end.
-fn tip_compliance(_elements: usize) -> usize {
+/// VJM's beam spring: one piece, the cantilever tip compliance of the whole beam at its end
+/// (whatever the number of elements MSA would split it into).
+fn whole_beam(_elements: usize) -> usize {
     1
 }
 
 /// The mechanism's VJM Cartesian stiffness `K = Σ K_c` (6×6) from its posed legs.
 pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>> {
     if jacobians == Jacobians::Analytic {
-        return condense_legs(legs, tip_compliance);
+        return condense_legs(legs, whole_beam);
     }
     let mut k = Matrix6::zeros();
     for leg in legs {
@@ -274,7 +275,7 @@ pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>
 /// they are), the legs of all the sets condensed together ([`condense_sets`]): the same bits
 /// and errors as [`stiffness`] of each set alone.
 pub(crate) fn stiffness_of_sets(sets: &[Option<&[PosedLeg]>], out: &mut [Result<Matrix6<f64>>]) {
-    condense_sets(sets, tip_compliance, |_| Ok(()), |e| e, out);
+    condense_sets(sets, whole_beam, |_| Ok(()), |e| e, out);
 }
 
 /// Finite-difference VJM `K` with its a-posteriori error estimate: its distance (largest

@@ -4,7 +4,7 @@
 
 use nalgebra::Matrix6;
 
-use super::condense::{BeamCompliance, condense_each};
+use super::condense::{BeamPieces, condense_each};
 use super::sink::{LegSink, add_lane};
 use crate::error::{Error, Result};
 use crate::leg::PosedLeg;
@@ -19,7 +19,7 @@ use crate::leg::PosedLeg;
 /// taken in its leg order, which is what makes the bits equal.
 pub(crate) fn condense_sets(
     sets: &[Option<&[PosedLeg]>],
-    beam: impl BeamCompliance,
+    rule: impl BeamPieces,
     precheck: impl Fn(&PosedLeg) -> Result<()>,
     rename: impl Fn(Error) -> Error,
     out: &mut [Result<Matrix6<f64>>],
@@ -56,7 +56,7 @@ pub(crate) fn condense_sets(
     }
     condense_each(
         &legs,
-        beam,
+        rule,
         &mut Sums {
             owner: &owner,
             out,
