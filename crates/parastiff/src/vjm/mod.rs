@@ -19,6 +19,7 @@
 
 use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
 
+mod beams;
 mod condense;
 mod passive;
 mod sets;
