@@ -2,9 +2,12 @@
 //! [`Lane`] and compiled at width 1 (`f64`, one leg) and width 4 ([`Lanes4`], four legs of the
 //! same structure in the four `f64` slots of an AVX2 register).
 //!
-//! Every lane operation is the IEEE operation of its scalar (no fused multiply-add, which Rust
-//! never contracts on its own), so lane `i` of a width-4 result is bit for bit the width-1
-//! result of leg `i` (tested in `vjm::condense`).
+//! Every lane operation is the IEEE operation of its scalar, so lane `i` of a width-4 result is
+//! bit for bit the width-1 result of leg `i` (tested in `vjm::condense`). The fused
+//! multiply-adds ([`Lane::mul_add`] and its two signed forms) are IEEE operations too, rounded
+//! once: `vfmadd` in the lanes, [`f64::mul_add`] at width 1 (one instruction where the kernel
+//! is compiled for x86-64-v3, the C library's exact `fma` on baseline x86-64). Rust never
+//! contracts `a * b + c` on its own; the kernels ask for the fused form where they mean it.
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
@@ -40,6 +43,12 @@ pub(crate) trait Lane:
     /// through memory and reading the vector back stalls the store forwarding (measured:
     /// a third of the kernel's time went there).
     fn from_lanes(token: Self::Token, x: [f64; 4]) -> Self;
+    /// `self·a + b` per lane, rounded once.
+    fn mul_add(self, a: Self, b: Self) -> Self;
+    /// `self·a − b` per lane, rounded once.
+    fn mul_sub(self, a: Self, b: Self) -> Self;
+    /// `b − self·a` per lane, rounded once.
+    fn neg_mul_add(self, a: Self, b: Self) -> Self;
     /// `√x` per lane.
     fn sqrt(self) -> Self;
     /// `|x|` per lane (the sign bit cleared, as [`f64::abs`]).
@@ -91,6 +100,18 @@ impl Lane for f64 {
     #[inline(always)]
     fn from_lanes(_token: (), x: [f64; 4]) -> Self {
         x[0]
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        f64::mul_add(self, a, b)
+    }
+    #[inline(always)]
+    fn mul_sub(self, a: Self, b: Self) -> Self {
+        f64::mul_add(self, a, -b)
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, a: Self, b: Self) -> Self {
+        f64::mul_add(-self, a, b)
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -259,6 +280,18 @@ mod avx {
                 simd,
                 v: simd.avx._mm256_set_pd(x[3], x[2], x[1], x[0]),
             }
+        }
+        #[inline(always)]
+        fn mul_add(self, a: Self, b: Self) -> Self {
+            self.with(self.simd.fma._mm256_fmadd_pd(self.v, a.v, b.v))
+        }
+        #[inline(always)]
+        fn mul_sub(self, a: Self, b: Self) -> Self {
+            self.with(self.simd.fma._mm256_fmsub_pd(self.v, a.v, b.v))
+        }
+        #[inline(always)]
+        fn neg_mul_add(self, a: Self, b: Self) -> Self {
+            self.with(self.simd.fma._mm256_fnmadd_pd(self.v, a.v, b.v))
         }
         #[inline(always)]
         fn sqrt(self) -> Self {

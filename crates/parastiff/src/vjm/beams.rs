@@ -165,9 +165,9 @@ pub(super) fn add_beam<L: Lane, const M: usize>(
                 fa[0],
                 fa[1],
                 fa[2],
-                ua[0] - kf * da[0],
-                ua[1] - kf * da[1],
-                ua[2] - kf * da[2],
+                kf.neg_mul_add(da[0], ua[0]),
+                kf.neg_mul_add(da[1], ua[1]),
+                kf.neg_mul_add(da[2], ua[2]),
             ];
             cy[a] = apply_terms(&b.c, &y[a]);
             for bb in 0..=a {
@@ -177,14 +177,14 @@ pub(super) fn add_beam<L: Lane, const M: usize>(
     }
 }
 
-/// `m x` for a 3×3 matrix `m` by rows (the kernels pass `Rᵀ`). A function, not a closure:
+/// `m x` for a 3×3 matrix `m` by rows (the kernels pass `Rᵀ`), by fused multiply-adds. A function, not a closure:
 /// closures do not inherit the dispatched kernel's CPU features, so the lanes' instructions
 /// would not be inlined into them.
 #[inline(always)]
 fn rotate<L: Lane>(m: &[[L; 3]; 3], x: [L; 3]) -> [L; 3] {
     [
-        m[0][0] * x[0] + m[0][1] * x[1] + m[0][2] * x[2],
-        m[1][0] * x[0] + m[1][1] * x[1] + m[1][2] * x[2],
-        m[2][0] * x[0] + m[2][1] * x[1] + m[2][2] * x[2],
+        m[0][2].mul_add(x[2], m[0][1].mul_add(x[1], m[0][0] * x[0])),
+        m[1][2].mul_add(x[2], m[1][1].mul_add(x[1], m[1][0] * x[0])),
+        m[2][2].mul_add(x[2], m[2][1].mul_add(x[1], m[2][0] * x[0])),
     ]
 }

@@ -220,7 +220,8 @@ fn joint(leg: &PosedLeg, index: usize) -> Option<&Joint> {
 }
 
 /// The twists at the platform point `p` of the joints at element `index` of every leg, one
-/// per lane (`[a × (p − q); a]` revolute, `[a; 0]` prismatic, as [`Joint::twist_at`]),
+/// per lane (`[a × (p − q); a]` revolute, `[a; 0]` prismatic, as [`Joint::twist_at`], the
+/// cross product with fused multiply-adds),
 /// computed in the lanes from each joint's axis `a` and point `q`. `Fault::Lanes` unless every
 /// leg has there a joint of `first`'s kind, passive or elastic as `first` is; an error if a
 /// twist is not finite (as [`gather`]: a NaN passive twist would lose its pivot).
@@ -334,7 +335,7 @@ fn condense_columns<L: Lane, const M: usize>(
                 for a in 0..M {
                     let w = ns[a] / k;
                     for b in 0..=a {
-                        g[a][b] += w * ns[b];
+                        g[a][b] = w.mul_add(ns[b], g[a][b]);
                     }
                 }
             }
@@ -358,19 +359,23 @@ fn condense_columns<L: Lane, const M: usize>(
     stiffness_from_restricted_compliance(t, n, &g, out)
 }
 
-/// `a · b` of two 6-vectors.
+/// `a · b` of two 6-vectors, accumulated in order by fused multiply-adds.
 #[inline(always)]
 pub(super) fn dot6<L: Lane>(a: &Vec6<L>, b: &Vec6<L>) -> L {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+    let mut s = a[0] * b[0];
+    for i in 1..6 {
+        s = a[i].mul_add(b[i], s);
+    }
+    s
 }
 
-/// `a × b`.
+/// `a × b`, each entry `a_i b_j − a_j b_i` with one rounding fewer (`a_i b_j` fused).
 #[inline(always)]
 pub(super) fn cross<L: Lane>(a: &[L; 3], b: &[L; 3]) -> [L; 3] {
     [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
+        a[1].mul_sub(b[2], a[2] * b[1]),
+        a[2].mul_sub(b[0], a[0] * b[2]),
+        a[0].mul_sub(b[1], a[1] * b[0]),
     ]
 }
 

@@ -135,7 +135,7 @@ pub(super) fn transmitted_wrenches<L: Lane>(
 fn tail2<L: Lane>(c: &Vec6<L>, k: usize) -> L {
     let mut s = c[k] * c[k];
     for v in &c[k + 1..] {
-        s += *v * *v;
+        s = v.mul_add(*v, s);
     }
     s
 }
@@ -146,11 +146,11 @@ fn tail2<L: Lane>(c: &Vec6<L>, k: usize) -> L {
 fn reflect<L: Lane>(x: &mut Vec6<L>, v: &Vec6<L>, tau: L) {
     let mut d = v[0] * x[0];
     for (a, b) in v[1..].iter().zip(&x[1..]) {
-        d += *a * *b;
+        d = a.mul_add(*b, d);
     }
     let d = tau * d;
     for (xi, vi) in x.iter_mut().zip(v) {
-        *xi -= d * *vi;
+        *xi = d.neg_mul_add(*vi, *xi);
     }
 }
 
@@ -177,7 +177,7 @@ pub(super) fn stiffness_from_restricted_compliance<L: Lane, const M: usize>(
         for j in 0..=i {
             let mut dot = zero;
             for k in 0..j {
-                dot += l[i][k] * l[j][k];
+                dot = l[i][k].mul_add(l[j][k], dot);
             }
             let v = g[i][j] - dot;
             if i == j {
@@ -219,7 +219,7 @@ pub(super) fn stiffness_from_restricted_compliance<L: Lane, const M: usize>(
         let mut v = n[i];
         for (zk, lik) in z[..i].iter().zip(&l[i][..i]) {
             for r in 0..6 {
-                v[r] -= zk[r] * *lik;
+                v[r] = zk[r].neg_mul_add(*lik, v[r]);
             }
         }
         for (zr, vr) in z[i].iter_mut().zip(v) {
@@ -232,7 +232,7 @@ pub(super) fn stiffness_from_restricted_compliance<L: Lane, const M: usize>(
         for c in 0..=r {
             let mut v = zero;
             for zi in &z {
-                v += zi[r] * zi[c];
+                v = zi[r].mul_add(zi[c], v);
             }
             let v = v.to_lanes();
             out[6 * r + c] = v;
