@@ -61,7 +61,7 @@ impl Fault {
 /// Householder QR with column pivoting: a column whose remainder falls below
 /// `RANK_TOLERANCE` × the largest column norm counts as dependent (rank-revealing). `N` is
 /// the trailing `6 − rank` columns of the orthogonal factor `Q = H₀ H₁ ⋯`. Returns the rank;
-/// `N` is then `cols[rank..]` (the factorisation runs in place: `cols[k]` becomes the `k`-th
+/// `N` is then `cols[rank..]` (the factorisation runs in place: `cols[k]` becomes rows `k..6` of the `k`-th
 /// reflector, and the columns past the rank, no longer needed, become `N`).
 ///
 /// The pivot is chosen by conditional swaps (the first column with the largest remainder
@@ -73,19 +73,36 @@ pub(super) fn transmitted_wrenches<L: Lane>(
     cols: &mut [Vec6<L>; 6],
     count: usize,
 ) -> std::result::Result<usize, Fault> {
+    // The count as a constant, so that the factorisation's loops unroll.
+    match count {
+        0 => factor::<L, 0>(t, cols),
+        1 => factor::<L, 1>(t, cols),
+        2 => factor::<L, 2>(t, cols),
+        3 => factor::<L, 3>(t, cols),
+        4 => factor::<L, 4>(t, cols),
+        5 => factor::<L, 5>(t, cols),
+        _ => factor::<L, 6>(t, cols),
+    }
+}
+
+/// [`transmitted_wrenches`] of the first `Q` columns.
+#[inline(always)]
+fn factor<L: Lane, const Q: usize>(
+    t: L::Token,
+    cols: &mut [Vec6<L>; 6],
+) -> std::result::Result<usize, Fault> {
     let zero = L::splat(t, 0.0);
-    let count = count.min(6);
     let mut scale2 = zero;
-    for c in &cols[..count] {
+    for c in &cols[..Q] {
         scale2 = scale2.max(tail2(c, 0));
     }
     let tol2 = L::splat(t, RANK_TOLERANCE * RANK_TOLERANCE) * scale2;
     // Each reflector's factor `2/β` (`β = vᵀv`); the reflector `v` itself replaces its column.
     let mut taus = [zero; 6];
     let mut rank = 0;
-    for k in 0..count {
+    for k in 0..Q {
         let mut best = tail2(&cols[k], k);
-        for j in k + 1..count {
+        for j in k + 1..Q {
             let t = tail2(&cols[j], k);
             let larger = t.gt(best);
             if L::any(larger) {
@@ -106,28 +123,43 @@ pub(super) fn transmitted_wrenches<L: Lane>(
         }
         let norm = best.sqrt();
         let (done, rest) = cols.split_at_mut(k + 1);
+        // Rows above `k` of the reflector are zero and never read (see [`reflect`]).
         let v = &mut done[k];
-        for vi in &mut v[..k] {
-            *vi = zero;
-        }
         v[k] -= L::select(v[k].gt(zero), -norm, norm);
         let tau = L::splat(t, 2.0) / tail2(v, k);
-        for c in &mut rest[..count - k - 1] {
-            reflect(c, v, tau);
+        for c in &mut rest[..Q - k - 1] {
+            reflect(c, v, tau, k);
         }
         taus[k] = tau;
         rank += 1;
     }
-    let (reflectors, n) = cols.split_at_mut(rank);
+    // The rank as a constant too, for the loops over the reflectors.
+    match rank {
+        0 => basis::<L, 0>(t, cols, &taus),
+        1 => basis::<L, 1>(t, cols, &taus),
+        2 => basis::<L, 2>(t, cols, &taus),
+        3 => basis::<L, 3>(t, cols, &taus),
+        4 => basis::<L, 4>(t, cols, &taus),
+        5 => basis::<L, 5>(t, cols, &taus),
+        _ => basis::<L, 6>(t, cols, &taus),
+    }
+    Ok(rank)
+}
+
+/// `N`, the trailing `6 − R` columns of `Q = H₀ ⋯ H_{R−1}` (the reflectors in `cols[..R]`,
+/// their factors in `taus`), into `cols[R..]`.
+#[inline(always)]
+fn basis<L: Lane, const R: usize>(t: L::Token, cols: &mut [Vec6<L>; 6], taus: &[L; 6]) {
+    let zero = L::splat(t, 0.0);
+    let (reflectors, n) = cols.split_at_mut(R);
     for (i, q) in n.iter_mut().enumerate() {
         let mut e = [zero; 6];
-        e[rank + i] = L::splat(t, 1.0);
-        for (v, tau) in reflectors.iter().zip(&taus).rev() {
-            reflect(&mut e, v, *tau);
+        e[R + i] = L::splat(t, 1.0);
+        for k in (0..R).rev() {
+            reflect(&mut e, &reflectors[k], taus[k], k);
         }
         *q = e;
     }
-    Ok(rank)
 }
 
 /// `Σ_{i ≥ k} c_i²` (`k < 6`).
@@ -140,17 +172,17 @@ fn tail2<L: Lane>(c: &Vec6<L>, k: usize) -> L {
     s
 }
 
-/// Applies the Householder reflector `I − τ v vᵀ` (`τ = 2 / vᵀv`) to `x` (`v` is zero above its
-/// pivot row, so the full-length loops touch only the rows below it).
+/// Applies the Householder reflector `I − τ v vᵀ` (`τ = 2 / vᵀv`) to `x`; `v` is zero above its
+/// pivot row `k`, so only rows `k..6` take part (`k` a constant of the unrolled loops).
 #[inline(always)]
-fn reflect<L: Lane>(x: &mut Vec6<L>, v: &Vec6<L>, tau: L) {
-    let mut d = v[0] * x[0];
-    for (a, b) in v[1..].iter().zip(&x[1..]) {
-        d = a.mul_add(*b, d);
+fn reflect<L: Lane>(x: &mut Vec6<L>, v: &Vec6<L>, tau: L, k: usize) {
+    let mut d = v[k] * x[k];
+    for i in k + 1..6 {
+        d = v[i].mul_add(x[i], d);
     }
     let d = tau * d;
-    for (xi, vi) in x.iter_mut().zip(v) {
-        *xi = d.neg_mul_add(*vi, *xi);
+    for i in k..6 {
+        x[i] = d.neg_mul_add(v[i], x[i]);
     }
 }
 
