@@ -179,7 +179,7 @@ fn condense<L: Lane>(
     if count == 0 || legs.iter().any(|leg| leg.elements.len() != count) {
         return Err(Fault::Lanes);
     }
-    let p: [L; 3] = gather(t, legs, |leg| Some(leg.platform().coords.into()))?;
+    let p = platform_points(t, legs)?;
     let mut passive = [[L::splat(t, 0.0); 6]; 6];
     let mut nq = 0;
     for (index, e) in legs[0].elements.iter().enumerate() {
@@ -224,7 +224,7 @@ fn joint(leg: &PosedLeg, index: usize) -> Option<&Joint> {
 /// cross product with fused multiply-adds),
 /// computed in the lanes from each joint's axis `a` and point `q`. `Fault::Lanes` unless every
 /// leg has there a joint of `first`'s kind, passive or elastic as `first` is; an error if a
-/// twist is not finite (as [`gather`]: a NaN passive twist would lose its pivot).
+/// twist is not finite (as [`platform_points`]: a NaN passive twist would lose its pivot).
 #[inline(always)]
 fn joint_twists<L: Lane>(
     t: L::Token,
@@ -270,23 +270,22 @@ fn non_finite_geometry() -> Fault {
     })
 }
 
-/// The lanes of `N` numbers, lane `i` from `f(legs[i])`; `Fault::Lanes` if one is `None` (the
-/// legs differ where the first leg's structure is followed), an error if one is not finite
-/// (a hand-built leg: a NaN passive twist would otherwise lose its pivot and drop the rank).
+/// Each leg's platform point `P` (the end of its last element), one per lane; an error if one
+/// is not finite (a hand-built leg: a NaN passive twist would otherwise lose its pivot and
+/// drop the rank). The test is the lanes' probe of [`joint_twists`], not one per number.
 #[inline(always)]
-fn gather<L: Lane, const N: usize>(
-    t: L::Token,
-    legs: &[&PosedLeg],
-    f: impl Fn(&PosedLeg) -> Option<[f64; N]>,
-) -> std::result::Result<[L; N], Fault> {
-    let mut values = [[0.0; N]; 4];
+fn platform_points<L: Lane>(t: L::Token, legs: &[&PosedLeg]) -> std::result::Result<[L; 3], Fault> {
+    let mut values = [[0.0; 3]; 4];
     for (v, leg) in values.iter_mut().zip(legs) {
-        *v = f(leg).ok_or(Fault::Lanes)?;
-        if !v.iter().all(|x| x.is_finite()) {
-            return Err(non_finite_geometry());
-        }
+        *v = leg.platform().coords.into();
     }
-    Ok(transpose(t, &values))
+    let p: [L; 3] = transpose(t, &values);
+    let zero = L::splat(t, 0.0);
+    let probe = p[0] * zero + p[1] * zero + p[2] * zero;
+    if !L::all(probe.gt(L::splat(t, -1.0))) {
+        return Err(non_finite_geometry());
+    }
+    Ok(p)
 }
 
 /// Entry `i` of four lanes' arrays as one lane value each.
