@@ -45,7 +45,7 @@ impl LegSink for Sum {
 }
 
 /// `sum += K_c` of lane `j` of `k` (laid out as in [`LegSink::lanes`]).
-pub(crate) fn add_lane(sum: &mut Matrix6<f64>, k: &[[f64; 4]; 36], j: usize) {
+fn add_lane(sum: &mut Matrix6<f64>, k: &[[f64; 4]; 36], j: usize) {
     for r in 0..6 {
         for c in 0..6 {
             sum[(r, c)] += k[6 * r + c][j];
