@@ -63,18 +63,21 @@ pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f6
 }
 
 /// [`stiffness_of_legs`] of each leg set into `out[j]` (the `out[j]` of a set that is `None`
-/// must be an error, which is left as it is): the same bits and errors, with the legs of all the sets condensed together where the
-/// method condenses legs in lanes (analytic VJM, msa-chain), so that a block of batch rows
-/// fills the lanes that one pose leaves idle.
+/// must be an error, which is left as it is): the same bits and errors, with the legs of all
+/// the sets condensed together where the method condenses legs in lanes (analytic VJM,
+/// msa-chain), so that a block of batch rows fills the lanes that one pose leaves idle. With
+/// `solves`, analytic VJM also solves the deflections that its verification's factor allows
+/// ([`crate::verify::Solves`]; the other methods leave them to the caller).
 pub(crate) fn stiffness_of_leg_sets(
     sets: &[Option<&[PosedLeg]>],
     method: Method,
     out: &mut [Result<Matrix6<f64>>],
+    solves: Option<&mut crate::verify::Solves<'_>>,
 ) {
     match method {
         Method::Vjm => {
             vjm::stiffness_of_sets(sets, out);
-            crate::verify::stiffnesses_in_place(out, 0.0, method);
+            crate::verify::stiffnesses_solving(out, 0.0, method, solves);
         }
         Method::Msa(solver) => msa::stiffness_of_sets(sets, solver, out),
         Method::VjmFiniteDifference => {
@@ -190,11 +193,31 @@ impl pulp::WithSimd for Deflection<'_> {
 /// [`deflection`] itself (no closures: they would not inherit the dispatched CPU features).
 #[inline(always)]
 fn solve(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+    wrench_finite(wrench)?;
+    let (f, scale) = factor(k)?;
+    twist(f.solve(wrench.data.0[0]), scale, wrench)
+}
+
+/// [`deflection`] of a `K` whose unscaled factor (`σ = 1`, see [`factor`]) has been formed
+/// and solved for `wrench` already, giving `t` (the verification's factor, in a map): the
+/// same checks in the same order, hence the same result and error.
+pub(crate) fn deflection_solved(t: &[f64; 6], wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+    wrench_finite(wrench)?;
+    twist(*t, 1.0, wrench)
+}
+
+/// [`deflection`]'s first check: every component of the wrench finite.
+#[inline(always)]
+fn wrench_finite(wrench: &Vector6<f64>) -> Result<()> {
     for &v in wrench.iter() {
         finite("wrench", v)?;
     }
-    let (f, scale) = factor(k)?;
-    let mut t = f.solve(wrench.data.0[0]);
+    Ok(())
+}
+
+/// [`deflection`]'s twist `σ t` from the solution `t` of `(σK) t = w`, or the overflow.
+#[inline(always)]
+fn twist(mut t: [f64; 6], scale: f64, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
     if scale != 1.0 {
         t = t.map(|v| v * scale);
     }
@@ -214,11 +237,7 @@ fn solve(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
 #[inline(always)]
 fn factor(k: &Matrix6<f64>) -> Result<(Ldlt<f64>, f64)> {
     let largest = (0..6).fold(0.0f64, |m, i| m.max(k[(i, i)].abs()));
-    let scale = if (SCALED_BELOW..=SCALED_ABOVE).contains(&largest) || !largest.is_finite() {
-        1.0
-    } else {
-        power_of_two_inverse(largest)
-    };
+    let scale = equilibration(largest);
     let factored = if scale == 1.0 {
         ldlt::factor::<f64>(&k.data.0)
     } else {
@@ -227,6 +246,16 @@ fn factor(k: &Matrix6<f64>) -> Result<(Ldlt<f64>, f64)> {
     match factored {
         (f, true) => Ok((f, scale)),
         (_, false) => Err(not_positive_definite()),
+    }
+}
+
+/// [`factor`]'s `σ` for a `K` whose largest diagonal entry (in magnitude) is `largest`.
+#[inline(always)]
+pub(crate) fn equilibration(largest: f64) -> f64 {
+    if (SCALED_BELOW..=SCALED_ABOVE).contains(&largest) || !largest.is_finite() {
+        1.0
+    } else {
+        power_of_two_inverse(largest)
     }
 }
 

@@ -347,19 +347,22 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         Wrenches::PerRow(ws) if ws.len() != points.rows() => {
             Err(wrong_buffer("wrenches", ws.len()))
         }
-        _ => stiffness_rows(
-            mechanism,
-            points,
-            method,
-            &mut cols,
-            status,
-            cancel,
-            |i, k, o| {
-                o.column(0)
-                    .copy_from_slice(analysis::deflection(k, &wrench(i))?.as_slice());
-                Ok(())
-            },
-        ),
+        _ => {
+            // The factor of each row's verification solves its twist too.
+            let posing = Posing::new(mechanism, points);
+            run_with(
+                posing.rows(),
+                &mut cols,
+                status,
+                cancel,
+                Block::default,
+                |i, block, o| {
+                    let t = posing.deflection_in_block(i, method, &wrenches, block)?;
+                    o.column(0).copy_from_slice(t.as_slice());
+                    Ok(())
+                },
+            )
+        }
     }
 }
 

@@ -31,7 +31,7 @@ mod columns;
 mod lanes;
 pub(crate) mod ldlt;
 #[cfg(target_arch = "x86_64")]
-pub(crate) use lanes::stiffnesses_in_place;
+pub(crate) use lanes::{stiffnesses_in_place, stiffnesses_solving};
 
 /// The largest accepted relative a-posteriori error bound of a returned stiffness,
 /// `max |δK| / max |K|`. VJM and the chain condensation agree to ~1e-13 wherever the
@@ -92,6 +92,29 @@ pub(crate) fn stiffnesses_in_place(ks: &mut [Result<Matrix6<f64>>], error: f64, 
     for k in ks {
         stiffness_in_place(k, error, method);
     }
+}
+
+/// [`stiffnesses_in_place`]; no twist is solved on this target (`solves` is left as it is).
+#[cfg(not(target_arch = "x86_64"))]
+pub(crate) fn stiffnesses_solving(
+    ks: &mut [Result<Matrix6<f64>>],
+    error: f64,
+    method: Method,
+    _solves: Option<&mut Solves<'_>>,
+) {
+    stiffnesses_in_place(ks, error, method);
+}
+
+/// Wrenches to solve `K t = w` for with the `L D Lᵀ` factor that the verification of each
+/// row's `K` forms anyway (so that a deflection map factorises `K` once, not twice).
+pub(crate) struct Solves<'a> {
+    /// One wrench `[f, m]` for every row (length 1), or one per row.
+    pub(crate) wrenches: &'a [[f64; 6]],
+    /// Row `i`'s `t`, solved where `K` passed the verification in lanes and is factorised
+    /// unscaled by [`crate::analysis::deflection`] too; the other rows are left as they are
+    /// (`None`, for the caller to solve alone). Not checked: the wrench's finiteness and the
+    /// twist's overflow ([`crate::analysis::deflection_solved`] does, in its order).
+    pub(crate) twists: &'a mut [Option<[f64; 6]>],
 }
 
 /// The checks of [`stiffness`]: in AVX2 where the CPU has it ([`columns`]), else scalar.

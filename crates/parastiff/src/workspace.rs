@@ -13,7 +13,7 @@ use nalgebra::{Matrix6, Point3, Vector6};
 use rayon::prelude::*;
 
 use crate::analysis::{self, Method, WorstCase};
-use crate::batch::{BLOCK_ROWS, Block, PoseRows, Posing};
+use crate::batch::{BLOCK_ROWS, Block, PoseRows, Posing, Wrenches};
 use crate::error::{Error, Result};
 use crate::kinematics::Mechanism;
 
@@ -29,16 +29,25 @@ where
     F: Fn(&Matrix6<f64>) -> Result<T> + Sync,
 {
     let posing = Posing::new(mechanism, poses);
+    map_rows(posing.rows(), |i, block| {
+        posing.stiffness_in_block(i, method, block).and_then(&f)
+    })
+}
+
+/// `row(i, block)` of every row `i < rows`, in parallel, into one `Vec` in row order.
+fn map_rows<T, F>(rows: usize, row: F) -> Vec<Result<T>>
+where
+    T: Send,
+    F: Fn(usize, &mut Block) -> Result<T> + Sync,
+{
     // Written in place, whole blocks per work item (no block is evaluated by two workers, and
     // the results are not gathered and copied again).
-    let mut out: Vec<Result<T>> = (0..posing.rows()).map(|_| Err(pending())).collect();
+    let mut out: Vec<Result<T>> = (0..rows).map(|_| Err(pending())).collect();
     out.par_chunks_mut(BLOCK_ROWS)
         .enumerate()
         .for_each_init(Block::default, |block, (b, rows)| {
-            for (k, row) in rows.iter_mut().enumerate() {
-                *row = posing
-                    .stiffness_in_block(b * BLOCK_ROWS + k, method, block)
-                    .and_then(&f);
+            for (k, r) in rows.iter_mut().enumerate() {
+                *r = row(b * BLOCK_ROWS + k, block);
             }
         });
     out
@@ -72,15 +81,19 @@ pub fn stiffness_map<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     map_stiffness(mechanism, points, method, |k| Ok(*k))
 }
 
-/// Deflection twists (6) under one wrench `w` (N, N·m) at every point.
+/// Deflection twists (6) under one wrench `w` (N, N·m) at every point: [`analysis::deflection`]
+/// of each point's stiffness (the same bits and errors), which the map factorises once, for
+/// the verification and the solve.
 pub fn deflection_map<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
     points: &R,
     wrench: &Vector6<f64>,
     method: Method,
 ) -> Vec<Result<Vector6<f64>>> {
-    map_stiffness(mechanism, points, method, |k| {
-        analysis::deflection(k, wrench)
+    let posing = Posing::new(mechanism, points);
+    let wrenches = Wrenches::One(wrench.data.0[0]);
+    map_rows(posing.rows(), |i, block| {
+        posing.deflection_in_block(i, method, &wrenches, block)
     })
 }
 

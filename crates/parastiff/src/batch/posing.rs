@@ -1,9 +1,10 @@
 //! The one place that turns the rows of a batch into posed legs of a mechanism.
 
-use nalgebra::{Matrix6, UnitQuaternion};
+use nalgebra::{Matrix6, UnitQuaternion, Vector6};
 
-use super::PoseRows;
-use crate::analysis::{Method, stiffness_of_leg_sets, stiffness_of_legs};
+use super::{PoseRows, Wrenches};
+use crate::analysis::{self, Method, stiffness_of_leg_sets, stiffness_of_legs};
+use crate::verify::Solves;
 use crate::error::Result;
 use crate::kinematics::Mechanism;
 use crate::leg::PosedLeg;
@@ -64,12 +65,17 @@ pub(crate) const BLOCK_ROWS: usize = 8;
 const _: () = assert!(super::CHUNK_ROWS.is_multiple_of(BLOCK_ROWS));
 
 /// The per-thread scratch of [`Posing::stiffness_in_block`]: the legs of one block of rows
-/// and their stiffnesses (the same bits and errors as [`Posing::stiffness`] row by row).
+/// and their stiffnesses (the same bits and errors as [`Posing::stiffness`] row by row), and
+/// for [`Posing::deflection_in_block`] the twists its verification solved. A block serves one
+/// batch (one wrench source): its buffers are reused from block to block.
 #[derive(Debug, Default)]
 pub(crate) struct Block {
     start: usize,
+    /// The number of rows evaluated (0 before the first block).
+    rows: usize,
     legs: Vec<Vec<PosedLeg>>,
     k: Vec<Result<Matrix6<f64>>>,
+    twists: Vec<Option<[f64; 6]>>,
 }
 
 impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
@@ -82,26 +88,75 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
         block: &'b mut Block,
     ) -> Result<&'b Matrix6<f64>> {
         let start = i - i % BLOCK_ROWS;
-        if block.k.is_empty() || block.start != start {
-            self.fill(start, method, block);
+        if block.rows == 0 || block.start != start {
+            self.fill(start, method, None, block);
         }
         block.k[i - start].as_ref().map_err(Clone::clone)
     }
 
-    /// Poses rows `start..start + BLOCK_ROWS` (or to the last row) and condenses their legs.
-    fn fill(&self, start: usize, method: Method, block: &mut Block) {
+    /// Row `i`'s twist under its wrench of `wrenches`: [`analysis::deflection`] of
+    /// [`stiffness_in_block`](Self::stiffness_in_block), the same bits and errors, with the
+    /// factor of the verification where it is the deflection's (so `K` is factorised once).
+    /// `wrenches` must be the same for every row of `block`'s batch.
+    pub(crate) fn deflection_in_block(
+        &self,
+        i: usize,
+        method: Method,
+        wrenches: &Wrenches<'_>,
+        block: &mut Block,
+    ) -> Result<Vector6<f64>> {
+        let start = i - i % BLOCK_ROWS;
+        if block.rows == 0 || block.start != start {
+            self.fill(start, method, Some(wrenches), block);
+        }
+        let k = block.k[i - start].as_ref().map_err(Clone::clone)?;
+        let wrench = Vector6::from(match wrenches {
+            Wrenches::One(w) => *w,
+            Wrenches::PerRow(ws) => ws[i],
+        });
+        match &block.twists[i - start] {
+            Some(t) => analysis::deflection_solved(t, &wrench),
+            None => analysis::deflection(k, &wrench),
+        }
+    }
+
+    /// Poses rows `start..start + BLOCK_ROWS` (or to the last row) and condenses their legs,
+    /// and solves their twists under `wrenches` where the verification's factor allows.
+    fn fill(&self, start: usize, method: Method, wrenches: Option<&Wrenches<'_>>, block: &mut Block) {
         let rows = BLOCK_ROWS.min(self.rows() - start);
-        block.start = start;
+        (block.start, block.rows) = (start, rows);
         block.legs.resize_with(rows, Vec::new);
-        block.k.clear();
-        for (j, legs) in block.legs.iter_mut().enumerate() {
-            let posed = self.pose(start + j, legs);
-            block.k.push(posed.map(|()| Matrix6::zeros()));
+        // A row's stiffness is overwritten where it lies (`Ok` with any matrix stands for a
+        // posed row), rather than zeroed and moved in.
+        block.k.resize_with(rows, || Ok(Matrix6::zeros()));
+        for (j, (legs, k)) in block.legs.iter_mut().zip(block.k.iter_mut()).enumerate() {
+            match self.pose(start + j, legs) {
+                Ok(()) if k.is_err() => *k = Ok(Matrix6::zeros()),
+                Ok(()) => {}
+                Err(e) => *k = Err(e),
+            }
         }
         let mut sets: [Option<&[PosedLeg]>; BLOCK_ROWS] = [None; BLOCK_ROWS];
         for ((set, legs), k) in sets.iter_mut().zip(&block.legs).zip(&block.k) {
             *set = k.is_ok().then_some(legs.as_slice());
         }
-        stiffness_of_leg_sets(&sets[..rows], method, &mut block.k);
+        block.twists.clear();
+        block.twists.resize(rows, None);
+        let one;
+        let mut solves = match wrenches {
+            None => None,
+            Some(Wrenches::One(w)) => {
+                one = [*w];
+                Some(Solves {
+                    wrenches: &one,
+                    twists: &mut block.twists,
+                })
+            }
+            Some(Wrenches::PerRow(ws)) => Some(Solves {
+                wrenches: &ws[start..start + rows],
+                twists: &mut block.twists,
+            }),
+        };
+        stiffness_of_leg_sets(&sets[..rows], method, &mut block.k, solves.as_mut());
     }
 }
