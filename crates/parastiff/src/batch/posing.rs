@@ -4,10 +4,10 @@ use nalgebra::{Matrix6, UnitQuaternion, Vector6};
 
 use super::{PoseRows, Wrenches};
 use crate::analysis::{self, Method, stiffness_of_leg_sets, stiffness_of_legs};
-use crate::verify::Solves;
 use crate::error::Result;
 use crate::kinematics::Mechanism;
 use crate::leg::PosedLeg;
+use crate::verify::Solves;
 
 /// A mechanism with the rows of one batch: row `i` posed, or its stiffness.
 ///
@@ -122,7 +122,13 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
 
     /// Poses rows `start..start + BLOCK_ROWS` (or to the last row) and condenses their legs,
     /// and solves their twists under `wrenches` where the verification's factor allows.
-    fn fill(&self, start: usize, method: Method, wrenches: Option<&Wrenches<'_>>, block: &mut Block) {
+    fn fill(
+        &self,
+        start: usize,
+        method: Method,
+        wrenches: Option<&Wrenches<'_>>,
+        block: &mut Block,
+    ) {
         let rows = BLOCK_ROWS.min(self.rows() - start);
         (block.start, block.rows) = (start, rows);
         block.legs.resize_with(rows, Vec::new);

@@ -100,8 +100,8 @@ fn condense_few(
     if !legs.is_empty() {
         condense_each(legs, rule, &mut sink);
     }
-    let clean = sets.iter().all(Option::is_some)
-        && sink.failed.iter().chain(&cut).all(Option::is_none);
+    let clean =
+        sets.iter().all(Option::is_some) && sink.failed.iter().chain(&cut).all(Option::is_none);
     #[cfg(target_arch = "x86_64")]
     if clean
         && let [Ok(k0), Ok(k1), Ok(k2), Ok(k3)] = out
@@ -203,7 +203,10 @@ impl pulp::WithSimd for WriteFour<'_> {
                 avx._mm256_extractf128_pd::<1>(u1),
             ];
             // Whole registers stored (building each column entry by entry did not).
-            for (l, k) in [&mut *k0, &mut *k1, &mut *k2, &mut *k3].into_iter().enumerate() {
+            for (l, k) in [&mut *k0, &mut *k1, &mut *k2, &mut *k3]
+                .into_iter()
+                .enumerate()
+            {
                 let (head, tail) = k.data.0[c].split_at_mut(4);
                 head.copy_from_slice(&cast::<__m256d, [f64; 4]>(r[l]));
                 tail.copy_from_slice(&cast::<__m128d, [f64; 2]>(u[l]));
