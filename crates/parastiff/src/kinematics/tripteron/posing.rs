@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Unit, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Unit, UnitQuaternion, Vector3};
 
 use super::{Tripteron, TripteronLeg};
 use crate::beam::{Beam, PosedBeam};
@@ -21,16 +21,7 @@ impl Mechanism for Tripteron {
     /// the identity (beyond the IK tolerance, in rad) is unreachable for leg X.
     fn pose_legs_into(&self, pose: &Isometry3<f64>, legs: &mut Vec<PosedLeg>) -> Result<()> {
         checked_pose(pose)?;
-        let tolerance = IkSettings::default().tolerance;
-        let angle = pose.rotation.angle();
-        if angle > tolerance {
-            return Err(Error::Unreachable {
-                leg: TripteronLeg::X.name().to_owned(),
-                residual: angle,
-                tolerance,
-                detail: None,
-            });
-        }
+        check_orientation(&pose.rotation)?;
         let p = Point3::from(pose.translation.vector);
         if legs.len() != TripteronLeg::ALL.len() {
             legs.resize_with(TripteronLeg::ALL.len(), || PosedLeg {
@@ -38,6 +29,10 @@ impl Mechanism for Tripteron {
                 elements: Vec::with_capacity(LEG_ELEMENTS),
             });
         }
+        let legs: &mut [PosedLeg; 3] = legs
+            .as_mut_slice()
+            .try_into()
+            .expect("the buffer has three legs");
         // The three planar solves in one run-time dispatch; each leg's errors in leg order
         // (the solves have no side effect).
         // Written out: `array::map`'s closure was not inlined (200 instructions per pose).
@@ -47,14 +42,12 @@ impl Mechanism for Tripteron {
         let reaches =
             self.chain
                 .solve_each([planar(&locals[0]), planar(&locals[1]), planar(&locals[2])]);
-        for (((out, leg), local), reach) in legs
-            .iter_mut()
-            .zip(TripteronLeg::ALL)
-            .zip(&locals)
-            .zip(reaches)
-        {
-            let (d, s) = self.checked_solution(leg, local, reach)?;
-            self.pose_leg(leg, d, &s, &p, out)?;
+        // An index loop: the zipped iterators kept their state (and a copy of `reaches`) on
+        // the stack (~40 instructions per leg).
+        for i in 0..3 {
+            let leg = TripteronLeg::ALL[i];
+            let (d, s) = self.checked_solution(leg, &locals[i], reaches[i])?;
+            self.pose_leg(leg, d, &s, &p, &mut legs[i])?;
         }
         Ok(())
     }
@@ -144,6 +137,37 @@ impl Tripteron {
         }
         out.validate()
     }
+}
+
+/// The Tripteron's platform only translates: an orientation whose angle exceeds the IK
+/// tolerance (rad) is unreachable for leg X.
+#[inline(always)]
+fn check_orientation(rotation: &UnitQuaternion<f64>) -> Result<()> {
+    let v = rotation.quaternion().imag();
+    // `angle()` is `2 atan2(|v|, |w|)` with `|v| = √(v·v)`: when `v·v` is zero the angle is
+    // +0 (`atan2(+0, w ≥ 0) = +0`), so the C library's `atan2` (~65 instructions) is spared
+    // for every pure translation. (The same sum as nalgebra's `norm_squared`, in its order.)
+    if v.x * v.x + v.y * v.y + v.z * v.z == 0.0 {
+        return Ok(());
+    }
+    check_angle(rotation)
+}
+
+/// [`check_orientation`] for a rotated platform: its angle against the IK tolerance.
+#[cold]
+#[inline(never)]
+fn check_angle(rotation: &UnitQuaternion<f64>) -> Result<()> {
+    let tolerance = IkSettings::default().tolerance;
+    let angle = rotation.angle();
+    if angle > tolerance {
+        return Err(Error::Unreachable {
+            leg: TripteronLeg::X.name().to_owned(),
+            residual: angle,
+            tolerance,
+            detail: None,
+        });
+    }
+    Ok(())
 }
 
 /// A joint on `axis` through `point`: the elastic actuator (prismatic) when it has a
