@@ -138,6 +138,7 @@ impl TwoLinkChain {
     /// in the four lanes of an AVX2 register where the CPU has it (lane `i` is bit for bit the
     /// one-target solution: the same IEEE operations), else one by one, compiled for
     /// x86-64-v3 too (its exact products one FMA each).
+    #[inline(always)]
     pub(crate) fn solve_each<const N: usize>(&self, targets: [(f64, f64); N]) -> [TwoLinkReach; N] {
         #[cfg(target_arch = "x86_64")]
         if N > 1

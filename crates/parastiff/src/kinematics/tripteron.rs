@@ -265,6 +265,7 @@ impl Tripteron {
 
     /// The actuator displacement and the planar solution `reach` of `leg` at the platform
     /// point `local` (leg frame), checked for reach and singularity.
+    #[inline(always)]
     fn checked_solution(
         &self,
         leg: TripteronLeg,

@@ -33,31 +33,71 @@ impl Mechanism for Tripteron {
             .as_mut_slice()
             .try_into()
             .expect("the buffer has three legs");
+        // Compiled for x86-64-v3 where the CPU has it: the same IEEE operations (no FMA is
+        // formed from a product and a sum), in three-operand AVX instructions that spare
+        // most of the register copies of the quaternion rotations (~85 instructions per pose).
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return pulp::Simd::vectorize(
+                simd,
+                PoseAll {
+                    robot: self,
+                    p: &p,
+                    legs,
+                },
+            );
+        }
+        self.pose_all(&p, legs)
+    }
+}
+
+/// [`Tripteron::pose_all`]'s arguments, for the x86-64-v3 kernel.
+#[cfg(target_arch = "x86_64")]
+struct PoseAll<'a> {
+    robot: &'a Tripteron,
+    p: &'a Point3<f64>,
+    legs: &'a mut [PosedLeg; 3],
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for PoseAll<'_> {
+    type Output = Result<()>;
+
+    #[inline(always)]
+    fn call(self) -> Result<()> {
+        self.robot.pose_all(self.p, self.legs)
+    }
+}
+
+impl Tripteron {
+    /// The three legs at platform point `p` (checked finite), written into `legs`.
+    #[inline(always)]
+    fn pose_all(&self, p: &Point3<f64>, legs: &mut [PosedLeg; 3]) -> Result<()> {
         // The three planar solves in one run-time dispatch; each leg's errors in leg order
         // (the solves have no side effect).
         // Written out: `array::map`'s closure was not inlined (200 instructions per pose).
         let [x, y, z] = TripteronLeg::ALL;
-        let locals = [self.local(x, &p), self.local(y, &p), self.local(z, &p)];
-        let planar = |l: &Point3<f64>| (l.x, l.y);
-        let reaches =
-            self.chain
-                .solve_each([planar(&locals[0]), planar(&locals[1]), planar(&locals[2])]);
+        let locals = [self.local(x, p), self.local(y, p), self.local(z, p)];
+        let reaches = self.chain.solve_each([
+            (locals[0].x, locals[0].y),
+            (locals[1].x, locals[1].y),
+            (locals[2].x, locals[2].y),
+        ]);
         // An index loop: the zipped iterators kept their state (and a copy of `reaches`) on
         // the stack (~40 instructions per leg).
         for i in 0..3 {
             let leg = TripteronLeg::ALL[i];
             let (d, s) = self.checked_solution(leg, &locals[i], reaches[i])?;
-            self.pose_leg(leg, d, &s, &p, &mut legs[i])?;
+            self.pose_leg(leg, d, &s, p, &mut legs[i])?;
         }
         Ok(())
     }
-}
 
-impl Tripteron {
     /// Places `leg` at platform point `p`, from its actuator displacement `d` and planar
     /// solution `s`, written into `out` in place (its name and element storage reused): the
     /// actuator joint, a zero-length offset, the three revolute joints
     /// with the two links between them, and a zero-length offset at the platform.
+    #[inline(always)]
     fn pose_leg(
         &self,
         leg: TripteronLeg,
@@ -188,6 +228,7 @@ fn joint(axis: &Unit<Vector3<f64>>, point: Point3<f64>, stiffness: Option<f64>) 
 
 /// The link `beam` (cut into `elements` pieces) from `start` to `end`, in the frame
 /// `[x, axis × x, axis]` (`x` the unit chord).
+#[inline(always)]
 fn link(
     axis: &Unit<Vector3<f64>>,
     start: Point3<f64>,
