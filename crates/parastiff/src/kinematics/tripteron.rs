@@ -180,6 +180,8 @@ pub struct Tripteron {
     frames: [(Isometry3<f64>, Unit<Vector3<f64>>); 3],
     /// The legs' planar 2R chain, formed once from the link lengths and the elbow branch.
     chain: TwoLinkChain,
+    /// The base frames again, one leg per lane (posing rotates the three legs at once).
+    frame_lanes: posing::FrameLanes,
 }
 
 impl Default for Tripteron {
@@ -207,17 +209,14 @@ impl Tripteron {
     pub fn new(params: TripteronParams) -> Result<Self> {
         params.validate()?;
         let link = |l| Beam::new(l, &params.section, &params.material);
+        let frames = TripteronLeg::ALL.map(|leg| (leg.base(), leg.axis()));
         Ok(Tripteron {
             links: [link(params.link_lengths[0])?, link(params.link_lengths[1])?],
-            frames: TripteronLeg::ALL.map(|leg| (leg.base(), leg.axis())),
+            frame_lanes: posing::FrameLanes::new([&frames[0].0, &frames[1].0, &frames[2].0]),
+            frames,
             chain: TwoLinkChain::new(params.link_lengths[0], params.link_lengths[1], params.elbow),
             params,
         })
-    }
-
-    /// The base frame of `leg` ([`TripteronLeg::base`], cached).
-    fn base(&self, leg: TripteronLeg) -> &Isometry3<f64> {
-        &self.frames[leg as usize].0
     }
 
     /// The parameters.
@@ -257,10 +256,12 @@ impl Tripteron {
         self.checked_solution(leg, &local, reach)
     }
 
-    /// The platform point `p` in the base frame of `leg`.
+    /// The platform point `p` in the base frame of `leg` (`Isometry3::inverse_transform_point`
+    /// of [`TripteronLeg::base`], bit for bit; written once, over lanes, for posing).
     #[inline]
     fn local(&self, leg: TripteronLeg, p: &Point3<f64>) -> Point3<f64> {
-        self.base(leg).inverse_transform_point(p)
+        let (q, t) = (self.frame_lanes.quaternion(leg as usize), self.frame_lanes.origin(leg as usize));
+        Point3::from(posing::to_local(q, t, &[p.x, p.y, p.z]))
     }
 
     /// The actuator displacement and the planar solution `reach` of `leg` at the platform

@@ -7,7 +7,8 @@ use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Unit, UnitQuaternion, Vect
 use super::{Tripteron, TripteronLeg};
 use crate::beam::{Beam, PosedBeam};
 use crate::error::{Error, Result};
-use crate::kinematics::planar::TwoLinkSolution;
+use crate::kinematics::planar::TwoLinkReach;
+use crate::lane::Lane;
 use crate::kinematics::{Mechanism, checked_pose};
 use crate::leg::{Element, Joint, JointKind, POSED_LENGTH_TOLERANCE, PosedLeg};
 use crate::model::IkSettings;
@@ -41,19 +42,21 @@ impl Mechanism for Tripteron {
             return pulp::Simd::vectorize(
                 simd,
                 PoseAll {
+                    simd,
                     robot: self,
                     p: &p,
                     legs,
                 },
             );
         }
-        self.pose_all(&p, legs)
+        self.pose_each(&p, legs)
     }
 }
 
-/// [`Tripteron::pose_all`]'s arguments, for the x86-64-v3 kernel.
+/// [`Tripteron::pose_in_lanes`]'s arguments, for the x86-64-v3 kernel.
 #[cfg(target_arch = "x86_64")]
 struct PoseAll<'a> {
+    simd: pulp::x86::V3,
     robot: &'a Tripteron,
     p: &'a Point3<f64>,
     legs: &'a mut [PosedLeg; 3],
@@ -65,17 +68,14 @@ impl pulp::NullaryFnOnce for PoseAll<'_> {
 
     #[inline(always)]
     fn call(self) -> Result<()> {
-        self.robot.pose_all(self.p, self.legs)
+        self.robot.pose_in_lanes(self.simd, self.p, self.legs)
     }
 }
 
 impl Tripteron {
-    /// The three legs at platform point `p` (checked finite), written into `legs`.
-    #[inline(always)]
-    fn pose_all(&self, p: &Point3<f64>, legs: &mut [PosedLeg; 3]) -> Result<()> {
-        // The three planar solves in one run-time dispatch; each leg's errors in leg order
-        // (the solves have no side effect).
-        // Written out: `array::map`'s closure was not inlined (200 instructions per pose).
+    /// The three legs at platform point `p` (checked finite), written into `legs`, leg by
+    /// leg (the operations of [`pose_in_lanes`](Self::pose_in_lanes), one leg at a time).
+    fn pose_each(&self, p: &Point3<f64>, legs: &mut [PosedLeg; 3]) -> Result<()> {
         let [x, y, z] = TripteronLeg::ALL;
         let locals = [self.local(x, p), self.local(y, p), self.local(z, p)];
         let reaches = self.chain.solve_each([
@@ -83,33 +83,99 @@ impl Tripteron {
             (locals[1].x, locals[1].y),
             (locals[2].x, locals[2].y),
         ]);
-        // An index loop: the zipped iterators kept their state (and a copy of `reaches`) on
-        // the stack (~40 instructions per leg).
+        let l1 = self.params.link_lengths[0];
         for i in 0..3 {
             let leg = TripteronLeg::ALL[i];
             let (d, s) = self.checked_solution(leg, &locals[i], reaches[i])?;
-            self.pose_leg(leg, d, &s, p, &mut legs[i])?;
+            let (q, t) = (self.frame_lanes.quaternion(i), self.frame_lanes.origin(i));
+            let [carriage, elbow] = places(q, t, d, [s.cos_q1, s.sin_q1], l1);
+            let nodes = [Point3::from(carriage), Point3::from(elbow)];
+            self.pose_leg(leg, &nodes, p, &mut legs[i])?;
         }
         Ok(())
     }
 
-    /// Places `leg` at platform point `p`, from its actuator displacement `d` and planar
-    /// solution `s`, written into `out` in place (its name and element storage reused): the
+    /// [`pose_each`](Self::pose_each) in AVX2 lanes: the three legs' frames (their local
+    /// points, carriages and elbows) one leg per lane, then each leg checked and written in
+    /// leg order (an error leaves the legs before it written, as leg by leg).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn pose_in_lanes(
+        &self,
+        simd: pulp::x86::V3,
+        p: &Point3<f64>,
+        legs: &mut [PosedLeg; 3],
+    ) -> Result<()> {
+        use crate::lane::Lanes4;
+        // No closures: they are not compiled with the kernel's target features.
+        let f = &self.frame_lanes;
+        let q = [
+            Lanes4::from_lanes(simd, f.w),
+            Lanes4::from_lanes(simd, f.x),
+            Lanes4::from_lanes(simd, f.y),
+            Lanes4::from_lanes(simd, f.z),
+        ];
+        let t = [
+            Lanes4::from_lanes(simd, f.origin[0]),
+            Lanes4::from_lanes(simd, f.origin[1]),
+            Lanes4::from_lanes(simd, f.origin[2]),
+        ];
+        let point = [
+            Lanes4::splat(simd, p.x),
+            Lanes4::splat(simd, p.y),
+            Lanes4::splat(simd, p.z),
+        ];
+        let [lx, ly, lz] = to_local(q, t, &point);
+        let local = [lx.to_lanes(), ly.to_lanes(), lz.to_lanes()];
+        let reaches = self.chain.solve_each([
+            (local[0][0], local[1][0]),
+            (local[0][1], local[1][1]),
+            (local[0][2], local[1][2]),
+        ]);
+        // The shoulder of each leg (a leg out of reach gets zeros: it errors before its
+        // frame is used).
+        let (mut cos_q1, mut sin_q1) = ([0.0; 4], [0.0; 4]);
+        for i in 0..3 {
+            if let TwoLinkReach::Reached(s) = reaches[i] {
+                (cos_q1[i], sin_q1[i]) = (s.cos_q1, s.sin_q1);
+            }
+        }
+        let d = Lanes4::from_lanes(simd, local[2]);
+        let shoulder = [
+            Lanes4::from_lanes(simd, cos_q1),
+            Lanes4::from_lanes(simd, sin_q1),
+        ];
+        let l1 = Lanes4::splat(simd, self.params.link_lengths[0]);
+        let [[cx, cy, cz], [ex, ey, ez]] = places(q, t, d, shoulder, l1);
+        let carriage = [cx.to_lanes(), cy.to_lanes(), cz.to_lanes()];
+        let elbow = [ex.to_lanes(), ey.to_lanes(), ez.to_lanes()];
+        for i in 0..3 {
+            let leg = TripteronLeg::ALL[i];
+            let local = Point3::new(local[0][i], local[1][i], local[2][i]);
+            self.checked_solution(leg, &local, reaches[i])?;
+            let nodes = [
+                Point3::new(carriage[0][i], carriage[1][i], carriage[2][i]),
+                Point3::new(elbow[0][i], elbow[1][i], elbow[2][i]),
+            ];
+            self.pose_leg(leg, &nodes, p, &mut legs[i])?;
+        }
+        Ok(())
+    }
+
+    /// Places `leg` at platform point `p`, from its carriage and elbow (`nodes`), written into
+    /// `out` in place (its name and element storage reused): the
     /// actuator joint, a zero-length offset, the three revolute joints
     /// with the two links between them, and a zero-length offset at the platform.
     #[inline(always)]
     fn pose_leg(
         &self,
         leg: TripteronLeg,
-        d: f64,
-        s: &TwoLinkSolution,
+        [carriage, elbow]: &[Point3<f64>; 2],
         p: &Point3<f64>,
         out: &mut PosedLeg,
     ) -> Result<()> {
-        let (base, axis) = &self.frames[leg as usize];
-        let l1 = self.params.link_lengths[0];
-        let carriage = base * Point3::new(0.0, 0.0, d);
-        let elbow = carriage + base.rotation * Vector3::new(l1 * s.cos_q1, l1 * s.sin_q1, 0.0);
+        let (carriage, elbow) = (*carriage, *elbow);
+        let axis = &self.frames[leg as usize].1;
         if *out.name != *leg.name() {
             out.name = Arc::from(leg.name());
         }
@@ -249,6 +315,86 @@ fn link(
         beam,
         elements,
     })
+}
+
+/// The legs' base frames ([`TripteronLeg::base`]) one leg per lane (legs X, Y, Z, and the
+/// identity in lane 3): the quaternions' parts and the origins, for the lane kernels.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct FrameLanes {
+    /// The quaternions' scalar parts.
+    w: [f64; 4],
+    /// Their `i` parts.
+    x: [f64; 4],
+    /// Their `j` parts.
+    y: [f64; 4],
+    /// Their `k` parts.
+    z: [f64; 4],
+    /// The origins' coordinates (`origin[k][leg]`).
+    origin: [[f64; 4]; 3],
+}
+
+impl FrameLanes {
+    /// The lanes of the base frames `bases` (legs X, Y, Z).
+    pub(super) fn new(bases: [&Isometry3<f64>; 3]) -> Self {
+        let mut f = FrameLanes {
+            w: [1.0; 4],
+            x: [0.0; 4],
+            y: [0.0; 4],
+            z: [0.0; 4],
+            origin: [[0.0; 4]; 3],
+        };
+        for (i, base) in bases.into_iter().enumerate() {
+            let q = base.rotation.quaternion();
+            (f.w[i], f.x[i], f.y[i], f.z[i]) = (q.w, q.i, q.j, q.k);
+            for k in 0..3 {
+                f.origin[k][i] = base.translation.vector[k];
+            }
+        }
+        f
+    }
+
+    /// Leg `i`'s quaternion `[w, i, j, k]`.
+    pub(super) fn quaternion(&self, i: usize) -> [f64; 4] {
+        [self.w[i], self.x[i], self.y[i], self.z[i]]
+    }
+
+    /// Leg `i`'s origin.
+    pub(super) fn origin(&self, i: usize) -> [f64; 3] {
+        [self.origin[0][i], self.origin[1][i], self.origin[2][i]]
+    }
+}
+
+/// `v` rotated by the unit quaternion `[w, i, j, k]`: nalgebra's `UnitQuaternion * Vector3`
+/// operation for operation (`t = 2 (q × v)`, `t w + q × t + v`), so every bit is its.
+#[inline(always)]
+pub(super) fn rotate<T: Lane>([w, qx, qy, qz]: [T; 4], [vx, vy, vz]: [T; 3]) -> [T; 3] {
+    let two = T::splat(w.token(), 2.0);
+    let (tx, ty, tz) = (
+        (qy * vz - qz * vy) * two,
+        (qz * vx - qx * vz) * two,
+        (qx * vy - qy * vx) * two,
+    );
+    let (cx, cy, cz) = (qy * tz - qz * ty, qz * tx - qx * tz, qx * ty - qy * tx);
+    [tx * w + cx + vx, ty * w + cy + vy, tz * w + cz + vz]
+}
+
+/// The point `p` in the base frame `(q, t)`: nalgebra's `Isometry3::inverse_transform_point`,
+/// the conjugate rotation of `p − t`.
+#[inline(always)]
+pub(super) fn to_local<T: Lane>([w, x, y, z]: [T; 4], t: [T; 3], p: &[T; 3]) -> [T; 3] {
+    rotate([w, -x, -y, -z], [p[0] - t[0], p[1] - t[1], p[2] - t[2]])
+}
+
+/// A leg's carriage `T (0, 0, d)` and elbow `carriage + R (l₁ cos q₁, l₁ sin q₁, 0)` in the
+/// global frame, from its base frame `(q, t)` (nalgebra's `Isometry3 * Point3`, `R p + t`).
+#[inline(always)]
+fn places<T: Lane>(q: [T; 4], t: [T; 3], d: T, [cos_q1, sin_q1]: [T; 2], l1: T) -> [[T; 3]; 2] {
+    let zero = T::splat(d.token(), 0.0);
+    let r = rotate(q, [zero, zero, d]);
+    let carriage = [r[0] + t[0], r[1] + t[1], r[2] + t[2]];
+    let r = rotate(q, [l1 * cos_q1, l1 * sin_q1, zero]);
+    let elbow = [carriage[0] + r[0], carriage[1] + r[1], carriage[2] + r[2]];
+    [carriage, elbow]
 }
 
 /// The leg's extent as [`PosedLeg::validate`] measures it: the largest coordinate magnitude
