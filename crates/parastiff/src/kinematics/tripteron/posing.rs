@@ -174,15 +174,20 @@ impl Tripteron {
         p: &Point3<f64>,
         out: &mut PosedLeg,
     ) -> Result<()> {
-        let (carriage, elbow) = (*carriage, *elbow);
-        let axis = &self.frames[leg as usize].1;
+        // Copied out first: read through references the compiler cannot tell apart from the
+        // element storage, they were staged on the stack for every element (~40 instructions
+        // per leg).
+        let (carriage, elbow, p) = (*carriage, *elbow, *p);
+        let axis = self.frames[leg as usize].1;
+        let axis = &axis;
+        let links = self.links;
         if *out.name != *leg.name() {
             out.name = Arc::from(leg.name());
         }
         let elements = &mut out.elements;
         if elements.len() != LEG_ELEMENTS {
             elements.clear();
-            elements.resize(LEG_ELEMENTS, Element::Rigid { from: *p, to: *p });
+            elements.resize(LEG_ELEMENTS, Element::Rigid { from: p, to: p });
         }
         // Written in place (building the array and copying it in cost a memcpy per leg).
         let slots: &mut [Element; LEG_ELEMENTS] = elements
@@ -202,13 +207,13 @@ impl Tripteron {
         slots[2] = joint(axis, carriage, None);
         // `unscale` by the norm is `normalize`, the norm computed once.
         let x = first.unscale(lengths[0]);
-        slots[3] = link(axis, carriage, elbow, x, self.links[0], pieces);
+        slots[3] = link(axis, carriage, elbow, x, links[0], pieces);
         slots[4] = joint(axis, elbow, None);
         let x = second.unscale(lengths[1]);
-        slots[5] = link(axis, elbow, *p, x, self.links[1], pieces);
-        slots[6] = joint(axis, *p, None);
-        slots[7] = Element::Rigid { from: *p, to: *p };
-        self.check_chords(lengths, [&carriage, &elbow, p], out)
+        slots[5] = link(axis, elbow, p, x, links[1], pieces);
+        slots[6] = joint(axis, p, None);
+        slots[7] = Element::Rigid { from: p, to: p };
+        self.check_chords(lengths, [&carriage, &elbow, &p], out)
     }
 
     /// The per-pose part of [`PosedLeg::validate`] for a closed-form leg. Everything else it
