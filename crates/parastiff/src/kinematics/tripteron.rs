@@ -260,7 +260,10 @@ impl Tripteron {
     /// of [`TripteronLeg::base`], bit for bit; written once, over lanes, for posing).
     #[inline]
     fn local(&self, leg: TripteronLeg, p: &Point3<f64>) -> Point3<f64> {
-        let (q, t) = (self.frame_lanes.quaternion(leg as usize), self.frame_lanes.origin(leg as usize));
+        let (q, t) = (
+            self.frame_lanes.quaternion(leg as usize),
+            self.frame_lanes.origin(leg as usize),
+        );
         Point3::from(posing::to_local(q, t, &[p.x, p.y, p.z]))
     }
 
