@@ -123,7 +123,8 @@ fn factor<L: Lane, const Q: usize>(
         }
         let norm = best.sqrt();
         let (done, rest) = cols.split_at_mut(k + 1);
-        // Rows above `k` of the reflector are zero and never read (see [`reflect`]).
+        // The column's rows above `k` keep stale values: the reflector is rows `k..6` and
+        // nothing reads above them (see [`reflect`]).
         let v = &mut done[k];
         v[k] -= L::select(v[k].gt(zero), -norm, norm);
         let tau = L::splat(t, 2.0) / tail2(v, k);
