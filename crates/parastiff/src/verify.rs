@@ -26,7 +26,7 @@ use crate::error::{Error, Result};
 use crate::lane::Lane;
 
 #[cfg(target_arch = "x86_64")]
-mod columns;
+pub(crate) mod columns;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
 pub(crate) mod ldlt;

@@ -175,9 +175,10 @@ fn abs(simd: V3, v: __m256d) -> __m256d {
     simd.avx._mm256_andnot_pd(simd.avx._mm256_set1_pd(-0.0), v)
 }
 
-/// The rows of the 4×4 block whose columns are `c`.
+/// The rows of the 4×4 block whose columns are `c` (also used by `vjm::sets` to write the
+/// sums of four sets).
 #[inline(always)]
-fn transpose(simd: V3, c: [__m256d; 4]) -> [__m256d; 4] {
+pub(crate) fn transpose(simd: V3, c: [__m256d; 4]) -> [__m256d; 4] {
     let avx = simd.avx;
     let (t0, t1) = (
         avx._mm256_unpacklo_pd(c[0], c[1]),

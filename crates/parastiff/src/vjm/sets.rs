@@ -162,6 +162,7 @@ impl pulp::WithSimd for WriteFour<'_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        use crate::verify::columns::transpose as transpose4;
         use pulp::bytemuck::cast;
         use std::arch::x86_64::{__m128d, __m256d};
         let avx = self.simd.avx;
@@ -177,20 +178,8 @@ impl pulp::WithSimd for WriteFour<'_> {
                 cast(s[24 + c]),
                 cast(s[30 + c]),
             ];
-            let (t0, t1) = (
-                avx._mm256_unpacklo_pd(v[0], v[1]),
-                avx._mm256_unpackhi_pd(v[0], v[1]),
-            );
-            let (t2, t3) = (
-                avx._mm256_unpacklo_pd(v[2], v[3]),
-                avx._mm256_unpackhi_pd(v[2], v[3]),
-            );
-            let r = [
-                avx._mm256_permute2f128_pd::<0x20>(t0, t2),
-                avx._mm256_permute2f128_pd::<0x20>(t1, t3),
-                avx._mm256_permute2f128_pd::<0x31>(t0, t2),
-                avx._mm256_permute2f128_pd::<0x31>(t1, t3),
-            ];
+            // Rows 0..4: lane `l` of the four registers is set `l`'s column.
+            let r = transpose4(self.simd, [v[0], v[1], v[2], v[3]]);
             // (rows 4, 5 of set 0, of set 2) and (of set 1, of set 3).
             let (u0, u1) = (
                 avx._mm256_unpacklo_pd(v[4], v[5]),
