@@ -608,6 +608,21 @@ def main() -> None:
       f"{verdict(ratio_fast <= 2 if ratio_fast else None)} |")
     w(f"| 10⁶-pose VJM deflection map ≤ 0.3 s, 2 cores (issue 11) | {m6['map_s']:.3f} s | "
       f"{verdict(m6['map_s'] <= 0.3)} |")
+    # Parallel efficiency: the one-thread time over `threads` times the parallel time.
+    eff = m6_1["map_s"] / (m6["threads"] * m6["map_s"]) if m6["threads"] > 1 else None
+    w("| the 10⁶-pose map's parallel efficiency ≥ 90 % (issue 11) | "
+      + (f"{100 * eff:.0f} % ({m6_1['map_s']:.3f} s on 1 thread, {m6['map_s']:.3f} s on "
+         f"{m6['threads']})" if eff else "one thread only") + f" | {verdict(eff >= 0.9 if eff else None)} |")
+    # Python's 10⁵-pose stiffness call (default pool) against the Rust parallel 10⁵ map, which
+    # also solves a deflection per pose: Python's throughput within 10 % of it or better.
+    py_vjm = ((py_default or {}).get("methods") or {}).get("vjm", {}).get("poses_per_s")
+    par_1e5 = maps.get(("vjm", "parallel", 100000))
+    rust_rate = 1e5 / par_1e5 * 1e9 if par_1e5 else None
+    py_ratio = py_vjm / rust_rate if py_vjm and rust_rate else None
+    w("| from Python, a 10⁵-pose call within 10 % of the Rust map's throughput (issue 11) | "
+      + (f"`robot.stiffness` {fmt_rate(py_vjm)} against the parallel 10⁵ deflection map's "
+         f"{fmt_rate(rust_rate)}: {py_ratio:.2f}×" if py_ratio else "not measured")
+      + f" | {verdict(py_ratio >= 0.9 if py_ratio else None)} |")
     pairs = [pr for pr in bench_tables.model_pairs(medians) if pr[0].startswith("stiffness_per_pose/")]
     pairs += model_group_pairs(medians, per_pose_med)
     if pairs:
