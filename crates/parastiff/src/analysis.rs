@@ -66,8 +66,8 @@ pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f6
 /// must be an error, which is left as it is): the same bits and errors, with the legs of all
 /// the sets condensed together where the method condenses legs in lanes (analytic VJM,
 /// msa-chain), so that a block of batch rows fills the lanes that one pose leaves idle. With
-/// `solves`, analytic VJM also solves the deflections that its verification's factor allows
-/// ([`crate::verify::Solves`]; the other methods leave them to the caller).
+/// `solves`, analytic VJM and msa-chain also solve the deflections that their verification's
+/// factor allows ([`crate::verify::Solves`]; the other methods leave them to the caller).
 pub(crate) fn stiffness_of_leg_sets(
     sets: &[Option<&[PosedLeg]>],
     method: Method,
@@ -79,7 +79,7 @@ pub(crate) fn stiffness_of_leg_sets(
             vjm::stiffness_of_sets(sets, out);
             crate::verify::stiffnesses_solving(out, 0.0, method, solves);
         }
-        Method::Msa(solver) => msa::stiffness_of_sets(sets, solver, out),
+        Method::Msa(solver) => msa::stiffness_of_sets(sets, solver, out, solves),
         Method::VjmFiniteDifference => {
             for (set, k) in sets.iter().zip(out) {
                 if let Some(legs) = set {

@@ -244,16 +244,19 @@ pub fn stiffness(legs: &[PosedLeg], solver: MsaSolver) -> Result<Matrix6<f64>> {
 
 /// [`stiffness`] of each leg set into `out[j]` (the `out[j]` of a set that is `None` must be an
 /// error, which is left as it is);
-/// with the chain solver, the legs of all the sets are condensed together (the same bits).
+/// with the chain solver, the legs of all the sets are condensed together (the same bits), and
+/// the verification's factor solves `solves`' twists, as VJM's does (so that a deflection map
+/// factorises `K` once); the other solvers leave `solves` as it is.
 pub(crate) fn stiffness_of_sets(
     sets: &[Option<&[PosedLeg]>],
     solver: MsaSolver,
     out: &mut [Result<Matrix6<f64>>],
+    solves: Option<&mut crate::verify::Solves<'_>>,
 ) {
     if solver.resolved() == MsaSolver::Chain {
         chain::stiffness_of_sets(sets, out);
         let method = crate::analysis::Method::Msa(solver);
-        crate::verify::stiffnesses_in_place(out, 0.0, method);
+        crate::verify::stiffnesses_solving(out, 0.0, method, solves);
         return;
     }
     for (set, k) in sets.iter().zip(out) {
