@@ -35,11 +35,18 @@ impl LegSink for Sum {
         }
     }
 
+    // Inlined into the kernel's dispatched code, so that the lanes are added in AVX2 there.
+    #[inline(always)]
     fn lanes(&mut self, _first: usize, count: usize, k: &[[f64; 4]; 36]) {
-        if let Ok(s) = &mut self.0 {
-            for j in 0..count {
-                add_lane(s, k, j);
-            }
+        let Ok(s) = &mut self.0 else {
+            return;
+        };
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return add_lanes(simd, s, count, k);
+        }
+        for j in 0..count {
+            add_lane(s, k, j);
         }
     }
 }
@@ -51,4 +58,42 @@ fn add_lane(sum: &mut Matrix6<f64>, k: &[[f64; 4]; 36], j: usize) {
             sum[(r, c)] += k[6 * r + c][j];
         }
     }
+}
+
+/// [`add_lane`] of lanes `0..count` in turn, four entries per addition: `sum`'s entries
+/// `4g..4g + 4` (by columns) from a 4×4 transpose of theirs in `k` (one lane per register),
+/// each lane added in lane order, as [`add_lane`] adds them one at a time (the same
+/// additions of the same numbers, hence the same bits).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn add_lanes(simd: pulp::x86::V3, sum: &mut Matrix6<f64>, count: usize, k: &[[f64; 4]; 36]) {
+    use crate::verify::columns::transpose;
+    use pulp::bytemuck::{cast, cast_mut};
+    use std::arch::x86_64::__m256d;
+    let avx = simd.avx;
+    let groups: &mut [[f64; 4]; 9] = cast_mut(&mut sum.data.0);
+    for (g, head) in groups.iter_mut().enumerate() {
+        let t = transpose(
+            simd,
+            [
+                entry(k, 4 * g),
+                entry(k, 4 * g + 1),
+                entry(k, 4 * g + 2),
+                entry(k, 4 * g + 3),
+            ],
+        );
+        let mut acc: __m256d = cast(*head);
+        for lane in t.iter().take(count) {
+            acc = avx._mm256_add_pd(acc, *lane);
+        }
+        *head = cast(acc);
+    }
+}
+
+/// The lanes of `sum`'s entry `f` by columns, `(r, c) = (f % 6, f / 6)`, which `k` holds at
+/// `6r + c`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn entry(k: &[[f64; 4]; 36], f: usize) -> std::arch::x86_64::__m256d {
+    pulp::bytemuck::cast(k[6 * (f % 6) + f / 6])
 }
