@@ -197,6 +197,32 @@ pub fn eliminate_passive(
     compliance: &Matrix6<f64>,
     passive: &[Vector6<f64>],
 ) -> Result<Matrix6<f64>> {
+    // Compiled for x86-64-v3 too, picked at run time: the width-1 kernel's `f64::mul_add`
+    // is then one `vfmadd`, not a call to libm's `fma` (the same correctly rounded result).
+    pulp::Arch::new().dispatch(Eliminate {
+        compliance,
+        passive,
+    })
+}
+
+/// [`eliminate_passive`]'s arguments, for [`pulp`]'s run-time dispatch.
+struct Eliminate<'a> {
+    compliance: &'a Matrix6<f64>,
+    passive: &'a [Vector6<f64>],
+}
+
+impl pulp::WithSimd for Eliminate<'_> {
+    type Output = Result<Matrix6<f64>>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        eliminate(self.compliance, self.passive)
+    }
+}
+
+/// [`eliminate_passive`] itself, inlined into each dispatched variant.
+#[inline(always)]
+fn eliminate(compliance: &Matrix6<f64>, passive: &[Vector6<f64>]) -> Result<Matrix6<f64>> {
     if !(compliance.iter().chain(passive.iter().flatten())).all(|v| v.is_finite()) {
         return Err(crate::error::Error::SingularSystem {
             method: "vjm",
@@ -225,6 +251,7 @@ pub fn eliminate_passive(
 }
 
 /// [`eliminate_passive`] once the count `M` of transmitted wrenches (the first of `n`) is known.
+#[inline(always)]
 fn restricted<const M: usize>(
     compliance: &Matrix6<f64>,
     n: &[[f64; 6]],
