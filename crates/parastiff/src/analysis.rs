@@ -13,7 +13,7 @@ use crate::kinematics::{IntoPose, Mechanism, pose_of};
 use crate::leg::PosedLeg;
 use crate::msa::{self, MsaSolver};
 use crate::verify::ldlt::{self, Ldlt};
-use crate::vjm::{self, Jacobians};
+use crate::vjm;
 
 /// Which stiffness model to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -48,12 +48,8 @@ impl Method {
 /// LU paths and finite differences an a-posteriori error estimate within the bound).
 pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f64>> {
     match method {
-        Method::Vjm => {
-            // Verified where it lies (a 6×6 result is not copied in and out of the check).
-            let mut k = vjm::stiffness(legs, Jacobians::Analytic);
-            crate::verify::stiffness_in_place(&mut k, 0.0, method);
-            k
-        }
+        // Verified where it is summed (a 6×6 result is not copied in and out of the check).
+        Method::Vjm => vjm::verified_stiffness(legs),
         Method::VjmFiniteDifference => {
             let (k, error) = vjm::finite_difference_stiffness_estimated(legs)?;
             crate::verify::stiffness(k, error, method)
@@ -107,16 +103,29 @@ pub fn stiffness<M: Mechanism + ?Sized>(
 thread_local! {
     /// Per-thread posed legs reused by the one-pose functions, so that a loop of
     /// [`stiffness`] calls does not allocate and free every leg's elements each time.
-    static LEG_BUFFER: std::cell::RefCell<Vec<PosedLeg>> = const { std::cell::RefCell::new(Vec::new()) };
+    static LEG_BUFFER: std::cell::Cell<Vec<PosedLeg>> = const { std::cell::Cell::new(Vec::new()) };
 }
 
-/// Runs `f` with this thread's reusable leg buffer (a fresh one if it is in use: a
-/// mechanism whose posing calls [`stiffness`] itself).
+/// Runs `f` with this thread's reusable leg buffer, taken out of it for the call (a
+/// mechanism whose posing calls [`stiffness`] itself finds it empty) and put back after.
+/// `f`'s result is the tail expression, so that it is written where the caller wants it
+/// (returned out of a closure of `LocalKey::with`, a 6×6 result was copied twice).
 fn with_leg_buffer<T>(f: impl FnOnce(&mut Vec<PosedLeg>) -> T) -> T {
-    LEG_BUFFER.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut legs) => f(&mut legs),
-        Err(_) => f(&mut Vec::new()),
-    })
+    let mut lent = Lent(LEG_BUFFER.try_with(std::cell::Cell::take).unwrap_or_default());
+    f(&mut lent.0)
+}
+
+/// The leg buffer lent to [`with_leg_buffer`]'s `f`, put back when dropped (also if `f`
+/// unwinds; after the thread's buffer is gone, it is dropped instead).
+struct Lent(Vec<PosedLeg>);
+
+impl Drop for Lent {
+    fn drop(&mut self) {
+        let legs = std::mem::take(&mut self.0);
+        // The buffer's own destructor may have run (a call from another thread-local's
+        // destructor): then `legs` is freed here.
+        let _ = LEG_BUFFER.try_with(|cell| cell.set(legs));
+    }
 }
 
 /// The platform twist `t = K⁻¹ w` (m, rad) of `mechanism` under the wrench `w` (N, N·m) at

@@ -38,6 +38,7 @@ use super::passive::{
     Fault, LaneStiffnesses, Vec6, stiffness_from_restricted_compliance, transmitted_wrenches,
 };
 use super::sink::{LegSink, Sum};
+use crate::analysis::Method;
 use crate::error::{Error, Result};
 use crate::lane::Lane;
 #[cfg(target_arch = "x86_64")]
@@ -61,9 +62,71 @@ pub(crate) fn condense_serial(leg: &PosedLeg, rule: impl BeamPieces) -> Result<M
 /// CPU has AVX2; the sum is taken in leg order and the error is the first leg's that fails,
 /// as one leg at a time.
 pub(crate) fn condense_legs(legs: &[PosedLeg], rule: impl BeamPieces) -> Result<Matrix6<f64>> {
+    sum_legs(legs, rule, None)
+}
+
+/// [`condense_legs`], verified as `method`'s stiffness ([`crate::verify::stiffness_in_place`],
+/// no error estimate): the same result and error as verifying it afterwards.
+pub(crate) fn condense_legs_verified(
+    legs: &[PosedLeg],
+    rule: impl BeamPieces,
+    method: Method,
+) -> Result<Matrix6<f64>> {
+    sum_legs(legs, rule, Some(method))
+}
+
+/// [`condense_legs`], verified if `verify` says as which method. The sum lives in the AVX2
+/// variant where the CPU has it, so that it is zeroed, and moved into the result, by whole
+/// registers (not by `memset` and `memcpy` calls, as in baseline code).
+fn sum_legs(legs: &[PosedLeg], rule: impl BeamPieces, verify: Option<Method>) -> Result<Matrix6<f64>> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return pulp::Simd::vectorize(
+            simd,
+            SumInLanes {
+                simd,
+                legs,
+                rule: &rule,
+                verify,
+            },
+        );
+    }
     let mut sum = Sum(Ok(Matrix6::zeros()));
     condense_each(legs, rule, &mut sum);
+    if let Some(method) = verify {
+        crate::verify::stiffness_in_place(&mut sum.0, 0.0, method);
+    }
     sum.0
+}
+
+/// [`sum_legs`]'s arguments, for the AVX2 variant only.
+#[cfg(target_arch = "x86_64")]
+struct SumInLanes<'a, F> {
+    simd: pulp::x86::V3,
+    legs: &'a [PosedLeg],
+    rule: &'a F,
+    verify: Option<Method>,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<F: BeamPieces> pulp::WithSimd for SumInLanes<'_, F> {
+    type Output = Result<Matrix6<f64>>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let mut sum = Sum(Ok(Matrix6::zeros()));
+        let each = InLanes {
+            simd: self.simd,
+            legs: self.legs,
+            rule: self.rule,
+            sink: &mut sum,
+        };
+        pulp::WithSimd::with_simd(each, self.simd);
+        if let Some(method) = self.verify {
+            crate::verify::stiffness_in_place(&mut sum.0, 0.0, method);
+        }
+        sum.0
+    }
 }
 
 /// Each leg's `K_c` (6×6), in leg order, given to `sink`: four legs at a time where the CPU

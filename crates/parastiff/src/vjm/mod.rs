@@ -25,7 +25,7 @@ mod passive;
 mod sets;
 mod sink;
 
-pub(crate) use condense::{condense_legs, condense_serial};
+pub(crate) use condense::{condense_legs, condense_legs_verified, condense_serial};
 pub(crate) use sets::condense_sets;
 
 use crate::error::Result;
@@ -297,6 +297,12 @@ pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>
         k += leg_stiffness(leg, jacobians)?;
     }
     Ok(k)
+}
+
+/// [`stiffness`] with analytic Jacobians, verified as [`Method::Vjm`]'s result
+/// ([`crate::verify::stiffness_in_place`]): the same result and error as verifying it after.
+pub(crate) fn verified_stiffness(legs: &[PosedLeg]) -> Result<Matrix6<f64>> {
+    condense_legs_verified(legs, whole_beam, crate::analysis::Method::Vjm)
 }
 
 /// Analytic VJM `K = Σ K_c` of each leg set into `out[j]` (sets that are `None` are left as
