@@ -125,8 +125,34 @@ impl<F: BeamPieces> pulp::WithSimd for SumInLanes<'_, F> {
         if let Some(method) = self.verify {
             crate::verify::stiffness_in_place(&mut sum.0, 0.0, method);
         }
-        sum.0
+        match sum.0 {
+            Ok(ref k) => Ok(by_registers(self.simd, k)),
+            Err(_) => sum.0,
+        }
     }
+}
+
+/// A copy of `k` built from whole AVX registers, so that it is written straight into the
+/// caller's result (a move of the 296-byte `Result` out of a local was a `memcpy` call).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn by_registers(simd: pulp::x86::V3, k: &Matrix6<f64>) -> Matrix6<f64> {
+    use pulp::bytemuck::{cast, cast_ref};
+    use std::arch::x86_64::__m256d;
+    let _ = simd; // the proof that the registers are AVX
+    let g: &[[f64; 4]; 9] = cast_ref(&k.data.0);
+    let v: [__m256d; 9] = [
+        cast(g[0]),
+        cast(g[1]),
+        cast(g[2]),
+        cast(g[3]),
+        cast(g[4]),
+        cast(g[5]),
+        cast(g[6]),
+        cast(g[7]),
+        cast(g[8]),
+    ];
+    Matrix6::from_data(nalgebra::ArrayStorage(cast(v)))
 }
 
 /// Each leg's `K_c` (6×6), in leg order, given to `sink`: four legs at a time where the CPU
@@ -198,7 +224,10 @@ where
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) {
-        let mut entries = [[0.0; 4]; 36];
+        // Filled with NaN rather than zeroed, so that it is set by 36 register stores rather
+        // than a `memset` call (a constant of zero bytes becomes one): the kernel writes every
+        // entry before the sink reads them.
+        let mut entries = [[f64::NAN; 4]; 36];
         for (g, group) in self.legs.chunks(Lanes4::WIDTH).enumerate() {
             let first = g * Lanes4::WIDTH;
             // A lone leg, or a group padded with copies of its first leg (results unused).
@@ -243,7 +272,9 @@ fn condense<L: Lane>(
         return Err(Fault::Lanes);
     }
     let p = platform_points(t, legs)?;
-    let mut passive = [[L::splat(t, 0.0); 6]; 6];
+    // NaN, not zero, for the same reason as `InLanes`'s entries: no column past the `nq`
+    // passive twists is read before `transmitted_wrenches` writes it.
+    let mut passive = [[L::splat(t, f64::NAN); 6]; 6];
     let mut nq = 0;
     for (index, e) in legs[0].elements.iter().enumerate() {
         // Every passive joint of the first leg is checked against the other lanes, also past
