@@ -306,3 +306,46 @@ fn sets_condensed_together_agree_with_each_set_alone() {
     }
     assert!(compared.iter().all(|&c| c > 100), "{compared:?}");
 }
+
+/// The sum verified where it is summed is the sum verified afterwards: the same bits and the
+/// same errors, for whole mechanisms, subsets of their legs (a lone leg or two: semi-definite
+/// sums that the verification refuses) and a leg whose beam is made indefinite.
+#[test]
+fn verified_sum_is_the_sum_verified_after() {
+    use crate::analysis::Method;
+    let mut sets = leg_sets();
+    let mut broken = sets[0].clone();
+    for e in &mut broken[1].elements {
+        if let Element::Beam(b) = e {
+            b.beam.rigidity.ei_y = -1.0;
+        }
+    }
+    sets.push(broken);
+    let (mut refused, mut accepted) = (0, 0);
+    for legs in &sets {
+        for n in [1, 2, legs.len()] {
+            for spring in springs() {
+                for method in [Method::Vjm, Method::Msa(crate::MsaSolver::Chain)] {
+                    let together = condense_legs_verified(&legs[..n], spring, method);
+                    let mut after = condense_legs(&legs[..n], spring);
+                    crate::verify::stiffness_in_place(&mut after, 0.0, method);
+                    assert_eq!(format!("{together:?}"), format!("{after:?}"));
+                    if let (Ok(a), Ok(b)) = (&together, &after) {
+                        assert!(
+                            a.iter()
+                                .zip(b.iter())
+                                .all(|(x, y)| x.to_bits() == y.to_bits())
+                        );
+                        accepted += 1;
+                    } else {
+                        refused += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        accepted > 50 && refused > 50,
+        "{accepted} accepted, {refused} refused"
+    );
+}

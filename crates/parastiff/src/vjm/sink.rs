@@ -97,3 +97,76 @@ fn add_lanes(simd: pulp::x86::V3, sum: &mut Matrix6<f64>, count: usize, k: &[[f6
 fn entry(k: &[[f64; 4]; 36], f: usize) -> std::arch::x86_64::__m256d {
     pulp::bytemuck::cast(k[6 * (f % 6) + f / 6])
 }
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+
+    /// A deterministic number: mostly ordinary, sometimes ±0, ±∞, NaN or huge, so that the
+    /// signed zeros, infinities, NaN and overflow of the sum are exercised.
+    fn number(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let u = (*state >> 11) as f64 / (1u64 << 53) as f64;
+        match (*state >> 3) % 16 {
+            0 => 0.0,
+            1 | 2 => -0.0,
+            3 => f64::INFINITY,
+            4 => f64::NEG_INFINITY,
+            5 => f64::NAN,
+            6 => f64::MAX * (u - 0.5) * 2.0,
+            _ => (u - 0.5) * 1e6,
+        }
+    }
+
+    /// The same bits, NaN for NaN (a NaN's payload is not specified by Rust's arithmetic).
+    fn assert_same(a: &Matrix6<f64>, b: &Matrix6<f64>, case: usize) {
+        for (x, y) in a.iter().zip(b.iter()) {
+            if y.is_nan() {
+                assert!(x.is_nan(), "case {case}: {x} for NaN");
+            } else {
+                assert_eq!(x.to_bits(), y.to_bits(), "case {case}: {x} for {y}");
+            }
+        }
+    }
+
+    /// The lanes added in AVX2 equal, bit for bit, each lane's matrix added entry by entry
+    /// in lane order by nalgebra from the same start (`0 + K₀ + K₁ …`: `+0` for `−0 + −0`).
+    #[test]
+    fn lanes_add_as_matrices_added_in_leg_order() {
+        let Some(simd) = pulp::x86::V3::try_new() else {
+            return;
+        };
+        let mut state = 7;
+        for case in 0..3000 {
+            let mut k = [[0.0; 4]; 36];
+            for e in k.iter_mut().flatten() {
+                *e = number(&mut state);
+            }
+            let count = 1 + case % 4;
+            let start = if case % 3 == 0 {
+                Matrix6::zeros()
+            } else {
+                Matrix6::from_fn(|_, _| number(&mut state))
+            };
+            let mut reference = start;
+            for j in 0..count {
+                reference += Matrix6::from_fn(|r, c| k[6 * r + c][j]);
+            }
+            let mut sum = start;
+            add_lanes(simd, &mut sum, count, &k);
+            assert_same(&sum, &reference, case);
+            // Through the sink, as the kernel calls it.
+            let mut sink = Sum(Ok(start));
+            sink.lanes(0, count, &k);
+            let Ok(s) = sink.0 else { panic!() };
+            assert_same(&s, &reference, case);
+        }
+        // Two legs of −0 from 0: +0, as the scalar sum.
+        let k = [[-0.0; 4]; 36];
+        let mut sum = Matrix6::zeros();
+        add_lanes(simd, &mut sum, 2, &k);
+        assert!(sum.iter().all(|v| v.to_bits() == 0));
+    }
+}
