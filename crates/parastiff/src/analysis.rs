@@ -111,7 +111,11 @@ thread_local! {
 /// `f`'s result is the tail expression, so that it is written where the caller wants it
 /// (returned out of a closure of `LocalKey::with`, a 6×6 result was copied twice).
 fn with_leg_buffer<T>(f: impl FnOnce(&mut Vec<PosedLeg>) -> T) -> T {
-    let mut lent = Lent(LEG_BUFFER.try_with(std::cell::Cell::take).unwrap_or_default());
+    let mut lent = Lent(
+        LEG_BUFFER
+            .try_with(std::cell::Cell::take)
+            .unwrap_or_default(),
+    );
     f(&mut lent.0)
 }
 

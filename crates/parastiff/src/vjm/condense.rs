@@ -78,7 +78,11 @@ pub(crate) fn condense_legs_verified(
 /// [`condense_legs`], verified if `verify` says as which method. The sum lives in the AVX2
 /// variant where the CPU has it, so that it is zeroed, and moved into the result, by whole
 /// registers (not by `memset` and `memcpy` calls, as in baseline code).
-fn sum_legs(legs: &[PosedLeg], rule: impl BeamPieces, verify: Option<Method>) -> Result<Matrix6<f64>> {
+fn sum_legs(
+    legs: &[PosedLeg],
+    rule: impl BeamPieces,
+    verify: Option<Method>,
+) -> Result<Matrix6<f64>> {
     #[cfg(target_arch = "x86_64")]
     if let Some(simd) = pulp::x86::V3::try_new() {
         return pulp::Simd::vectorize(
