@@ -3,6 +3,7 @@
 //!
 //! ```text
 //! big_map [--poses N] [--chunk C] [--method vjm|vjm-fd|msa-dense|msa-sparse|msa-chain]
+//!         [--quantity deflection|stiffness]
 //! ```
 //!
 //! Points are drawn chunk by chunk from the bench LCG in `[0.05, 0.95]³`; each chunk goes
@@ -10,10 +11,14 @@
 //! translational deflection and an error count, then dropped, so memory is bounded by one
 //! chunk. Prints one JSON line: poses, chunk, method, threads, map seconds (the
 //! `deflection_map` calls only), total seconds, poses/s, max deflection, errors, VmHWM (KiB).
+//!
+//! `--quantity stiffness` runs `batch::stiffness` instead (what a Python batch call runs: 36
+//! values and a status byte per row, into buffers allocated once); its "max deflection" is
+//! then the largest `K[0][0]` (N/m).
 
 use std::time::Instant;
 
-use parastiff::workspace;
+use parastiff::{batch, workspace};
 use parastiff_benches::{Lcg, SEED, method_by_name, wrench};
 
 fn arg(args: &[String], name: &str) -> Option<String> {
@@ -44,6 +49,12 @@ fn main() {
     let method = method_by_name(&name).unwrap_or_else(|| panic!("unknown method {name:?}"));
     let robot = parastiff::Tripteron::default();
     let w = wrench();
+    let stiffness = match arg(&args, "--quantity").as_deref() {
+        None | Some("deflection") => false,
+        Some("stiffness") => true,
+        Some(q) => panic!("unknown quantity {q:?}"),
+    };
+    let (mut k, mut status) = (Vec::new(), Vec::new());
 
     let mut rng = Lcg::new(SEED);
     let mut points = Vec::with_capacity(chunk);
@@ -57,13 +68,28 @@ fn main() {
             let mut c = || 0.05 + 0.9 * rng.next_f64();
             nalgebra::Point3::new(c(), c(), c())
         }));
-        let t0 = Instant::now();
-        let twists = workspace::deflection_map(&robot, &points, &w, method);
-        map_s += t0.elapsed().as_secs_f64();
-        for t in &twists {
-            match t {
-                Ok(t) => max_deflection = max_deflection.max(t.fixed_rows::<3>(0).norm()),
-                Err(_) => errors += 1,
+        if stiffness {
+            (k.resize(36 * m, 0.0), status.resize(m, 0));
+            let t0 = Instant::now();
+            let outcome =
+                batch::stiffness(&robot, &points, method, &mut k, &mut status, &mut || false);
+            map_s += t0.elapsed().as_secs_f64();
+            let Ok(batch::Outcome::Finished(summary)) = outcome else {
+                panic!("batch failed: {outcome:?}")
+            };
+            errors += summary.failed;
+            for r in k.chunks_exact(36) {
+                max_deflection = max_deflection.max(r[0]);
+            }
+        } else {
+            let t0 = Instant::now();
+            let twists = workspace::deflection_map(&robot, &points, &w, method);
+            map_s += t0.elapsed().as_secs_f64();
+            for t in &twists {
+                match t {
+                    Ok(t) => max_deflection = max_deflection.max(t.fixed_rows::<3>(0).norm()),
+                    Err(_) => errors += 1,
+                }
             }
         }
         done += m;
