@@ -69,7 +69,11 @@ fn main() {
             nalgebra::Point3::new(c(), c(), c())
         }));
         if stiffness {
-            (k.resize(36 * m, 0.0), status.resize(m, 0));
+            if status.len() != m {
+                // Allocated zeroed (fresh pages), not memset: a Python batch writes into
+                // `numpy.empty`, and the count should not include a fill it does not do.
+                (k, status) = (vec![0.0; 36 * m], vec![0; m]);
+            }
             let t0 = Instant::now();
             let outcome =
                 batch::stiffness(&robot, &points, method, &mut k, &mut status, &mut || false);
