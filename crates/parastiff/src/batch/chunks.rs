@@ -1,6 +1,7 @@
 //! The parallel evaluation of a batch: rows in chunks of [`CHUNK_ROWS`], chunks in groups
 //! sized to take about [`GROUP_TARGET`], with `cancel` asked between groups.
 
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
@@ -147,7 +148,13 @@ where
 
 /// [`run`] with a per-thread scratch of any type, made by `scratch` (rows are visited in
 /// increasing order within each chunk of [`CHUNK_ROWS`], chunks are aligned on multiples of
-/// it, and a scratch is used by one thread at a time).
+/// it, and a scratch is used by one chunk at a time).
+///
+/// Each thread of the pool keeps one scratch for the whole batch, across chunks and groups,
+/// so that its buffers are allocated once per batch, not once per piece rayon splits a group
+/// into; chunks are still taken by whichever thread is free (work stealing). A chunk whose
+/// thread's scratch is unavailable (not a pool thread, or its scratch busy with another chunk
+/// this thread took while waiting inside a row, or poisoned by a panic) gets a fresh one.
 pub(crate) fn run_with<S, F>(
     rows: usize,
     columns: &mut [Column<'_>],
@@ -162,6 +169,8 @@ where
 {
     let mut chunks = chunks(rows, columns, status)?;
     let mut group = rayon::current_num_threads().max(1);
+    // Made empty (a `Block` or a `Vec` allocates on first use), so the unused ones cost nothing.
+    let slots: Vec<Mutex<S>> = (0..group).map(|_| Mutex::new(scratch())).collect();
     let mut at = 0;
     while at < chunks.len() {
         if cancel() {
@@ -169,9 +178,17 @@ where
         }
         let end = chunks.len().min(at + group);
         let started = Instant::now();
-        chunks[at..end]
-            .par_iter_mut()
-            .for_each_init(scratch, |s, c| c.evaluate(s, &row));
+        chunks[at..end].par_iter_mut().for_each(|c| {
+            // `try_lock`: a row that waits inside rayon (e.g. a parallel solver) may have this
+            // thread take another chunk, which must not wait for the first's scratch.
+            let slot = rayon::current_thread_index()
+                .and_then(|t| slots.get(t))
+                .and_then(|s| s.try_lock().ok());
+            match slot {
+                Some(mut s) => c.evaluate(&mut *s, &row),
+                None => c.evaluate(&mut scratch(), &row),
+            }
+        });
         group = next_group(group, started.elapsed());
         at = end;
     }
