@@ -115,44 +115,17 @@ pub enum Outcome {
     Cancelled,
 }
 
-/// Writes a 6×6 matrix row-major.
+/// Writes a 6×6 matrix row-major into the first 36 values of `out` (a plain transposed
+/// copy of its column-major storage, fixed-size so the compiler unrolls and vectorises it).
 fn write_matrix(m: &Matrix6<f64>, out: &mut [f64]) {
-    for (r, row) in out.chunks_exact_mut(6).enumerate() {
-        for (c, v) in row.iter_mut().enumerate() {
-            *v = m[(r, c)];
+    let columns = &m.data.0;
+    if let Some(out) = out.first_chunk_mut::<36>() {
+        for r in 0..6 {
+            for c in 0..6 {
+                out[6 * r + c] = columns[c][r];
+            }
         }
     }
-}
-
-/// A per-row 6×6 quantity `f(K)` into `out` (36 values per row, row-major).
-fn matrix_map<M, R, F>(
-    mechanism: &M,
-    points: &R,
-    method: Method,
-    out: &mut [f64],
-    status: &mut [u8],
-    cancel: &mut dyn FnMut() -> bool,
-    f: F,
-) -> Result<Outcome>
-where
-    M: Mechanism + ?Sized,
-    R: PoseRows + ?Sized,
-    F: Fn(&Matrix6<f64>) -> Result<Matrix6<f64>> + Sync,
-{
-    let posing = Posing::new(mechanism, points);
-    let mut cols = [Column::new(out, 36)];
-    run_with(
-        posing.rows(),
-        &mut cols,
-        status,
-        cancel,
-        Block::default,
-        |i, block, o| {
-            let k = posing.stiffness_in_block(i, method, block)?;
-            write_matrix(&f(k)?, o.column(0));
-            Ok(())
-        },
-    )
 }
 
 /// The stiffness `K` (6×6, row-major, 36 values per row) at every point.
@@ -164,7 +137,20 @@ pub fn stiffness<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     status: &mut [u8],
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
-    matrix_map(mechanism, points, method, out, status, cancel, |k| Ok(*k))
+    let mut cols = [Column::new(out, 36)];
+    // Straight from the block into the output: no copy of `K` in between.
+    stiffness_rows(
+        mechanism,
+        points,
+        method,
+        &mut cols,
+        status,
+        cancel,
+        |_, k, o| {
+            write_matrix(k, o.column(0));
+            Ok(())
+        },
+    )
 }
 
 /// The compliance `C = K⁻¹` ([`analysis::compliance`], 36 values per row) at every point.
@@ -176,14 +162,18 @@ pub fn compliance<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     status: &mut [u8],
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
-    matrix_map(
+    let mut cols = [Column::new(out, 36)];
+    stiffness_rows(
         mechanism,
         points,
         method,
-        out,
+        &mut cols,
         status,
         cancel,
-        analysis::compliance,
+        |_, k, o| {
+            write_matrix(&analysis::compliance(k)?, o.column(0));
+            Ok(())
+        },
     )
 }
 
@@ -202,14 +192,14 @@ where
     R: PoseRows + ?Sized,
     F: Fn(usize, &Matrix6<f64>, &mut RowOut<'_, '_>) -> Result<()> + Sync,
 {
-    let posing = Posing::new(mechanism, points);
+    let posing = Posing::new(mechanism, points, method);
     run_with(
         posing.rows(),
         columns,
         status,
         cancel,
         Block::default,
-        |i, block, o| f(i, posing.stiffness_in_block(i, method, block)?, o),
+        |i, block, o| f(i, posing.stiffness_in_block(i, block)?, o),
     )
 }
 
@@ -336,7 +326,7 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     match wrenches {
         Wrenches::PerRow(ws) if points.rows() == 1 => {
             // One pose, many wrenches: one stiffness, one Cholesky solve per wrench.
-            let k = Posing::new(mechanism, points).stiffness(0, method, &mut Vec::new());
+            let k = Posing::new(mechanism, points, method).stiffness(0, &mut Vec::new());
             run(ws.len(), &mut cols, status, cancel, |i, _, o| {
                 let k = k.as_ref().map_err(Clone::clone)?;
                 o.column(0)
@@ -349,7 +339,7 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         }
         _ => {
             // The factor of each row's verification solves its twist too.
-            let posing = Posing::new(mechanism, points);
+            let posing = Posing::loaded(mechanism, points, method, wrenches);
             run_with(
                 posing.rows(),
                 &mut cols,
@@ -357,7 +347,7 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
                 cancel,
                 Block::default,
                 |i, block, o| {
-                    let t = posing.deflection_in_block(i, method, &wrenches, block)?;
+                    let t = posing.deflection_in_block(i, block)?;
                     o.column(0).copy_from_slice(t.as_slice());
                     Ok(())
                 },
@@ -374,7 +364,8 @@ pub fn status<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     status: &mut [u8],
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
-    let posing = Posing::new(mechanism, points);
+    // Posing only: the method is not used.
+    let posing = Posing::new(mechanism, points, Method::default());
     run(posing.rows(), &mut [], status, cancel, |i, legs, _| {
         posing.pose(i, legs)
     })

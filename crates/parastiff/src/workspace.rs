@@ -28,9 +28,9 @@ where
     T: Send,
     F: Fn(&Matrix6<f64>) -> Result<T> + Sync,
 {
-    let posing = Posing::new(mechanism, poses);
+    let posing = Posing::new(mechanism, poses, method);
     map_rows(posing.rows(), |i, block| {
-        posing.stiffness_in_block(i, method, block).and_then(&f)
+        posing.stiffness_in_block(i, block).and_then(&f)
     })
 }
 
@@ -90,10 +90,9 @@ pub fn deflection_map<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     wrench: &Vector6<f64>,
     method: Method,
 ) -> Vec<Result<Vector6<f64>>> {
-    let posing = Posing::new(mechanism, points);
-    let wrenches = Wrenches::One(wrench.data.0[0]);
+    let posing = Posing::loaded(mechanism, points, method, Wrenches::One(wrench.data.0[0]));
     map_rows(posing.rows(), |i, block| {
-        posing.deflection_in_block(i, method, &wrenches, block)
+        posing.deflection_in_block(i, block)
     })
 }
 

@@ -1,5 +1,7 @@
 //! The one place that turns the rows of a batch into posed legs of a mechanism.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use nalgebra::{Matrix6, UnitQuaternion, Vector6};
 
 use super::{PoseRows, Wrenches};
@@ -9,7 +11,8 @@ use crate::kinematics::Mechanism;
 use crate::leg::PosedLeg;
 use crate::verify::Solves;
 
-/// A mechanism with the rows of one batch: row `i` posed, or its stiffness.
+/// A mechanism with the rows of one batch, its method (and, for a deflection, its wrenches):
+/// row `i` posed, or its stiffness, or its twist.
 ///
 /// The mechanism's [`default_orientation`](Mechanism::default_orientation) (what a bare point
 /// stands for) is asked once per batch, not once per row: for a model it is a roll–pitch–yaw
@@ -18,15 +21,42 @@ pub(crate) struct Posing<'a, M: ?Sized, R: ?Sized> {
     mechanism: &'a M,
     rows: &'a R,
     orientation: UnitQuaternion<f64>,
+    method: Method,
+    /// The wrenches the twists of [`Posing::deflection_in_block`] are for (`None`: none).
+    wrenches: Option<Wrenches<'a>>,
+    /// This posing's own number, never another's: what a [`Block`] records it was filled by.
+    id: u64,
 }
 
+/// The next [`Posing::id`]. From 1 (a [`Block`]'s 0 stands for "empty"); 2⁶⁴ batches would
+/// take centuries at a billion per second, so it does not wrap in practice.
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
 impl<'a, M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'a, M, R> {
-    /// `rows` of `mechanism`, its default orientation taken now.
-    pub(crate) fn new(mechanism: &'a M, rows: &'a R) -> Self {
+    /// `rows` of `mechanism` by `method`, its default orientation taken now.
+    pub(crate) fn new(mechanism: &'a M, rows: &'a R, method: Method) -> Self {
         Posing {
             mechanism,
             rows,
             orientation: mechanism.default_orientation(),
+            method,
+            wrenches: None,
+            // Only uniqueness matters, not ordering with other memory.
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+        }
+    }
+
+    /// `rows` of `mechanism` by `method` under `wrenches` (for
+    /// [`deflection_in_block`](Self::deflection_in_block)).
+    pub(crate) fn loaded(
+        mechanism: &'a M,
+        rows: &'a R,
+        method: Method,
+        wrenches: Wrenches<'a>,
+    ) -> Self {
+        Posing {
+            wrenches: Some(wrenches),
+            ..Posing::new(mechanism, rows, method)
         }
     }
 
@@ -41,16 +71,10 @@ impl<'a, M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'a, M, R> {
         self.mechanism.pose_legs_into(&pose, legs)
     }
 
-    /// Row `i`'s stiffness by `method` (verified, see [`stiffness_of_legs`]); `legs` is
-    /// scratch.
-    pub(crate) fn stiffness(
-        &self,
-        i: usize,
-        method: Method,
-        legs: &mut Vec<PosedLeg>,
-    ) -> Result<Matrix6<f64>> {
+    /// Row `i`'s stiffness (verified, see [`stiffness_of_legs`]); `legs` is scratch.
+    pub(crate) fn stiffness(&self, i: usize, legs: &mut Vec<PosedLeg>) -> Result<Matrix6<f64>> {
         self.pose(i, legs)?;
-        stiffness_of_legs(legs, method)
+        stiffness_of_legs(legs, self.method)
     }
 }
 
@@ -66,53 +90,45 @@ const _: () = assert!(super::CHUNK_ROWS.is_multiple_of(BLOCK_ROWS));
 
 /// The per-thread scratch of [`Posing::stiffness_in_block`]: the legs of one block of rows
 /// and their stiffnesses (the same bits and errors as [`Posing::stiffness`] row by row), and
-/// for [`Posing::deflection_in_block`] the twists its verification solved. A block serves one
-/// batch (one wrench source): its buffers are reused from block to block.
+/// for [`Posing::deflection_in_block`] the twists its verification solved. Its buffers are
+/// reused from block to block and from batch to batch, but its results only by the posing
+/// that filled it: it records the [`Posing`]'s number (unique to the posing, which fixes the
+/// mechanism, rows, method and wrenches) and the first row, and a request that differs in
+/// either refills it.
 #[derive(Debug, Default)]
 pub(crate) struct Block {
+    /// The [`Posing::id`] that filled it (0: never filled).
+    owner: u64,
     start: usize,
-    /// The number of rows evaluated (0 before the first block).
-    rows: usize,
     legs: Vec<Vec<PosedLeg>>,
     k: Vec<Result<Matrix6<f64>>>,
     twists: Vec<Option<[f64; 6]>>,
 }
 
 impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
-    /// Row `i`'s stiffness by `method`, as [`stiffness`](Self::stiffness), from `block`: its
-    /// whole block of rows is evaluated the first time one of them is asked.
+    /// Row `i`'s stiffness, as [`stiffness`](Self::stiffness), from `block`: its whole
+    /// block of rows is evaluated the first time one of them is asked.
     pub(crate) fn stiffness_in_block<'b>(
         &self,
         i: usize,
-        method: Method,
         block: &'b mut Block,
     ) -> Result<&'b Matrix6<f64>> {
-        let start = i - i % BLOCK_ROWS;
-        if block.rows == 0 || block.start != start {
-            self.fill(start, method, None, block);
-        }
+        let start = self.filled(i, block);
         block.k[i - start].as_ref().map_err(Clone::clone)
     }
 
-    /// Row `i`'s twist under its wrench of `wrenches`: [`analysis::deflection`] of
+    /// Row `i`'s twist under its wrench: [`analysis::deflection`] of
     /// [`stiffness_in_block`](Self::stiffness_in_block), the same bits and errors, with the
     /// factor of the verification where it is the deflection's (so `K` is factorised once).
-    /// `wrenches` must be the same for every row of `block`'s batch.
-    pub(crate) fn deflection_in_block(
-        &self,
-        i: usize,
-        method: Method,
-        wrenches: &Wrenches<'_>,
-        block: &mut Block,
-    ) -> Result<Vector6<f64>> {
-        let start = i - i % BLOCK_ROWS;
-        if block.rows == 0 || block.start != start {
-            self.fill(start, method, Some(wrenches), block);
-        }
+    /// A posing made by [`Posing::new`] has no wrench: every row is then
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter).
+    pub(crate) fn deflection_in_block(&self, i: usize, block: &mut Block) -> Result<Vector6<f64>> {
+        let start = self.filled(i, block);
         let k = block.k[i - start].as_ref().map_err(Clone::clone)?;
-        let wrench = Vector6::from(match wrenches {
-            Wrenches::One(w) => *w,
-            Wrenches::PerRow(ws) => ws[i],
+        let wrench = Vector6::from(match self.wrenches {
+            Some(Wrenches::One(w)) => w,
+            Some(Wrenches::PerRow(ws)) => ws[i],
+            None => return Err(no_wrench()),
         });
         match &block.twists[i - start] {
             Some(t) => analysis::deflection_solved(t, &wrench),
@@ -120,17 +136,26 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
         }
     }
 
+    /// The first row of row `i`'s block, `block` filled with it by this posing (unless it
+    /// already is). Inlined into every row's call, the filling not: the check is
+    /// a few instructions, the call of a function as large as `fill` (its saved registers and
+    /// frame) some forty.
+    #[inline(always)]
+    fn filled(&self, i: usize, block: &mut Block) -> usize {
+        let start = i - i % BLOCK_ROWS;
+        if block.owner != self.id || block.start != start {
+            self.fill(start, block);
+        }
+        start
+    }
+
     /// Poses rows `start..start + BLOCK_ROWS` (or to the last row) and condenses their legs,
-    /// and solves their twists under `wrenches` where the verification's factor allows.
-    fn fill(
-        &self,
-        start: usize,
-        method: Method,
-        wrenches: Option<&Wrenches<'_>>,
-        block: &mut Block,
-    ) {
+    /// and solves their twists under the posing's wrenches where the verification's factor
+    /// allows.
+    #[inline(never)]
+    fn fill(&self, start: usize, block: &mut Block) {
         let rows = BLOCK_ROWS.min(self.rows() - start);
-        (block.start, block.rows) = (start, rows);
+        (block.owner, block.start) = (self.id, start);
         block.legs.resize_with(rows, Vec::new);
         // A row's stiffness is overwritten where it lies (`Ok` with any matrix stands for a
         // posed row), rather than zeroed and moved in.
@@ -149,7 +174,7 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
         block.twists.clear();
         block.twists.resize(rows, None);
         let one;
-        let mut solves = match wrenches {
+        let mut solves = match &self.wrenches {
             None => None,
             Some(Wrenches::One(w)) => {
                 one = [*w];
@@ -163,6 +188,15 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
                 twists: &mut block.twists,
             }),
         };
-        stiffness_of_leg_sets(&sets[..rows], method, &mut block.k, solves.as_mut());
+        stiffness_of_leg_sets(&sets[..rows], self.method, &mut block.k, solves.as_mut());
+    }
+}
+
+/// The error of a deflection asked of a posing without wrenches (a bug of the caller).
+fn no_wrench() -> crate::Error {
+    crate::Error::InvalidParameter {
+        name: "wrench",
+        value: f64::NAN,
+        reason: "no wrench was given for the batch",
     }
 }
