@@ -200,3 +200,80 @@ fn no_wrench() -> crate::Error {
         reason: "no wrench was given for the batch",
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! A block reused by another posing: its results must not leak into the new one's.
+    use nalgebra::Vector6;
+
+    use super::{BLOCK_ROWS, Block, Posing};
+    use crate::Tripteron;
+    use crate::analysis::{self, Method};
+    use crate::batch::Wrenches;
+
+    /// A whole block of regular poses (the verification solves twists only for whole groups
+    /// of lanes).
+    const POINTS: [[f64; 3]; BLOCK_ROWS] = [
+        [0.5, 0.5, 0.5],
+        [0.3, 0.7, 0.2],
+        [0.9, 0.1, 0.9],
+        [0.2, 0.4, 0.6],
+        [0.6, 0.3, 0.4],
+        [0.7, 0.8, 0.3],
+        [0.1, 0.5, 0.8],
+        [0.4, 0.2, 0.7],
+    ];
+
+    /// The same rows under another wrench: the first posing's solved twists (the same first
+    /// row) must not be taken for the second's; each row is `K⁻¹ w` of its own wrench.
+    #[test]
+    fn a_block_keeps_no_twist_of_another_wrench() {
+        let robot = Tripteron::default();
+        let (a, b) = (
+            [1000.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, -500.0, 20.0, 1.0, 0.0, 3.0],
+        );
+        let mut block = Block::default();
+        let first = Posing::loaded(&robot, &POINTS, Method::Vjm, Wrenches::One(a));
+        let ta = first.deflection_in_block(1, &mut block).unwrap();
+        let second = Posing::loaded(&robot, &POINTS, Method::Vjm, Wrenches::One(b));
+        for i in 0..POINTS.len() {
+            let k = analysis::stiffness(&robot, POINTS[i], Method::Vjm).unwrap();
+            let want = analysis::deflection(&k, &Vector6::from(b)).unwrap();
+            assert_eq!(second.deflection_in_block(i, &mut block).unwrap(), want);
+        }
+        assert_ne!(ta, second.deflection_in_block(1, &mut block).unwrap());
+    }
+
+    /// The same rows by another method: the block's stiffnesses must be the new method's.
+    #[test]
+    fn a_block_keeps_no_stiffness_of_another_method() {
+        let robot = Tripteron::default();
+        let mut block = Block::default();
+        let vjm = Posing::new(&robot, &POINTS, Method::Vjm);
+        let k_vjm = *vjm.stiffness_in_block(0, &mut block).unwrap();
+        // Finite differences: not the analytic VJM's bits (MSA of one element per link is).
+        let fd = Method::VjmFiniteDifference;
+        let posing = Posing::new(&robot, &POINTS, fd);
+        for i in 0..POINTS.len() {
+            let want = analysis::stiffness(&robot, POINTS[i], fd).unwrap();
+            assert_eq!(*posing.stiffness_in_block(i, &mut block).unwrap(), want);
+        }
+        assert_ne!(k_vjm, *posing.stiffness_in_block(0, &mut block).unwrap());
+    }
+
+    /// Other rows of the same length: the block must pose the new rows.
+    #[test]
+    fn a_block_keeps_no_stiffness_of_other_rows() {
+        let robot = Tripteron::default();
+        let mut block = Block::default();
+        let other = POINTS.map(|[x, y, z]| [y, z, x]);
+        let first = Posing::new(&robot, &other, Method::Vjm);
+        first.stiffness_in_block(0, &mut block).unwrap();
+        let posing = Posing::new(&robot, &POINTS, Method::Vjm);
+        for i in 0..POINTS.len() {
+            let want = analysis::stiffness(&robot, POINTS[i], Method::Vjm).unwrap();
+            assert_eq!(*posing.stiffness_in_block(i, &mut block).unwrap(), want);
+        }
+    }
+}
