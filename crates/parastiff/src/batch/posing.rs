@@ -237,8 +237,8 @@ mod tests {
         let first = Posing::loaded(&robot, &POINTS, Method::Vjm, Wrenches::One(a));
         let ta = first.deflection_in_block(1, &mut block).unwrap();
         let second = Posing::loaded(&robot, &POINTS, Method::Vjm, Wrenches::One(b));
-        for i in 0..POINTS.len() {
-            let k = analysis::stiffness(&robot, POINTS[i], Method::Vjm).unwrap();
+        for (i, &point) in POINTS.iter().enumerate() {
+            let k = analysis::stiffness(&robot, point, Method::Vjm).unwrap();
             let want = analysis::deflection(&k, &Vector6::from(b)).unwrap();
             assert_eq!(second.deflection_in_block(i, &mut block).unwrap(), want);
         }
@@ -255,8 +255,8 @@ mod tests {
         // Finite differences: not the analytic VJM's bits (MSA of one element per link is).
         let fd = Method::VjmFiniteDifference;
         let posing = Posing::new(&robot, &POINTS, fd);
-        for i in 0..POINTS.len() {
-            let want = analysis::stiffness(&robot, POINTS[i], fd).unwrap();
+        for (i, &point) in POINTS.iter().enumerate() {
+            let want = analysis::stiffness(&robot, point, fd).unwrap();
             assert_eq!(*posing.stiffness_in_block(i, &mut block).unwrap(), want);
         }
         assert_ne!(k_vjm, *posing.stiffness_in_block(0, &mut block).unwrap());
@@ -271,8 +271,8 @@ mod tests {
         let first = Posing::new(&robot, &other, Method::Vjm);
         first.stiffness_in_block(0, &mut block).unwrap();
         let posing = Posing::new(&robot, &POINTS, Method::Vjm);
-        for i in 0..POINTS.len() {
-            let want = analysis::stiffness(&robot, POINTS[i], Method::Vjm).unwrap();
+        for (i, &point) in POINTS.iter().enumerate() {
+            let want = analysis::stiffness(&robot, point, Method::Vjm).unwrap();
             assert_eq!(*posing.stiffness_in_block(i, &mut block).unwrap(), want);
         }
     }
