@@ -153,8 +153,8 @@ where
 /// Each thread of the pool keeps one scratch for the whole batch, across chunks and groups,
 /// so that its buffers are allocated once per batch, not once per piece rayon splits a group
 /// into; chunks are still taken by whichever thread is free (work stealing). A chunk whose
-/// thread's scratch is unavailable (not a pool thread, or its scratch busy with another chunk
-/// this thread took while waiting inside a row, or poisoned by a panic) gets a fresh one.
+/// thread's scratch is unavailable (busy with another chunk this thread took while waiting
+/// inside a row, or poisoned by a panic) gets a fresh one.
 pub(crate) fn run_with<S, F>(
     rows: usize,
     columns: &mut [Column<'_>],
@@ -169,8 +169,11 @@ where
 {
     let mut chunks = chunks(rows, columns, status)?;
     let mut group = rayon::current_num_threads().max(1);
-    // Made empty (a `Block` or a `Vec` allocates on first use), so the unused ones cost nothing.
-    let slots: Vec<Mutex<S>> = (0..group).map(|_| Mutex::new(scratch())).collect();
+    // One per pool thread and one for the calling thread, which runs a group alone when rayon
+    // does not split it (e.g. one chunk). Made empty (a `Block` or a `Vec` allocates on first
+    // use), so the unused ones cost nothing.
+    let threads = group;
+    let slots: Vec<Mutex<S>> = (0..=threads).map(|_| Mutex::new(scratch())).collect();
     let mut at = 0;
     while at < chunks.len() {
         if cancel() {
@@ -181,9 +184,8 @@ where
         chunks[at..end].par_iter_mut().for_each(|c| {
             // `try_lock`: a row that waits inside rayon (e.g. a parallel solver) may have this
             // thread take another chunk, which must not wait for the first's scratch.
-            let slot = rayon::current_thread_index()
-                .and_then(|t| slots.get(t))
-                .and_then(|s| s.try_lock().ok());
+            let t = rayon::current_thread_index().filter(|&t| t < threads);
+            let slot = slots[t.unwrap_or(threads)].try_lock().ok();
             match slot {
                 Some(mut s) => c.evaluate(&mut *s, &row),
                 None => c.evaluate(&mut scratch(), &row),
