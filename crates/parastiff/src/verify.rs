@@ -31,7 +31,7 @@ pub(crate) mod columns;
 mod lanes;
 pub(crate) mod ldlt;
 #[cfg(target_arch = "x86_64")]
-pub(crate) use lanes::{stiffnesses_in_place, stiffnesses_solving};
+pub(crate) use lanes::stiffnesses_solving;
 
 /// The largest accepted relative a-posteriori error bound of a returned stiffness,
 /// `max |δK| / max |K|`. VJM and the chain condensation agree to ~1e-13 wherever the
@@ -86,15 +86,8 @@ pub(crate) fn stiffness_in_place(k: &mut Result<Matrix6<f64>>, error: f64, metho
     }
 }
 
-/// [`stiffness_in_place`] of every entry (one at a time on this target).
-#[cfg(not(target_arch = "x86_64"))]
-pub(crate) fn stiffnesses_in_place(ks: &mut [Result<Matrix6<f64>>], error: f64, method: Method) {
-    for k in ks {
-        stiffness_in_place(k, error, method);
-    }
-}
-
-/// [`stiffnesses_in_place`]; no twist is solved on this target (`solves` is left as it is).
+/// [`stiffness_in_place`] of every entry, one at a time on this target; no twist is solved
+/// here (`solves` is left as it is).
 #[cfg(not(target_arch = "x86_64"))]
 pub(crate) fn stiffnesses_solving(
     ks: &mut [Result<Matrix6<f64>>],
@@ -102,7 +95,9 @@ pub(crate) fn stiffnesses_solving(
     method: Method,
     _solves: Option<&mut Solves<'_>>,
 ) {
-    stiffnesses_in_place(ks, error, method);
+    for k in ks {
+        stiffness_in_place(k, error, method);
+    }
 }
 
 /// Wrenches to solve `K t = w` for with the `L D Lᵀ` factor that the verification of each
@@ -129,7 +124,7 @@ fn check(k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
 
 /// [`stiffness`]'s verdict from `max |K|`, `max |K − Kᵀ|` and whether `K` is positive
 /// definite (asked last): one place for the order of the checks and their errors, for one
-/// matrix and for the lanes of `stiffnesses_in_place`.
+/// matrix and for the lanes of `stiffnesses_solving`.
 #[inline(always)]
 fn decide(
     scale: f64,
@@ -325,7 +320,7 @@ mod tests {
                 .collect();
             for (error, method) in [(0.0, Method::Vjm), (1e-3, Method::VjmFiniteDifference)] {
                 let mut together = ks.clone();
-                stiffnesses_in_place(&mut together, error, method);
+                stiffnesses_solving(&mut together, error, method, None);
                 for (row, alone) in together.iter().zip(&ks) {
                     let mut alone = alone.clone();
                     stiffness_in_place(&mut alone, error, method);

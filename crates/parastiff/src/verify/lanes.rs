@@ -12,13 +12,8 @@ use crate::lane::{Lane, Lanes4};
 
 /// [`stiffness_in_place`] of every entry of `ks`, four at a time where the CPU has AVX2 and
 /// four consecutive entries hold a `K` (the others, and any lane whose sum of entries is not
-/// finite, one at a time).
-pub(crate) fn stiffnesses_in_place(ks: &mut [Result<Matrix6<f64>>], error: f64, method: Method) {
-    stiffnesses_solving(ks, error, method, None);
-}
-
-/// [`stiffnesses_in_place`], and with the factor of each `K` verified in lanes, the twists
-/// of `solves` (where [`crate::analysis::deflection`] would factorise the same `K`: unscaled).
+/// finite, one at a time); with the factor of each `K` verified in lanes, the twists of
+/// `solves` (where [`crate::analysis::deflection`] would factorise the same `K`: unscaled).
 pub(crate) fn stiffnesses_solving(
     ks: &mut [Result<Matrix6<f64>>],
     error: f64,
