@@ -854,7 +854,7 @@ def main() -> None:
         w("")
     if numpy_1e5:
         rust_seq = 1e9 / vjm_pose if vjm_pose else None
-        rust_par = 1e5 / maps[("vjm", "parallel", 100000)] * 1e9 if maps[("vjm", "parallel", 100000)] else None
+        rust_par = rust_rate  # the parallel 10⁵ map's throughput, from the targets above
         w(f"NumPy baseline `benches/python/vjm_numpy.py` (same model, vectorised over poses, "
           f"stiffness only), timed in this run at {numpy_1e5['n']:,} poses: **{fmt_rate(numpy_1e5['poses_per_s'])}** "
           f"({numpy_1e5['median_s']:.3f} s). Rust VJM: {fmt_rate(rust_seq)} per core (stiffness), "

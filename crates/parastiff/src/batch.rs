@@ -119,6 +119,7 @@ pub enum Outcome {
 /// copy of its column-major storage, fixed-size so the compiler unrolls and vectorises it).
 fn write_matrix(m: &Matrix6<f64>, out: &mut [f64]) {
     let columns = &m.data.0;
+    debug_assert!(out.len() >= 36, "a 6×6 row has 36 values");
     if let Some(out) = out.first_chunk_mut::<36>() {
         for r in 0..6 {
             for c in 0..6 {

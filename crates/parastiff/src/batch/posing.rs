@@ -91,8 +91,8 @@ const _: () = assert!(super::CHUNK_ROWS.is_multiple_of(BLOCK_ROWS));
 /// The per-thread scratch of [`Posing::stiffness_in_block`]: the legs of one block of rows
 /// and their stiffnesses (the same bits and errors as [`Posing::stiffness`] row by row), and
 /// for [`Posing::deflection_in_block`] the twists its verification solved. Its buffers are
-/// reused from block to block and from batch to batch, but its results only by the posing
-/// that filled it: it records the [`Posing`]'s number (unique to the posing, which fixes the
+/// reused from block to block (the batch's scratch of a pool thread serves one batch; a
+/// block could serve several), but its results only by the posing that filled it: it records the [`Posing`]'s number (unique to the posing, which fixes the
 /// mechanism, rows, method and wrenches) and the first row, and a request that differs in
 /// either refills it.
 #[derive(Debug, Default)]
@@ -120,8 +120,9 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
     /// Row `i`'s twist under its wrench: [`analysis::deflection`] of
     /// [`stiffness_in_block`](Self::stiffness_in_block), the same bits and errors, with the
     /// factor of the verification where it is the deflection's (so `K` is factorised once).
-    /// A posing made by [`Posing::new`] has no wrench: every row is then
-    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter).
+    /// A posing made by [`Posing::new`] has no wrench: every row whose `K` is found is then
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) (a row whose `K` failed
+    /// gives that error first).
     pub(crate) fn deflection_in_block(&self, i: usize, block: &mut Block) -> Result<Vector6<f64>> {
         let start = self.filled(i, block);
         let k = block.k[i - start].as_ref().map_err(Clone::clone)?;

@@ -75,7 +75,7 @@ pub(crate) fn condense_legs_verified(
     sum_legs(legs, rule, Some(method))
 }
 
-/// [`condense_legs`], verified if `verify` says as which method. The sum lives in the AVX2
+/// [`condense_legs`], verified as `verify`'s method if it is given. The sum lives in the AVX2
 /// variant where the CPU has it, so that it is zeroed, and moved into the result, by whole
 /// registers (not by `memset` and `memcpy` calls, as in baseline code).
 fn sum_legs(
