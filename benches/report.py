@@ -117,6 +117,11 @@ def machine() -> dict:
     status = capture(["git", "status", "--porcelain", "--untracked-files=no"])
     return {
         "cpu": fields.get("Model name", platform.processor() or "unknown"),
+        # Family and model tell CPU generations apart that share a model name (a VM's
+        # "AMD EPYC" may be Zen 3 or Zen 4), and the widest vector extension what it can do.
+        "family_model": f"family {fields.get('CPU family', '?')}, model {fields.get('Model', '?')}",
+        "widest_simd": next((f for f in ("avx512f", "avx2", "avx", "sse2")
+                             if f in fields.get("Flags", "").split()), "unknown"),
         "cpus": fields.get("CPU(s)", str(os.cpu_count())),
         "threads_per_core": fields.get("Thread(s) per core", "?"),
         "hypervisor": fields.get("Hypervisor vendor", "none"),
@@ -550,7 +555,8 @@ def main() -> None:
     w("")
     w("## Machine")
     w("")
-    w(f"- CPU: {mach['cpu']}, {mach['cpus']} logical CPUs ({mach['threads_per_core']} thread/core), "
+    w(f"- CPU: {mach['cpu']} ({mach['family_model']}; widest vector extension "
+      f"`{mach['widest_simd']}`), {mach['cpus']} logical CPUs ({mach['threads_per_core']} thread/core), "
       f"hypervisor: {mach['hypervisor']}; RAM {mach['mem']}")
     w(f"- {mach['os']}; {mach['rustc']}; Python {mach['python']}, NumPy {mach['numpy']}")
     w(f"- parastiff commit {mach['commit']}; generated {mach['date']}")
