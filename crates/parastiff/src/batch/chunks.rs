@@ -173,7 +173,7 @@ where
     // does not split it (e.g. one chunk). Made empty (a `Block` or a `Vec` allocates on first
     // use), so the unused ones cost nothing.
     let threads = group;
-    let slots: Vec<Mutex<S>> = (0..=threads).map(|_| Mutex::new(scratch())).collect();
+    let slots: Vec<Slot<S>> = (0..=threads).map(|_| Slot(Mutex::new(scratch()))).collect();
     let mut at = 0;
     while at < chunks.len() {
         if cancel() {
@@ -185,7 +185,7 @@ where
             // `try_lock`: a row that waits inside rayon (e.g. a parallel solver) may have this
             // thread take another chunk, which must not wait for the first's scratch.
             let t = rayon::current_thread_index().filter(|&t| t < threads);
-            let slot = slots[t.unwrap_or(threads)].try_lock().ok();
+            let slot = slots[t.unwrap_or(threads)].0.try_lock().ok();
             match slot {
                 Some(mut s) => c.evaluate(&mut *s, &row),
                 None => c.evaluate(&mut scratch(), &row),
@@ -207,13 +207,33 @@ where
     Ok(Outcome::Finished(summary))
 }
 
-/// Doubles a quick group, halves a slow one, so a group takes about [`GROUP_TARGET`].
+/// One thread's scratch, alone on its cache lines. Adjacent in a `Vec`, two threads' slots
+/// would share a line (a `Block` and its lock are under 128 bytes), which every chunk's lock
+/// and every block's refill would pass between their cores (false sharing). 128 bytes: the
+/// cores of x86 and Apple chips fetch lines in adjacent pairs.
+#[repr(align(128))]
+struct Slot<S>(Mutex<S>);
+
+/// Grows a quick group as far as its pace keeps the next one under [`GROUP_TARGET`] (×2, ×4
+/// or ×8), halves a slow one, so a group takes about [`GROUP_TARGET`].
+///
+/// Every group ends at a barrier (the last chunk's thread works while the other waits, and a
+/// caller outside the pool sleeps and wakes between groups), so the groups of a batch should
+/// be few: from one chunk per thread, doubling gives a 10⁵-row batch on two threads some ten
+/// groups, growing ×8 four to six (`map_rate` counts them).
+/// At most ×8, because a quick group may be one of rows that failed at once and say little
+/// of the pace of the rest.
 fn next_group(group: usize, took: Duration) -> usize {
-    if took < GROUP_TARGET / 2 {
-        group.saturating_mul(2)
-    } else if took > GROUP_TARGET * 2 {
-        (group / 2).max(1)
-    } else {
-        group
+    if took > GROUP_TARGET * 2 {
+        return (group / 2).max(1);
     }
+    let (mut next, mut pace) = (group, took);
+    for _ in 0..3 {
+        pace *= 2;
+        if pace >= GROUP_TARGET {
+            break;
+        }
+        next = next.saturating_mul(2);
+    }
+    next
 }
