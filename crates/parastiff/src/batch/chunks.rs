@@ -237,3 +237,27 @@ fn next_group(group: usize, took: Duration) -> usize {
     }
     next
 }
+
+#[cfg(test)]
+mod tests {
+    //! The group sizes: grown at the pace of the last group, never past the target.
+    use std::time::Duration;
+
+    use super::{GROUP_TARGET, next_group};
+
+    /// A group as quick as nothing grows ×8 (no more); one that took a third of the target
+    /// doubles (four times as many rows would overshoot it); a group within a factor two of
+    /// the target stays; a slow one halves, down to one chunk.
+    #[test]
+    fn a_group_grows_at_most_eightfold_and_never_past_the_target() {
+        assert_eq!(next_group(3, Duration::ZERO), 24);
+        assert_eq!(next_group(3, GROUP_TARGET / 9), 24);
+        assert_eq!(next_group(3, GROUP_TARGET / 7), 12);
+        assert_eq!(next_group(3, GROUP_TARGET / 3), 6);
+        assert_eq!(next_group(3, GROUP_TARGET * 3 / 4), 3);
+        assert_eq!(next_group(3, GROUP_TARGET * 2), 3);
+        assert_eq!(next_group(3, GROUP_TARGET * 3), 1);
+        assert_eq!(next_group(1, GROUP_TARGET * 3), 1);
+        assert_eq!(next_group(usize::MAX / 2, Duration::ZERO), usize::MAX);
+    }
+}
