@@ -144,7 +144,7 @@ impl<const N: usize> Solver<'_, N> {
 
     /// `q + Δq` evaluated.
     fn moved(&self, from: &Point<N>, dq: &[f64; N]) -> Point<N> {
-        self.point(std::array::from_fn(|i| from.q[i] + dq[i]))
+        self.point(sum(&from.q, dq))
     }
 
     /// The point in slot `i`: `pts[0]`, `pts[1]` or the seed ([`SEED`]).
@@ -183,7 +183,7 @@ impl<const N: usize> Solver<'_, N> {
                 break;
             };
             let dq = factor.step(&from.at.jac, miss.newton());
-            let q = std::array::from_fn(|i| from.q[i] + dq[i]);
+            let q = sum(&from.q, &dq);
             let next = if here == 0 { 1 } else { 0 };
             pts[next].q = q;
             self.compiled.evaluate_into(&q, &mut pts[next].at);
@@ -244,10 +244,17 @@ impl<const N: usize> Solver<'_, N> {
         let goal = leg_goal(target, leg);
         // A recognised leg's closed-form start on the seed's branch, if the corrector closes it.
         if let Some(q) = self.start.and_then(|s| s.guess::<N>(&goal)) {
-            let mut pts = [self.point(q), Point::blank()];
-            if let Some((solved, residual)) =
-                self.correct(&mut pts, 0, &Frame::of(&goal), tolerance)
-            {
+            let frame = Frame::of(&goal);
+            // The corrector's first test, on the start evaluated in place (a closed-form start
+            // usually closes the leg already): no second slot, no copy of the point.
+            let mut first = Point::blank();
+            first.q = q;
+            self.compiled.evaluate_into(&q, &mut first.at);
+            if let Some(residual) = first.at.misclosure(&frame).accepted(tolerance) {
+                return self.finish(&first, residual, settings);
+            }
+            let mut pts = [first, Point::blank()];
+            if let Some((solved, residual)) = self.correct(&mut pts, 0, &frame, tolerance) {
                 return self.finish(&pts[solved], residual, settings);
             }
         }
@@ -366,6 +373,16 @@ pub fn rank_measure(cols: &[Vector6<f64>]) -> f64 {
             ratio(g.symmetric_eigenvalues().as_slice())
         }
     }
+}
+
+/// `a + b`, written out (`array::from_fn` is not always inlined into the corrector).
+#[inline]
+fn sum<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {
+    let mut out = *a;
+    for (o, d) in out.iter_mut().zip(b) {
+        *o += d;
+    }
+    out
 }
 
 /// `P(σ)` between `from` and `to`: linear in position, spherical in orientation.

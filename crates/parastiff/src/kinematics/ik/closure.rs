@@ -37,10 +37,13 @@ pub(crate) struct Frame {
 
 impl Frame {
     /// The frame of an isometry.
+    #[inline]
     pub fn of(iso: &Isometry3<f64>) -> Self {
         let m = iso.rotation.to_rotation_matrix().into_inner();
+        // Columns written out: `array::map` (`try_map`) is not always inlined here.
+        let column = |j: usize| Vector3::new(m[(0, j)], m[(1, j)], m[(2, j)]);
         Frame {
-            r: [0, 1, 2].map(|j| m.column(j).into_owned()),
+            r: [column(0), column(1), column(2)],
             t: iso.translation.vector,
         }
     }
@@ -70,7 +73,7 @@ impl Frame {
             Motion::Translation(d) => self.t += self.rotate(d),
             Motion::Isometry(r, d) => {
                 self.t += self.rotate(d);
-                self.r = r.map(|col| self.rotate(&col));
+                self.r = [self.rotate(&r[0]), self.rotate(&r[1]), self.rotate(&r[2])];
             }
         }
     }
@@ -191,9 +194,13 @@ impl Axis {
             Axis::Z(sign) => turn_pair(x, y, c, s * sign),
             Axis::General(a) => {
                 // Rodrigues: Rot = c I + s [a]ₓ + (1 − c) a aᵀ, column by column.
-                let cols = [Vector3::x(), Vector3::y(), Vector3::z()]
-                    .map(|e| e * c + a.cross(&e) * s + a * ((1.0 - c) * a.dot(&e)));
-                f.r = cols.map(|col| f.rotate(&col));
+                let column = |e: Vector3<f64>| e * c + a.cross(&e) * s + a * ((1.0 - c) * a.dot(&e));
+                let cols = [
+                    column(Vector3::x()),
+                    column(Vector3::y()),
+                    column(Vector3::z()),
+                ];
+                f.r = [f.rotate(&cols[0]), f.rotate(&cols[1]), f.rotate(&cols[2])];
             }
         }
     }

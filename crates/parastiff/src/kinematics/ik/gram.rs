@@ -48,7 +48,10 @@ impl<const N: usize> Factor<N> {
 
     /// `Δq = (L Lᵀ)⁻¹ Jᵀe` for the columns `jac` of the factor (a Gauss–Newton step).
     pub fn step(&self, jac: &[Vector6<f64>; N], e: &Vector6<f64>) -> [f64; N] {
-        let mut b: [f64; N] = std::array::from_fn(|i| dot6(&jac[i], e));
+        let mut b = [0.0; N];
+        for (bi, col) in b.iter_mut().zip(jac) {
+            *bi = dot6(col, e);
+        }
         cholesky_substitute(&self.l, &mut b);
         b
     }

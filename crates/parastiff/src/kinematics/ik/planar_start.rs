@@ -69,8 +69,9 @@ fn angle(v: &Vector2<f64>) -> f64 {
 }
 
 /// `x + 2πn` within `π` of `near`.
+#[inline]
 fn near(x: f64, near: f64) -> f64 {
-    x + TAU * ((near - x) / TAU).round()
+    x + TAU * super::start::turns((near - x) / TAU)
 }
 
 impl PlanarStart {

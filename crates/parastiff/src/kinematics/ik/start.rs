@@ -34,3 +34,15 @@ impl Start {
         }
     }
 }
+
+/// `y.round()` (the whole turns between a closed-form angle and the seed's): `±0` with the
+/// sign of `y` when `|y| < 1/2` (the usual case, exactly what `round` gives) without the
+/// library call `round` is on x86-64 without SSE4.1.
+#[inline]
+pub(super) fn turns(y: f64) -> f64 {
+    if y.abs() < 0.5 {
+        0.0f64.copysign(y)
+    } else {
+        y.round()
+    }
+}

@@ -71,8 +71,9 @@ fn sign(x: f64) -> f64 {
 }
 
 /// `x + 2πn` within `π` of `near`.
+#[inline]
 fn near(x: f64, near: f64) -> f64 {
-    x + TAU * ((near - x) / TAU).round()
+    x + TAU * super::start::turns((near - x) / TAU)
 }
 
 /// `Rot(e_k, θ)` from `cos θ` and `sin θ`.
