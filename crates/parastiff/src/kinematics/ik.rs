@@ -60,10 +60,10 @@ pub(crate) mod tests;
 
 use nalgebra::{Isometry3, Matrix6, SMatrix, Translation3, Vector6};
 
-pub(crate) use self::closure::{Axis, Frame};
+pub(crate) use self::closure::Frame;
 use self::closure::{CompiledLeg, Evaluation};
 use self::kernels::LegKernel;
-pub(crate) use self::kernels::LegKernels;
+pub(crate) use self::kernels::{LegKernels, Placement};
 use super::chain::platform_of;
 use crate::error::{Error, Result};
 use crate::model::{IkSettings, LegModel};
@@ -83,6 +83,11 @@ const MIN_STEP: f64 = 1.0 / 4096.0;
 const DESCENT_ITERATIONS: usize = 200;
 /// Closure accepted at intermediate continuation points.
 const INTERMEDIATE_TOLERANCE: f64 = 1e-8;
+
+/// `[sin qᵢ, cos qᵢ]` of each revolute joint of a solution (chain order; other entries
+/// unspecified), as the IK's evaluation of it computed them ([`sincos::sin_cos`]): placing
+/// the leg turns its frames by them instead of computing them again (the same bits).
+pub(crate) type Turns = [[f64; 2]; MAX_DOF];
 
 /// The IK solution of one leg: its joint values (the first `dof` entries of `q`), with the
 /// final residual; the leg is regular (its rank measure exceeds the singularity tolerance).
@@ -238,7 +243,12 @@ impl<const N: usize> Solver<'_, N> {
 
     /// The continuation from the seed to `target`, then the singularity test
     /// (see [`solve_leg`]).
-    fn solve(&self, target: &Isometry3<f64>, settings: &IkSettings) -> Result<LegSolution> {
+    fn solve(
+        &self,
+        target: &Isometry3<f64>,
+        settings: &IkSettings,
+        turns: &mut Turns,
+    ) -> Result<LegSolution> {
         let (leg, tolerance) = (self.leg, settings.tolerance);
         let seed = self.seed;
         let goal = leg_goal(target, leg);
@@ -251,11 +261,11 @@ impl<const N: usize> Solver<'_, N> {
             first.q = q;
             self.compiled.evaluate_into(&q, &mut first.at);
             if let Some(residual) = first.at.misclosure(&frame).accepted(tolerance) {
-                return self.finish(&first, residual, settings);
+                return self.finish(&first, residual, settings, turns);
             }
             let mut pts = [first, Point::blank()];
             if let Some((solved, residual)) = self.correct(&mut pts, 0, &frame, tolerance) {
-                return self.finish(&pts[solved], residual, settings);
+                return self.finish(&pts[solved], residual, settings, turns);
             }
         }
         // P₀ = F(seed) · attach⁻¹, needed only when the full step fails.
@@ -307,14 +317,22 @@ impl<const N: usize> Solver<'_, N> {
                 residual
             }
         };
-        self.finish(here, residual, settings)
+        self.finish(here, residual, settings, turns)
     }
 
-    /// The solution `here` (closed with `residual`) after the singularity test.
-    fn finish(&self, here: &Point<N>, residual: f64, settings: &IkSettings) -> Result<LegSolution> {
+    /// The solution `here` (closed with `residual`) after the singularity test, with its
+    /// joints' `turns`.
+    fn finish(
+        &self,
+        here: &Point<N>,
+        residual: f64,
+        settings: &IkSettings,
+        turns: &mut Turns,
+    ) -> Result<LegSolution> {
         self.check_regular(&here.at.jac, settings.singularity_tolerance)?;
         let mut q = [0.0; MAX_DOF];
         q[..self.dof].copy_from_slice(&here.q[..self.dof]);
+        turns[..self.dof].copy_from_slice(&here.at.turns[..self.dof]);
         Ok(LegSolution {
             q,
             dof: self.dof,

@@ -14,7 +14,7 @@ use super::{ChainItem, LegModel, Model, soundness};
 use crate::analysis::{self, Method, WorstCase};
 use crate::beam::PosedBeam;
 use crate::error::Result;
-use crate::kinematics::ik::{Axis, Frame};
+use crate::kinematics::ik::{MAX_DOF, Placement, Turns};
 use crate::kinematics::{IntoPose, Mechanism, checked_pose, pose_of};
 use crate::leg::{Element, Joint, JointKind, PosedLeg};
 
@@ -26,9 +26,22 @@ impl Mechanism for Model {
             name: Arc::from(""),
             elements: Vec::new(),
         });
+        let mut turns = [[0.0; 2]; MAX_DOF];
         for (i, (out, leg)) in legs.iter_mut().zip(&self.legs).enumerate() {
-            let solution = self.kernels.solve(i, leg, pose, self.size, &self.ik)?;
-            place_leg(leg, self.sound[i], solution.joints(), pose, out)?;
+            let solution = self.kernels.solve(i, leg, pose, self.size, &self.ik, &mut turns)?;
+            let built;
+            let placement = match self.kernels.placement(i) {
+                Some(p) => p,
+                None => {
+                    built = Placement::of(leg);
+                    &built
+                }
+            };
+            let joints = Solved {
+                q: solution.joints(),
+                turns: &turns,
+            };
+            place_leg(leg, placement, self.sound[i], joints, pose, out)?;
         }
         Ok(())
     }
@@ -41,27 +54,38 @@ impl Mechanism for Model {
     }
 }
 
-/// Places `leg` at joint values `q` (its IK solution for platform pose `pose`) into `out`:
+/// A leg's IK solution: joint values and the `[sin, cos]` of its revolute joints.
+#[derive(Clone, Copy)]
+struct Solved<'a> {
+    q: &'a [f64],
+    turns: &'a Turns,
+}
+
+/// Places `leg` (with its `placement` data) at joint values `joints.q` (its IK solution for
+/// platform pose `pose`, turning revolute joints by `joints.turns`) into `out`:
 /// joints (world axis and origin; a prismatic joint followed by a rigid element over its
 /// displacement), beams (end points, local frame `R_F · local`, elements),
 /// rigid offsets, then the rigid element from the attachment point to the platform point;
 /// checked ([`checked_placement`]).
 ///
-/// The frame `F` is walked as the IK's [`Frame`] (a 3×3 rotation by columns and an origin,
-/// turned by [`Axis::turn`]), so a beam's rotation is `R_F` itself, not a quaternion
+/// The frame `F` is walked as the IK's [`Frame`](crate::kinematics::ik::Frame) (a 3×3
+/// rotation by columns and an origin, turned by the IK's `Axis::turn_by` with the
+/// evaluation's `[sin, cos]`), so a beam's rotation is `R_F` itself, not a quaternion
 /// converted per link, and a revolute joint about a coordinate axis turns two columns.
 fn place_leg(
     leg: &LegModel,
+    placement: &Placement,
     sound: bool,
-    q: &[f64],
+    joints: Solved<'_>,
     pose: &Isometry3<f64>,
     out: &mut PosedLeg,
 ) -> Result<()> {
+    let q = joints.q;
     if *out.name != *leg.name {
         out.name = Arc::from(leg.name.as_str());
     }
     out.elements.clear();
-    let mut f = Frame::of(&leg.base);
+    let mut f = placement.base;
     let mut i = 0;
     for item in &leg.chain {
         let here = Point3::from(f.t);
@@ -71,7 +95,7 @@ fn place_leg(
                 // point and a rigid element carries its displacement `q a` (a translation
                 // compliance does not depend on where it acts); a revolute joint keeps the
                 // origin and its axis.
-                let axis = Axis::of(&j.axis);
+                let axis = placement.axes[i];
                 let world = axis.in_world(&f);
                 out.elements.push(Element::Joint(Joint {
                     kind: j.kind,
@@ -87,7 +111,10 @@ fn place_leg(
                             to: Point3::from(f.t),
                         });
                     }
-                    JointKind::Revolute => axis.turn(&mut f, q[i]),
+                    JointKind::Revolute => {
+                        let [s, c] = joints.turns[i];
+                        axis.turn_by(&mut f, s, c);
+                    }
                 }
                 i += 1;
             }
@@ -167,7 +194,8 @@ impl Model {
             .iter()
             .enumerate()
             .map(|(i, leg)| {
-                let solution = self.kernels.solve(i, leg, &pose, self.size, &self.ik)?;
+                let turns = &mut [[0.0; 2]; MAX_DOF];
+                let solution = self.kernels.solve(i, leg, &pose, self.size, &self.ik, turns)?;
                 Ok(solution.joints().to_vec())
             })
             .collect()

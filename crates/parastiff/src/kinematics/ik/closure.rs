@@ -182,10 +182,10 @@ impl Axis {
         }
     }
 
-    /// `R ← R · Rot(a, q)`.
+    /// `R ← R · Rot(a, q)` for `(s, c) = `[`sin_cos`]`(q)` (computed once per evaluation;
+    /// placing a solved leg reuses its evaluation's).
     #[inline(always)]
-    pub fn turn(&self, f: &mut Frame, q: f64) {
-        let (s, c) = sin_cos(q);
+    pub fn turn_by(&self, f: &mut Frame, s: f64, c: f64) {
         // Rot(±e_k, q) = Rot(e_k, ±q) turns the two columns after k (cyclically).
         let [x, y, z] = &mut f.r;
         match *self {
@@ -276,6 +276,7 @@ impl<const N: usize> CompiledLeg<N> {
         let mut out = Evaluation {
             end: self.head,
             jac: [Vector6::zeros(); N],
+            turns: [[0.0; 2]; N],
             size: self.size,
         };
         self.evaluate_into(q, &mut out);
@@ -286,7 +287,8 @@ impl<const N: usize> CompiledLeg<N> {
     /// column holds `[o; a]` until the end point is known, then `[a × (F.t − o)/s; a]`.
     pub fn evaluate_into(&self, q: &[f64; N], out: &mut Evaluation<N>) {
         let mut f = self.head;
-        for ((joint, col), &qi) in self.joints.iter().zip(&mut out.jac).zip(q) {
+        let joints = self.joints.iter().zip(&mut out.jac).zip(&mut out.turns);
+        for (((joint, col), turn), &qi) in joints.zip(q) {
             let a = joint.axis.in_world(&f);
             match joint.kind {
                 JointKind::Prismatic => {
@@ -296,7 +298,9 @@ impl<const N: usize> CompiledLeg<N> {
                 }
                 JointKind::Revolute => {
                     *col = Vector6::new(f.t.x, f.t.y, f.t.z, a.x, a.y, a.z);
-                    joint.axis.turn(&mut f, qi);
+                    let (s, c) = sin_cos(qi);
+                    *turn = [s, c];
+                    joint.axis.turn_by(&mut f, s, c);
                 }
             }
             if !matches!(joint.after, Motion::Identity) {
@@ -325,6 +329,9 @@ pub(super) struct Evaluation<const N: usize> {
     pub end: Frame,
     /// `J = [v₁/s … vₙ/s; ω₁ … ωₙ]` by columns.
     pub jac: [Vector6<f64>; N],
+    /// `[sin qᵢ, cos qᵢ]` ([`sin_cos`]) of each revolute joint (zeros for the others), so
+    /// that placing the solved leg does not compute them again.
+    pub turns: [[f64; 2]; N],
     size: f64,
 }
 
@@ -340,6 +347,7 @@ impl<const N: usize> Evaluation<N> {
                 t: ZERO3,
             },
             jac: [ZERO6; N],
+            turns: [[0.0; 2]; N],
             size: 0.0,
         }
     }

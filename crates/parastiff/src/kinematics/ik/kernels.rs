@@ -3,12 +3,13 @@
 
 use nalgebra::Isometry3;
 
-use super::closure::CompiledLeg;
+use super::closure::{Axis, CompiledLeg, Frame};
 use super::gram::Factor;
+use super::sincos::sin_cos;
 use super::start::Start;
-use super::{LegSolution, MAX_DOF, Point, Solver, solve_leg};
+use super::{LegSolution, MAX_DOF, Point, Solver, Turns, solve_leg};
 use crate::error::{Error, Result};
-use crate::model::{IkSettings, LegModel};
+use crate::model::{ChainItem, IkSettings, LegModel};
 
 /// A leg compiled for `N` joints, with its seed evaluated (pose-independent model data).
 #[derive(Debug, Clone)]
@@ -42,6 +43,7 @@ impl<const N: usize> Kernel<N> {
         leg: &LegModel,
         target: &Isometry3<f64>,
         settings: &IkSettings,
+        turns: &mut Turns,
     ) -> Result<LegSolution> {
         let solver = Solver {
             leg,
@@ -51,7 +53,7 @@ impl<const N: usize> Kernel<N> {
             start: self.start.as_ref(),
             dof: leg.seed.len(),
         };
-        solver.solve(target, settings)
+        solver.solve(target, settings, turns)
     }
 }
 
@@ -140,25 +142,63 @@ impl LegKernel {
         target: &Isometry3<f64>,
         settings: &IkSettings,
     ) -> Result<LegSolution> {
+        self.solve_into(leg, target, settings, &mut [[0.0; 2]; MAX_DOF])
+    }
+
+    /// [`solve`](Self::solve), with the solution's [`Turns`].
+    fn solve_into(
+        &self,
+        leg: &LegModel,
+        target: &Isometry3<f64>,
+        settings: &IkSettings,
+        turns: &mut Turns,
+    ) -> Result<LegSolution> {
         match self {
-            LegKernel::D0(k) => k.solve(leg, target, settings),
-            LegKernel::D1(k) => k.solve(leg, target, settings),
-            LegKernel::D2(k) => k.solve(leg, target, settings),
-            LegKernel::D3(k) => k.solve(leg, target, settings),
-            LegKernel::D4(k) => k.solve(leg, target, settings),
-            LegKernel::D5(k) => k.solve(leg, target, settings),
-            LegKernel::D6(k) => k.solve(leg, target, settings),
-            LegKernel::Padded(k) => k.solve(leg, target, settings),
+            LegKernel::D0(k) => k.solve(leg, target, settings, turns),
+            LegKernel::D1(k) => k.solve(leg, target, settings, turns),
+            LegKernel::D2(k) => k.solve(leg, target, settings, turns),
+            LegKernel::D3(k) => k.solve(leg, target, settings, turns),
+            LegKernel::D4(k) => k.solve(leg, target, settings, turns),
+            LegKernel::D5(k) => k.solve(leg, target, settings, turns),
+            LegKernel::D6(k) => k.solve(leg, target, settings, turns),
+            LegKernel::Padded(k) => k.solve(leg, target, settings, turns),
+        }
+    }
+}
+
+/// What placing a leg needs of its fixed data, decoded once with the model: the base frame
+/// ([`Frame::of`]) and each joint's axis ([`Axis::of`]), chain order.
+#[derive(Debug, Clone)]
+pub(crate) struct Placement {
+    /// `Frame::of(&leg.base)`.
+    pub base: Frame,
+    /// `Axis::of` of every joint's axis.
+    pub axes: Vec<Axis>,
+}
+
+impl Placement {
+    /// The placement data of `leg`.
+    pub(crate) fn of(leg: &LegModel) -> Self {
+        let axes = leg.chain.iter().filter_map(|item| match item {
+            ChainItem::Joint(j) => Some(Axis::of(&j.axis)),
+            _ => None,
+        });
+        Placement {
+            base: Frame::of(&leg.base),
+            axes: axes.collect(),
         }
     }
 }
 
 /// Every leg of a model compiled for the IK with its seed evaluated, built once with the
 /// model (the model is immutable, so this is model data, not state across poses: a pose's
-/// result is the same bits as [`solve_leg`]'s). Compares equal always: it is a function
-/// of the legs and the size, which the model compares.
+/// result is the same bits as [`solve_leg`]'s), with each leg's [`Placement`]. Compares
+/// equal always: it is a function of the legs and the size, which the model compares.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct LegKernels(Vec<Option<LegKernel>>);
+pub(crate) struct LegKernels {
+    kernels: Vec<Option<LegKernel>>,
+    placements: Vec<Placement>,
+}
 
 impl PartialEq for LegKernels {
     fn eq(&self, _: &Self) -> bool {
@@ -170,10 +210,18 @@ impl LegKernels {
     /// The kernels of `legs` with length scale `size` (`None` for a leg the IK rejects;
     /// solving it gives [`solve_leg`]'s error).
     pub(crate) fn new(legs: &[LegModel], size: f64) -> Self {
-        LegKernels(legs.iter().map(|l| LegKernel::new(l, size).ok()).collect())
+        LegKernels {
+            kernels: legs.iter().map(|l| LegKernel::new(l, size).ok()).collect(),
+            placements: legs.iter().map(Placement::of).collect(),
+        }
     }
 
-    /// [`solve_leg`] for `leg`, the model's leg number `i`.
+    /// The [`Placement`] of the model's leg number `i`, if built.
+    pub(crate) fn placement(&self, i: usize) -> Option<&Placement> {
+        self.placements.get(i)
+    }
+
+    /// [`solve_leg`] for `leg`, the model's leg number `i`, with the solution's [`Turns`].
     ///
     /// # Errors
     /// As [`solve_leg`].
@@ -184,10 +232,19 @@ impl LegKernels {
         target: &Isometry3<f64>,
         size: f64,
         settings: &IkSettings,
+        turns: &mut Turns,
     ) -> Result<LegSolution> {
-        match self.0.get(i) {
-            Some(Some(kernel)) => kernel.solve(leg, target, settings),
-            _ => solve_leg(leg, target, size, settings),
+        match self.kernels.get(i) {
+            Some(Some(kernel)) => kernel.solve_into(leg, target, settings, turns),
+            _ => {
+                let solution = solve_leg(leg, target, size, settings)?;
+                // As the evaluation would have them (the same function of the same values).
+                for (turn, &q) in turns.iter_mut().zip(solution.joints()) {
+                    let (s, c) = sin_cos(q);
+                    *turn = [s, c];
+                }
+                Ok(solution)
+            }
         }
     }
 }
