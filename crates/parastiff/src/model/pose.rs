@@ -28,7 +28,9 @@ impl Mechanism for Model {
         });
         let mut turns = [[0.0; 2]; MAX_DOF];
         for (i, (out, leg)) in legs.iter_mut().zip(&self.legs).enumerate() {
-            let solution = self.kernels.solve(i, leg, pose, self.size, &self.ik, &mut turns)?;
+            let solution = self
+                .kernels
+                .solve(i, leg, pose, self.size, &self.ik, &mut turns)?;
             let built;
             let placement = match self.kernels.placement(i) {
                 Some(p) => p,
@@ -195,7 +197,9 @@ impl Model {
             .enumerate()
             .map(|(i, leg)| {
                 let turns = &mut [[0.0; 2]; MAX_DOF];
-                let solution = self.kernels.solve(i, leg, &pose, self.size, &self.ik, turns)?;
+                let solution = self
+                    .kernels
+                    .solve(i, leg, &pose, self.size, &self.ik, turns)?;
                 Ok(solution.joints().to_vec())
             })
             .collect()

@@ -194,7 +194,8 @@ impl Axis {
             Axis::Z(sign) => turn_pair(x, y, c, s * sign),
             Axis::General(a) => {
                 // Rodrigues: Rot = c I + s [a]ₓ + (1 − c) a aᵀ, column by column.
-                let column = |e: Vector3<f64>| e * c + a.cross(&e) * s + a * ((1.0 - c) * a.dot(&e));
+                let column =
+                    |e: Vector3<f64>| e * c + a.cross(&e) * s + a * ((1.0 - c) * a.dot(&e));
                 let cols = [
                     column(Vector3::x()),
                     column(Vector3::y()),
