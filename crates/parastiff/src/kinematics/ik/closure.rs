@@ -430,7 +430,40 @@ fn rotation_angle(q: &UnitQuaternion<f64>) -> f64 {
 mod tests {
     use nalgebra::{UnitQuaternion, Vector3};
 
-    use super::rotation_angle;
+    use super::{CompiledLeg, rotation_angle};
+    use crate::Tripteron;
+    use crate::kinematics::ik::sincos::sin_cos;
+    use crate::leg::JointKind;
+    use crate::model::ChainItem;
+
+    #[test]
+    fn an_evaluation_keeps_the_sin_cos_of_its_revolute_joints() {
+        let model = Tripteron::default().to_model();
+        for leg in model.legs() {
+            let kinds: Vec<JointKind> = (leg.chain.iter())
+                .filter_map(|item| match item {
+                    ChainItem::Joint(j) => Some(j.kind),
+                    _ => None,
+                })
+                .collect();
+            let compiled = CompiledLeg::<4>::new(leg, model.size());
+            for q in [
+                [0.3, 0.2, -1.1, 2.9],
+                [-0.1, 4.0, 0.5, -1e3],
+                [0.0, -0.0, 1e-9, 3e3],
+            ] {
+                let at = compiled.evaluate(&q);
+                for ((kind, turn), &value) in kinds.iter().zip(&at.turns).zip(&q) {
+                    let expected = match kind {
+                        JointKind::Revolute => sin_cos(value),
+                        JointKind::Prismatic => (0.0, 0.0),
+                    };
+                    assert_eq!(turn[0].to_bits(), expected.0.to_bits(), "{q:?}");
+                    assert_eq!(turn[1].to_bits(), expected.1.to_bits(), "{q:?}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_short_angle_is_nalgebras_to_rounding() {

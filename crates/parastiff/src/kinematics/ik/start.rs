@@ -46,3 +46,33 @@ pub(super) fn turns(y: f64) -> f64 {
         y.round()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::turns;
+
+    #[test]
+    fn turns_is_round_bit_for_bit() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            0.5f64.next_down(),
+            (-0.5f64).next_up(),
+            1.5,
+            -2.5,
+            1e300,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        values.extend((-4000..=4000).map(|i| f64::from(i) * 1.37e-3));
+        values.extend((0..200).map(|e| 2f64.powi(-e) * 0.3));
+        for y in values {
+            assert_eq!(turns(y).to_bits(), y.round().to_bits(), "{y:e}");
+        }
+    }
+}
