@@ -37,10 +37,13 @@ pub(crate) struct Frame {
 
 impl Frame {
     /// The frame of an isometry.
+    #[inline]
     pub fn of(iso: &Isometry3<f64>) -> Self {
         let m = iso.rotation.to_rotation_matrix().into_inner();
+        // Columns written out: `array::map` (`try_map`) is not always inlined here.
+        let column = |j: usize| Vector3::new(m[(0, j)], m[(1, j)], m[(2, j)]);
         Frame {
-            r: [0, 1, 2].map(|j| m.column(j).into_owned()),
+            r: [column(0), column(1), column(2)],
             t: iso.translation.vector,
         }
     }
@@ -70,7 +73,7 @@ impl Frame {
             Motion::Translation(d) => self.t += self.rotate(d),
             Motion::Isometry(r, d) => {
                 self.t += self.rotate(d);
-                self.r = r.map(|col| self.rotate(&col));
+                self.r = [self.rotate(&r[0]), self.rotate(&r[1]), self.rotate(&r[2])];
             }
         }
     }
@@ -179,10 +182,10 @@ impl Axis {
         }
     }
 
-    /// `R ← R · Rot(a, q)`.
+    /// `R ← R · Rot(a, q)` for `(s, c) = `[`sin_cos`]`(q)` (computed once per evaluation;
+    /// placing a solved leg reuses its evaluation's).
     #[inline(always)]
-    pub fn turn(&self, f: &mut Frame, q: f64) {
-        let (s, c) = sin_cos(q);
+    pub fn turn_by(&self, f: &mut Frame, s: f64, c: f64) {
         // Rot(±e_k, q) = Rot(e_k, ±q) turns the two columns after k (cyclically).
         let [x, y, z] = &mut f.r;
         match *self {
@@ -191,9 +194,14 @@ impl Axis {
             Axis::Z(sign) => turn_pair(x, y, c, s * sign),
             Axis::General(a) => {
                 // Rodrigues: Rot = c I + s [a]ₓ + (1 − c) a aᵀ, column by column.
-                let cols = [Vector3::x(), Vector3::y(), Vector3::z()]
-                    .map(|e| e * c + a.cross(&e) * s + a * ((1.0 - c) * a.dot(&e)));
-                f.r = cols.map(|col| f.rotate(&col));
+                let column =
+                    |e: Vector3<f64>| e * c + a.cross(&e) * s + a * ((1.0 - c) * a.dot(&e));
+                let cols = [
+                    column(Vector3::x()),
+                    column(Vector3::y()),
+                    column(Vector3::z()),
+                ];
+                f.r = [f.rotate(&cols[0]), f.rotate(&cols[1]), f.rotate(&cols[2])];
             }
         }
     }
@@ -269,6 +277,7 @@ impl<const N: usize> CompiledLeg<N> {
         let mut out = Evaluation {
             end: self.head,
             jac: [Vector6::zeros(); N],
+            turns: [[0.0; 2]; N],
             size: self.size,
         };
         self.evaluate_into(q, &mut out);
@@ -279,7 +288,8 @@ impl<const N: usize> CompiledLeg<N> {
     /// column holds `[o; a]` until the end point is known, then `[a × (F.t − o)/s; a]`.
     pub fn evaluate_into(&self, q: &[f64; N], out: &mut Evaluation<N>) {
         let mut f = self.head;
-        for ((joint, col), &qi) in self.joints.iter().zip(&mut out.jac).zip(q) {
+        let joints = self.joints.iter().zip(&mut out.jac).zip(&mut out.turns);
+        for (((joint, col), turn), &qi) in joints.zip(q) {
             let a = joint.axis.in_world(&f);
             match joint.kind {
                 JointKind::Prismatic => {
@@ -289,7 +299,9 @@ impl<const N: usize> CompiledLeg<N> {
                 }
                 JointKind::Revolute => {
                     *col = Vector6::new(f.t.x, f.t.y, f.t.z, a.x, a.y, a.z);
-                    joint.axis.turn(&mut f, qi);
+                    let (s, c) = sin_cos(qi);
+                    *turn = [s, c];
+                    joint.axis.turn_by(&mut f, s, c);
                 }
             }
             if !matches!(joint.after, Motion::Identity) {
@@ -318,6 +330,9 @@ pub(super) struct Evaluation<const N: usize> {
     pub end: Frame,
     /// `J = [v₁/s … vₙ/s; ω₁ … ωₙ]` by columns.
     pub jac: [Vector6<f64>; N],
+    /// `[sin qᵢ, cos qᵢ]` ([`sin_cos`]) of each revolute joint (zeros for the others), so
+    /// that placing the solved leg does not compute them again.
+    pub turns: [[f64; 2]; N],
     size: f64,
 }
 
@@ -333,6 +348,7 @@ impl<const N: usize> Evaluation<N> {
                 t: ZERO3,
             },
             jac: [ZERO6; N],
+            turns: [[0.0; 2]; N],
             size: 0.0,
         }
     }
@@ -414,7 +430,40 @@ fn rotation_angle(q: &UnitQuaternion<f64>) -> f64 {
 mod tests {
     use nalgebra::{UnitQuaternion, Vector3};
 
-    use super::rotation_angle;
+    use super::{CompiledLeg, rotation_angle};
+    use crate::Tripteron;
+    use crate::kinematics::ik::sincos::sin_cos;
+    use crate::leg::JointKind;
+    use crate::model::ChainItem;
+
+    #[test]
+    fn an_evaluation_keeps_the_sin_cos_of_its_revolute_joints() {
+        let model = Tripteron::default().to_model();
+        for leg in model.legs() {
+            let kinds: Vec<JointKind> = (leg.chain.iter())
+                .filter_map(|item| match item {
+                    ChainItem::Joint(j) => Some(j.kind),
+                    _ => None,
+                })
+                .collect();
+            let compiled = CompiledLeg::<4>::new(leg, model.size());
+            for q in [
+                [0.3, 0.2, -1.1, 2.9],
+                [-0.1, 4.0, 0.5, -1e3],
+                [0.0, -0.0, 1e-9, 3e3],
+            ] {
+                let at = compiled.evaluate(&q);
+                for ((kind, turn), &value) in kinds.iter().zip(&at.turns).zip(&q) {
+                    let expected = match kind {
+                        JointKind::Revolute => sin_cos(value),
+                        JointKind::Prismatic => (0.0, 0.0),
+                    };
+                    assert_eq!(turn[0].to_bits(), expected.0.to_bits(), "{q:?}");
+                    assert_eq!(turn[1].to_bits(), expected.1.to_bits(), "{q:?}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_short_angle_is_nalgebras_to_rounding() {

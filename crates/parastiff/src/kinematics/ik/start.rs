@@ -34,3 +34,45 @@ impl Start {
         }
     }
 }
+
+/// `y.round()` (the whole turns between a closed-form angle and the seed's): `±0` with the
+/// sign of `y` when `|y| < 1/2` (the usual case, exactly what `round` gives) without the
+/// library call `round` is on x86-64 without SSE4.1.
+#[inline]
+pub(super) fn turns(y: f64) -> f64 {
+    if y.abs() < 0.5 {
+        0.0f64.copysign(y)
+    } else {
+        y.round()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::turns;
+
+    #[test]
+    fn turns_is_round_bit_for_bit() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            0.5f64.next_down(),
+            (-0.5f64).next_up(),
+            1.5,
+            -2.5,
+            1e300,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        values.extend((-4000..=4000).map(|i| f64::from(i) * 1.37e-3));
+        values.extend((0..200).map(|e| 2f64.powi(-e) * 0.3));
+        for y in values {
+            assert_eq!(turns(y).to_bits(), y.round().to_bits(), "{y:e}");
+        }
+    }
+}
