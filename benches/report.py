@@ -44,6 +44,7 @@ import os
 import platform
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -244,6 +245,22 @@ def big_map(poses: float, chunk: float, threads: int | None = None, timed: bool 
         res["max_rss_kib"] = res.get("vm_hwm_kib")
         res["rss_source"] = "VmHWM of /proc/self/status"
     return res
+
+
+def big_map_pairs(poses: float, chunk: float, pairs: int) -> tuple[dict, dict, list[float]]:
+    """``pairs`` back-to-back runs of ``big_map`` on the default pool and on one thread: the
+    runs of median time of each, and every pair's parallel efficiency ``t₁ / (threads · t)``
+    (a pair's two runs see about the same host, which drifts from minute to minute)."""
+    par, one = [], []
+    for _ in range(pairs):
+        par.append(big_map(poses, chunk))
+        one.append(big_map(poses, chunk, threads=1))
+    effs = [o["map_s"] / (p["threads"] * p["map_s"]) for p, o in zip(par, one, strict=True) if p["threads"] > 1]
+
+    def mid(runs: list[dict]) -> dict:
+        return sorted(runs, key=lambda r: r["map_s"])[len(runs) // 2]
+
+    return mid(par), mid(one), effs
 
 
 def callgrind_instructions(method: str, n1: int, n2: int, n_max: int) -> float | None:
@@ -508,8 +525,7 @@ def main() -> None:
 
     # --- big maps -----------------------------------------------------------------------------
     big, big_chunk = (1e4, 1e3) if q else (1e6, 1e5)
-    m6 = big_map(big, big)
-    m6_1 = big_map(big, big, threads=1)
+    m6, m6_1, effs = big_map_pairs(big, big, 2 if q else 5)
     m7 = big_map(big * 10, big_chunk, timed=True)
 
     # --- instruction counts -------------------------------------------------------------------
@@ -542,6 +558,12 @@ def main() -> None:
     if py_default and py_default.get("available"):
         py_one = run_json([PY, "benches/python/py_bindings.py", "--n", n_py], env={"RAYON_NUM_THREADS": "1"})
     sbs, sbs_cmd = run_side_by_side(int(n_py), 3 if q else 7)
+    py_rust = None
+    if py_default and py_default.get("available"):
+        py_rust = run_json([PY, "benches/python/py_vs_rust.py", "--big-map", bin_path("big_map"),
+                            "--n", n_py, "--rounds", "3" if q else "7"])
+        if py_rust and not py_rust.get("available"):
+            py_rust = None
 
     load_after = os.getloadavg()
     # =========================================================================================
@@ -614,20 +636,22 @@ def main() -> None:
       f"{verdict(ratio_fast <= 2 if ratio_fast else None)} |")
     w(f"| 10⁶-pose VJM deflection map ≤ 0.3 s, 2 cores (issue 11) | {m6['map_s']:.3f} s | "
       f"{verdict(m6['map_s'] <= 0.3)} |")
-    # Parallel efficiency: the one-thread time over `threads` times the parallel time.
-    eff = m6_1["map_s"] / (m6["threads"] * m6["map_s"]) if m6["threads"] > 1 else None
+    # Parallel efficiency: the one-thread time over `threads` times the parallel time, the
+    # median over back-to-back pairs of runs.
+    eff = statistics.median(effs) if effs else None
     w("| the 10⁶-pose map's parallel efficiency ≥ 90 % (issue 11) | "
-      + (f"{100 * eff:.0f} % ({m6_1['map_s']:.3f} s on 1 thread, {m6['map_s']:.3f} s on "
-         f"{m6['threads']})" if eff else "one thread only") + f" | {verdict(eff >= 0.9 if eff else None)} |")
-    # Python's 10⁵-pose stiffness call (default pool) against the Rust parallel 10⁵ map, which
-    # also solves a deflection per pose: Python's throughput within 10 % of it or better.
-    py_vjm = ((py_default or {}).get("methods") or {}).get("vjm", {}).get("poses_per_s")
-    par_1e5 = maps.get(("vjm", "parallel", 100000))
-    rust_rate = 1e5 / par_1e5 * 1e9 if par_1e5 else None
-    py_ratio = py_vjm / rust_rate if py_vjm and rust_rate else None
+      + (f"{100 * eff:.0f} %, the median of {len(effs)} back-to-back pairs of runs "
+         f"({100 * min(effs):.0f}–{100 * max(effs):.0f} %; medians {m6_1['map_s']:.3f} s on 1 thread, "
+         f"{m6['map_s']:.3f} s on {m6['threads']})" if eff else "one thread only")
+      + f" | {verdict(eff >= 0.9 if eff else None)} |")
+    # Python's 10⁵-pose stiffness call against the same batch call in Rust (big_map), the two
+    # alternated round by round: Python's throughput within 10 % of Rust's or better.
+    py_ratio = (py_rust or {}).get("ratio")
     w("| from Python, a 10⁵-pose call within 10 % of the Rust map's throughput (issue 11) | "
-      + (f"`robot.stiffness` {fmt_rate(py_vjm)} against the parallel 10⁵ deflection map's "
-         f"{fmt_rate(rust_rate)}: {py_ratio:.2f}×" if py_ratio else "not measured")
+      + (f"`robot.stiffness` {fmt_rate(py_rust['python_poses_per_s'])} against Rust's "
+         f"`batch::stiffness` (`big_map --quantity stiffness`) {fmt_rate(py_rust['rust_poses_per_s'])} "
+         f"on {py_rust['n']:,} poses, alternated over {py_rust['rounds']} rounds: {py_ratio:.2f}× "
+         f"(median of the rounds' ratios)" if py_ratio else "not measured")
       + f" | {verdict(py_ratio >= 0.9 if py_ratio else None)} |")
     pairs = [pr for pr in bench_tables.model_pairs(medians) if pr[0].startswith("stiffness_per_pose/")]
     pairs += model_group_pairs(medians, per_pose_med)
@@ -860,7 +884,8 @@ def main() -> None:
         w("")
     if numpy_1e5:
         rust_seq = 1e9 / vjm_pose if vjm_pose else None
-        rust_par = rust_rate  # the parallel 10⁵ map's throughput, from the targets above
+        par_1e5 = maps.get(("vjm", "parallel", 100000))
+        rust_par = 1e5 / par_1e5 * 1e9 if par_1e5 else None  # the parallel 10⁵ map's throughput
         w(f"NumPy baseline `benches/python/vjm_numpy.py` (same model, vectorised over poses, "
           f"stiffness only), timed in this run at {numpy_1e5['n']:,} poses: **{fmt_rate(numpy_1e5['poses_per_s'])}** "
           f"({numpy_1e5['median_s']:.3f} s). Rust VJM: {fmt_rate(rust_seq)} per core (stiffness), "

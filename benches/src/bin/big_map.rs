@@ -13,8 +13,8 @@
 //! `deflection_map` calls only), total seconds, poses/s, max deflection, errors, VmHWM (KiB).
 //!
 //! `--quantity stiffness` runs `batch::stiffness` instead (what a Python batch call runs: 36
-//! values and a status byte per row, into buffers allocated once); its "max deflection" is
-//! then the largest `K[0][0]` (N/m).
+//! values and a status byte per row, into buffers allocated and touched once, outside the
+//! timer); its "max deflection" is then the largest `K[0][0]` (N/m).
 
 use std::time::Instant;
 
@@ -70,9 +70,14 @@ fn main() {
         }));
         if stiffness {
             if status.len() != m {
-                // Allocated zeroed (fresh pages), not memset: a Python batch writes into
-                // `numpy.empty`, and the count should not include a fill it does not do.
+                // Allocated zeroed, then touched once outside the timer: a Python batch
+                // writes into `numpy.empty`, whose pages a repeated call takes back from the
+                // heap already mapped, so neither the rate nor the count should include a
+                // first touch of fresh pages (a fill of 36 values per pose when the buffers
+                // are made, about 10 instructions per pose in callgrind's count of the call).
                 (k, status) = (vec![0.0; 36 * m], vec![0; m]);
+                k.fill(f64::NAN);
+                status.fill(u8::MAX);
             }
             let t0 = Instant::now();
             let outcome =

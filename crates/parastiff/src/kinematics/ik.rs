@@ -120,7 +120,10 @@ struct Solver<'a, const N: usize> {
     dof: usize,
 }
 
-/// A joint vector with its evaluation.
+/// A joint vector with its evaluation. Every point is written as a pair (`q`, then the
+/// evaluation of that `q`), never one without the other: the solution's `at.turns` are handed
+/// to the leg's placement as the `[sin, cos]` of its joint values (`Solver::finish` checks
+/// this in debug builds), so an evaluation left from another `q` would place the leg wrongly.
 #[derive(Debug, Clone, Copy)]
 struct Point<const N: usize> {
     q: [f64; N],
@@ -256,7 +259,7 @@ impl<const N: usize> Solver<'_, N> {
         if let Some(q) = self.start.and_then(|s| s.guess::<N>(&goal)) {
             let frame = Frame::of(&goal);
             // The corrector's first test, on the start evaluated in place (a closed-form start
-            // usually closes the leg already): no second slot, no copy of the point.
+            // usually closes the leg already): no second slot unless the corrector must run.
             let mut first = Point::blank();
             first.q = q;
             self.compiled.evaluate_into(&q, &mut first.at);
@@ -330,6 +333,13 @@ impl<const N: usize> Solver<'_, N> {
         turns: &mut Turns,
     ) -> Result<LegSolution> {
         self.check_regular(&here.at.jac, settings.singularity_tolerance)?;
+        debug_assert!(
+            self.compiled.evaluate(&here.q).turns[..self.dof]
+                .iter()
+                .zip(&here.at.turns[..self.dof])
+                .all(|(a, b)| a.map(f64::to_bits) == b.map(f64::to_bits)),
+            "a solution's turns are not those of its joint values"
+        );
         let mut q = [0.0; MAX_DOF];
         q[..self.dof].copy_from_slice(&here.q[..self.dof]);
         turns[..self.dof].copy_from_slice(&here.at.turns[..self.dof]);

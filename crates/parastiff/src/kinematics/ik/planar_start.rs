@@ -71,7 +71,7 @@ fn angle(v: &Vector2<f64>) -> f64 {
 /// `x + 2πn` within `π` of `near`.
 #[inline]
 fn near(x: f64, near: f64) -> f64 {
-    x + TAU * super::start::turns((near - x) / TAU)
+    x + TAU * super::start::whole_turns((near - x) / TAU)
 }
 
 impl PlanarStart {

@@ -39,7 +39,7 @@ impl Start {
 /// sign of `y` when `|y| < 1/2` (the usual case, exactly what `round` gives) without the
 /// library call `round` is on x86-64 without SSE4.1.
 #[inline]
-pub(super) fn turns(y: f64) -> f64 {
+pub(super) fn whole_turns(y: f64) -> f64 {
     if y.abs() < 0.5 {
         0.0f64.copysign(y)
     } else {
@@ -49,10 +49,10 @@ pub(super) fn turns(y: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::turns;
+    use super::whole_turns;
 
     #[test]
-    fn turns_is_round_bit_for_bit() {
+    fn whole_turns_is_round_bit_for_bit() {
         let mut values = vec![
             0.0,
             -0.0,
@@ -72,7 +72,7 @@ mod tests {
         values.extend((-4000..=4000).map(|i| f64::from(i) * 1.37e-3));
         values.extend((0..200).map(|e| 2f64.powi(-e) * 0.3));
         for y in values {
-            assert_eq!(turns(y).to_bits(), y.round().to_bits(), "{y:e}");
+            assert_eq!(whole_turns(y).to_bits(), y.round().to_bits(), "{y:e}");
         }
     }
 }

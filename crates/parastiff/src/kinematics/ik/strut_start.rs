@@ -73,7 +73,7 @@ fn sign(x: f64) -> f64 {
 /// `x + 2πn` within `π` of `near`.
 #[inline]
 fn near(x: f64, near: f64) -> f64 {
-    x + TAU * super::start::turns((near - x) / TAU)
+    x + TAU * super::start::whole_turns((near - x) / TAU)
 }
 
 /// `Rot(e_k, θ)` from `cos θ` and `sin θ`.
