@@ -6,12 +6,16 @@ Pure functions, used by ``benches/report.py`` and tested by ``benches/python/tes
   if given, the same source built for the native CPU: what the hardware could do);
 - flops per pose, counted by instrumentation (``flop_count.py``);
 - the fraction of peak = flops per pose ÷ (time per pose × peak);
+- what bounds the time per pose: the instruction mix (``flop_count.MIX_CLASSES``) and the
+  figures computed from it (the flops' floor at the native peak, FP arithmetic's share of the
+  instructions, lanes per packed instruction, the instruction rate);
 - parastiff vs NumPy from ``side_by_side.py``.
 """
 
 from __future__ import annotations
 
 from bench_tables import fmt_ratio, fmt_time, markdown_table, takes
+from flop_count import MIX_CLASSES
 
 #: Issue 11's target for the side-by-side: parastiff at least this many times faster than NumPy.
 NUMPY_TARGET = 25.0
@@ -123,6 +127,174 @@ def limit_markdown(
         rows,
     )
     w.append("")
+    w += bounds_markdown(flops, times_ns, native)
+    return w
+
+
+NOT_MEASURED = "not measured"
+
+
+def _n(x: float) -> str:
+    """A per-pose count, to the nearest instruction (start-up leaves fractions of one)."""
+    return f"{x:,.0f}"
+
+
+def _mix(f: dict | None) -> dict | None:
+    """The ``mix`` of a ``flop_count.measure`` result, or None if it was not measured."""
+    return f.get("mix") if f and f.get("available") else None
+
+
+def mix_table(flops: dict[str, dict | None]) -> list[str]:
+    """Instructions per pose by ``MIX_CLASSES`` class, and % of all, one column pair a method."""
+    header = ["class", "holds"]
+    for m in flops:
+        header += [f"{m} / pose", f"{m} %"]
+    rows = []
+    for cls, (label, holds) in [*MIX_CLASSES.items(), ("all", ("**all**", "every instruction"))]:
+        row = [label, holds]
+        for f in flops.values():
+            mix = _mix(f)
+            if mix is None:
+                row += [NOT_MEASURED, "–"]
+                continue
+            total = f["per_pose"]["instructions"]
+            x = total if cls == "all" else mix.get(cls, 0.0)
+            row += [_n(x), f"{100 * x / total:.1f} %" if total else "–"]
+        rows.append(row)
+    return markdown_table(header, rows)
+
+
+def _of(mix: dict, key: str, total: float | None) -> str:
+    """``mix[key]`` per pose with its share of ``total``, or "not measured" if it is absent."""
+    x = mix.get(key)
+    if x is None:
+        return NOT_MEASURED
+    return f"{_n(x)} ({pct(x / total)})" if total else _n(x)
+
+
+#: The verdict's threshold: below this share of the measured time taken by the counted flops
+#: at the native peak, the flops are reported as not what bounds the time.
+FLOPS_BOUND_SHARE = 0.5
+
+
+def bounds_sentences(
+    method: str, f: dict | None, t_ns: float | None, native: dict | None
+) -> list[str]:
+    """One method's computed statements: every number comes from ``f`` (``flop_count.measure``),
+    ``t_ns`` (time per pose) and ``native`` (``peak_fma`` for the native CPU); a missing input
+    gives "not measured" in the sentence that needs it."""
+    mix = _mix(f)
+    if mix is None:
+        reason = (f or {}).get("reason", "no callgrind run")
+        return [f"- **{method}**: instruction mix {NOT_MEASURED} ({reason})."]
+    pp = f["per_pose"]
+    flops, ins = pp["f64_flops"], pp["instructions"]
+    peak = (native or {}).get("simd_gflops")
+    width = (native or {}).get("simd_width_f64")
+    fp = mix.get("fp_arith_instructions")
+    out = [f"- **{method}**:"]
+    floor = flops / peak if peak and flops else None  # flops ÷ (flops per ns) = ns
+    if floor and t_ns:
+        out.append(
+            f"  - *flops floor*: its {_n(flops)} counted f64 flops at the native peak of "
+            f"{gflops(peak)} GFLOP/s would take {floor:.0f} ns; the measured {fmt_time(t_ns)} is "
+            f"{t_ns / floor:.1f}× that (the flops at peak are {pct(floor / t_ns)} of the time)."
+        )
+    else:
+        missing = "native peak" if not floor else "time per pose"
+        out.append(f"  - *flops floor* (counted flops ÷ native peak): {NOT_MEASURED} ({missing}).")
+    others = sorted(
+        ((mix.get(c, 0.0), c) for c in MIX_CLASSES if not c.startswith("fp_")), reverse=True
+    )
+    top = ", ".join(f"{MIX_CLASSES[c][0]} {pct(x / ins)}" for x, c in others[:3] if x)
+    out.append(
+        f"  - *FP arithmetic* is {_of(mix, 'fp_arith_instructions', ins)} of the {_n(ins)} "
+        f"instructions per pose, {_of(mix, 'fp_div_sqrt', None)} of them divides or square "
+        f"roots; the largest other classes: {top}."
+    )
+    out.append(
+        f"  - *memory*: {_of(mix, 'mem_operand', ins)} of the instructions have a memory "
+        f"operand, {_of(mix, 'stack_operand', ins)} of all on the stack (`%rsp`/`%rbp`-based: "
+        f"spills, reloads, stack-resident locals); {_of(mix, 'vec_move_mem', None)} of the "
+        f"{_of(mix, 'vec_move', None)} vector moves are loads/stores, the rest register to "
+        "register."
+    )
+    lp, lf = mix.get("lanes_per_packed_instruction"), mix.get("lanes_per_fp_instruction")
+    out.append(
+        f"  - *lanes*: {pct(mix.get('packed_share'))} of the FP arithmetic instructions are "
+        "packed, issuing on average "
+        + (f"{lp:.2f}" if lp else NOT_MEASURED)
+        + (f" of the native {width}" if width else "")
+        + " f64 lanes per packed instruction ("
+        + (f"{lf:.2f}" if lf else NOT_MEASURED)
+        + " per FP arithmetic instruction). These are lanes *issued*: whether a lane carries "
+        "useful work (a lane of four given to a leg the mechanism does not have) is not "
+        "visible in the instruction stream."
+    )
+    fma_rate = peak / (2 * width) if peak and width else None  # 2 flops a lane per FMA
+    if t_ns and fp is not None:
+        out.append(
+            f"  - *instruction rate*: {ins / t_ns:.2f} G instr/s ({_n(ins)} instructions ÷ "
+            f"{fmt_time(t_ns)}); FP arithmetic retires at {fp / t_ns:.2f} G instr/s"
+            + (
+                f", {pct(fp / t_ns / fma_rate)} of the {fma_rate:.2f} G full-width FMA/s that "
+                "the native peak implies (peak ÷ (2 flops × lanes))."
+                if fma_rate
+                else "."
+            )
+        )
+    else:
+        out.append(f"  - *instruction rate* (instructions ÷ time): {NOT_MEASURED}.")
+    parts = f.get("parts")
+    if parts and ins:
+        out.append(
+            f"  - *where*: the `op_count` binary (parastiff linked in) {pct(parts['kernel'] / ins)}"
+            f", libc {pct(parts['libc'] / ins)}, libm {pct(parts['libm'] / ins)}; by function "
+            f"(any object) memcpy/memmove {pct(parts['memcpy'] / ins)}, memset "
+            f"{pct(parts['memset'] / ins)}."
+        )
+    else:
+        out.append(f"  - *where* (binary, libc, libm, memcpy, memset): {NOT_MEASURED}.")
+    if floor and t_ns and fp is not None and ins:
+        share = floor / t_ns
+        if share < FLOPS_BOUND_SHARE:
+            out.append(
+                f"  - *so*: the flops are not what bounds the time (at peak they are "
+                f"{pct(share)} of it, under {pct(FLOPS_BOUND_SHARE)}); "
+                f"{pct(1 - fp / ins)} of the executed instructions are not FP arithmetic."
+            )
+        else:
+            out.append(
+                f"  - *so*: the counted flops at peak are {pct(share)} of the time "
+                f"(≥ {pct(FLOPS_BOUND_SHARE)}): FP throughput is the main bound."
+            )
+    else:
+        out.append(f"  - *so*: {NOT_MEASURED} (needs the flops, the native peak and the time).")
+    return out
+
+
+def bounds_markdown(
+    flops: dict[str, dict | None], times_ns: dict[str, float | None], native: dict | None
+) -> list[str]:
+    """The "What bounds the time per pose" subsection: the mix table, then per method the
+    computed statements of ``bounds_sentences``."""
+    w = ["### What bounds the time per pose", ""]
+    if not any(_mix(f) for f in flops.values()):
+        why = "; ".join(
+            f"{m}: {(f or {}).get('reason', 'no callgrind run')}" for m, f in flops.items()
+        )
+        return [*w, f"Instruction mix {NOT_MEASURED} ({why or 'no callgrind run'}).", ""]
+    w.append(
+        "The same callgrind run, every executed instruction put in one class by "
+        "`flop_count.mix_class` (mnemonic and operands from `objdump -d`), per pose (the "
+        "difference of two pose counts). *FP arithmetic* is what the flops above count."
+    )
+    w.append("")
+    w += mix_table(flops)
+    w.append("")
+    for m, f in flops.items():
+        w += bounds_sentences(m, f, times_ns.get(m), native)
+    w.append("")
     return w
 
 
@@ -195,6 +367,7 @@ def side_by_side_markdown(sbs: dict | None, command: str, quick: bool = False) -
 
 __all__ = [
     "NUMPY_TARGET",
+    "bounds_markdown",
     "fmt_ratio",
     "fraction_of_peak",
     "limit_markdown",
