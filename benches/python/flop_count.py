@@ -108,7 +108,8 @@ GP_MOVE_RE = re.compile(
 
 def strip_prefixes(mnemonic: str, operands: str) -> tuple[str, str]:
     """The lower-case mnemonic and its operands, past any ``PREFIX_RE`` prefixes."""
-    m, ops = mnemonic.lower(), operands
+    # objdump appends `# address <symbol>` to RIP-relative operands: not an operand.
+    m, ops = mnemonic.lower(), operands.split("#")[0].strip()
     while PREFIX_RE.match(m) and ops.split():
         m, _, ops = ops.partition(" ")
         ops = ops.strip()

@@ -144,6 +144,13 @@ def _mix(f: dict | None) -> dict | None:
     return f.get("mix") if f and f.get("available") else None
 
 
+def _why(f: dict | None) -> str:
+    """Why a method has no mix: the measurement's own reason, or what is missing."""
+    if f and f.get("available"):
+        return "the flop count has no instruction mix"
+    return (f or {}).get("reason", "no callgrind run")
+
+
 def mix_table(flops: dict[str, dict | None]) -> list[str]:
     """Instructions per pose by ``MIX_CLASSES`` class, and % of all, one column pair a method."""
     header = ["class", "holds"]
@@ -185,8 +192,7 @@ def bounds_sentences(
     gives "not measured" in the sentence that needs it."""
     mix = _mix(f)
     if mix is None:
-        reason = (f or {}).get("reason", "no callgrind run")
-        return [f"- **{method}**: instruction mix {NOT_MEASURED} ({reason})."]
+        return [f"- **{method}**: instruction mix {NOT_MEASURED} ({_why(f)})."]
     pp = f["per_pose"]
     flops, ins = pp["f64_flops"], pp["instructions"]
     peak = (native or {}).get("simd_gflops")
@@ -280,9 +286,7 @@ def bounds_markdown(
     computed statements of ``bounds_sentences``."""
     w = ["### What bounds the time per pose", ""]
     if not any(_mix(f) for f in flops.values()):
-        why = "; ".join(
-            f"{m}: {(f or {}).get('reason', 'no callgrind run')}" for m, f in flops.items()
-        )
+        why = "; ".join(f"{m}: {_why(f)}" for m, f in flops.items())
         return [*w, f"Instruction mix {NOT_MEASURED} ({why or 'no callgrind run'}).", ""]
     w.append(
         "The same callgrind run, every executed instruction put in one class by "

@@ -1,6 +1,7 @@
 """Tests of the report's pure functions: criterion parsing, grouping and pairing of bench IDs,
-table rendering, the ratio wording, the flop classification and callgrind/objdump parsing, the
-limit and side-by-side sections. Run with ``python -m pytest benches/python``.
+table rendering, the ratio wording, the flop classification, the instruction mix and
+callgrind/objdump parsing, the limit (with "what bounds the time") and side-by-side sections.
+Run with ``python -m pytest benches/python``.
 
 References are hand-computed from the inputs written here (and, for the flop counter, a tiny
 program whose flop count is known by construction), never the functions' earlier output.
@@ -272,6 +273,86 @@ def test_measure_counts_a_program_with_known_flops(tmp_path):
     assert res["per_pose"]["f32_flops"] == 0
 
 
+# Real instructions from `objdump -d` of op_count (the kernel) and libc, with their mix class.
+@pytest.mark.parametrize(
+    ("mnemonic", "operands", "expected"),
+    [
+        ("vfmadd231pd", "%ymm13,%ymm14,%ymm15", "fp_packed_fma"),
+        ("vfmadd213sd", "%xmm1,%xmm0,%xmm0", "fp_scalar"),
+        ("vmulpd", "%ymm1,%ymm2,%ymm3", "fp_packed"),
+        ("vmulsd", "%xmm7,%xmm7,%xmm1", "fp_scalar"),
+        ("vmovupd", "(%rax),%ymm0", "vec_move"),
+        ("vbroadcastsd", "%xmm14,%ymm14", "vec_move"),
+        ("movq", "%xmm0,%rax", "vec_move"),
+        ("vmovdqu", "(%rsi),%ymm0", "vec_move"),
+        ("vpermpd", "$0x44,%ymm7,%ymm7", "shuffle"),
+        ("vblendpd", "$0x3,%ymm8,%ymm7,%ymm7", "shuffle"),
+        ("vunpcklpd", "%xmm15,%xmm0,%xmm8", "shuffle"),
+        ("vinsertf128", "$0x1,%xmm6,%ymm7,%ymm7", "shuffle"),
+        ("vextractf128", "$0x1,%ymm14,%xmm9", "shuffle"),
+        ("vpextrq", "$0x1,%xmm10,0x1330(%rsp)", "shuffle"),
+        ("vxorpd", "%xmm0,%xmm0,%xmm0", "compare_logic"),
+        ("vandpd", "%ymm7,%ymm8,%ymm7", "compare_logic"),
+        ("vmaxpd", "%ymm9,%ymm6,%ymm7", "compare_logic"),
+        ("vcmppd", "$0x1e,%ymm3,%ymm2,%ymm2", "compare_logic"),
+        ("vcmpgt_oqpd", "%ymm3,%ymm2,%ymm2", "compare_logic"),
+        ("vtestpd", "%ymm3,%ymm2", "compare_logic"),
+        ("vmovmskpd", "%ymm7,%eax", "compare_logic"),
+        ("mov", "0x8(%rsp),%rax", "gp_mem"),
+        ("movq", "$0x0,0x0(%r13)", "gp_mem"),
+        ("movzbl", "(%rcx),%edx", "gp_mem"),
+        ("push", "%rax", "gp_mem"),
+        ("rep", "movsb %ds:(%rsi),%es:(%rdi)", "gp_mem"),
+        ("mov", "%rdx,%r9", "int_alu"),
+        ("lea", "0x2685(%rip),%rdi        # 77820 <main>", "int_alu"),
+        ("add", "$0x8,%r15", "int_alu"),
+        ("cmpq", "$0x0,0x48(%r14,%r12,1)", "int_alu"),
+        ("andn", "%rax,%rbx,%rcx", "int_alu"),
+        ("jne", "75258 <__do_global_dtors_aux+0x38>", "branch"),
+        ("call", "*0x50456f(%rip)        # 579710 <__libc_start_main@GLIBC_2.34>", "branch"),
+        ("ret", "", "branch"),
+        ("vzeroupper", "", "other"),
+        ("cs", "nopw 0x0(%rax,%rax,1)", "other"),
+        ("vcvtsi2sd", "%rax,%xmm0,%xmm0", "other"),
+    ],
+)
+def test_mix_class(mnemonic, operands, expected):
+    assert fc.mix_class(mnemonic, operands) == expected
+
+
+def test_mix_by_object_classes_lanes_and_memory():
+    dis = {
+        0x10: ("vfmadd231pd", "%ymm1,%ymm2,%ymm3"),  # 4 lanes
+        0x14: ("vmulsd", "%xmm1,%xmm2,%xmm3"),  # 1 lane
+        0x18: ("vdivpd", "(%rax),%xmm1,%xmm2"),  # 2 lanes, a memory operand, a divide
+        0x1C: ("vmovapd", "%ymm0,0x20(%rsp)"),  # a stack store
+        0x20: ("vmovapd", "%ymm0,%ymm1"),  # register to register
+        0x24: ("lea", "0x8(%rsp),%rax"),  # address arithmetic: no memory access
+    }
+    counts = {"/bin/k": {0x10: 3, 0x14: 5, 0x18: 2, 0x1C: 7, 0x20: 11, 0x24: 13, 0x99: 1}}
+    mix = fc.mix_by_object(counts, {"/bin/k": dis})["/bin/k"]
+    assert (mix["fp_packed_fma"], mix["fp_scalar"], mix["fp_packed"]) == (3, 5, 2)
+    assert (mix["vec_move"], mix["int_alu"], mix["unresolved"]) == (18, 13, 1)
+    assert mix["fp_lanes"] == 3 * 4 + 5 * 1 + 2 * 2 and mix["packed_fp_lanes"] == 3 * 4 + 2 * 2
+    assert (mix["fp_div_sqrt"], mix["vec_move_mem"]) == (2, 7)
+    assert (mix["mem_operand"], mix["stack_operand"]) == (2 + 7, 7)
+    assert sum(mix[c] for c in fc.MIX_CLASSES) == sum(counts["/bin/k"].values())
+    s = fc.mix_summary(mix)
+    assert s["fp_arith_instructions"] == 10 and s["packed_share"] == pytest.approx(0.5)
+    assert s["lanes_per_fp_instruction"] == pytest.approx(21 / 10)
+    assert s["lanes_per_packed_instruction"] == pytest.approx(16 / 5)
+    assert fc.mix_summary({})["packed_share"] is None
+
+
+def test_function_instructions_and_named_parts():
+    text = "ob=/bin/k\nfn=main\n0x10 5\nob=/lib/libc.so.6\nfn=__memmove_avx_unaligned_erms\n"
+    text += "0x20 7\nfn=__memset_avx2_unaligned\n0x30 2\nob=/lib/libm.so.6\nfn=sin\n0x40 3\n"
+    per_fn = fc.function_instructions(text)
+    assert per_fn[("/lib/libc.so.6", "__memmove_avx_unaligned_erms")] == 7
+    parts = fc.named_parts(per_fn, "target/release/k")
+    assert parts == {"kernel": 5, "libm": 3, "libc": 9, "memcpy": 7, "memset": 2}
+
+
 # ---------------------------------------------------------------------------------------------
 # limit and side by side
 
@@ -362,3 +443,59 @@ def test_max_relative_difference():
     assert sbs.max_relative_difference(a, b) == pytest.approx(1e-3)
     assert sbs.median([3.0, 1.0, 2.0]) == 2.0
     assert sbs.median([1.0, 2.0, 3.0, 10.0]) == 2.5
+
+
+def _counted(ins: float, fp: float, flops: float) -> dict:
+    """A synthetic ``flop_count.measure`` result: every class given, FP split 3 : 1 packed."""
+    mix = {c: 0.0 for c in fc.MIX_CLASSES}
+    mix.update(fp_packed_fma=fp / 4, fp_packed=fp / 2, fp_scalar=fp / 4)
+    mix["vec_move"] = ins - fp
+    mix.update(fp_div_sqrt=7.0, vec_move_mem=123.0, mem_operand=456.0, stack_operand=78.0)
+    mix.update(fc.mix_summary({**mix, "fp_lanes": fp * 3.25, "packed_fp_lanes": fp * 3.0}))
+    parts = {"kernel": ins * 0.9, "libm": 0.0, "libc": ins * 0.1, "memcpy": ins * 0.1, "memset": 0}
+    per_pose = {"f64_flops": flops, "instructions": ins}
+    return {"available": True, "per_pose": per_pose, "mix": mix, "parts": parts}
+
+
+def test_bounds_markdown_states_the_numbers_it_was_given():
+    counted = {"vjm": _counted(4000.0, 1000.0, 4000.0), "msa-chain": None}
+    native = {"simd_gflops": 40.0, "simd_width_f64": 4}
+    text = "\n".join(limit.bounds_markdown(counted, {"vjm": 500.0}, native))
+    assert "### What bounds the time per pose" in text
+    # 1000 FP instructions: 250 FMA, 500 other packed, 250 scalar, 3000 moves, of 4000.
+    assert "| FP FMA, packed | fused" in text and "| 250 | 6.2 % | not measured | – |" in text
+    assert "| 3,000 | 75.0 % |" in text and "| 4,000 | 100.0 % |" in text
+    # 4000 flops at 40 GFLOP/s = 100 ns against 500 ns: 5×, 20 %.
+    assert "would take 100 ns; the measured 500 ns is 5.0× that" in text
+    assert "the flops at peak are 20.0 % of the time" in text
+    assert "*FP arithmetic* is 1,000 (25.0 %) of the 4,000 instructions" in text
+    assert "7 of them divides or square roots" in text
+    assert "456 (11.4 %) of the instructions have a memory operand, 78 (1.9 %)" in text
+    assert "123 of the 3,000 vector moves" in text
+    # packed: 750 of 1000; lanes 3000 / 750 = 4.00 per packed, 3250 / 1000 = 3.25 per FP op.
+    assert "75.0 % of the FP arithmetic instructions are packed" in text
+    assert "4.00 of the native 4 f64 lanes per packed instruction (3.25 per FP" in text
+    # 4000 / 500 = 8 G instr/s; FP 2 G/s of 40 / (2 × 4) = 5 G FMA/s: 40 %.
+    assert "8.00 G instr/s" in text and "2.00 G instr/s, 40.0 % of the 5.00 G" in text
+    assert "libc 10.0 %" in text and "memcpy/memmove 10.0 %" in text
+    assert "the flops are not what bounds the time (at peak they are 20.0 % of it" in text
+    assert "75.0 % of the executed instructions are not FP arithmetic" in text
+    assert "- **msa-chain**: instruction mix not measured (no callgrind run)." in text
+    bound = "\n".join(limit.bounds_markdown(counted, {"vjm": 150.0}, native))
+    assert "FP throughput is the main bound" in bound and "not what bounds" not in bound
+
+
+def test_bounds_markdown_missing_inputs_say_not_measured():
+    counted = {"vjm": _counted(4000.0, 1000.0, 4000.0)}
+    text = "\n".join(limit.bounds_markdown(counted, {"vjm": None}, None))
+    assert "*flops floor* (counted flops ÷ native peak): not measured (native peak)." in text
+    assert "*instruction rate* (instructions ÷ time): not measured." in text
+    assert "*so*: not measured" in text and "G instr/s" not in text
+    no_extras = _counted(4000.0, 1000.0, 4000.0)
+    del no_extras["mix"]["stack_operand"]
+    text = "\n".join(limit.bounds_markdown({"vjm": no_extras}, {"vjm": 500.0}, None))
+    assert "not measured of all on the stack" in text
+    none = "\n".join(
+        limit.bounds_markdown({"vjm": {"available": False, "reason": "no valgrind"}}, {}, None)
+    )
+    assert "Instruction mix not measured (vjm: no valgrind)." in none and "|" not in none
