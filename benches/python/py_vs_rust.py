@@ -20,13 +20,13 @@ from __future__ import annotations
 import argparse
 import json
 import subprocess
+import sys
 import time
+from pathlib import Path
 
-
-def median(xs: list[float]) -> float:
-    s = sorted(xs)
-    n = len(s)
-    return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
+# Run as a script, this file's directory is already on the path; imported (tests), make sure.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from side_by_side import median  # one median for both scripts
 
 
 def python_call_s(robot, points) -> float:
