@@ -21,7 +21,8 @@ copied from a previous report.
 The "limit" section: ``peak_fma`` (the f64 peak per core with the benches' build flags, plus
 the same source compiled by ``rustc -C target-cpu=native`` for the hardware's peak), the flops
 per pose counted by ``benches/python/flop_count.py`` (callgrind instruction counts × objdump
-mnemonics) and the fraction of peak reached. The side-by-side: ``benches/python/side_by_side.py``
+mnemonics) and the fraction of peak reached, and from the same runs "what bounds the time per
+pose" (the instruction mix by class, rendered by ``limit.bounds_markdown``). The side-by-side: ``benches/python/side_by_side.py``
 (parastiff vs NumPy VJM, same 10⁵ poses, one core, one process). Every bench ID found under
 the criterion groups is shown, grouped by its first component (new cases such as
 ``stiffness_per_pose/model-tripteron/...`` appear without changing this script); generic
