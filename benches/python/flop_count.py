@@ -405,6 +405,7 @@ def measure(binary: str, method: str, n1: int, n2: int, n_max: int = 2000) -> di
     return {
         "available": True,
         "method": method,
+        "binary": Path(binary).name,
         "n1": n1,
         "n2": n2,
         "per_pose": total,

@@ -165,7 +165,10 @@ def mix_table(flops: dict[str, dict | None]) -> list[str]:
                 row += [NOT_MEASURED, "–"]
                 continue
             total = f["per_pose"]["instructions"]
-            x = total if cls == "all" else mix.get(cls, 0.0)
+            x = total if cls == "all" else mix.get(cls)
+            if x is None:  # a class this result does not have: say so, never a 0
+                row += [NOT_MEASURED, "–"]
+                continue
             row += [_n(x), f"{100 * x / total:.1f} %" if total else "–"]
         rows.append(row)
     return markdown_table(header, rows)
@@ -207,7 +210,7 @@ def bounds_sentences(
             f"{t_ns / floor:.1f}× that (the flops at peak are {pct(floor / t_ns)} of the time)."
         )
     else:
-        missing = "native peak" if not floor else "time per pose"
+        missing = "native peak" if not peak else "counted flops" if not flops else "time per pose"
         out.append(f"  - *flops floor* (counted flops ÷ native peak): {NOT_MEASURED} ({missing}).")
     others = sorted(
         ((mix.get(c, 0.0), c) for c in MIX_CLASSES if not c.startswith("fp_")), reverse=True
@@ -234,7 +237,7 @@ def bounds_sentences(
         + " f64 lanes per packed instruction ("
         + (f"{lf:.2f}" if lf else NOT_MEASURED)
         + " per FP arithmetic instruction). These are lanes *issued*: whether a lane carries "
-        "useful work (a lane of four given to a leg the mechanism does not have) is not "
+        "useful work (or, say, a padding copy of another leg whose result is unused) is not "
         "visible in the instruction stream."
     )
     fma_rate = peak / (2 * width) if peak and width else None  # 2 flops a lane per FMA
@@ -254,10 +257,10 @@ def bounds_sentences(
     parts = f.get("parts")
     if parts and ins:
         out.append(
-            f"  - *where*: the `op_count` binary (parastiff linked in) {pct(parts['kernel'] / ins)}"
-            f", libc {pct(parts['libc'] / ins)}, libm {pct(parts['libm'] / ins)}; by function "
-            f"(any object) memcpy/memmove {pct(parts['memcpy'] / ins)}, memset "
-            f"{pct(parts['memset'] / ins)}."
+            f"  - *where*: the `{f.get('binary', 'measured')}` binary (parastiff linked in) "
+            f"{pct(parts['kernel'] / ins)}, libc {pct(parts['libc'] / ins)}, libm "
+            f"{pct(parts['libm'] / ins)}; by function (any object) memcpy/memmove "
+            f"{pct(parts['memcpy'] / ins)}, memset {pct(parts['memset'] / ins)}."
         )
     else:
         out.append(f"  - *where* (binary, libc, libm, memcpy, memset): {NOT_MEASURED}.")

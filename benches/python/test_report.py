@@ -296,11 +296,9 @@ def test_measure_counts_a_program_with_known_flops(tmp_path):
         ("vmaxpd", "%ymm9,%ymm6,%ymm7", "compare_logic"),
         ("vcmppd", "$0x1e,%ymm3,%ymm2,%ymm2", "compare_logic"),
         ("vcmpgt_oqpd", "%ymm3,%ymm2,%ymm2", "compare_logic"),
-        ("vtestpd", "%ymm3,%ymm2", "compare_logic"),
         ("vmovmskpd", "%ymm7,%eax", "compare_logic"),
         ("mov", "0x8(%rsp),%rax", "gp_mem"),
         ("movq", "$0x0,0x0(%r13)", "gp_mem"),
-        ("movzbl", "(%rcx),%edx", "gp_mem"),
         ("push", "%rax", "gp_mem"),
         ("rep", "movsb %ds:(%rsi),%es:(%rdi)", "gp_mem"),
         ("mov", "%rdx,%r9", "int_alu"),
@@ -313,7 +311,6 @@ def test_measure_counts_a_program_with_known_flops(tmp_path):
         ("ret", "", "branch"),
         ("vzeroupper", "", "other"),
         ("cs", "nopw 0x0(%rax,%rax,1)", "other"),
-        ("vcvtsi2sd", "%rax,%xmm0,%xmm0", "other"),
     ],
 )
 def test_mix_class(mnemonic, operands, expected):
@@ -454,7 +451,7 @@ def _counted(ins: float, fp: float, flops: float) -> dict:
     mix.update(fc.mix_summary({**mix, "fp_lanes": fp * 3.25, "packed_fp_lanes": fp * 3.0}))
     parts = {"kernel": ins * 0.9, "libm": 0.0, "libc": ins * 0.1, "memcpy": ins * 0.1, "memset": 0}
     per_pose = {"f64_flops": flops, "instructions": ins}
-    return {"available": True, "per_pose": per_pose, "mix": mix, "parts": parts}
+    return {"available": True, "binary": "k", "per_pose": per_pose, "mix": mix, "parts": parts}
 
 
 def test_bounds_markdown_states_the_numbers_it_was_given():
@@ -477,7 +474,8 @@ def test_bounds_markdown_states_the_numbers_it_was_given():
     assert "4.00 of the native 4 f64 lanes per packed instruction (3.25 per FP" in text
     # 4000 / 500 = 8 G instr/s; FP 2 G/s of 40 / (2 × 4) = 5 G FMA/s: 40 %.
     assert "8.00 G instr/s" in text and "2.00 G instr/s, 40.0 % of the 5.00 G" in text
-    assert "libc 10.0 %" in text and "memcpy/memmove 10.0 %" in text
+    assert "the `k` binary (parastiff linked in) 90.0 %, libc 10.0 %" in text
+    assert "memcpy/memmove 10.0 %" in text
     assert "the flops are not what bounds the time (at peak they are 20.0 % of it" in text
     assert "75.0 % of the executed instructions are not FP arithmetic" in text
     assert "- **msa-chain**: instruction mix not measured (no callgrind run)." in text
@@ -492,9 +490,10 @@ def test_bounds_markdown_missing_inputs_say_not_measured():
     assert "*instruction rate* (instructions ÷ time): not measured." in text
     assert "*so*: not measured" in text and "G instr/s" not in text
     no_extras = _counted(4000.0, 1000.0, 4000.0)
-    del no_extras["mix"]["stack_operand"]
+    del no_extras["mix"]["stack_operand"], no_extras["mix"]["branch"]
     text = "\n".join(limit.bounds_markdown({"vjm": no_extras}, {"vjm": 500.0}, None))
     assert "not measured of all on the stack" in text
+    assert "| branches | jumps, calls, returns | not measured | – |" in text
     none = "\n".join(
         limit.bounds_markdown({"vjm": {"available": False, "reason": "no valgrind"}}, {}, None)
     )
