@@ -120,7 +120,7 @@ def mix_class(mnemonic: str, operands: str) -> str:
     """The ``MIX_CLASSES`` key of one x86 instruction, as ``objdump -d`` (AT&T) prints it.
 
     FP arithmetic is what ``classify`` counts flops for; the vector classes are tried before
-    the integer ones because mnemonics overlap (``vpext``r vs BMI ``pext``, ``andnpd`` vs
+    the integer ones because mnemonics overlap (``vpextrq`` vs BMI ``pext``, ``andnpd`` vs
     ``andn``, ``movq %xmm0,%rax`` vs ``movq $0,(%rax)``). A GP ``mov`` is a load/store when an
     operand is in memory (parenthesised), else ALU work; ALU ops with a folded memory operand
     (``cmpq $0,(%rax)``) stay ALU.
