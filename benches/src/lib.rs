@@ -32,13 +32,36 @@ impl Lcg {
 /// `n` uniform random platform points in `[0.05, 0.95]³` (all regular and reachable for the
 /// paper's robot), deterministic for a given `seed`.
 pub fn random_points(n: usize, seed: u64) -> Vec<Point3<f64>> {
-    let mut rng = Lcg::new(seed);
-    (0..n)
-        .map(|_| {
-            let mut c = || 0.05 + 0.9 * rng.next_f64();
-            Point3::new(c(), c(), c())
-        })
-        .collect()
+    next_points(&mut Lcg::new(seed), n).collect()
+}
+
+/// The next `n` points of `rng` in `[0.05, 0.95]³` (x, y, z drawn in that order), so a
+/// generator carried across calls gives the same sequence as one call for all of them
+/// (`big_map`'s chunks, `map_rate`'s point sets).
+pub fn next_points(rng: &mut Lcg, n: usize) -> impl Iterator<Item = Point3<f64>> + '_ {
+    (0..n).map(|_| {
+        let mut c = || 0.05 + 0.9 * rng.next_f64();
+        Point3::new(c(), c(), c())
+    })
+}
+
+/// The value after `--name` on a helper binary's command line, if any.
+pub fn arg(args: &[String], name: &str) -> Option<String> {
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1).cloned())
+}
+
+/// The count after `--name` (written as a float, so `1e6` works), if given.
+///
+/// # Panics
+/// If the value is not a number: these are bench helpers, run by the report.
+pub fn count_arg(args: &[String], name: &str) -> Option<usize> {
+    arg(args, name).map(|s| {
+        s.parse::<f64>()
+            .map(|v| v as usize)
+            .unwrap_or_else(|_| panic!("bad count {s:?} after {name}"))
+    })
 }
 
 /// The fixed poses of `stiffness_per_pose`: a name and a platform point (m).
@@ -187,4 +210,27 @@ pub fn random_hexapod_poses(n: usize, seed: u64) -> Vec<nalgebra::Isometry3<f64>
             )
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `big_map` draws its chunks with one generator carried across `next_points` calls; the
+    /// points must be the ones a single draw gives (so chunked and whole maps see the same
+    /// poses), and inside the bench box.
+    #[test]
+    fn points_drawn_in_chunks_are_the_points_drawn_at_once() {
+        let whole = random_points(10, SEED);
+        let mut rng = Lcg::new(SEED);
+        let mut chunked: Vec<_> = next_points(&mut rng, 3).collect();
+        chunked.extend(next_points(&mut rng, 7));
+        assert_eq!(whole, chunked);
+        assert!(
+            whole
+                .iter()
+                .all(|p| p.iter().all(|&c| (0.05..0.95).contains(&c)))
+        );
+        assert_ne!(whole[0], whole[1]);
+    }
 }

@@ -19,19 +19,7 @@
 use std::time::Instant;
 
 use parastiff::{batch, workspace};
-use parastiff_benches::{Lcg, SEED, method_by_name, wrench};
-
-fn arg(args: &[String], name: &str) -> Option<String> {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1).cloned())
-}
-
-fn parse_count(s: &str) -> usize {
-    s.parse::<f64>()
-        .map(|v| v as usize)
-        .unwrap_or_else(|_| panic!("bad count {s:?}"))
-}
+use parastiff_benches::{Lcg, SEED, arg, count_arg, method_by_name, next_points, wrench};
 
 fn vm_hwm_kib() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -41,10 +29,8 @@ fn vm_hwm_kib() -> Option<u64> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let poses = arg(&args, "--poses").map_or(10_000_000, |s| parse_count(&s));
-    let chunk = arg(&args, "--chunk")
-        .map_or(100_000, |s| parse_count(&s))
-        .max(1);
+    let poses = count_arg(&args, "--poses").unwrap_or(10_000_000);
+    let chunk = count_arg(&args, "--chunk").unwrap_or(100_000).max(1);
     let name = arg(&args, "--method").unwrap_or_else(|| "vjm".into());
     let method = method_by_name(&name).unwrap_or_else(|| panic!("unknown method {name:?}"));
     let robot = parastiff::Tripteron::default();
@@ -64,10 +50,7 @@ fn main() {
     while done < poses {
         let m = chunk.min(poses - done);
         points.clear();
-        points.extend((0..m).map(|_| {
-            let mut c = || 0.05 + 0.9 * rng.next_f64();
-            nalgebra::Point3::new(c(), c(), c())
-        }));
+        points.extend(next_points(&mut rng, m));
         if stiffness {
             if status.len() != m {
                 // Allocated zeroed, then touched once outside the timer: a Python batch

@@ -28,28 +28,16 @@ use std::time::Instant;
 
 use nalgebra::Point3;
 use parastiff::{Method, batch, workspace};
-use parastiff_benches::{Lcg, SEED, wrench};
+use parastiff_benches::{Lcg, SEED, count_arg, next_points, wrench};
 
 /// The point sets `map-fresh` and the others cycle through (more than any cache holds).
 const SETS: usize = 8;
-
-fn arg(args: &[String], name: &str) -> Option<usize> {
-    let i = args.iter().position(|a| a == name)?;
-    args.get(i + 1)?.parse::<f64>().ok().map(|v| v as usize)
-}
 
 /// `sets` consecutive sets of `n` points of the bench LCG (what `big_map` draws chunk by chunk).
 fn point_sets(sets: usize, n: usize) -> Vec<Vec<Point3<f64>>> {
     let mut rng = Lcg::new(SEED);
     (0..sets)
-        .map(|_| {
-            (0..n)
-                .map(|_| {
-                    let mut c = || 0.05 + 0.9 * rng.next_f64();
-                    Point3::new(c(), c(), c())
-                })
-                .collect()
-        })
+        .map(|_| next_points(&mut rng, n).collect())
         .collect()
 }
 
@@ -61,8 +49,8 @@ fn median(v: &mut [f64]) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let rounds = arg(&args, "--rounds").unwrap_or(21).max(1);
-    let n = arg(&args, "--poses").unwrap_or(100_000).max(1);
+    let rounds = count_arg(&args, "--rounds").unwrap_or(21).max(1);
+    let n = count_arg(&args, "--poses").unwrap_or(100_000).max(1);
     let small = (n / 10).max(1);
     let robot = parastiff::Tripteron::default();
     let w = wrench();
