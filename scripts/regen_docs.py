@@ -15,7 +15,8 @@ Generated here:
 - in ``README.md``, between ``<!-- BEGIN generated:NAME -->`` and ``<!-- END generated:NAME -->``:
   ``quickstart`` (the code of ``examples/quickstart.py`` and what it prints), ``rust-example``
   (copied from ``crates/parastiff/README.md``, the crate's doctested front page) and
-  ``paper-results`` (numbers from ``docs/paper/summary.json``, never typed by hand);
+  ``paper-results`` (numbers from ``docs/paper/summary.json``, never typed by hand) and ``speed``
+  (the targets table of the committed ``BENCHMARKS.md`` and the run it comes from, copied);
 - ``docs/tripteron.png``, the drawing of docs/conventions.md, by ``scripts/draw_tripteron.py``
   (``--check`` draws it into a temporary file: the script checks its geometry against the
   library's inverse kinematics; the pixels are not compared);
@@ -245,12 +246,44 @@ def render_paper_results(s: dict[str, Any]) -> str:
     return "\n".join(text) + "\n"
 
 
+def _benchmarks_line(text: str, prefix: str) -> str:
+    """The Machine section's bullet of BENCHMARKS.md that starts with ``prefix``, without it."""
+    for line in text.splitlines():
+        if line.startswith(f"- {prefix}"):
+            return line[len(prefix) + 2 :].strip()
+    sys.exit(f"BENCHMARKS.md has no '- {prefix}' line (rerun benches/report.py)")
+
+
+def render_speed(benchmarks: str) -> str:
+    """The README's speed summary: BENCHMARKS.md's targets table and the run it comes from,
+    copied (never retyped), so the README cannot disagree with the report."""
+    lines = benchmarks.splitlines()
+    try:
+        start = lines.index("## Targets (issues 5, 8, 11)") + 1
+    except ValueError:
+        sys.exit("BENCHMARKS.md has no targets section (rerun benches/report.py)")
+    table = []
+    for line in lines[start:]:
+        if line.startswith("|"):
+            table.append(line)
+        elif table:
+            break
+    cpu = _benchmarks_line(benchmarks, "CPU:")
+    run = _benchmarks_line(benchmarks, "parastiff commit")
+    return (
+        f"The speed targets, as `benches/report.py` measured them at parastiff commit {run}, "
+        f"on {cpu}: criterion medians on a shared virtual machine, whose speed drifts from "
+        "minute to minute.\n\n" + "\n".join(table) + "\n"
+    )
+
+
 def render_blocks(output: str) -> dict[str, str]:
     summary = json.loads((ROOT / "docs" / "paper" / "summary.json").read_text())
     return {
         "quickstart": render_quickstart(output),
         "rust-example": render_rust_example(),
         "paper-results": render_paper_results(summary),
+        "speed": render_speed((ROOT / "BENCHMARKS.md").read_text()),
     }
 
 
@@ -325,13 +358,14 @@ def main() -> int:
         drawing = Path(tmp) / "tripteron.png" if args.check else ROOT / "docs" / "tripteron.png"
         log("$ python scripts/draw_tripteron.py")
         subprocess.run([sys.executable, str(DRAWING), str(drawing)], cwd=ROOT, check=True)
+    if args.benchmarks and not args.check:
+        # First, so that the README's speed block is rendered from the new BENCHMARKS.md.
+        subprocess.run([sys.executable, "benches/report.py", "--reuse"], cwd=ROOT, check=True)
     blocks = render_blocks(quickstart_output())
     if args.check:
         problems += check_readme(blocks)
     else:
         write_readme(blocks)
-    if args.benchmarks and not args.check:
-        subprocess.run([sys.executable, "benches/report.py", "--reuse"], cwd=ROOT, check=True)
     for p in problems:
         print(f"stale: {p}", file=sys.stderr)
     if problems:
