@@ -113,8 +113,9 @@ struct Solver<'a, const N: usize> {
     leg: &'a LegModel,
     compiled: &'a CompiledLeg<N>,
     seed: &'a Point<N>,
-    /// The Gauss–Newton factor at the seed ([`gram::Factor::new`] of its twists).
-    seed_factor: Option<gram::Factor<N>>,
+    /// The Gauss–Newton factor at the seed ([`gram::Factor::new`] of its twists); borrowed
+    /// from the kernel (a copy per solve was a `memcpy` of up to 296 bytes).
+    seed_factor: Option<&'a gram::Factor<N>>,
     /// The closed-form start of a leg of a recognised shape ([`start`]).
     start: Option<&'a start::Start>,
     dof: usize,
@@ -183,9 +184,13 @@ impl<const N: usize> Solver<'_, N> {
             }
             let from = self.slot(pts, here);
             // The seed's factor is model data; any other point's is formed here.
+            let fresh;
             let factor = match here {
                 SEED => self.seed_factor,
-                _ => gram::Factor::new(&from.at.jac, 0.0),
+                _ => {
+                    fresh = gram::Factor::new(&from.at.jac, 0.0);
+                    fresh.as_ref()
+                }
             };
             let Some(factor) = factor else {
                 break;

@@ -88,7 +88,8 @@ fn place_leg(
     }
     out.elements.clear();
     let mut f = placement.base;
-    let mut i = 0;
+    // The next joint's and the next link's numbers.
+    let (mut i, mut n) = (0, 0);
     for item in &leg.chain {
         let here = Point3::from(f.t);
         match item {
@@ -128,15 +129,17 @@ fn place_leg(
             } => {
                 let end = here + f.rotate(to);
                 let frame = f.rotation();
+                // A link along the frame's x (most) needs no product.
+                let rotation = if placement.plain_links[n] {
+                    frame
+                } else {
+                    frame * local
+                };
+                n += 1;
                 out.elements.push(Element::Beam(PosedBeam {
                     start: here,
                     end,
-                    // A link along the frame's x (most) needs no product.
-                    rotation: if *local == Rotation3::identity() {
-                        frame
-                    } else {
-                        frame * local
-                    },
+                    rotation,
                     beam: *beam,
                     elements: *elements,
                 }));
@@ -192,14 +195,15 @@ impl Model {
     pub fn inverse_kinematics(&self, pose: impl IntoPose) -> Result<Vec<Vec<f64>>> {
         let pose = pose_of(self, pose);
         checked_pose(&pose)?;
+        let mut turns = [[0.0; 2]; MAX_DOF];
         self.legs
             .iter()
             .enumerate()
             .map(|(i, leg)| {
-                let turns = &mut [[0.0; 2]; MAX_DOF];
+                // Written by every solve, never read here: zeroed once, not once per leg.
                 let solution = self
                     .kernels
-                    .solve(i, leg, &pose, self.size, &self.ik, turns)?;
+                    .solve(i, leg, &pose, self.size, &self.ik, &mut turns)?;
                 Ok(solution.joints().to_vec())
             })
             .collect()

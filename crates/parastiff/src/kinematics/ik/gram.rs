@@ -15,7 +15,9 @@ fn dot6(u: &Vector6<f64>, v: &Vector6<f64>) -> f64 {
     u[0] * v[0] + u[1] * v[1] + u[2] * v[2] + u[3] * v[3] + u[4] * v[4] + u[5] * v[5]
 }
 
-/// The lower triangle of `JᵀJ` (entries above the diagonal unused).
+/// The lower triangle of `JᵀJ` (entries above the diagonal unused). Inlined, so that the
+/// zeros above the diagonal, never read, are not stored (out of line it was a `memset`).
+#[inline(always)]
 fn gram<const N: usize>(jac: &[Vector6<f64>; N]) -> [[f64; N]; N] {
     let mut a = [[0.0; N]; N];
     for i in 0..N {

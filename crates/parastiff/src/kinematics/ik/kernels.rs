@@ -1,7 +1,7 @@
 //! Legs compiled for the numerical IK with their seeds evaluated: pose-independent model
 //! data, built once with a [`Model`](crate::Model) (see [`LegKernels`]).
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Rotation3};
 
 use super::closure::{Axis, CompiledLeg, Frame};
 use super::gram::Factor;
@@ -49,7 +49,7 @@ impl<const N: usize> Kernel<N> {
             leg,
             compiled: &self.compiled,
             seed: &self.seed,
-            seed_factor: self.seed_factor,
+            seed_factor: self.seed_factor.as_ref(),
             start: self.start.as_ref(),
             dof: leg.seed.len(),
         };
@@ -174,6 +174,9 @@ pub(crate) struct Placement {
     pub base: Frame,
     /// `Axis::of` of every joint's axis.
     pub axes: Vec<Axis>,
+    /// Whether each link's beam frame is its current frame (`local` the identity), chain
+    /// order: decided once, not by comparing nine numbers per link and pose.
+    pub plain_links: Vec<bool>,
 }
 
 impl Placement {
@@ -183,9 +186,14 @@ impl Placement {
             ChainItem::Joint(j) => Some(Axis::of(&j.axis)),
             _ => None,
         });
+        let plain_links = leg.chain.iter().filter_map(|item| match item {
+            ChainItem::Link { local, .. } => Some(*local == Rotation3::identity()),
+            _ => None,
+        });
         Placement {
             base: Frame::of(&leg.base),
             axes: axes.collect(),
+            plain_links: plain_links.collect(),
         }
     }
 }
