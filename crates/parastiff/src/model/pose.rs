@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Matrix6, Point3, Rotation3, Unit, UnitQuaternion, Vector6};
+use nalgebra::{Isometry3, Matrix6, Point3, Unit, UnitQuaternion, Vector6};
 
 use super::{ChainItem, LegModel, Model, soundness};
 use crate::analysis::{self, Method, WorstCase};
