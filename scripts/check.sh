@@ -1,49 +1,85 @@
 #!/usr/bin/env bash
-# The project's one test command (see README): lints, Rust tests, bench compilation,
-# then the Python package built into its own virtual environment and its tests.
+# The project's one test command (see README): lints, Rust tests, the package as published, then
+# the Python package built into its own virtual environment and its tests, the benches' build and
+# the release wheel.
+#
+# Build time is most of its time, so each step reuses an earlier one's build (Cargo.toml's profile
+# notes): clippy's checked dependencies; `cargo test`'s `target/debug` for the packaged crate;
+# `pip install .`'s `target/release` for `cargo bench --no-run` and `maturin build`. Every step
+# prints its wall time; the last line sums them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-echo "== cargo fmt --check"
+# A cold build gains nothing from incremental compilation's bookkeeping; a developer's rerun of
+# this script recompiles only the changed crates either way. Set CARGO_INCREMENTAL=1 to keep it.
+export CARGO_INCREMENTAL=${CARGO_INCREMENTAL:-0}
+
+# CPU seconds (user + system) of every finished child of this shell, from bash's `times` (run in
+# this shell, not in a pipeline's subshell, whose children are not ours).
+TIMES_FILE=$(mktemp)
+trap 'rm -f "$TIMES_FILE"' EXIT
+children_cpu() {
+    times > "$TIMES_FILE"
+    tail -n 1 "$TIMES_FILE" | awk '{
+        s = 0
+        for (i = 1; i <= 2; i++) { split($i, a, "m"); sub("s", "", a[2]); s += a[1] * 60 + a[2] }
+        printf "%d", s
+    }'
+}
+START=$SECONDS
+STEP=""
+step() {
+    if [ -n "$STEP" ]; then
+        echo "   ($STEP: $((SECONDS - STEP_START)) s wall, $(($(children_cpu) - STEP_CPU)) s CPU)"
+    fi
+    STEP=$1
+    STEP_START=$SECONDS
+    STEP_CPU=$(children_cpu)
+    [ "$1" = done ] || echo "== $1"
+}
+
+step "cargo fmt --check"
 cargo fmt --all -- --check
-echo "== cargo clippy"
+step "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
-echo "== cargo test"
+step "cargo test"
 cargo test --workspace
-echo "== cargo bench --no-run"
-cargo bench --workspace --no-run
 # The crate as it would be published, verified by building the packaged sources. The --config
 # flags repeat the workspace's dev profile: the packaged crate is built standalone, where the
-# workspace profile does not apply, and would otherwise recompile every dependency (~2.5 min).
-echo "== cargo package -p parastiff"
+# workspace profile does not apply, and would otherwise recompile every dependency.
+step "cargo package -p parastiff"
 cargo package -p parastiff --allow-dirty \
-    --config 'profile.dev.opt-level=1' --config 'profile.dev.package."*".opt-level=3'
+    --config 'profile.dev.opt-level=1' --config 'profile.dev.debug="line-tables-only"' \
+    --config 'profile.dev.package."*".opt-level=3' --config 'profile.dev.package."*".debug=false'
 
 # ---- Python package: its own virtual environment, the wheel built by `pip install .` ----
 PYTHON=${PYTHON:-python3}
 VENV=${PARASTIFF_VENV:-.venv}
-echo "== python: virtual environment $VENV"
+step "python: virtual environment $VENV"
 if [ ! -x "$VENV/bin/python" ]; then
     "$PYTHON" -m venv "$VENV"
 fi
 VPY="$VENV/bin/python"
-echo "== pip install .[test] (builds the abi3 wheel with maturin)"
 "$VPY" -m pip install --quiet --upgrade pip
+step "pip install .[test] (builds the abi3 wheel with maturin, cargo's release profile)"
 "$VPY" -m pip install ".[test]"
-echo "== pytest"
+step "pytest"
 "$VPY" -m pytest -q
-echo "== stubtest"
+step "stubtest"
 "$VPY" -m mypy.stubtest parastiff._parastiff
-echo "== ruff"
-"$VPY" -m ruff check python tests examples benches scripts
-# The release wheel and sdist. `maturin build` uses pyproject's `wheel` profile (= release
-# settings) and reuses the build of `pip install .`; `--release` would select cargo's release
-# profile and compile everything once more.
-echo "== maturin build (release wheel) and sdist"
+step "ruff"
+"$VPY" -m ruff check python tests examples benches scripts build_backend
+# The criterion benches compile and link; `cargo bench` shares `target/release` with the wheel.
+step "cargo bench --no-run"
+cargo bench --workspace --no-run
+# The release wheel and sdist: `maturin build` uses pyproject's profile, and so reuses the build
+# of `pip install .` (`--release` would do the same; a profile of its own would not).
+step "maturin build (release wheel) and sdist"
 "$VPY" -m pip install --quiet "maturin>=1.16,<2"
 rm -rf target/dist
 "$VPY" -m maturin build --out target/dist
 "$VPY" -m maturin sdist --out target/dist
-echo "== generated docs are current (scripts/regen_docs.py --check)"
+step "generated docs are current (scripts/regen_docs.py --check)"
 "$VPY" scripts/regen_docs.py --check
-echo "== all checks passed"
+step "done"
+echo "== all checks passed in $((SECONDS - START)) s wall, $(children_cpu) s CPU"

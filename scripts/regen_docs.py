@@ -16,7 +16,9 @@ Generated here:
   ``quickstart`` (the code of ``examples/quickstart.py`` and what it prints), ``rust-example``
   (copied from ``crates/parastiff/README.md``, the crate's doctested front page) and
   ``paper-results`` (numbers from ``docs/paper/summary.json``, never typed by hand) and ``speed``
-  (the targets table of the committed ``BENCHMARKS.md`` and the run it comes from, copied);
+  (the targets table of the committed ``BENCHMARKS.md`` and the run it comes from, copied) and
+  ``check-time`` (the test command's cold-clone time, from ``docs/check_time.json``, written by
+  ``scripts/time_check.py``);
 - ``docs/tripteron.png``, the drawing of docs/conventions.md, by ``scripts/draw_tripteron.py``
   (``--check`` draws it into a temporary file: the script checks its geometry against the
   library's inverse kinematics; the pixels are not compared);
@@ -54,6 +56,7 @@ README = ROOT / "README.md"
 CRATE_README = ROOT / "crates" / "parastiff" / "README.md"
 QUICKSTART = ROOT / "examples" / "quickstart.py"
 DRAWING = ROOT / "scripts" / "draw_tripteron.py"
+CHECK_TIME = ROOT / "docs" / "check_time.json"  # written by scripts/time_check.py
 PAPER_RUNS = {  # committed directory -> CLI arguments of `parastiff paper`
     "docs/paper": ["--compare-solvers"],
     "docs/paper-grid": ["--paper-grid", "--no-figures"],
@@ -277,6 +280,26 @@ def render_speed(benchmarks: str) -> str:
     )
 
 
+def render_check_time(t: dict[str, Any] | None) -> str:
+    """The README's test-command timing, from ``docs/check_time.json`` (``scripts/time_check.py``,
+    a cold-clone run of ``scripts/check.sh``), never typed by hand; None: not measured yet."""
+    if t is None:
+        return "Not measured at this commit: `python3 scripts/time_check.py` measures it.\n"
+    rows = "\n".join(f"| {s['step']} | {s['wall_s']} | {s['cpu_s']} |" for s in t["steps"])
+    pip = next(s for s in t["steps"] if s["step"].startswith("pip install"))
+    return (
+        f"From a fresh clone (empty `target/`, new `.venv`; crates and wheels from the local "
+        f"caches), `bash scripts/check.sh` took **{t['wall_s'] / 60:.1f} min** wall and "
+        f"**{t['cpu_s']} s of CPU** at commit {t['commit']} ({t['date']}; {t['cpu']}, "
+        f"{t['logical_cpus']} logical CPUs, load average {t['load_average_before']} before, "
+        f"{t['load_average_after']} after). `python3 scripts/time_check.py` measured it and "
+        "rewrites `docs/check_time.json`, from which this paragraph is generated. Its first "
+        f"`pip install .[test]` (the cold release build, the test extras from pip's cache) took "
+        f"{pip['wall_s']} s wall and {pip['cpu_s']} s of CPU.\n\n"
+        "| step | wall (s) | CPU (s) |\n|---|---:|---:|\n" + rows + "\n"
+    )
+
+
 def render_blocks(output: str) -> dict[str, str]:
     summary = json.loads((ROOT / "docs" / "paper" / "summary.json").read_text())
     return {
@@ -284,6 +307,9 @@ def render_blocks(output: str) -> dict[str, str]:
         "rust-example": render_rust_example(),
         "paper-results": render_paper_results(summary),
         "speed": render_speed((ROOT / "BENCHMARKS.md").read_text()),
+        "check-time": render_check_time(
+            json.loads(CHECK_TIME.read_text()) if CHECK_TIME.exists() else None
+        ),
     }
 
 

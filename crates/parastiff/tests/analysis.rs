@@ -1,6 +1,6 @@
 //! Deflection, worst-case deflection and batch maps.
 
-mod common;
+use crate::common;
 
 use common::{Lcg, rel};
 use nalgebra::{Point3, Vector3, Vector6};

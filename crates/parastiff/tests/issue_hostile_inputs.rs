@@ -8,7 +8,7 @@
 //! gave panics (`2^62` elements), hangs (chain with `2^62`), indefinite K (many elements,
 //! stiff materials) and late misleading errors (extreme sections).
 
-mod common;
+use crate::common;
 
 use common::rel;
 use nalgebra::{Point3, Vector6};

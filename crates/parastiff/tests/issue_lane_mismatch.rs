@@ -102,7 +102,7 @@ fn msa_chain_reports_the_first_failing_leg() {
     );
     assert_eq!(msa::stiffness(&legs, MsaSolver::Chain).unwrap_err(), first);
     // Without leg 0's fault, leg 1's subdivision is the error.
-    let fine = crate::legs().remove(0);
+    let fine = self::legs().remove(0);
     legs[0] = fine;
     assert!(matches!(
         msa::stiffness(&legs, MsaSolver::Chain).unwrap_err(),

@@ -10,7 +10,7 @@
 //! fused check at the boundary, or a closed-form leg that would fail `validate` but is
 //! returned. Each is tested here against `validate` itself.
 
-mod common;
+use crate::common;
 
 use nalgebra::{Matrix3, Point3, Rotation3, Vector3};
 use parastiff::leg::{POSED_LENGTH_TOLERANCE, POSED_TOLERANCE};

@@ -13,7 +13,7 @@
 //! condensation and VJM (round-off accurate here; VJM is checked against a 60-digit model in
 //! `issue_ik_accuracy.rs`).
 
-mod common;
+use crate::common;
 
 use common::rel;
 use nalgebra::Matrix6;

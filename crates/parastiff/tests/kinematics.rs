@@ -1,7 +1,7 @@
 //! Kinematics (paper eqs. 1–7, 9–10): inverse/forward round trips, elbow branches, the
 //! analytic Jacobians against finite differences of eq. 9, and the posed-leg model.
 
-mod common;
+use crate::common;
 
 use common::Lcg;
 use nalgebra::{Isometry3, Point3, Vector6};

@@ -9,7 +9,7 @@
 //! The reference (`strut_stiffness`) reads the geometry from any `&Model` of that shape, so it
 //! applies to the `gough-stewart` preset too (checked over its `[workspace]` with rotations). Also: FK(IK(pose)) == pose to 1e-12 (‖Δp‖/size + ‖Δθ‖).
 
-mod common;
+use crate::common;
 
 use common::{Lcg, rel};
 use nalgebra::{

@@ -12,7 +12,7 @@
 //! (`Rotation3::from_axis_angle`, the C library's `sin`/`cos`) at the returned
 //! `inverse_kinematics` values, to 1e-12.
 
-mod common;
+use crate::common;
 
 use common::Lcg;
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};

@@ -6,7 +6,7 @@
 //! `Unreachable` (each leg only lets the platform turn about its own actuator axis). The
 //! shipped `tripteron-platform` preset passes the same checks over its `[workspace]`.
 
-mod common;
+use crate::common;
 
 use common::{Lcg, rel};
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};

@@ -4,7 +4,7 @@
 //! singular / unreachable verdicts agree point by point on the grid (same kind, same leg).
 //! The shipped `tripteron` preset (a model file) equals the closed form too.
 
-mod common;
+use crate::common;
 
 use common::{Lcg, rel};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};

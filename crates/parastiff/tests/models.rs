@@ -1,7 +1,7 @@
 //! SPEC §5: VJM and MSA (dense, sparse, chain) agree; K is symmetric positive definite;
 //! passive motions cost no force; physics limits; subdivision invariance.
 
-mod common;
+use crate::common;
 
 use common::{Lcg, parameter_sets, rel};
 use nalgebra::{Matrix6, Point3};
