@@ -84,7 +84,14 @@ pub enum Error {
     },
     /// A model description (file or parts) is invalid: unknown or missing key, wrong type,
     /// zero-length link, non-unit axis, unknown material, NaN, …
-    #[error("{}", invalid_model_message(source_name, path, *line, reason))]
+    ///
+    /// Displayed as `SOURCE: PATH: line L: REASON`, leaving out what is not known; a TOML
+    /// syntax error (which has no key path) as `SOURCE: line L, column C: REASON` followed by
+    /// its `snippet`, the offending source line with carets under the offending text.
+    #[error(
+        "{}",
+        invalid_model_message(source_name, path, *line, *column, snippet.as_deref(), reason)
+    )]
     InvalidModel {
         /// Where the model came from: the file path, `preset NAME`, or empty.
         source_name: String,
@@ -93,6 +100,11 @@ pub enum Error {
         path: String,
         /// The 1-based line in the file, when known.
         line: Option<usize>,
+        /// The 1-based column (in characters) in that line, for TOML syntax errors.
+        column: Option<usize>,
+        /// For TOML syntax errors, the offending line with carets under the offending text,
+        /// two lines (` 31 | x = nanx` and `    |     ^^^^`). (Boxed: it keeps `Error` small.)
+        snippet: Option<Box<str>>,
         /// What is wrong, in words.
         reason: String,
     },
@@ -180,8 +192,16 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {
     }
 }
 
-/// `"SOURCE: PATH: line L: REASON"`, leaving out the parts that are not known.
-fn invalid_model_message(source: &str, path: &str, line: Option<usize>, reason: &str) -> String {
+/// `"SOURCE: PATH: line L, column C: REASON"` (and the snippet on the next lines), leaving
+/// out the parts that are not known.
+fn invalid_model_message(
+    source: &str,
+    path: &str,
+    line: Option<usize>,
+    column: Option<usize>,
+    snippet: Option<&str>,
+    reason: &str,
+) -> String {
     let mut out = String::new();
     for part in [source, path] {
         if !part.is_empty() {
@@ -189,9 +209,15 @@ fn invalid_model_message(source: &str, path: &str, line: Option<usize>, reason: 
             out.push_str(": ");
         }
     }
-    if let Some(l) = line {
-        out.push_str(&format!("line {l}: "));
+    match (line, column) {
+        (Some(l), Some(c)) => out.push_str(&format!("line {l}, column {c}: ")),
+        (Some(l), None) => out.push_str(&format!("line {l}: ")),
+        (None, _) => {}
     }
     out.push_str(reason);
+    if let Some(s) = snippet {
+        out.push('\n');
+        out.push_str(s);
+    }
     out
 }

@@ -255,6 +255,8 @@ impl PosedLeg {
             source_name: String::new(),
             path: format!("posed leg {}, element {element}", self.name),
             line: None,
+            column: None,
+            snippet: None,
             reason: reason.to_owned(),
         }
     }

@@ -190,21 +190,30 @@ impl fmt::Display for KeyPath {
     }
 }
 
-/// A parse failure: the key path (possibly empty), the line if known, and the message.
+/// A parse failure: the key path (possibly empty), the line if known, and the message; a
+/// syntax error (which has no key path) also has its column and the source line with a caret.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct ParseFailure {
     pub path: KeyPath,
     pub line: Option<usize>,
+    pub column: Option<usize>,
+    pub snippet: Option<String>,
     pub reason: String,
 }
 
 /// Parses `text` into the schema. Syntax errors, type errors, unknown and missing keys all
-/// come back with the key path serde was at and toml's line.
+/// come back with the key path serde was at and toml's line; syntax errors also with the
+/// column and the offending line ([`Excerpt`]).
 pub(crate) fn parse(text: &str) -> Result<ModelFile, ParseFailure> {
-    let deserializer = toml::Deserializer::parse(text).map_err(|e| ParseFailure {
-        path: KeyPath::default(),
-        line: e.span().map(|s| line_at(text, s.start)),
-        reason: e.message().to_owned(),
+    let deserializer = toml::Deserializer::parse(text).map_err(|e| {
+        let at = e.span().map(|s| Excerpt::new(text, s));
+        ParseFailure {
+            path: KeyPath::default(),
+            line: at.as_ref().map(|a| a.line),
+            column: at.as_ref().map(|a| a.column),
+            snippet: at.map(|a| a.snippet),
+            reason: e.message().trim_end().to_owned(),
+        }
     })?;
     serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let mut path = convert_path(e.path());
@@ -219,8 +228,60 @@ pub(crate) fn parse(text: &str) -> Result<ModelFile, ParseFailure> {
             .span()
             .map(|s| line_at(text, s.start))
             .or_else(|| line_of(text, &path));
-        ParseFailure { path, line, reason }
+        ParseFailure {
+            path,
+            line,
+            column: None,
+            snippet: None,
+            reason,
+        }
     })
+}
+
+/// Where a byte span of the source is: its 1-based line and column (in characters) and the
+/// source line with carets under the span (at least one), e.g. at line 3, column 17:
+///
+/// ```text
+///  3 | young_modulus = nanx
+///    |                 ^^^^
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Excerpt {
+    pub line: usize,
+    pub column: usize,
+    pub snippet: String,
+}
+
+impl Excerpt {
+    pub fn new(text: &str, span: std::ops::Range<usize>) -> Excerpt {
+        let mut start = span.start.min(text.len());
+        while !text.is_char_boundary(start) {
+            start -= 1;
+        }
+        let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+        let source_line = text[line_start..line_end].trim_end_matches('\r');
+        let before = &text[line_start..start];
+        let end = span.end.clamp(start, line_end); // the carets stop at the end of the line
+        let marked = text.get(start..end).map_or(0, |s| s.chars().count());
+        let line = line_at(text, start);
+        let number = line.to_string();
+        let gutter = " ".repeat(number.len());
+        // Tabs stay tabs under the text, so the carets line up in any terminal.
+        let pad: String = before
+            .chars()
+            .map(|c| if c == '\t' { '\t' } else { ' ' })
+            .collect();
+        let snippet = format!(
+            " {number} | {source_line}\n {gutter} | {pad}{}",
+            "^".repeat(marked.max(1))
+        );
+        Excerpt {
+            line,
+            column: before.chars().count() + 1,
+            snippet,
+        }
+    }
 }
 
 fn convert_path(path: &serde_path_to_error::Path) -> KeyPath {
@@ -428,4 +489,93 @@ fn key(k: &str) -> String {
         && k.bytes()
             .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
     if bare { k.to_owned() } else { string(k) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A model text with `bad` as one of its lines, and that line's 1-based number.
+    fn text_with(bad: &str) -> (String, usize) {
+        let lines = [
+            "name = \"t\"",
+            "",
+            "[materials.steel]",
+            bad,
+            "shear_modulus = 8e10",
+        ];
+        let line = lines.iter().position(|l| *l == bad).unwrap() + 1;
+        (lines.join("\n") + "\n", line)
+    }
+
+    #[test]
+    fn a_syntax_error_has_line_column_and_the_line_with_a_caret() {
+        let bad = "young_modulus = nanx";
+        let (text, line) = text_with(bad);
+        let f = parse(&text).unwrap_err();
+        let column = bad.find("nan").unwrap() + 1;
+        assert_eq!((f.line, f.column), (Some(line), Some(column)), "{f:?}");
+        assert!(f.path.0.is_empty(), "{f:?}");
+        let snippet = f.snippet.as_deref().unwrap();
+        let rows: Vec<&str> = snippet.lines().collect();
+        assert_eq!(rows.len(), 2, "{snippet}");
+        assert_eq!(rows[0], format!(" {line} | {bad}"));
+        // The first caret sits under the column, in the same layout as the line above.
+        let caret = rows[1].find('^').unwrap();
+        assert_eq!(
+            caret,
+            rows[0].find(" | ").unwrap() + 3 + column - 1,
+            "{snippet}"
+        );
+        assert!(rows[1][caret..].chars().all(|c| c == '^'), "{snippet}");
+        assert!(!f.reason.is_empty() && !f.reason.contains('\n'), "{f:?}");
+    }
+
+    #[test]
+    fn the_error_message_renders_line_column_and_snippet() {
+        let bad = "young_modulus = [1.0,";
+        let (text, line) = text_with(bad);
+        let err = crate::Model::from_toml_str(&text).unwrap_err();
+        let crate::Error::InvalidModel {
+            ref path,
+            line: Some(l),
+            column: Some(c),
+            snippet: Some(ref snippet),
+            ref reason,
+            ..
+        } = err
+        else {
+            panic!("expected an InvalidModel with a column and a snippet, got {err:?}");
+        };
+        assert!(path.is_empty());
+        let message = err.to_string();
+        let (head, rest) = message.split_once('\n').unwrap();
+        assert_eq!(head, format!("line {l}, column {c}: {reason}"));
+        assert_eq!(rest, &**snippet);
+        assert!(l >= line, "{message}");
+    }
+
+    #[test]
+    fn columns_count_characters_and_tabs_stay_tabs() {
+        let text = "a = 1\n\tb = \"é\" é\n";
+        let at = text.rfind('é').unwrap();
+        let e = Excerpt::new(text, at..at + 'é'.len_utf8());
+        assert_eq!((e.line, e.column), (2, 10));
+        assert_eq!(e.snippet, " 2 | \tb = \"é\" é\n   | \t        ^");
+        // A span at the very end of the text points after the last line.
+        let e = Excerpt::new("a = [", 5..5);
+        assert_eq!((e.line, e.column), (1, 6));
+        assert_eq!(e.snippet, " 1 | a = [\n   |      ^");
+    }
+
+    #[test]
+    fn errors_with_a_key_path_keep_their_one_line_form() {
+        let (text, line) = text_with("young_modulus = \"oops\"");
+        let f = parse(&text).unwrap_err();
+        assert_eq!(
+            (f.line, f.column, f.snippet.as_deref()),
+            (Some(line), None, None)
+        );
+        assert_eq!(f.path.to_string(), "materials.steel.young_modulus");
+    }
 }

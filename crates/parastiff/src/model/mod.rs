@@ -214,6 +214,8 @@ impl Model {
             source_name: name.clone().unwrap_or_default(),
             path: String::new(),
             line: None,
+            column: None,
+            snippet: None,
             reason,
         };
         if legs.is_empty() {
@@ -347,6 +349,8 @@ impl Model {
                 source_name: source_name.clone(),
                 path: String::new(),
                 line: None,
+                column: None,
+                snippet: None,
                 reason: format!("cannot read the file: {e}"),
             })?;
         Model::from_source(&text, &source_name)
@@ -372,6 +376,8 @@ impl Model {
                 source_name,
                 path: String::new(),
                 line: None,
+                column: None,
+                snippet: None,
                 reason: format!("unknown preset; the presets are {:?}", presets::NAMES),
             }),
         }
@@ -413,14 +419,21 @@ impl Model {
     }
 
     fn from_source(text: &str, source_name: &str) -> crate::error::Result<Model> {
-        let invalid = |path: &format::KeyPath, line, reason| crate::error::Error::InvalidModel {
+        let file = format::parse(text).map_err(|f| crate::error::Error::InvalidModel {
             source_name: source_name.to_owned(),
-            path: path.to_string(),
-            line,
-            reason,
-        };
-        let file = format::parse(text).map_err(|f| invalid(&f.path, f.line, f.reason))?;
-        build::compile(&file)
-            .map_err(|p| invalid(&p.path, format::line_of(text, &p.path), p.reason))
+            path: f.path.to_string(),
+            line: f.line,
+            column: f.column,
+            snippet: f.snippet.map(String::into_boxed_str),
+            reason: f.reason,
+        })?;
+        build::compile(&file).map_err(|p| crate::error::Error::InvalidModel {
+            source_name: source_name.to_owned(),
+            path: p.path.to_string(),
+            line: format::line_of(text, &p.path),
+            column: None,
+            snippet: None,
+            reason: p.reason,
+        })
     }
 }

@@ -119,6 +119,8 @@ impl LegKernel {
                 source_name: String::new(),
                 path: format!("leg {}", leg.name),
                 line: None,
+                column: None,
+                snippet: None,
                 reason: format!(
                     "the IK needs one seed value per joint and at most {MAX_DOF} joints"
                 ),
