@@ -202,7 +202,13 @@ class InvalidModelError(ParastiffError):
     DOF than the inverse kinematics handles, 12).
 
     The message names the source, the key path and the line, e.g.
-    ``"robot.toml: legs[2].chain[3].axis: line 41: must be a non-zero vector"``.
+    ``"robot.toml: legs[2].chain[3].axis: line 41: must be a non-zero vector"``; a TOML syntax
+    error (which has no key path) names the line and the column and shows the offending line
+    with carets under the offending text on the next two lines, e.g.::
+
+        robot.toml: line 3, column 17: invalid float, expected `nan`
+         3 | young_modulus = nanx
+           |                 ^^^^
 
     Attributes
     ----------
@@ -213,6 +219,11 @@ class InvalidModelError(ParastiffError):
         model.
     line : int or None
         The 1-based line in the file, when known.
+    column : int or None
+        The 1-based column (in characters) in that line, for a TOML syntax error.
+    snippet : str or None
+        For a TOML syntax error, the two lines shown under the message: the offending source
+        line and the carets under the offending text.
     reason : str or None
         What is wrong, in words.
     """
@@ -220,6 +231,8 @@ class InvalidModelError(ParastiffError):
     source: str | None
     path: str | None
     line: int | None
+    column: int | None
+    snippet: str | None
     reason: str | None
 
     def __init__(
@@ -229,6 +242,8 @@ class InvalidModelError(ParastiffError):
         source: str | None = None,
         path: str | None = None,
         line: int | None = None,
+        column: int | None = None,
+        snippet: str | None = None,
         reason: str | None = None,
         index: int | None = None,
         failed: int | None = None,
@@ -238,6 +253,8 @@ class InvalidModelError(ParastiffError):
         self.source = source
         self.path = path
         self.line = line
+        self.column = column
+        self.snippet = snippet
         self.reason = reason
 
 

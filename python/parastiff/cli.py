@@ -16,8 +16,9 @@ Commands
 ``parastiff presets``
     Lists the shipped model presets.
 
-Exit codes: 0 success, 2 bad input (one-line message on stderr, no traceback; also when no
-point of a map could be computed), 1 I/O error or out of memory.
+Exit codes: 0 success, 2 bad input (one-line message on stderr, no traceback, followed for a
+TOML syntax error by the offending line of the file and a caret; also when no point of a map
+could be computed), 1 I/O error or out of memory.
 """
 
 from __future__ import annotations
@@ -487,8 +488,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ps.ParastiffError, ValueError, OverflowError) as e:
         # OverflowError: an integer too large for the core (--elements-per-link 1e20); its
         # note names the parameter ("while processing 'elements_per_link'").
-        msg = " ".join(" ".join([str(e), *getattr(e, "__notes__", ())]).split())
+        text, snippet = str(e), getattr(e, "snippet", None)
+        if snippet and text.endswith("\n" + snippet):
+            text = text[: -len(snippet) - 1]  # a TOML syntax error: the line and its carets
+        else:
+            snippet = None
+        msg = " ".join(" ".join([text, *getattr(e, "__notes__", ())]).split())
         print(f"parastiff: error: {msg}", file=sys.stderr)
+        if snippet:
+            print(snippet, file=sys.stderr)
         return 2
     except MemoryError:
         print("parastiff: error: out of memory (ask for fewer points)", file=sys.stderr)

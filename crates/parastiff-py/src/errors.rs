@@ -203,11 +203,15 @@ fn convert(py: Python<'_>, error: &Error, row: Option<Row>, message: String) -> 
             source_name,
             path,
             line,
+            column,
+            snippet,
             reason,
         } => make_error(py, "InvalidModelError", message, |kw| {
             kw.set_item("source", (!source_name.is_empty()).then_some(source_name))?;
             kw.set_item("path", (!path.is_empty()).then_some(path))?;
             kw.set_item("line", line)?;
+            kw.set_item("column", column)?;
+            kw.set_item("snippet", snippet.as_deref())?;
             kw.set_item("reason", reason)?;
             position(kw)
         }),
