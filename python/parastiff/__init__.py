@@ -35,11 +35,13 @@ Errors derive from :class:`ParastiffError` (a :class:`ValueError`):
 :class:`SingularSystemError`, :class:`IllConditionedError` (a result that failed its
 accuracy check) and :class:`InternalError` (a bug; please report it).
 ``METHODS``, ``SOLVERS`` (accepted ``method=`` / ``solver=`` names) and ``STATUSES`` (per-row
-status names) come from the core's tables.
+status names) come from the core's tables; ``MAX_ELEMENTS_PER_LINK`` (beam elements per link,
+``elements_per_link`` and a model file's ``elements``) and ``MAX_DOF`` (joint DOF per leg) are
+the core's limits.
 """
 
-from __future__ import annotations
-
+# No ``from __future__ import annotations`` here: it would bind ``annotations`` in this
+# namespace (every public name is in ``__all__`` or a submodule).
 from ._errors import (
     IllConditionedError,
     InternalError,
@@ -50,7 +52,16 @@ from ._errors import (
     SingularSystemError,
     UnreachablePoseError,
 )
-from ._parastiff import METHODS, SOLVERS, STATUSES, Model, Tripteron, __version__
+from ._parastiff import (
+    MAX_DOF,
+    MAX_ELEMENTS_PER_LINK,
+    METHODS,
+    SOLVERS,
+    STATUSES,
+    Model,
+    Tripteron,
+    __version__,
+)
 from .maps import (
     DeflectionMap,
     Grid,
@@ -68,6 +79,8 @@ LEGS: tuple[str, str, str] = ("X", "Y", "Z")
 
 __all__ = [
     "LEGS",
+    "MAX_DOF",
+    "MAX_ELEMENTS_PER_LINK",
     "METHODS",
     "SOLVERS",
     "STATUSES",

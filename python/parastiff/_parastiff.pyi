@@ -27,12 +27,24 @@ class _Leg(TypedDict):
     name: str
     elements: list[_Element]
 
-__all__ = ["METHODS", "SOLVERS", "STATUSES", "Model", "Tripteron", "__version__", "rpy_matrix"]
+__all__ = [
+    "MAX_DOF",
+    "MAX_ELEMENTS_PER_LINK",
+    "METHODS",
+    "SOLVERS",
+    "STATUSES",
+    "Model",
+    "Tripteron",
+    "__version__",
+    "rpy_matrix",
+]
 
 __version__: str
 METHODS: tuple[str, ...]
 SOLVERS: tuple[str, ...]
 STATUSES: tuple[_Status, ...]
+MAX_ELEMENTS_PER_LINK: int
+MAX_DOF: int
 
 def rpy_matrix(rpy: ArrayLike) -> _Floats: ...
 

@@ -33,7 +33,7 @@ from typing import Any, NoReturn, TextIO
 
 import numpy as np
 
-from . import METHODS, SOLVERS
+from . import MAX_ELEMENTS_PER_LINK, METHODS, SOLVERS
 from .cli_args import (
     check_memory,
     elbow,
@@ -148,7 +148,10 @@ def _add_robot_options(p: argparse.ArgumentParser) -> None:
         "--elements-per-link",
         type=positive_int,
         metavar="N",
-        help="MSA beam elements per link (default 1; does not change the result)",
+        help=(
+            f"MSA beam elements per link, 1 to {MAX_ELEMENTS_PER_LINK} (default 1; does not "
+            "change the result)"
+        ),
     )
     g.add_argument(
         "--singularity-tolerance",

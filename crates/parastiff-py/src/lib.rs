@@ -37,5 +37,11 @@ fn _parastiff(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "STATUSES",
         PyTuple::new(py, RowStatus::ALL.map(RowStatus::name))?,
     )?;
+    // The core's limits, so that Python (and the docs' tests) read them instead of a copy.
+    m.add(
+        "MAX_ELEMENTS_PER_LINK",
+        parastiff::msa::MAX_ELEMENTS_PER_LINK,
+    )?;
+    m.add("MAX_DOF", parastiff::kinematics::ik::MAX_DOF)?;
     Ok(())
 }

@@ -44,7 +44,8 @@ use crate::tripteron_params::{Keywords, Pair, params_hash, section_name};
 /// elbow : {1, -1}, default 1
 ///     Elbow branch of every leg: ``+1`` is ``sin q2 > 0`` (the paper's), ``-1`` the mirror.
 /// elements_per_link : int, default 1
-///     Beam elements per link in MSA (``>= 1``; changes nothing but the cost).
+///     Beam elements per link in MSA, ``1 <= n <= MAX_ELEMENTS_PER_LINK`` (30); changes
+///     nothing but the cost.
 /// singularity_tolerance : float, default 1e-6
 ///     A leg is singular when ``|sin q2| <= singularity_tolerance`` (``0 <= tol < 1``).
 ///
