@@ -26,6 +26,17 @@ fn _parastiff(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<tripteron::PyTripteron>()?;
     m.add_class::<model::PyModel>()?;
+    // `__eq__` makes pyo3 fill the type's rich-comparison slot, and CPython then puts all six
+    // operator wrappers into the class dict, `__lt__` … `__ge__` included, which `help()` lists
+    // although the robots have no order (they answered NotImplemented, so `a < b` was
+    // Python's TypeError). Deleting the four leaves `==`, `!=` and that TypeError as they were
+    // and the classes as a Python class defining only `__eq__` and `__hash__` looks.
+    for class in ["Tripteron", "Model"] {
+        let class = m.getattr(class)?;
+        for op in ["__lt__", "__le__", "__gt__", "__ge__"] {
+            class.delattr(op)?;
+        }
+    }
     m.add_function(wrap_pyfunction!(rotation::rpy_matrix, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("METHODS", PyTuple::new(py, names::METHODS)?)?;
