@@ -105,8 +105,10 @@ def add_stiffness_parser(sub: Any) -> None:
         description=(
             "Prints, as the core computes them, the Cartesian stiffness matrix K (w = K t; "
             "rows/columns [x,y,z,rx,ry,rz]; N/m, N/rad, N*m/m, N*m/rad), its eigenvalues, its "
-            "condition number, the compliance C = K^-1 (m/N, rad/(N*m)) and the worst-case "
-            "deflection under a force of --force N in any direction."
+            "condition number, the compliance C = K^-1 (t = C w; m/N, m/(N*m), rad/N, "
+            "rad/(N*m)), its translational block C_tt (m/N) and the worst-case deflection "
+            "and force direction under a force of --force N in any direction; --json prints "
+            "the same."
         ),
     )
     for ax in "xyz":
@@ -412,10 +414,17 @@ def cmd_stiffness(args: argparse.Namespace) -> int:
         print(r["stiffness"])
         print("eigenvalues:", r["eigenvalues"])
         print(f"condition number: {r['condition_number']:.6g}")
+        print(
+            "compliance C = K^-1; t = C w, order [x, y, z, rx, ry, rz] (m/N, m/(N*m); rad/N, "
+            "rad/(N*m)):"
+        )
+        print(r["compliance"])
         print("translational compliance C_tt (m/N):")
         print(r["translational_compliance"])
     w = r["worst_case_deflection_m"]
     print(f"worst-case deflection under {args.force:g} N: {w:.6e} m ({w * 1e3:.6g} mm)")
+    d = ", ".join(f"{v:.6g}" for v in r["worst_case_direction"])
+    print(f"worst-case force direction: [{d}]")
     return 0
 
 
