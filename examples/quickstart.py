@@ -22,4 +22,5 @@ print(rel < 1e-11)  # two independent models agree to round-off
 
 t = robot.deflection(points, [1000.0, 0, 0, 0, 0, 0])  # (100000, 6) twists (m, rad) under +X
 print(t[0, :3])
-print(robot.max_deflection([0.5, 0.5, 0.5], force=1000.0))  # m, the worst direction of 1000 N
+worst = robot.max_deflection([0.5, 0.5, 0.5], force=1000.0)  # m, the worst direction of 1000 N
+print(f"{worst * 1e3:.6f} mm")  # printed to 7 digits: the last bits of a float vary by build

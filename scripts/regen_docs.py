@@ -31,7 +31,9 @@ and build, and change when the code does — a stale one is what this check exis
 ``summary.md`` must be exactly what the CLI renders from the committed ``summary.json``; the
 committed PNGs and ``summary.md`` must exist and be the files the committed ``summary.json``
 records (SHA-256; a rerun's pixels are not compared); the README's generated blocks must be
-exactly what this script renders, the quickstart output allowing 1e-9 relative in its numbers.
+exactly what this script renders, the quickstart's output included (``examples/quickstart.py``
+prints its numbers to a precision that the last bits of a build's floats do not change; a
+tolerance here once let the README show digits the script no longer printed).
 ``BENCHMARKS.md`` is all timings and is not checked.
 """
 
@@ -63,8 +65,7 @@ TIMING_KEY = re.compile(r"time|speed|per_s|ratio|load", re.IGNORECASE)
 ENVIRONMENT_KEYS = {"python", "machine", "numpy", "platform", "date", "hostname"}
 RUN_KEYS = {"outputs"}  # sizes and SHA-256 of this run's files: checked against the committed files
 ROUNDOFF_KEY = re.compile(r"vjm_msa.*difference")
-PHYSICAL_RTOL, ROUNDOFF_RTOL, OUTPUT_RTOL = 1e-9, 0.05, 1e-9
-NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+PHYSICAL_RTOL, ROUNDOFF_RTOL = 1e-9, 0.05
 
 
 def log(msg: str) -> None:
@@ -312,24 +313,11 @@ def write_readme(blocks: dict[str, str]) -> None:
     README.write_text(text)
 
 
-def same_output(old: str, new: str) -> bool:
-    """Equal up to OUTPUT_RTOL in every number, exactly equal elsewhere."""
-    split = lambda s: NUMBER.split(s)  # noqa: E731
-    nums = lambda s: [float(x) for x in NUMBER.findall(s)]  # noqa: E731
-    a, b = nums(old), nums(new)
-    return (
-        split(old) == split(new)
-        and len(a) == len(b)
-        and all(math.isclose(x, y, rel_tol=OUTPUT_RTOL, abs_tol=0.0) for x, y in zip(a, b))
-    )
-
-
 def check_readme(blocks: dict[str, str]) -> list[str]:
     current = readme_blocks(README.read_text(), list(blocks))
     problems = []
     for name, body in blocks.items():
-        ok = same_output(current[name], body) if name == "quickstart" else current[name] == body
-        if not ok:
+        if current[name] != body:
             problems.append(
                 f"README.md block generated:{name} differs from what the script renders"
             )
