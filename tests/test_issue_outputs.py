@@ -76,9 +76,9 @@ def check_csv(path: Path, n_rows: int) -> None:
     assert len(lines) == n_rows + 1, f"{path.name}: {len(lines) - 1} of {n_rows} rows"
     for line in lines[1:]:
         cells = line.split(",")
-        assert len(cells) == 8, f"{path.name}: incomplete row {line!r}"
-        [float(c) for c in cells[:7]]
-        assert cells[7] in ("ok", "singular", "unreachable")
+        assert len(cells) == 11, f"{path.name}: incomplete row {line!r}"
+        [float(c) for c in cells[:10]]
+        assert cells[10] in ("ok", "singular", "unreachable")
 
 
 def check_png(path: Path) -> None:

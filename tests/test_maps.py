@@ -185,14 +185,23 @@ def test_csv_and_npz(robot, tmp_path):
     m = ps.deflection_map(robot, ps.grid(4), FZ, name="fz")
     path = m.to_csv(tmp_path / "m.csv")
     lines = path.read_text().splitlines()
-    assert lines[0] == CSV_HEADER == "x,y,z,dx,dy,dz,deflection,flag"
+    # every column named with its unit; the rotations too (issue 25)
+    assert (
+        lines[0]
+        == CSV_HEADER
+        == ("x_m,y_m,z_m,dx_m,dy_m,dz_m,rx_rad,ry_rad,rz_rad,deflection_m,flag")
+    )
     assert len(lines) == 1 + 64
     rows = [line.split(",") for line in lines[1:]]
     assert {r[-1] for r in rows} <= set(FLAGS)
     data = np.array([[float(c) for c in r[:-1]] for r in rows])
     np.testing.assert_array_equal(data[:, :3], m.points)
-    np.testing.assert_array_equal(data[:, 3:6], m.twists[:, :3])  # full precision round trip
-    np.testing.assert_array_equal(data[:, 6], m.deflection)
+    np.testing.assert_array_equal(data[:, 3:9], m.twists)  # full precision round trip
+    np.testing.assert_array_equal(data[:, 9], m.deflection)
+    ok = m.valid
+    t = robot.deflection(m.points[ok], FZ)  # the rotations are the core's, not recomputed
+    np.testing.assert_array_equal(data[ok, 6:9], t[:, 3:])
+    assert np.isnan(data[~ok, 3:10]).all()
     z = np.load(m.to_npz(tmp_path / "m.npz"), allow_pickle=False)
     np.testing.assert_array_equal(z["twists"], m.twists)
     np.testing.assert_array_equal(z["flags"], m.flags)

@@ -33,11 +33,19 @@ def run(
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
 
 
+#: The CSV columns these tests read, by name (the header names each with its unit).
+CSV_COLUMNS = ("x_m", "y_m", "z_m", "dx_m", "dy_m", "dz_m", "deflection_m")
+
+
 def read_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """(x, y, z, dx, dy, dz, deflection) per row, picked by header name, and the flags."""
     lines = path.read_text().splitlines()
     assert lines[0] == CSV_HEADER
+    names = lines[0].split(",")
+    cols = [names.index(c) for c in CSV_COLUMNS]
     rows = [line.split(",") for line in lines[1:]]
-    return np.array([[float(c) for c in r[:7]] for r in rows]), np.array([r[7] for r in rows])
+    data = np.array([[float(r[i]) for i in cols] for r in rows])
+    return data, np.array([r[names.index("flag")] for r in rows])
 
 
 def assert_png(path: Path) -> None:

@@ -34,9 +34,11 @@ Example
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import os
+import tempfile
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
@@ -134,10 +136,37 @@ class OutputFolder:
         self.records: dict[str, dict[str, Any]] = {}
 
     # ---- start of a run -----------------------------------------------------------
-    def begin(self) -> None:
-        """Checks the folder, journals this run, removes the old marker and stale outputs."""
-        self.folder.mkdir(parents=True, exist_ok=True)
-        known = self._known()
+    def check(self) -> None:
+        """Checks, changing nothing, that the run can write here: call it before computing.
+
+        The folder (or, if it does not exist yet, its nearest existing parent, in which it
+        will be created) must be a directory this process can create files in — tested by
+        creating and removing a temporary file, not guessed from permission bits — and must
+        hold no files with our names that no earlier run accounts for. Raises ``OSError``
+        whose ``strerror`` names the folder and the reason, or :class:`OutputConflictError`.
+        """
+        where = self.folder
+        while not where.exists() and where != where.parent:
+            if where.is_symlink():  # a dangling link: mkdir would fail on it
+                break
+            where = where.parent
+        try:
+            if not where.is_dir():
+                raise NotADirectoryError(errno.ENOTDIR, os.strerror(errno.ENOTDIR), str(where))
+            with tempfile.TemporaryFile(dir=where, prefix=f".{_TMP_TAG.strip('.-')}-check-"):
+                pass
+        except OSError as e:
+            reason = e.strerror or type(e).__name__
+            at = f"{reason}" if where == self.folder else f"{where}: {reason}"
+            raise OSError(
+                e.errno,
+                f"cannot write the output folder {self.folder} ({at}); checked before "
+                "computing: nothing was computed or written",
+            ) from None
+        if self.folder.is_dir():
+            self._foreign(self._known())
+
+    def _foreign(self, known: set[str]) -> None:
         present = {n for n in self.produces if (self.folder / n).exists()}
         foreign = sorted(present - known - {MARKER})
         if foreign:
@@ -145,6 +174,13 @@ class OutputFolder:
                 f"{self.folder} holds {', '.join(foreign)}, not listed by a summary.json of an "
                 "earlier parastiff run: move them away or choose another output folder"
             )
+
+    def begin(self) -> None:
+        """Checks the folder, journals this run, removes the old marker and stale outputs."""
+        self.folder.mkdir(parents=True, exist_ok=True)
+        known = self._known()
+        present = {n for n in self.produces if (self.folder / n).exists()}
+        self._foreign(known)
         self._write_atomic(
             JOURNAL,
             lambda p: p.write_text(

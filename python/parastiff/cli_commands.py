@@ -12,7 +12,6 @@ import json
 import os
 import sys
 import time
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -29,7 +28,18 @@ from .cli import (
     tripteron_kwargs,
 )
 from .cli_args import check_memory, finite, floats, out_path, positive_finite
-from .maps import DeflectionMap, deflection_map, pose_flags, worst_case_map
+from .maps import (
+    BYTES_PER_POINT,
+    MATRIX_UNITS,
+    VTK_HINT,
+    DeflectionMap,
+    deflection_map,
+    map_matrices,
+    pose_flags,
+    stiffness_eigenvalues,
+    vtk_available,
+    worst_case_map,
+)
 from .model_source import load_robot, model_workspace, preset, presets, rpy_matrix
 
 __all__ = [
@@ -61,10 +71,12 @@ def add_map_parser(sub: Any) -> None:
         help="one deflection map of any robot with any load, method, region and orientation",
         description=(
             "Computes one deflection map and prints its min/max. With --out DIR also writes "
-            "map.csv (x,y,z,dx,dy,dz,deflection in m, flag), map.npz, map.png (3-D scatter, "
-            "mm), slices.png and map.json (the robot's record, grid, load, summary). The load "
-            "is --wrench, --force or (default) --worst 1000. Exits 2 if no point of the map "
-            "could be computed."
+            "map.csv (columns x_m,y_m,z_m,dx_m,dy_m,dz_m,rx_rad,ry_rad,rz_rad,deflection_m,"
+            "flag), map.npz, map.png (3-D scatter, mm), slices.png, map.json (the robot's "
+            "record, grid, load, summary) and summary.json (map.json's fields plus the size "
+            "and SHA-256 of every file, written last), and with --vtk map.vtu for ParaView. "
+            "--out is checked for writability before computing. The load is --wrench, --force "
+            "or (default) --worst 1000. Exits 2 if no point of the map could be computed."
         ),
     )
     _add_model_options(p)
@@ -91,6 +103,21 @@ def add_map_parser(sub: Any) -> None:
     _add_grid_options(p)
     p.add_argument(
         "--out", type=out_path, metavar="DIR", help="output directory for map.csv/.npz/.png/.json"
+    )
+    p.add_argument(
+        "--vtk",
+        action="store_true",
+        help="also write map.vtu (VTK unstructured grid for ParaView: points in m with "
+        "deflection_m and rotation_rad vectors, deflection_norm_m, status code and "
+        "stiffness_eigenvalues; needs --out and meshio: " + VTK_HINT + ")",
+    )
+    p.add_argument(
+        "--save-stiffness",
+        choices=SAVED_MATRICES,
+        metavar="K|C",
+        help="also save the 6x6 matrix of every point in map.npz: K (key 'stiffness', N/m, "
+        "N/rad, N*m/m, N*m/rad) or C = K^-1 (key 'compliance'), shape (N, 6, 6), global frame "
+        "at the platform point, rows/columns [x,y,z,rx,ry,rz], NaN at flagged points; needs --out",
     )
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
     _add_robot_options(p)
@@ -276,29 +303,80 @@ def _compute_map(
 
 #: The files ``parastiff map --out DIR`` writes (``summary.json`` last, the completion marker).
 MAP_FILES: tuple[str, ...] = ("map.csv", "map.npz", "map.png", "slices.png", "map.json")
+#: Written with ``--vtk``.
+VTK_FILE = "map.vtu"
+#: ``--save-stiffness`` choices -> (``map_matrices`` quantity, which is also the npz key).
+SAVED_MATRICES: dict[str, str] = {"K": "stiffness", "C": "compliance"}
+#: Extra memory per point of ``--vtk`` / ``--save-stiffness``: the (N, 6, 6) matrices (288
+#: bytes a point) and the batched call's copies of them, rounded up.
+MATRIX_BYTES_PER_POINT = 1000
 
 
-def _write_map(m: DeflectionMap, out: Path, record: dict[str, Any]) -> list[str]:
-    """Writes MAP_FILES into ``out``, each atomically, then ``summary.json`` (with sizes and
-    SHA-256 of every file) last, so an interrupted run leaves no completion marker."""
+def _map_writes(args: argparse.Namespace) -> tuple[str, ...]:
+    return (*MAP_FILES, VTK_FILE) if args.vtk else MAP_FILES
+
+
+def _map_folder(args: argparse.Namespace) -> Any:
     from ._output import MARKER, OutputFolder
 
-    folder = OutputFolder(out, produces=(*MAP_FILES, MARKER), writes=MAP_FILES, command="map")
-    folder.begin()
-    meta = _png_metadata(record)
+    produces = (*MAP_FILES, VTK_FILE, MARKER)
+    return OutputFolder(args.out, produces=produces, writes=_map_writes(args), command="map")
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """Before any computation: the output options are consistent, meshio is there for --vtk
+    and ``--out`` can be written (else ``OSError``, exit 1)."""
+    if args.out is None:
+        for given, opt in ((args.vtk, "--vtk"), (args.save_stiffness, "--save-stiffness")):
+            if given:
+                raise ValueError(f"{opt} writes into the output folder: give --out DIR")
+        return
+    if args.vtk and not vtk_available():
+        raise ValueError(f"--vtk writes map.vtu with the package meshio, not installed: {VTK_HINT}")
+    _map_folder(args).check()
+
+
+def _write_map(
+    m: DeflectionMap, args: argparse.Namespace, record: dict[str, Any], robot: Any
+) -> list[str]:
+    """Writes the map's files into ``args.out``, each atomically, then ``summary.json`` (with
+    sizes and SHA-256 of every file) last, so an interrupted run leaves no completion marker."""
+    from ._output import MARKER
+
+    folder = _map_folder(args)
+    writes = _map_writes(args)
+    saved = SAVED_MATRICES.get(args.save_stiffness or "")
+    needed = {q for q in ("stiffness" if args.vtk else None, saved) if q is not None}
+    matrices = {q: map_matrices(robot, m, q) for q in sorted(needed)}
+    npz = {saved: matrices[saved]} if saved else {}
     summary = {
         **m.describe(),
         "grid": m.grid.describe() if m.grid is not None else None,
         "model": record,
+        "saved_matrix": (
+            {
+                "key": saved,
+                "shape": list(npz[saved].shape),
+                "frame": "global frame at the platform point",
+                "units": MATRIX_UNITS[saved],
+            }
+            if saved
+            else None
+        ),
     }
+    folder.begin()
+    meta = _png_metadata(record)
     folder.write("map.csv", m.to_csv)
-    folder.write("map.npz", m.to_npz)
+    folder.write("map.npz", lambda p: m.to_npz(p, npz))
     title = f"{m.load}, {m.method} — {_title(record)}"
     folder.write("map.png", lambda p: m.plot(title=title).savefig(p, dpi=100, metadata=meta))
     folder.write("slices.png", lambda p: m.plot_slices().savefig(p, dpi=100, metadata=meta))
-    folder.write_text("map.json", _dumps({**summary, "files": list(MAP_FILES)}, indent=2) + "\n")
+    if args.vtk:
+        ev = stiffness_eigenvalues(matrices["stiffness"])
+        folder.write(VTK_FILE, lambda p: m.to_vtk(p, eigenvalues=ev))
+    folder.write_text("map.json", _dumps({**summary, "files": list(writes)}, indent=2) + "\n")
     folder.finish(json.loads(_dumps(summary)))
-    return [*MAP_FILES, MARKER]
+    return [*writes, MARKER]
 
 
 def _check_method(robot: Any, args: argparse.Namespace, orientation: Any) -> None:
@@ -335,7 +413,9 @@ def cmd_map(args: argparse.Namespace) -> int:
     robot, record = _load(args)
     orientation = _orientation(args, record)
     _check_method(robot, args, orientation)
-    g = grid_from_args(args, _region(robot, record, args))
+    extra = MATRIX_BYTES_PER_POINT if args.vtk or args.save_stiffness else 0
+    g = grid_from_args(args, _region(robot, record, args), BYTES_PER_POINT + extra)
+    _check_outputs(args)
     if g.size >= LARGE_MAP and not args.quiet:
         print(f"parastiff: {_time_estimate(robot, args, g, orientation)}", file=sys.stderr)
     prog = Progress(g.size, enabled=not args.quiet)
@@ -363,7 +443,7 @@ def cmd_map(args: argparse.Namespace) -> int:
         f"{_mm(mx['value_m'])} at {_fmt_point(mx['at'])}"
     )
     if args.out is not None:
-        files = _write_map(m, args.out, record)
+        files = _write_map(m, args, record, robot)
         print(f"wrote {', '.join(files)} to {args.out}")
     return 0
 

@@ -45,6 +45,7 @@ from .pose_status import (
     FLAGS,
     OK,
     call_batched,
+    codes_of,
     orientation_kwargs,
     orientation_rows,
     pose_flags,
@@ -61,16 +62,29 @@ __all__ = [
     "deflection_map",
     "grid",
     "leg_distances",
+    "map_matrices",
     "paper_claims",
     "paper_grid",
     "pose_flags",
+    "stiffness_eigenvalues",
+    "vtk_available",
     "worst_case_map",
 ]
 
 #: Legs in the order of :func:`leg_distances` (and of the core's checks).
 LEG_NAMES: tuple[str, str, str] = ("X", "Y", "Z")
-#: The stable CSV header of every map file.
-CSV_HEADER = "x,y,z,dx,dy,dz,deflection,flag"
+#: The CSV header of every map file: each column named with its unit (the point, the twist's
+#: translation and rotation, the deflection ``‖[dx, dy, dz]‖``), then the flag.
+CSV_HEADER = "x_m,y_m,z_m,dx_m,dy_m,dz_m,rx_rad,ry_rad,rz_rad,deflection_m,flag"
+#: The per-point 6×6 matrices :func:`map_matrices` returns, by ``quantity``: their units.
+MATRIX_UNITS: dict[str, str] = {
+    "stiffness": "w = K t; rows/columns [x, y, z, rx, ry, rz]; blocks N/m, N/rad (rows of "
+    "forces), N*m/m, N*m/rad (rows of moments)",
+    "compliance": "t = C w, C = K^-1; rows/columns [x, y, z, rx, ry, rz]; blocks m/N, m/(N*m) "
+    "(rows of translations), rad/N, rad/(N*m) (rows of rotations)",
+}
+#: What to install for :meth:`DeflectionMap.to_vtk`.
+VTK_HINT = "pip install 'parastiff[vtk]' (or: pip install 'meshio>=5')"
 #: The flags every map reports a count of; ``"invalid"`` and ``"failed"`` are counted when
 #: they occur.
 MAP_FLAGS: tuple[str, str, str] = ("ok", "singular", "unreachable")
@@ -237,11 +251,14 @@ class DeflectionMap:
 
     # ---- output ----------------------------------------------------------------------
     def to_csv(self, path: str | Path) -> Path:
-        """Writes ``x,y,z,dx,dy,dz,deflection,flag`` (m, full precision; ``nan`` if flagged)."""
+        """Writes :data:`CSV_HEADER`, ``x_m,y_m,z_m,dx_m,dy_m,dz_m,rx_rad,ry_rad,rz_rad,
+        deflection_m,flag``: the point (m), the twist (m, rad, global frame at the platform
+        point), the deflection ``‖[dx, dy, dz]‖`` (m) and the flag; full precision, ``nan`` at
+        flagged points."""
         path = Path(path)
-        data = np.column_stack([self.points, self.twists[:, :3], self.deflection])
+        data = np.column_stack([self.points, self.twists, self.deflection])
         lines = [CSV_HEADER]
-        fmt = ",".join(["%.17g"] * 7)
+        fmt = ",".join(["%.17g"] * 10)
         lines.extend(
             f"{fmt % tuple(row)},{flag}" for row, flag in zip(data.tolist(), self.flags.tolist())
         )
@@ -264,10 +281,18 @@ class DeflectionMap:
             out[f"{prefix}directions"] = self.directions
         return out
 
-    def to_npz(self, path: str | Path) -> Path:
-        """Writes the arrays (see :meth:`arrays`) plus the grid axes to a ``.npz`` file."""
+    def to_npz(self, path: str | Path, extra_arrays: dict[str, Any] | None = None) -> Path:
+        """Writes the arrays (see :meth:`arrays`) plus the grid axes to a ``.npz`` file.
+
+        ``extra_arrays`` are added under their keys (e.g. ``{"stiffness": map_matrices(robot,
+        m)}``, what ``parastiff map --save-stiffness K`` writes).
+        """
         path = Path(path)
         arrays: dict[str, Any] = self.arrays()
+        clash = set(extra_arrays or ()) & set(arrays)
+        if clash:
+            raise ValueError(f"extra_arrays would replace the map's own {sorted(clash)}")
+        arrays.update(extra_arrays or {})
         arrays["method"] = np.asarray(self.method)
         arrays["load"] = np.asarray(self.load)
         if self.orientation is not None:
@@ -277,6 +302,42 @@ class DeflectionMap:
         if self.grid is not None:
             arrays.update(grid_x=self.grid.x, grid_y=self.grid.y, grid_z=self.grid.z)
         np.savez_compressed(path, **arrays)
+        return path
+
+    def to_vtk(self, path: str | Path, eigenvalues: Any = None) -> Path:
+        """Writes the map as a VTK unstructured grid (``.vtu``, for ParaView) with meshio.
+
+        One vertex cell per point (coordinates in m, global frame) and the point data
+
+        * ``deflection_m`` (N, 3): the translation ``[dx, dy, dz]``, m;
+        * ``rotation_rad`` (N, 3): the rotation vector ``[rx, ry, rz]``, rad;
+        * ``deflection_norm_m`` (N,): ``‖[dx, dy, dz]‖``, m;
+        * ``status`` (N,): the flag's code, an index into :data:`FLAGS` (0 ok, 1 singular,
+          2 unreachable, 3 invalid, 4 failed);
+        * ``stiffness_eigenvalues`` (N, 6), only if ``eigenvalues`` is given: the eigenvalues
+          of K per point, ascending (K mixes N/m and N*m/rad, see :data:`MATRIX_UNITS`), as
+          :func:`map_matrices` and :func:`stiffness_eigenvalues` give them.
+
+        Vectors and eigenvalues are NaN at flagged points. Needs the optional dependency
+        meshio (``pip install 'parastiff[vtk]'``); without it raises ``ImportError`` saying so.
+        """
+        meshio = _meshio()
+        path = Path(path)
+        n = self.points.shape[0]
+        data: dict[str, np.ndarray] = {
+            "deflection_m": np.ascontiguousarray(self.twists[:, :3], dtype=float),
+            "rotation_rad": np.ascontiguousarray(self.twists[:, 3:], dtype=float),
+            "deflection_norm_m": np.asarray(self.deflection, dtype=float),
+            "status": codes_of(self.flags).astype(np.int32),
+        }
+        if eigenvalues is not None:
+            ev = np.asarray(eigenvalues, dtype=float)
+            if ev.shape != (n, 6):
+                raise ValueError(f"eigenvalues must have shape ({n}, 6), got {ev.shape}")
+            data["stiffness_eigenvalues"] = np.ascontiguousarray(ev)
+        cells = [("vertex", np.arange(n, dtype=np.int64).reshape(-1, 1))]
+        mesh = meshio.Mesh(np.asarray(self.points, dtype=float), cells, point_data=data)
+        meshio.write(path, mesh, file_format="vtu")
         return path
 
     def plot(
@@ -297,6 +358,24 @@ class DeflectionMap:
         from . import plotting
 
         return plotting.slices(self, path=path, title=title, **kw)
+
+
+def _meshio() -> Any:
+    """The meshio module, or an ``ImportError`` that says how to install it."""
+    try:
+        import meshio
+    except ImportError as e:
+        raise ImportError(f"writing VTK files needs the package meshio: {VTK_HINT}") from e
+    return meshio
+
+
+def vtk_available() -> bool:
+    """Whether :meth:`DeflectionMap.to_vtk` can write (meshio is importable)."""
+    try:
+        _meshio()
+    except ImportError:
+        return False
+    return True
 
 
 # --------------------------------------------------------------------------------------
@@ -542,6 +621,43 @@ def worst_case_map(
         name=name,
         orientation=orient,
     )
+
+
+def map_matrices(robot: Any, m: DeflectionMap, quantity: str = "stiffness") -> np.ndarray:
+    """The core's 6×6 stiffness ``K`` (or compliance ``C = K⁻¹``) at every point of ``m``.
+
+    Computed by ``robot.stiffness`` (or ``robot.compliance``) with the map's method, solver
+    and orientation, at the map's regular points; shape ``(N, 6, 6)``, NaN at flagged points
+    (and at a point whose matrix the core could not compute). Global frame at the platform
+    point, rows/columns ``[x, y, z, rx, ry, rz]``; units in :data:`MATRIX_UNITS`.
+    """
+    if quantity not in MATRIX_UNITS:
+        raise InvalidParameterError(
+            f"invalid parameter quantity = {quantity!r}: must be one of {sorted(MATRIX_UNITS)}",
+            name="quantity",
+            value=quantity,
+            reason=f"must be one of {sorted(MATRIX_UNITS)}",
+        )
+    fn = getattr(robot, quantity)
+    kw = _method_kwargs(m.method, m.solver)
+
+    def call(p: np.ndarray, on_error: str = "raise", **o: Any) -> Any:
+        return fn(p, **kw, on_error=on_error, **o)
+
+    codes = codes_of(m.flags)  # a copy: the map's flags are not changed
+    n = m.points.shape[0]
+    return call_batched(call, m.points, m.orientation, codes, 36).reshape(n, 6, 6)
+
+
+def stiffness_eigenvalues(stiffness: np.ndarray) -> np.ndarray:
+    """Eigenvalues of each symmetric ``K`` of an ``(N, 6, 6)`` stack, ascending, ``(N, 6)``;
+    NaN rows where ``K`` is not finite (flagged points of :func:`map_matrices`)."""
+    k = np.asarray(stiffness, dtype=float)
+    out = np.full(k.shape[:-1], np.nan)
+    ok = np.all(np.isfinite(k), axis=(1, 2))
+    if ok.any():
+        out[ok] = np.linalg.eigvalsh(k[ok])
+    return out
 
 
 # The Tripteron-specific geometry and the paper's claims live in parastiff.paper; re-exported
