@@ -17,8 +17,9 @@ points = np.random.default_rng(0).uniform(0.05, 0.95, (100_000, 3))  # m
 K_vjm = robot.stiffness(points, method="vjm")  # (100000, 6, 6), in parallel in Rust
 # MSA as the paper formulates it: each leg's aggregated system, sparse LU (slower; 2000 poses)
 K_msa = robot.stiffness(points[:2000], method="msa", solver="sparse")
-rel = np.abs(K_msa - K_vjm[:2000]).max() / np.abs(K_vjm).max()
-print(rel < 1e-11)  # two independent models agree to round-off
+# per pose, max|K_MSA - K_VJM| / max|K_VJM| over the 36 entries (docs/paper.md, section 7)
+rel = np.abs(K_msa - K_vjm[:2000]).max(axis=(1, 2)) / np.abs(K_vjm[:2000]).max(axis=(1, 2))
+print(rel.max() < 1e-11)  # two independent models agree to round-off at every pose
 
 t = robot.deflection(points, [1000.0, 0, 0, 0, 0, 0])  # (100000, 6) twists (m, rad) under +X
 print(t[0, :3])

@@ -234,8 +234,14 @@ def render_paper_results(s: dict[str, Any]) -> str:
         f"{_load(s)}: "
         f"MSA takes {t['msa'] / t['vjm']:.1f}× the time of VJM "
         "(the paper: 97 s for VJM and 4.5 s for MSA per map, in Python). "
-        f"The largest VJM–MSA difference is {s['max_vjm_msa_difference_m']:.1e} m "
-        f"({s['max_vjm_msa_relative_difference']:.1e} relative; the paper: ~1e-15 m).",
+        "VJM and MSA agree: their stiffness matrices to "
+        f"{s['max_vjm_msa_stiffness_relative_difference']:.1e} relative "
+        f"(max\\|K_MSA − K_VJM\\| / max\\|K_VJM\\| per point, largest over the grid; the "
+        f"threshold {s['agreement_threshold']:g}), the deflections to "
+        f"{s['max_vjm_msa_difference_m']:.1e} m "
+        f"({s['max_vjm_msa_relative_difference']:.1e} of the deflection, not held to the "
+        "threshold; the paper: ~1e-15 m); the three measures: "
+        "[docs/paper.md](docs/paper.md#7-how-vjm-and-msa-are-compared).",
     ]
     solvers = s.get("msa_solver_time_s")
     if solvers:

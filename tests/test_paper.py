@@ -147,7 +147,17 @@ def test_paper_numbers_match_the_api(paper_run):
     )
     assert summary["max_vjm_msa_relative_difference"] == pytest.approx(np.nanmax(rel), rel=1e-12)
     np.testing.assert_allclose(z["relative_difference"], np.max(rel, axis=0), rtol=1e-12)
-    assert summary["max_vjm_msa_relative_difference"] < summary["agreement_threshold"] == 1e-11
+    # the measure the threshold bounds is K's (docs/paper.md §7), recomputed from the API
+    ok = z["flags"] == "ok"
+    k_vjm = robot.stiffness(pts[ok], method="vjm")
+    k_msa = robot.stiffness(pts[ok], method="msa", solver=paper.PAPER_SOLVER)
+    k_rel = np.abs(k_msa - k_vjm).max(axis=(1, 2)) / np.abs(k_vjm).max(axis=(1, 2))
+    np.testing.assert_allclose(z["stiffness_relative_difference"][ok], k_rel, rtol=1e-12)
+    assert np.isnan(z["stiffness_relative_difference"][~ok]).all()
+    k_max = summary["max_vjm_msa_stiffness_relative_difference"]
+    assert k_max == pytest.approx(k_rel.max(), rel=1e-12)
+    assert k_max < summary["agreement_threshold"] == paper.AGREEMENT_THRESHOLD == 1e-11
+    assert "docs/paper.md" in summary["agreement_note"]
 
 
 def test_paper_summary_json(paper_run):
@@ -508,3 +518,72 @@ def test_the_moved_names_stay_importable():
     assert ps.leg_distances is paper.leg_distances is parastiff.maps.leg_distances
     assert cli.run_paper is paper.run_paper
     assert cli.PAPER_FILES == paper.PAPER_FILES
+
+
+# ---------------------------------------------------------------- issue 25, item 4
+def test_paper_solver_default_is_one_value_in_help_code_and_docs(tmp_path):
+    """`paper --help`, docs/cli.md and the run itself name the same default MSA solver."""
+    import inspect
+    import re
+
+    from parastiff import cli
+
+    default = paper.PAPER_SOLVER
+    assert default in ps.SOLVERS
+    r = run("paper", "--help")
+    assert r.returncode == 0, r.stderr
+    said = re.search(r"\(default:\s+(\w+)", " ".join(r.stdout.split()).split("--solver", 1)[1])
+    assert said is not None and said.group(1) == default
+    action = next(
+        a
+        for a in cli._build_parser()._subparsers._group_actions[0].choices["paper"]._actions
+        if "--solver" in a.option_strings
+    )
+    assert action.default == default
+    assert inspect.signature(paper.run_paper).parameters["solver"].default is None  # -> default
+    row = next(
+        line
+        for line in (Path(__file__).parent.parent / "docs" / "cli.md").read_text().splitlines()
+        if line.startswith("| `--solver") and "aggregated" in line
+    )
+    assert f"default `{default}`" in row
+    # the run without --solver uses it, and records it
+    r = run("paper", "--out", str(tmp_path), "--grid", "3", "--quiet", "--no-figures")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["solver"] == default
+    assert f"(MSA solver: {default})" in (tmp_path / "summary.md").read_text()
+
+
+def test_summary_md_states_the_three_agreement_measures(paper_run):
+    out, s = paper_run
+    md = (out / "summary.md").read_text()
+    k = s["max_vjm_msa_stiffness_relative_difference"]
+    assert f"largest **{k:.2g}**, below the agreement threshold 1e-11" in md
+    assert f"largest **{s['max_vjm_msa_difference_m']:.2g} m**" in md
+    assert f"largest **{s['max_vjm_msa_relative_difference']:.2g}** — not held to 1e-11" in md
+    assert "ABOVE" not in md
+    # the same verdict from the renderer when K's difference is above the threshold
+    bad = {**s, "max_vjm_msa_stiffness_relative_difference": 3e-11}
+    assert "ABOVE the agreement threshold 1e-11" in paper.summary_markdown(bad)
+
+
+def test_fig6_says_it_is_a_dimensionless_relative_difference(tmp_path, monkeypatch):
+    """Fig. 6's colour bar and title name the relative deflection difference, without unit."""
+    from parastiff import plotting
+
+    seen: dict = {}
+    real = plotting.scatter3d
+
+    def spy(m, path=None, **kw):
+        if path is not None and Path(path).name.startswith(".fig6"):
+            seen.update(kw)
+        return real(m, path, **kw)
+
+    monkeypatch.setattr(plotting, "scatter3d", spy)
+    robot = ps.Tripteron()
+    r = paper.run_paper(robot, ps.grid(3), tmp_path, quiet=True)
+    assert seen["unit"] == "1"
+    assert "relative" in seen["title"] and "dimensionless" in seen["label"]
+    assert "threshold" not in seen and "threshold" not in seen["title"]
+    assert f"{r['max_vjm_msa_relative_difference']:.2g}" in seen["title"]

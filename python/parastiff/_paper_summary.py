@@ -242,15 +242,7 @@ def _timing_lines(s: dict[str, Any]) -> list[str]:
             "|" + "---:|" * len(st),
             "| " + " | ".join(f"{v:.3f} s" for v in st.values()) + " |",
         ]
-    d, r = s["max_vjm_msa_difference_m"], s["max_vjm_msa_relative_difference"]
-    if d is not None:
-        verdict = "below" if r < s["agreement_threshold"] else "ABOVE"
-        lines += [
-            "",
-            f"Largest VJM–MSA deflection difference: **{d:.2g} m** (relative {r:.2g}, "
-            f"{verdict} the agreement threshold {s['agreement_threshold']:g}); paper: "
-            f"~{p['max_vjm_msa_difference_m']:g} m.",
-        ]
+    lines += _agreement_lines(s)
     rot = s.get("rotation_max_rad") or {}
     if rot:
         lines += [
@@ -264,3 +256,30 @@ def _timing_lines(s: dict[str, Any]) -> list[str]:
             + f" (|F| = {s['force_N']:g} N).",
         ]
     return [*lines, ""]
+
+
+def _agreement_lines(s: dict[str, Any]) -> list[str]:
+    """VJM against MSA in the three measures of docs/paper.md ("How VJM and MSA are
+    compared"): K relative (the one the threshold bounds), the deflection in m (the paper's)
+    and the deflection relative (fig6.png)."""
+    d, r = s["max_vjm_msa_difference_m"], s["max_vjm_msa_relative_difference"]
+    k, limit = s.get("max_vjm_msa_stiffness_relative_difference"), s["agreement_threshold"]
+    if d is None:
+        return []
+    lines = ["", "VJM against MSA (the measures: docs/paper.md, “How VJM and MSA are compared”):"]
+    lines.append("")
+    if k is not None:
+        verdict = "below" if k < limit else "ABOVE"
+        lines.append(
+            f"- stiffness K, max|K_MSA − K_VJM| / max|K_VJM| per point: largest **{k:.2g}**, "
+            f"{verdict} the agreement threshold {limit:g} (the bound the tests hold every pose "
+            "to);"
+        )
+    lines += [
+        f"- deflection d = [dx, dy, dz], |d_VJM − d_MSA|: largest **{d:.2g} m** (the paper's "
+        f"Fig. 6 measure; the paper: ~{s['paper']['max_vjm_msa_difference_m']:g} m);",
+        f"- the same relative to the deflection, |d_VJM − d_MSA| / |d_VJM| (`fig6.png`): "
+        f"largest **{r:.2g}** — not held to {limit:g}: solving t = K⁻¹ w amplifies K's "
+        "relative difference by up to about K's condition number (its range ends this summary).",
+    ]
+    return lines

@@ -47,7 +47,7 @@ from .maps import (
     FLAGS,
     Grid,
 )
-from .paper import PAPER_FILES, run_paper, summary_markdown
+from .paper import PAPER_FILES, PAPER_SOLVER, run_paper, summary_markdown
 
 __all__ = ["PAPER_FILES", "main", "run_paper"]
 
@@ -232,10 +232,10 @@ def _add_paper_parser(sub: Any) -> None:
             "and with MSA, and the VJM-MSA difference (Fig. 6). Writes "
             + ", ".join(PAPER_FILES)
             + ". "
-            "CSV columns: x,y,z,dx,dy,dz,deflection (m) and flag (ok|singular|unreachable); "
-            "figures "
-            "show deflection in mm. Singular/unreachable points are flagged and left out of "
-            "colour scales."
+            "CSV columns: x_m,y_m,z_m,dx_m,dy_m,dz_m,rx_rad,ry_rad,rz_rad,deflection_m,flag "
+            "(flag ok|singular|unreachable); figures show deflection in mm, fig6.png the "
+            "relative VJM-MSA difference (dimensionless). Singular/unreachable points are "
+            "flagged and left out of colour scales."
         ),
     )
     p.add_argument(
@@ -249,9 +249,10 @@ def _add_paper_parser(sub: Any) -> None:
     p.add_argument(
         "--solver",
         choices=SOLVERS,
-        default=None,
-        help="linear solver of MSA (default: chain, the structure-exploiting one, when the "
-        "library has it; dense is the paper's 102x102 system)",
+        default=PAPER_SOLVER,
+        help="linear solver of MSA (default: %(default)s, the sparse LU of each leg's "
+        "aggregated system as the paper formulates it; dense is the same 102x102 system by "
+        "dense LU; chain is the same algebra as VJM, so comparing VJM with it tests nothing)",
     )
     p.add_argument(
         "--compare-solvers",
@@ -435,6 +436,10 @@ def _say(args: argparse.Namespace, msg: str) -> None:
         print(msg, file=sys.stderr)
 
 
+def _g(v: float | None) -> str:
+    return "n/a" if v is None else f"{v:.2e}"
+
+
 def _cmd_paper(args: argparse.Namespace) -> int:
     robot = _robot(args)
     g = _grid(args)
@@ -457,9 +462,9 @@ def _cmd_paper(args: argparse.Namespace) -> int:
         print(
             f"{s['grid_points']} points ({s['point_flags']['ok']} regular): VJM {t['vjm']:.3f} "
             f"s, MSA {t['msa']:.3f} s "
-            f"(MSA takes {s['msa_time_relative_to_vjm']:.2g}x the time of VJM), max VJM-MSA "
-            "difference "
-            f"{s['max_vjm_msa_difference_m']:.2e} m; "
+            f"(MSA takes {s['msa_time_relative_to_vjm']:.2g}x the time of VJM); VJM-MSA: K "
+            f"{_g(s['max_vjm_msa_stiffness_relative_difference'])} relative (threshold "
+            f"{s['agreement_threshold']:g}), deflection {_g(s['max_vjm_msa_difference_m'])} m; "
             f"total {time.perf_counter() - t0:.1f} s. Wrote {len(s['files'])} files to {args.out}",
             file=sys.stderr,
         )

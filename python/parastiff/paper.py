@@ -35,16 +35,19 @@ from .maps import (
 )
 
 __all__ = [
+    "AGREEMENT_NOTE",
     "AGREEMENT_THRESHOLD",
     "PAPER_FILES",
     "PAPER_LOADS",
     "PAPER_REFERENCE",
+    "PAPER_SOLVER",
     "leg_distances",
     "paper_claims",
     "paper_files",
     "reference_ranges",
     "rotation_rows",
     "run_paper",
+    "stiffness_agreement",
     "summary_markdown",
 ]
 
@@ -78,8 +81,30 @@ PAPER_LOADS: dict[str, tuple[str, np.ndarray]] = {
     "fz": ("fig4c", np.array([0, 0, 1000.0, 0, 0, 0])),
 }
 
-#: Relative VJM–MSA difference below which the two models count as agreeing (Fig. 6).
+#: The MSA solver of ``parastiff paper`` (``--solver``'s default): the sparse LU of each leg's
+#: aggregated system, the paper's formulation. The serial-chain condensation ("chain") is the
+#: same algebra as VJM and, with one element per link, the same arithmetic: comparing VJM
+#: with it would show 0.
+PAPER_SOLVER = "sparse"
+
+#: The agreement of VJM and MSA: their stiffness matrices differ by less than this, relative,
+#: at every regular pose — ``max|K_MSA − K_VJM| / max|K_VJM|`` over the 36 entries of one
+#: pose (docs/paper.md, "How VJM and MSA are compared"; what the tests hold every method to).
+#: It is a bound on K, not on the deflections: ``t = K⁻¹ w`` amplifies K's relative difference
+#: by up to about K's condition number, so the relative deflection difference of Fig. 6 may
+#: exceed it.
 AGREEMENT_THRESHOLD = 1e-11
+
+#: What the agreement figures of summary.json measure (the explanation is docs/paper.md's).
+AGREEMENT_NOTE = (
+    "max_vjm_msa_stiffness_relative_difference: per regular point max|K_MSA - K_VJM| / "
+    "max|K_VJM| over the 36 entries of K, largest over the grid; the threshold "
+    "agreement_threshold applies to it. max_vjm_msa_difference_m: |d_VJM - d_MSA| in m, d = "
+    "[dx, dy, dz], the paper's Fig. 6 measure (largest over the grid and the four loads). "
+    "max_vjm_msa_relative_difference: |d_VJM - d_MSA| / |d_VJM| per point (fig6.png), larger "
+    "than K's by up to about cond(K); no threshold. See docs/paper.md, 'How VJM and MSA are "
+    "compared'"
+)
 
 #: What the paper (§VII, Fig. 6) and the maps published with the authors' code report.
 PAPER_REFERENCE: dict[str, Any] = {
@@ -176,6 +201,26 @@ def _difference_maps(
     )
 
 
+def stiffness_agreement(
+    robot: Any, points: Any, solver: str = PAPER_SOLVER, chunk: int = 100_000
+) -> np.ndarray:
+    """Per point, ``max|K_MSA − K_VJM| / max|K_VJM|`` over the 36 entries of K, shape ``(N,)``.
+
+    The measure :data:`AGREEMENT_THRESHOLD` bounds; both K from the core (``robot.stiffness``
+    with ``method="vjm"`` and with ``method="msa"``, ``solver``), at regular points only
+    (``points`` must be regular). Computed ``chunk`` points at a time.
+    """
+    pts = np.atleast_2d(np.asarray(points, dtype=float))
+    out = np.empty(pts.shape[0])
+    for i in range(0, pts.shape[0], chunk):
+        p = pts[i : i + chunk]
+        k_vjm = np.asarray(robot.stiffness(p, method="vjm"), dtype=float).reshape(-1, 6, 6)
+        k_msa = np.asarray(robot.stiffness(p, method="msa", solver=solver), dtype=float)
+        diff = np.abs(k_msa.reshape(-1, 6, 6) - k_vjm).max(axis=(1, 2))
+        out[i : i + chunk] = diff / np.abs(k_vjm).max(axis=(1, 2))
+    return out
+
+
 def _condition(robot: Any, g: Grid, valid: np.ndarray) -> tuple[np.ndarray, dict | None]:
     """Condition number of K (VJM) per point and its range (not part of the timings)."""
     cond = np.full(g.size, np.nan)
@@ -220,7 +265,7 @@ def reference_ranges(robot: Any) -> dict[str, Any]:
     return out
 
 
-def _arrays(results: dict, g: Grid, diff: DeflectionMap, rel: DeflectionMap, cond, force):
+def _arrays(results: dict, g: Grid, diff: DeflectionMap, rel: DeflectionMap, k_rel, cond, force):
     arrays: dict[str, Any] = {
         "points": g.points,
         "grid_x": g.x,
@@ -229,6 +274,7 @@ def _arrays(results: dict, g: Grid, diff: DeflectionMap, rel: DeflectionMap, con
         "flags": results["vjm"]["worst"].flags.astype("U11"),
         "difference": diff.deflection,
         "relative_difference": rel.deflection,
+        "stiffness_relative_difference": k_rel,
         "condition_number": cond,
     }
     for method, maps in results.items():
@@ -265,6 +311,7 @@ def _write_figures(
     robot: Any,
     g: Grid,
     vjm: dict[str, DeflectionMap],
+    diff: DeflectionMap,
     rel: DeflectionMap,
     force: float,
 ) -> None:
@@ -277,14 +324,18 @@ def _write_figures(
     title = f"Fig. 5: maximum deflection, |F| = {force:g} N in any direction"
     folder.write("fig5.png", lambda p: vjm["worst"].plot(p, title=title))
     folder.write("slices_worst.png", lambda p: vjm["worst"].plot_slices(p))
-    style = {"unit": "1", "log": True, "threshold": AGREEMENT_THRESHOLD, "cmap": "magma"}
-    style["label"] = "relative difference |VJM − MSA| / |VJM|"
-    v = rel.deflection[rel.valid]
-    above = f"{int(np.count_nonzero(v > AGREEMENT_THRESHOLD))} of {v.size} points above "
-    title = f"Fig. 6: relative VJM − MSA difference (max over the 4 loads)\n{above}"
-    title += f"the agreement threshold {AGREEMENT_THRESHOLD:g}"
+    # Fig. 6 shows the deflection difference relative to the deflection (dimensionless), not
+    # in m; the agreement threshold bounds K, not this (docs/paper.md), so it is not drawn.
+    style: dict[str, Any] = {"unit": "1", "log": True, "cmap": "magma"}
+    style["label"] = "|d_VJM − d_MSA| / |d_VJM| (dimensionless)"
+    v, a = rel.deflection[rel.valid], diff.deflection[diff.valid]
+    big = f"largest {v.max():.2g} (absolute {a.max():.2g} m)" if v.size else "no regular point"
+    title = (
+        "Fig. 6: VJM − MSA deflection difference relative to the deflection, d = [dx, dy, dz]"
+        f"\nmax over the 4 loads per point; {big}"
+    )
     folder.write("fig6.png", lambda p: plotting.scatter3d(rel, p, title=title, **style))
-    title = f"Relative VJM − MSA difference, z-slices; {above}{AGREEMENT_THRESHOLD:g}"
+    title = f"|d_VJM − d_MSA| / |d_VJM| (dimensionless), z-slices; {big}"
     folder.write("slices_diff.png", lambda p: plotting.slices(rel, p, title=title, **style))
     rows = rotation_rows(vjm, force)
     title = (
@@ -312,6 +363,8 @@ def run_paper(
 ) -> dict[str, Any]:
     """Runs the paper's reproduction into ``out``; returns the summary (as in summary.json).
 
+    ``solver`` is the MSA solver, :data:`PAPER_SOLVER` if ``None``.
+
     Files are written through :class:`parastiff._output.OutputFolder`: each one atomically,
     ``summary.json`` last, stale outputs of an earlier run removed.
     """
@@ -320,11 +373,8 @@ def run_paper(
     # The CLI's progress bar and parameter dump; imported here because the CLI imports us.
     from .cli import Progress, _chunk, robot_parameters
 
-    # The paper's MSA is the aggregated system of each leg, solved here by the sparse LU. The
-    # serial-chain condensation ("chain", the default "msa") is the same algebra as VJM and,
-    # with one element per link, the same arithmetic: comparing VJM with it would show 0.
     if solver is None:
-        solver = "sparse"
+        solver = PAPER_SOLVER
     regular = g.points[pose_flags(robot, g.points) == 0][:1]
     if not regular.size:
         raise ValueError(
@@ -355,16 +405,20 @@ def run_paper(
     vjm = results["vjm"]
     diffs, diff, rel = _difference_maps(vjm, results["msa"], g, force)
     cond, cond_summary = _condition(robot, g, vjm["worst"].valid)
+    k_rel = np.full(g.size, np.nan)  # the measure the agreement threshold bounds (not timed)
+    ok_points = vjm["worst"].valid & results["msa"]["worst"].valid
+    if ok_points.any():
+        k_rel[ok_points] = stiffness_agreement(robot, g.points[ok_points], solver, _chunk(g.size))
 
     for key, m in vjm.items():
         folder.write(f"map_{key}.csv", m.to_csv)
-    arrays = _arrays(results, g, diff, rel, cond, force)
+    arrays = _arrays(results, g, diff, rel, k_rel, cond, force)
     folder.write("maps.npz", lambda p: np.savez_compressed(p, **arrays))
     t_fig = time.perf_counter()
     if figures:
         if not quiet:
             print("writing figures ...", file=sys.stderr)
-        _write_figures(folder, robot, g, vjm, rel, force)
+        _write_figures(folder, robot, g, vjm, diff, rel, force)
     t_fig = time.perf_counter() - t_fig
 
     counts = vjm["worst"].counts
@@ -408,7 +462,11 @@ def run_paper(
             for k, d in diffs.items()
         },
         "max_vjm_msa_relative_difference": max_rel,
+        "max_vjm_msa_stiffness_relative_difference": (
+            float(np.nanmax(k_rel)) if np.isfinite(k_rel).any() else None
+        ),
         "agreement_threshold": AGREEMENT_THRESHOLD,
+        "agreement_note": AGREEMENT_NOTE,
         "condition_number": cond_summary,
         "maps": {
             k: {
