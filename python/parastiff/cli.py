@@ -252,7 +252,7 @@ def _add_paper_parser(sub: Any) -> None:
         default=PAPER_SOLVER,
         help="linear solver of MSA (default: %(default)s, the sparse LU of each leg's "
         "aggregated system as the paper formulates it; dense is the same 102x102 system by "
-        "dense LU; chain is the same algebra as VJM, so comparing VJM with it tests nothing)",
+        "dense LU; chain is the same algebra as VJM, so its difference from VJM says little)",
     )
     p.add_argument(
         "--compare-solvers",
