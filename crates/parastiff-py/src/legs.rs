@@ -2,6 +2,7 @@
 
 use nalgebra::{Point3, Vector3};
 use numpy::{PyArray1, PyArray2};
+use parastiff::model::FileJoint;
 use parastiff::{Element, JointKind, PosedLeg};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -62,15 +63,78 @@ fn element<'py>(py: Python<'py>, e: &Element) -> PyResult<Bound<'py, PyDict>> {
     Ok(d)
 }
 
-/// The legs as `[{"name": str, "elements": [element, …]}, …]`, in the mechanism's order.
-pub fn legs_to_py<'py>(py: Python<'py>, legs: &[PosedLeg]) -> PyResult<Bound<'py, PyList>> {
+/// Where `leg` holds the platform: the start of its last element, the rigid element from the
+/// attachment point to the platform point that every posed leg of a `Model` or a `Tripteron`
+/// ends with (zero-length when the leg attaches at the platform point).
+fn attachment(leg: &PosedLeg) -> nalgebra::Point3<f64> {
+    match leg.elements.last() {
+        Some(e @ Element::Rigid { .. }) => e.start(),
+        Some(e) => e.end(),
+        None => nalgebra::Point3::origin(),
+    }
+}
+
+/// What a rigid element of a posed leg is: `"travel"`, the displacement of the prismatic
+/// joint just before it (both mechanisms place a prismatic joint at one node and carry its
+/// value by the rigid element after it); `"platform"`, the last element, from the
+/// attachment point to the platform point; `"offset"`, a rigid offset of the chain.
+fn rigid_role(elements: &[Element], i: usize) -> &'static str {
+    let after_prismatic = i > 0
+        && matches!(&elements[i - 1], Element::Joint(j) if j.kind == JointKind::Prismatic);
+    if after_prismatic {
+        "travel"
+    } else if i + 1 == elements.len() {
+        "platform"
+    } else {
+        "offset"
+    }
+}
+
+/// The legs as `[{"name": str, "attachment": (3,), "elements": [element, …]}, …]`, in the
+/// mechanism's order. Each rigid element also has `"role"` ([`rigid_role`]); each joint
+/// `"joint_type"` (`"revolute"`, `"prismatic"`, `"universal"`, `"spherical"`: the joint of
+/// the model file it is a DOF of, from `joints` ([`parastiff::Model::file_joints`]); its
+/// `"joint"` without them) and `"joint_index"` (that joint's index in the leg: the DOFs of
+/// one universal or spherical joint share it).
+pub fn legs_to_py<'py>(
+    py: Python<'py>,
+    legs: &[PosedLeg],
+    joints: Option<&[Vec<FileJoint>]>,
+) -> PyResult<Bound<'py, PyList>> {
     let out = PyList::empty(py);
-    for leg in legs {
+    for (l, leg) in legs.iter().enumerate() {
         let d = PyDict::new(py);
         d.set_item("name", &*leg.name)?;
+        d.set_item("attachment", point(py, &attachment(leg)))?;
+        // Per joint DOF of the leg, its file joint's type and index.
+        let dofs: Vec<(&str, usize)> = joints
+            .and_then(|j| j.get(l))
+            .map(|js| {
+                js.iter()
+                    .enumerate()
+                    .flat_map(|(k, j)| std::iter::repeat_n((j.kind, k), j.dof))
+                    .collect()
+            })
+            .unwrap_or_default();
         let elements = PyList::empty(py);
-        for e in &leg.elements {
-            elements.append(element(py, e)?)?;
+        let mut dof = 0;
+        for (i, e) in leg.elements.iter().enumerate() {
+            let item = element(py, e)?;
+            match e {
+                Element::Joint(j) => {
+                    let own = match j.kind {
+                        JointKind::Revolute => "revolute",
+                        JointKind::Prismatic => "prismatic",
+                    };
+                    let (kind, index) = dofs.get(dof).copied().unwrap_or((own, dof));
+                    item.set_item("joint_type", kind)?;
+                    item.set_item("joint_index", index)?;
+                    dof += 1;
+                }
+                Element::Rigid { .. } => item.set_item("role", rigid_role(&leg.elements, i))?,
+                Element::Beam(_) => {}
+            }
+            elements.append(item)?;
         }
         d.set_item("elements", elements)?;
         out.append(d)?;

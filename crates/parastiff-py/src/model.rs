@@ -372,7 +372,8 @@ impl PyModel {
         })
     }
 
-    /// The posed legs at one pose, as ``Tripteron.posed_legs``.
+    /// The posed legs at one pose, as ``Tripteron.posed_legs``; each joint's ``"joint_type"``
+    /// is the model file's joint it is a DOF of (``"universal"``, ``"spherical"``, …).
     #[pyo3(signature = (point, orientation = None))]
     fn posed_legs<'py>(
         &self,
@@ -386,7 +387,7 @@ impl PyModel {
             let pose = rows.pose(0, &model.default_orientation());
             model.posed_legs(pose).map_err(|e| core_error(py, &e, None))
         })?;
-        Ok(legs_to_py(py, &legs)?.into_any())
+        Ok(legs_to_py(py, &legs, Some(&model.file_joints()))?.into_any())
     }
 
     /// Draws the posed mechanism in 3-D: forwards to :func:`parastiff.show.plot_mechanism`.

@@ -640,10 +640,16 @@ impl PyTripteron {
     /// Returns
     /// -------
     /// legs : list of dict
-    ///     In the order X, Y, Z: ``{"name": str, "elements": [...]}``, each element
-    ///     ``{"kind": "joint" | "beam" | "rigid", "joint": "revolute" | "prismatic" | None,
-    ///     "elastic": bool, "start": ndarray (3,), "end": ndarray (3,),
-    ///     "axis": ndarray (3,) | None}`` in chain order from the ground (m, global frame).
+    ///     In the order X, Y, Z: ``{"name": str, "attachment": ndarray (3,), "elements":
+    ///     [...]}`` (``attachment``: where the leg holds the platform, the start of its last
+    ///     element), each element ``{"kind": "joint" | "beam" | "rigid", "joint": "revolute"
+    ///     | "prismatic" | None, "elastic": bool, "start": ndarray (3,), "end": ndarray (3,),
+    ///     "axis": ndarray (3,) | None}`` in chain order from the ground (m, global frame);
+    ///     a joint also has ``"joint_type"`` (the joint it is a DOF of: ``"revolute"``,
+    ///     ``"prismatic"``, and for models ``"universal"``, ``"spherical"``) and
+    ///     ``"joint_index"`` (that joint's index in the leg), a rigid element ``"role"``:
+    ///     ``"travel"`` (the displacement of the prismatic joint before it), ``"platform"``
+    ///     (the last element, attachment point to platform point) or ``"offset"``.
     ///
     /// Raises
     /// ------
@@ -662,7 +668,7 @@ impl PyTripteron {
             .robot
             .posed_legs(p)
             .map_err(|e| core_error(py, &e, None))?;
-        Ok(legs_to_py(py, &legs)?.into_any())
+        Ok(legs_to_py(py, &legs, None)?.into_any())
     }
 
     /// Draws the posed robot in 3-D: forwards to :func:`parastiff.show.plot_mechanism`.

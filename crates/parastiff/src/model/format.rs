@@ -123,7 +123,7 @@ pub(crate) enum JointType {
 }
 
 impl JointType {
-    fn keyword(self) -> &'static str {
+    pub(crate) fn keyword(self) -> &'static str {
         match self {
             JointType::Prismatic => "prismatic",
             JointType::Revolute => "revolute",

@@ -17,6 +17,7 @@
 //! - `build`: validation and compilation of a parsed file into a [`Model`] (`chain_spec`:
 //!   one chain item);
 //! - `describe`: the file describing a model built from parts;
+//! - `file_joints`: the joints as the file writes them (universal, spherical, …), for drawing;
 //! - `presets`: the shipped model files (`include_str!`);
 //! - `pose` (with `kinematics::chain` and `kinematics::ik`): posing a leg by numerical IK.
 //!
@@ -26,6 +27,7 @@
 mod build;
 mod chain_spec;
 mod describe;
+mod file_joints;
 mod format;
 #[cfg(test)]
 mod placement_tests;
@@ -34,6 +36,7 @@ mod presets;
 mod soundness;
 
 pub use build::{AXIS_NORM_TOLERANCE, MAX_ELEMENTS_PER_LINK, MIN_LINK_LENGTH};
+pub use file_joints::FileJoint;
 
 use std::path::Path;
 use std::sync::Arc;
