@@ -394,7 +394,14 @@ def test_posed_legs_layout_and_geometry(robot: ps.Tripteron) -> None:
     for leg, joints in zip(legs, q):
         els = leg["elements"]
         joint_keys = {"kind", "joint", "elastic", "start", "end", "axis", "stiffness", "point"}
-        assert set(els[0]) == joint_keys
+        assert set(els[0]) == joint_keys | {"joint_type", "joint_index"}
+        assert [e.get("joint_type") for e in els if e["kind"] == "joint"] == [
+            "prismatic",
+            *["revolute"] * 3,
+        ]
+        # the actuator's (zero) travel, then the leg attaches at the platform point
+        assert [e["role"] for e in els if e["kind"] == "rigid"] == ["travel", "platform"]
+        np.testing.assert_array_equal(leg["attachment"], els[-1]["start"])
         kinds = [(e["kind"], e["joint"], e["elastic"]) for e in els]
         assert kinds == [
             ("joint", "prismatic", True),

@@ -15,7 +15,7 @@ _Mask = NDArray[np.bool_]
 _Status = Literal["ok", "unreachable", "singular", "invalid", "failed"]
 _Statuses = NDArray[np.str_] | _Status
 
-class _Element(TypedDict):
+class _ElementBase(TypedDict):
     kind: Literal["joint", "beam", "rigid"]
     joint: Literal["revolute", "prismatic"] | None
     elastic: bool
@@ -23,8 +23,26 @@ class _Element(TypedDict):
     end: _Floats
     axis: _Floats | None
 
+class _Element(_ElementBase, total=False):
+    # joints: the model file's joint they are a DOF of, and its index in the leg
+    joint_type: Literal["revolute", "prismatic", "universal", "spherical"]
+    joint_index: int
+    # rigid elements: a prismatic joint's travel, the attachment-to-platform-point element, or
+    # a rigid offset
+    role: Literal["travel", "platform", "offset"]
+    # joints: "stiffness", "point"; beams: "rotation", "ea", "ei_y", "ei_z", "gj", "elements"
+    stiffness: float | None
+    point: _Floats
+    rotation: _Floats
+    ea: float
+    ei_y: float
+    ei_z: float
+    gj: float
+    elements: int
+
 class _Leg(TypedDict):
     name: str
+    attachment: _Floats
     elements: list[_Element]
 
 __all__ = ["METHODS", "SOLVERS", "STATUSES", "Model", "Tripteron", "__version__", "rpy_matrix"]

@@ -1,42 +1,69 @@
 """Drawing a posed mechanism in 3-D (matplotlib), from the core's posed legs only.
 
 :func:`plot_mechanism` draws what ``robot.posed_legs(point, orientation=...)`` returns — per
-leg, its elements in chain order, each ``{"kind": "joint" | "beam" | "rigid", "joint":
-"revolute" | "prismatic" | None, "elastic": bool, "start": (3,), "end": (3,), "axis": (3,) |
-None}`` in the world frame, m — and nothing it computes itself:
+leg, its ``"attachment"`` point and its elements in chain order, each ``{"kind": "joint" |
+"beam" | "rigid", "joint": "revolute" | "prismatic" | None, "elastic": bool, "start": (3,),
+"end": (3,), "axis": (3,) | None}`` in the world frame, m, a joint with its ``"joint_type"``
+(``"revolute"``, ``"prismatic"``, ``"universal"``, ``"spherical"``: the joint of the model
+file it is a DOF of) and ``"joint_index"``, a rigid element with its ``"role"`` (``"travel"``,
+``"offset"``, ``"platform"``) — and nothing it computes itself:
 
 * beams as thick lines, one colour per leg (the legend names the legs);
-* rigid offsets as thin grey lines (zero offsets are not drawn);
-* joints as markers by kind (revolute ``o``, prismatic ``s``) at the joint's end frame;
-  elastic joints (actuators, compliant joints) filled red, passive ones hollow; a prismatic
-  joint's travel (``start`` → ``end``) dotted;
-* the platform polygon through the attachment points (the end of each leg's chain) and the
-  platform point;
+* each joint once, by its type: revolute ``o``, prismatic ``s``, universal ``D``, spherical
+  ``H``; elastic joints (actuators, compliant joints) filled red, passive ones hollow; the
+  axes of revolute and universal joints as short black segments;
+* a prismatic joint's travel (its displacement, the rigid element after it) dashed in the
+  leg's colour; other non-zero rigid offsets thin grey;
+* the platform: the polygon through the legs' attachment points (in angular order), lightly
+  filled, and thin lines from the attachment points to the platform point;
 * with ``wrench``, the platform deflection ``robot.deflection(point, wrench)`` as an arrow and
-  the deflected platform dashed, both exaggerated by ``scale`` (in the legend).
+  the deflected platform (the attachment points moved by the small rigid motion) dashed, both
+  exaggerated by ``scale`` (in the legend);
+* ``view``: a named view of :data:`VIEWS` or ``(azimuth, elevation)`` in degrees.
+
+Legs without the keys above (a third-party ``posed_legs``) draw with the platform at each
+leg's last element end, every joint as its 1-DOF kind and every rigid element as an offset.
 
 Example
 -------
 >>> import parastiff as ps
 >>> robot = ps.Model.preset("gough-stewart")                  # doctest: +SKIP
->>> ax = robot.plot([0.0, 0.0, 1.0])                          # doctest: +SKIP
+>>> ax = robot.plot([0.0, 0.0, 0.8], view="iso")              # doctest: +SKIP
 >>> ax.figure.savefig("robot.png")                            # doctest: +SKIP
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
 from ._errors import InvalidParameterError
 
-__all__ = ["plot_mechanism"]
+__all__ = ["JOINT_MARKERS", "VIEWS", "plot_mechanism", "view_angles"]
 
-#: Marker of each joint kind.
-JOINT_MARKERS: dict[str, str] = {"revolute": "o", "prismatic": "s"}
+#: Marker of each joint type.
+JOINT_MARKERS: dict[str, str] = {
+    "revolute": "o",
+    "prismatic": "s",
+    "universal": "D",
+    "spherical": "H",
+}
+#: Named views: ``(azimuth, elevation)`` in degrees (matplotlib's ``view_init``); ``top``,
+#: ``front`` (from −y) and ``side`` (from +x) are drawn in orthographic projection.
+VIEWS: dict[str, tuple[float, float]] = {
+    "iso": (-45.0, math.degrees(math.atan(1 / math.sqrt(2)))),
+    "top": (-90.0, 90.0),
+    "front": (-90.0, 0.0),
+    "side": (0.0, 0.0),
+}
+#: The named views drawn in orthographic projection (the axis-aligned ones).
+ORTHOGRAPHIC = ("top", "front", "side")
 ELASTIC_COLOUR = "tab:red"
 BEAM_WIDTH = 5.0
+#: Half-length of a drawn joint axis, as a fraction of the drawing's size.
+AXIS_TICK = 0.04
 
 
 def _invalid(name: str, value: Any, reason: str) -> InvalidParameterError:
@@ -55,6 +82,26 @@ def _vector(v: Any, n: int, name: str) -> np.ndarray:
     return a
 
 
+def view_angles(view: Any) -> tuple[float, float]:
+    """``(azimuth, elevation)`` in degrees of ``view``: a name of :data:`VIEWS`, the text
+    ``"AZ,EL"`` or a pair; the azimuth finite, the elevation in [−90, 90]."""
+    reason = f"must be one of {', '.join(VIEWS)} or AZIMUTH,ELEVATION in degrees"
+    if isinstance(view, str):
+        if view.strip().lower() in VIEWS:
+            return VIEWS[view.strip().lower()]
+        try:
+            view = [float(t) for t in view.split(",")]
+        except ValueError:
+            raise _invalid("view", view, reason) from None
+    try:
+        az, el = (float(v) for v in view)
+    except (TypeError, ValueError):
+        raise _invalid("view", view, reason) from None
+    if not (math.isfinite(az) and math.isfinite(el) and -90.0 <= el <= 90.0):
+        raise _invalid("view", [az, el], "the azimuth must be finite, the elevation in [-90, 90]")
+    return az, el
+
+
 def _axes(ax: Any) -> Any:
     if ax is not None:
         return ax
@@ -66,61 +113,110 @@ def _axes(ax: Any) -> Any:
     return fig.add_subplot(projection="3d")
 
 
-def _draw_segments(ax: Any, legs: list[dict[str, Any]]) -> None:
-    rigid_label = "rigid offset"
+class _Labels:
+    """Each legend label once: the first artist drawn with it keeps it."""
+
+    def __init__(self) -> None:
+        self.seen: set[str] = set()
+
+    def __call__(self, label: str) -> str:
+        if label in self.seen:
+            return "_nolegend_"
+        self.seen.add(label)
+        return label
+
+
+def _line(ax: Any, s: Any, t: Any, **style: Any) -> None:
+    xs, ys, zs = zip(np.asarray(s, float), np.asarray(t, float))
+    ax.plot(xs, ys, zs, **style)
+
+
+def _draw_segments(ax: Any, legs: list[dict[str, Any]], label: _Labels) -> None:
     for i, leg in enumerate(legs):
         colour = f"C{i % 10}"
-        beam_label = f"leg {leg.get('name', i)} (beams)"
         for e in leg["elements"]:
             s, t = np.asarray(e["start"], float), np.asarray(e["end"], float)
-            xs, ys, zs = zip(s, t)
+            role = e.get("role", "offset")
             if e["kind"] == "beam":
-                ax.plot(
-                    xs,
-                    ys,
-                    zs,
-                    color=colour,
-                    lw=BEAM_WIDTH,
-                    solid_capstyle="round",
-                    label=beam_label,
+                lab = label(f"leg {leg.get('name', i)} (beams)")
+                _line(ax, s, t, color=colour, lw=BEAM_WIDTH, solid_capstyle="round", label=lab)
+            elif e["kind"] != "rigid" or not np.any(s != t):  # zero offsets draw nothing
+                continue
+            elif role == "travel":
+                _line(ax, s, t, color=colour, lw=2.5, ls="--", label=label("prismatic travel"))
+            elif role == "platform":
+                lab = label("platform body (attachment → platform point)")
+                _line(ax, s, t, color="black", lw=0.8, label=lab)
+            else:
+                _line(ax, s, t, color="0.45", lw=1.5, label=label("rigid offset"))
+
+
+def _joints(legs: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One entry per joint of the model: its type, elasticity, point and DOF axes."""
+    out: list[dict[str, Any]] = []
+    for leg in legs:
+        key = None
+        for n, e in enumerate(e for e in leg["elements"] if e["kind"] == "joint"):
+            index = e.get("joint_index", n)
+            axis = None if e.get("axis") is None else np.asarray(e["axis"], float)
+            if index != key:
+                key = index
+                out.append(
+                    {
+                        "type": e.get("joint_type") or e["joint"],
+                        "elastic": bool(e["elastic"]),
+                        "point": np.asarray(e["start"], float),
+                        "axes": [],
+                    }
                 )
-                beam_label = "_nolegend_"
-            elif e["kind"] == "rigid" and np.any(s != t):  # a zero offset draws nothing
-                ax.plot(xs, ys, zs, color="0.45", lw=1.5, label=rigid_label)
-                rigid_label = "_nolegend_"
+            out[-1]["elastic"] |= bool(e["elastic"])
+            if axis is not None:
+                out[-1]["axes"].append(axis)
+    return out
 
 
-def _draw_joints(ax: Any, legs: list[dict[str, Any]]) -> None:
-    joints = [e for leg in legs for e in leg["elements"] if e["kind"] == "joint"]
-    travel_label = "prismatic travel"
-    for e in joints:
-        s, t = np.asarray(e["start"], float), np.asarray(e["end"], float)
-        if e.get("joint") == "prismatic" and np.linalg.norm(t - s) > 0:
-            xs, ys, zs = zip(s, t)
-            ax.plot(xs, ys, zs, color="0.3", lw=1.0, ls=":", label=travel_label)
-            travel_label = "_nolegend_"
-    for kind, marker in JOINT_MARKERS.items():
+def _draw_joints(ax: Any, legs: list[dict[str, Any]], size: float, label: _Labels) -> None:
+    joints = _joints(legs)
+    for j in joints:
+        if j["type"] in ("revolute", "universal"):
+            for a in j["axes"]:
+                h = AXIS_TICK * size * a
+                lab = label("joint axes (revolute, universal)")
+                _line(ax, j["point"] - h, j["point"] + h, color="black", lw=1.2, label=lab)
+    kinds = list(JOINT_MARKERS) + sorted({j["type"] for j in joints} - set(JOINT_MARKERS))
+    for kind in kinds:
         for elastic in (True, False):
-            group = [e for e in joints if e.get("joint") == kind and bool(e["elastic"]) == elastic]
+            group = [j for j in joints if j["type"] == kind and j["elastic"] == elastic]
             if not group:
                 continue
-            at = np.array([e["end"] for e in group], dtype=float)
+            at = np.array([j["point"] for j in group])
+            what = "elastic: actuator or compliant" if elastic else "passive"
             ax.plot(
                 at[:, 0],
                 at[:, 1],
                 at[:, 2],
                 ls="none",
-                marker=marker,
+                marker=JOINT_MARKERS.get(kind, "P"),
                 ms=8,
                 mec="black",
                 mfc=ELASTIC_COLOUR if elastic else "white",
-                label=f"{kind} joint ({'elastic' if elastic else 'passive'})",
+                label=f"{kind} joint ({what})",
             )
 
 
-def _ordered_polygon(pts: np.ndarray) -> np.ndarray:
-    """The distinct attachment points in angular order around their centroid, closed."""
-    uniq = np.unique(np.round(pts, 12), axis=0)
+def _attachments(legs: list[dict[str, Any]]) -> np.ndarray:
+    return np.array(
+        [np.asarray(leg.get("attachment", leg["elements"][-1]["end"]), float) for leg in legs]
+    )
+
+
+def _ordered_polygon(pts: np.ndarray, size: float) -> np.ndarray:
+    """The distinct points (unchanged) in angular order around their centroid, closed."""
+    distinct: list[np.ndarray] = []
+    for q in pts:
+        if all(np.max(np.abs(q - d)) > 1e-12 * size for d in distinct):
+            distinct.append(q)
+    uniq = np.array(distinct)
     if uniq.shape[0] < 3:
         return uniq
     c = uniq.mean(axis=0)
@@ -131,16 +227,16 @@ def _ordered_polygon(pts: np.ndarray) -> np.ndarray:
     return np.vstack([ring, ring[:1]])
 
 
-def _draw_platform(ax: Any, attach: np.ndarray, **style: Any) -> np.ndarray:
-    ring = _ordered_polygon(attach)
-    if ring.shape[0] >= 2:
-        ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], **{"color": "black", "lw": 2.0, **style})
-    return ring
+def _draw_platform(ax: Any, ring: np.ndarray) -> None:
+    if ring.shape[0] < 2:
+        return  # a point platform: the platform point marker says it all
+    ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color="black", lw=2.0, label="platform")
+    if ring.shape[0] >= 4:
+        from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-
-def _deflection(robot: Any, point: np.ndarray, wrench: np.ndarray, kw: dict[str, Any]) -> Any:
-    t = np.asarray(robot.deflection(point, wrench, **kw), dtype=float).reshape(6)
-    return t[:3], t[3:]
+        ax.add_collection3d(
+            Poly3DCollection([ring[:-1]], facecolor="0.5", alpha=0.2, edgecolor="none")
+        )
 
 
 def _extent(legs: list[dict[str, Any]], point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -162,16 +258,18 @@ def _draw_deflection(
     kw: dict[str, Any],
 ) -> np.ndarray:
     """Draws the exaggerated deflection; returns the points it drew (for the limits)."""
-    d, theta = _deflection(robot, point, wrench, kw)
+    t = np.asarray(robot.deflection(point, wrench, **kw), dtype=float).reshape(6)
+    d, theta = t[:3], t[3:]
     norm = float(np.linalg.norm(d))
     if scale is None:
         scale = 0.2 * size / norm if norm > 0 else 1.0
     label = f"platform deflection ×{scale:.3g} (|d| = {norm * 1e3:.4g} mm)"
     ax.quiver(*point, *(scale * d), color=ELASTIC_COLOUR, lw=2.0, label=label)
+    tip = point + scale * d
+    if ring.shape[0] < 2:  # a point platform: the arrow says it all
+        return tip[None]
     # The attachment points under the small rigid motion (d, θ), in the platform ring's order.
     moved = ring + scale * (d + np.cross(theta, ring - point))
-    if ring.shape[0] < 2:  # a point platform: the arrow says it all
-        return np.vstack([moved, point + scale * d])
     ax.plot(
         moved[:, 0],
         moved[:, 1],
@@ -181,7 +279,7 @@ def _draw_deflection(
         ls="--",
         label=f"deflected platform ×{scale:.3g}",
     )
-    return np.vstack([moved, point + scale * d])
+    return np.vstack([moved, tip])
 
 
 def plot_mechanism(
@@ -194,6 +292,7 @@ def plot_mechanism(
     *,
     method: str = "vjm",
     solver: str | None = None,
+    view: Any = None,
 ) -> Any:
     """Draws ``robot`` posed at ``point`` (m); returns the matplotlib 3-D ``Axes``.
 
@@ -214,27 +313,32 @@ def plot_mechanism(
         Exaggeration of the deflection (default: the arrow is 20 % of the drawing's size).
     method, solver
         How the deflection is computed (as in ``robot.deflection``).
+    view : str or (float, float), optional
+        A name of :data:`VIEWS` (``"top"``, ``"front"``, ``"side"``, ``"iso"``) or
+        ``(azimuth, elevation)`` in degrees (default: matplotlib's).
     """
     if not hasattr(robot, "posed_legs"):
         raise _invalid("robot", type(robot).__name__, "has no posed_legs(): cannot be drawn")
     p = _vector(point, 3, "point")
     okw = {} if orientation is None else {"orientation": orientation}
-    legs = list(robot.posed_legs(p, **okw))
-    if not legs:
-        raise _invalid("robot", type(robot).__name__, "posed_legs() returned no leg")
     w = None if wrench is None else _vector(wrench, 6, "wrench")
     if scale is not None and not (np.isfinite(scale) and scale > 0):
         raise _invalid("scale", scale, "must be finite and > 0")
+    angles = None if view is None else view_angles(view)
+    legs = list(robot.posed_legs(p, **okw))
+    if not legs:
+        raise _invalid("robot", type(robot).__name__, "posed_legs() returned no leg")
     ax = _axes(ax)
-    _draw_segments(ax, legs)
-    _draw_joints(ax, legs)
-    attach = np.array([leg["elements"][-1]["end"] for leg in legs], dtype=float)
-    ring = _draw_platform(ax, attach, label="platform")
+    lo, hi = _extent(legs, p)
+    size = float(np.max(hi - lo)) or 1.0
+    label = _Labels()
+    _draw_segments(ax, legs, label)
+    _draw_joints(ax, legs, size, label)
+    ring = _ordered_polygon(_attachments(legs), size)
+    _draw_platform(ax, ring)
     ax.plot(
         [p[0]], [p[1]], [p[2]], ls="none", marker="X", ms=10, color="black", label="platform point"
     )
-    lo, hi = _extent(legs, p)
-    size = float(np.max(hi - lo)) or 1.0
     if w is not None:
         kw: dict[str, Any] = {"method": method, **okw}
         if solver is not None:
@@ -245,6 +349,10 @@ def plot_mechanism(
     for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo - pad, hi + pad):
         setter(a, b)
     ax.set_box_aspect(tuple(np.maximum(hi - lo + 2 * pad, 1e-3 * size)))
+    if angles is not None:
+        ax.view_init(elev=angles[1], azim=angles[0])
+        if isinstance(view, str) and view.strip().lower() in ORTHOGRAPHIC:
+            ax.set_proj_type("ortho")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
