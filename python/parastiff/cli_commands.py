@@ -31,6 +31,7 @@ from .cli import (
 from .cli_args import check_memory, finite, floats, out_path, positive_finite
 from .maps import DeflectionMap, deflection_map, pose_flags, worst_case_map
 from .model_source import load_robot, model_workspace, preset, presets, rpy_matrix
+from .show import VIEWS, view_angles
 
 __all__ = [
     "add_map_parser",
@@ -131,10 +132,12 @@ def add_show_parser(sub: Any) -> None:
         "show",
         help="draw the posed mechanism (PNG)",
         description=(
-            "Draws the mechanism posed at --at (legs, beams as thick lines, joints as markers "
-            "by kind, elastic joints filled, the platform through the attachment points; axes "
-            "in m). With --wrench, also the platform deflection, exaggerated by --scale (the "
-            "scale is in the legend)."
+            "Draws the mechanism posed at --at (legs, beams as thick lines, each joint as a "
+            "marker by type: revolute, prismatic, universal, spherical, elastic ones filled; "
+            "prismatic travel dashed; the platform polygon through the attachment points; axes "
+            "in m; the orientation in the title). With --wrench, also the platform deflection "
+            "and the deflected platform (dashed), exaggerated by --scale (the scale is in the "
+            "legend)."
         ),
     )
     _add_model_options(p)
@@ -153,10 +156,28 @@ def add_show_parser(sub: Any) -> None:
         metavar="S",
         help="exaggeration of the deflection (default: 20%% of the mechanism's size)",
     )
+    p.add_argument(
+        "--view",
+        type=_view,
+        metavar="NAME|AZ,EL",
+        help=f"view: {', '.join(VIEWS)}, or azimuth,elevation in degrees (elevation in "
+        "[-90, 90]; default: matplotlib's -60,30)",
+    )
     _add_method_options(p)
     p.add_argument("--out", type=out_path, required=True, metavar="PNG", help="output image")
     _add_robot_options(p)
     p.set_defaults(func=cmd_show)
+
+
+def _view(text: str) -> str | tuple[float, float]:
+    """``--view``: a name of ``show.VIEWS`` (kept, for its projection) or ``AZ,EL`` degrees."""
+    from ._errors import InvalidParameterError
+
+    try:
+        angles = view_angles(text)
+    except InvalidParameterError as e:
+        raise argparse.ArgumentTypeError(f"--view: {e.reason}, got {text!r}") from None
+    return text.strip().lower() if text.strip().lower() in VIEWS else angles
 
 
 def add_presets_parser(sub: Any) -> None:
@@ -204,6 +225,19 @@ def _orientation(args: argparse.Namespace, record: dict[str, Any]) -> np.ndarray
     if record["source"] == "builtin":
         raise ValueError("--rpy needs --model: the built-in Tripteron's platform only translates")
     return rpy_matrix(rpy)
+
+
+def _rpy_text(args: argparse.Namespace, robot: Any, record: dict[str, Any]) -> str:
+    """``", rpy = (r, p, y) rad"``: the platform orientation of a model's figures (``--rpy``,
+    or the model's ``[workspace]`` default); empty for the built-in Tripteron."""
+    if record["source"] == "builtin":
+        return ""
+    if args.rpy is not None:
+        rpy, what = args.rpy, ""
+    else:
+        ws = model_workspace(robot)
+        rpy, what = (ws["rpy"] if ws is not None else (0.0, 0.0, 0.0)), " (model default)"
+    return f", rpy = ({', '.join(f'{v:g}' for v in rpy)}) rad{what}"
 
 
 def _method_kwargs(args: argparse.Namespace) -> dict[str, Any]:
@@ -278,9 +312,10 @@ def _compute_map(
 MAP_FILES: tuple[str, ...] = ("map.csv", "map.npz", "map.png", "slices.png", "map.json")
 
 
-def _write_map(m: DeflectionMap, out: Path, record: dict[str, Any]) -> list[str]:
+def _write_map(m: DeflectionMap, out: Path, record: dict[str, Any], rpy: str = "") -> list[str]:
     """Writes MAP_FILES into ``out``, each atomically, then ``summary.json`` (with sizes and
-    SHA-256 of every file) last, so an interrupted run leaves no completion marker."""
+    SHA-256 of every file) last, so an interrupted run leaves no completion marker. ``rpy``
+    (the platform orientation, :func:`_rpy_text`) ends both figures' titles."""
     from ._output import MARKER, OutputFolder
 
     folder = OutputFolder(out, produces=(*MAP_FILES, MARKER), writes=MAP_FILES, command="map")
@@ -293,9 +328,12 @@ def _write_map(m: DeflectionMap, out: Path, record: dict[str, Any]) -> list[str]
     }
     folder.write("map.csv", m.to_csv)
     folder.write("map.npz", m.to_npz)
-    title = f"{m.load}, {m.method} — {_title(record)}"
+    title = f"{m.load}, {m.method} — {_title(record)}{rpy}"
     folder.write("map.png", lambda p: m.plot(title=title).savefig(p, dpi=100, metadata=meta))
-    folder.write("slices.png", lambda p: m.plot_slices().savefig(p, dpi=100, metadata=meta))
+    title = f"{m.load}, {m.method}, slices — {_title(record)}{rpy}; grey: singular/unreachable"
+    folder.write(
+        "slices.png", lambda p: m.plot_slices(title=title).savefig(p, dpi=100, metadata=meta)
+    )
     folder.write_text("map.json", _dumps({**summary, "files": list(MAP_FILES)}, indent=2) + "\n")
     folder.finish(json.loads(_dumps(summary)))
     return [*MAP_FILES, MARKER]
@@ -363,7 +401,7 @@ def cmd_map(args: argparse.Namespace) -> int:
         f"{_mm(mx['value_m'])} at {_fmt_point(mx['at'])}"
     )
     if args.out is not None:
-        files = _write_map(m, args.out, record)
+        files = _write_map(m, args.out, record, _rpy_text(args, robot, record))
         print(f"wrote {', '.join(files)} to {args.out}")
     return 0
 
@@ -434,9 +472,10 @@ def cmd_show(args: argparse.Namespace) -> int:
         orientation=orientation,
         wrench=args.wrench,
         scale=args.scale,
+        view=args.view,
         **_method_kwargs(args),
     )
-    ax.set_title(f"{_title(record)} at {_fmt_point(args.at)} m")
+    ax.set_title(f"{_title(record)} at {_fmt_point(args.at)} m{_rpy_text(args, robot, record)}")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     ax.figure.savefig(args.out, dpi=110, bbox_inches="tight", metadata=_png_metadata(record))
     print(f"wrote {args.out}", file=sys.stderr)
