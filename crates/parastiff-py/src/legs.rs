@@ -79,8 +79,8 @@ fn attachment(leg: &PosedLeg) -> nalgebra::Point3<f64> {
 /// value by the rigid element after it); `"platform"`, the last element, from the
 /// attachment point to the platform point; `"offset"`, a rigid offset of the chain.
 fn rigid_role(elements: &[Element], i: usize) -> &'static str {
-    let after_prismatic = i > 0
-        && matches!(&elements[i - 1], Element::Joint(j) if j.kind == JointKind::Prismatic);
+    let after_prismatic =
+        i > 0 && matches!(&elements[i - 1], Element::Joint(j) if j.kind == JointKind::Prismatic);
     if after_prismatic {
         "travel"
     } else if i + 1 == elements.len() {

@@ -84,7 +84,11 @@ mod tests {
         for name in Model::presets() {
             let m = Model::preset(name).unwrap();
             for (joints, leg) in m.file_joints().iter().zip(m.legs()) {
-                assert_eq!(joints.iter().map(|j| j.dof).sum::<usize>(), leg.dof(), "{name}");
+                assert_eq!(
+                    joints.iter().map(|j| j.dof).sum::<usize>(),
+                    leg.dof(),
+                    "{name}"
+                );
             }
         }
     }
