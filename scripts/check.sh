@@ -44,13 +44,17 @@ step "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 step "cargo test"
 cargo test --workspace
-# The crate as it would be published, verified by building the packaged sources. The --config
-# flags repeat the workspace's dev profile: the packaged crate is built standalone, where the
-# workspace profile does not apply, and would otherwise recompile every dependency.
-step "cargo package -p parastiff"
-cargo package -p parastiff --allow-dirty \
-    --config 'profile.dev.opt-level=1' --config 'profile.dev.debug="line-tables-only"' \
-    --config 'profile.dev.package."*".opt-level=3' --config 'profile.dev.package."*".debug=false'
+# The crate as it would be published: packaged (the file list, the rewritten manifest, the lock
+# file), then its packaged sources checked standalone, outside the workspace, with every target.
+# A check, not the build `cargo package` verifies with: missing or misnamed files fail it the
+# same way, and the build of the library it would repeat is `cargo test`'s (~160 s of CPU).
+step "cargo package -p parastiff (--no-verify), then cargo check of the packaged sources"
+cargo package -p parastiff --allow-dirty --no-verify
+PACKAGED=$(mktemp -d)
+tar -xzf target/package/parastiff-*.crate -C "$PACKAGED"
+CARGO_TARGET_DIR="$PWD/target" \
+    cargo check --manifest-path "$PACKAGED"/parastiff-*/Cargo.toml --all-targets --locked
+rm -rf "$PACKAGED"
 
 # ---- Python package: its own virtual environment, the wheel built by `pip install .` ----
 PYTHON=${PYTHON:-python3}
