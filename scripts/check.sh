@@ -14,27 +14,29 @@ cd "$(dirname "$0")/.."
 # this script recompiles only the changed crates either way. Set CARGO_INCREMENTAL=1 to keep it.
 export CARGO_INCREMENTAL=${CARGO_INCREMENTAL:-0}
 
-# CPU seconds (user + system) of every finished child of this shell, from bash's `times` (run in
-# this shell, not in a pipeline's subshell, whose children are not ours).
+# CPU seconds (user + system) of every finished child of this shell, from bash's `times`, into
+# CPU_NOW. `times` must run in this shell: in a pipeline or a `$(...)` it would report a
+# subshell's children, none of them ours.
 TIMES_FILE=$(mktemp)
 trap 'rm -f "$TIMES_FILE"' EXIT
 children_cpu() {
     times > "$TIMES_FILE"
-    tail -n 1 "$TIMES_FILE" | awk '{
+    CPU_NOW=$(tail -n 1 "$TIMES_FILE" | awk '{
         s = 0
         for (i = 1; i <= 2; i++) { split($i, a, "m"); sub("s", "", a[2]); s += a[1] * 60 + a[2] }
         printf "%d", s
-    }'
+    }')
 }
 START=$SECONDS
 STEP=""
 step() {
+    children_cpu
     if [ -n "$STEP" ]; then
-        echo "   ($STEP: $((SECONDS - STEP_START)) s wall, $(($(children_cpu) - STEP_CPU)) s CPU)"
+        echo "   ($STEP: $((SECONDS - STEP_START)) s wall, $((CPU_NOW - STEP_CPU)) s CPU)"
     fi
     STEP=$1
     STEP_START=$SECONDS
-    STEP_CPU=$(children_cpu)
+    STEP_CPU=$CPU_NOW
     [ "$1" = done ] || echo "== $1"
 }
 
@@ -86,4 +88,5 @@ rm -rf target/dist
 step "generated docs are current (scripts/regen_docs.py --check)"
 "$VPY" scripts/regen_docs.py --check
 step "done"
-echo "== all checks passed in $((SECONDS - START)) s wall, $(children_cpu) s CPU"
+children_cpu
+echo "== all checks passed in $((SECONDS - START)) s wall, $CPU_NOW s CPU"
