@@ -902,7 +902,7 @@ def main() -> None:
     if not py_default or not py_default.get("available"):
         reason = (py_default or {}).get("reason", "the script failed")
         w(f"*Skipped:* the `parastiff` Python package is not importable from this interpreter "
-          f"({reason}). Install it with `.venv/bin/maturin develop --profile wheel` and rerun.")
+          f"({reason}). Install it with `.venv/bin/maturin develop --release` and rerun.")
     else:
         w("`benches/python/py_bindings.py`: median of repeated calls on a (10⁵, 3) float64 array; "
           "*2 threads*: two Python threads each making the same call at once (the binding releases "

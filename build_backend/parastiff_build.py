@@ -3,9 +3,10 @@
 pip runs a build backend with its output captured and shows only a spinner, or "still running..."
 every minute, while the first build compiles the Rust core for several minutes. This backend is
 maturin's own hooks, re-exported, except that ``build_wheel`` (and ``build_editable``) let cargo
-write its progress straight to the user's terminal (``/dev/tty``) when pip has captured standard
-error, after one line that says what is being built. Without a terminal (CI, ``pip install -v``
-where output is already shown, or ``PARASTIFF_BUILD_QUIET=1``) nothing changes.
+write its progress (and any compile error) straight to the terminal that pip itself writes to,
+after one line that says what is being built. Only when pip's standard error is a terminal:
+when it goes to a file or a pipe (CI, ``pip install . 2>&1 | tee log``, scripts/time_check.py),
+or with ``PARASTIFF_BUILD_QUIET=1``, nothing changes and pip's capture gets everything.
 """
 
 from __future__ import annotations
@@ -32,15 +33,26 @@ NOTICE = (
 )
 
 
+def _pip_terminal() -> str | None:
+    """The terminal that pip (this process's parent) writes its standard error to, if it is
+    one (Linux's ``/proc``; elsewhere None)."""
+    try:
+        path = os.path.realpath(f"/proc/{os.getppid()}/fd/2")
+    except OSError:
+        return None
+    return path if path.startswith(("/dev/pts/", "/dev/tty")) else None
+
+
 @contextlib.contextmanager
 def _stderr_on_terminal() -> Iterator[None]:
-    """While inside, file descriptor 2 (inherited by cargo) is the terminal, if pip hid it."""
-    if os.environ.get("PARASTIFF_BUILD_QUIET") or sys.stderr.isatty():
+    """While inside, file descriptor 2 (inherited by cargo) is pip's terminal, if pip hid it."""
+    terminal = None if os.environ.get("PARASTIFF_BUILD_QUIET") else _pip_terminal()
+    if terminal is None or sys.stderr.isatty():
         yield
         return
     try:
-        tty = os.open("/dev/tty", os.O_WRONLY | os.O_NOCTTY)
-    except OSError:  # no controlling terminal: CI, a service, a pipe
+        tty = os.open(terminal, os.O_WRONLY | os.O_NOCTTY)
+    except OSError:
         yield
         return
     sys.stderr.flush()

@@ -18,7 +18,8 @@ export CARGO_INCREMENTAL=${CARGO_INCREMENTAL:-0}
 # CPU_NOW. `times` must run in this shell: in a pipeline or a `$(...)` it would report a
 # subshell's children, none of them ours.
 TIMES_FILE=$(mktemp)
-trap 'rm -f "$TIMES_FILE"' EXIT
+PACKAGED=""  # the unpacked crate of the packaging step, removed on any exit
+trap 'rm -rf "$TIMES_FILE" ${PACKAGED:+"$PACKAGED"}' EXIT
 children_cpu() {
     times > "$TIMES_FILE"
     CPU_NOW=$(tail -n 1 "$TIMES_FILE" | awk '{
@@ -47,16 +48,20 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "cargo test"
 cargo test --workspace
 # The crate as it would be published: packaged (the file list, the rewritten manifest, the lock
-# file), then its packaged sources checked standalone, outside the workspace, with every target.
-# A check, not the build `cargo package` verifies with: missing or misnamed files fail it the
-# same way, and the build of the library it would repeat is `cargo test`'s (~160 s of CPU).
+# file), then its packaged sources checked standalone, outside the workspace, with every target
+# (`cargo check --all-targets`): a file the package lacks fails it as the build `cargo package`
+# verifies with would, without compiling the library a third time. Standalone, the workspace's
+# features and profiles do not apply, so its dependencies are checked anew (about 110 s of CPU).
 step "cargo package -p parastiff (--no-verify), then cargo check of the packaged sources"
 cargo package -p parastiff --allow-dirty --no-verify
+read -r TARGET_DIR VERSION < <(cargo metadata --format-version 1 --no-deps | "${PYTHON:-python3}" -c \
+    'import json, sys; m = json.load(sys.stdin); v = next(p["version"] for p in m["packages"] if p["name"] == "parastiff"); print(m["target_directory"], v)')
 PACKAGED=$(mktemp -d)
-tar -xzf target/package/parastiff-*.crate -C "$PACKAGED"
-CARGO_TARGET_DIR="$PWD/target" \
-    cargo check --manifest-path "$PACKAGED"/parastiff-*/Cargo.toml --all-targets --locked
+tar -xzf "$TARGET_DIR/package/parastiff-$VERSION.crate" -C "$PACKAGED"
+CARGO_TARGET_DIR="$TARGET_DIR" \
+    cargo check --manifest-path "$PACKAGED/parastiff-$VERSION/Cargo.toml" --all-targets --locked
 rm -rf "$PACKAGED"
+PACKAGED=""
 
 # ---- Python package: its own virtual environment, the wheel built by `pip install .` ----
 PYTHON=${PYTHON:-python3}

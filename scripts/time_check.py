@@ -25,6 +25,7 @@ import resource
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 from typing import Any
 
@@ -80,7 +81,9 @@ def run_check(clone: Path, log: Path) -> tuple[int, list[dict[str, Any]]]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "check_time.json")
-    ap.add_argument("--keep", action="store_true", help="keep the clone (its path is printed)")
+    ap.add_argument(
+        "--keep", action="store_true", help="keep the clone (beside the log, whose path is printed)"
+    )
     args = ap.parse_args()
     if git("status", "--porcelain", "--untracked-files=no").strip():
         print("note: uncommitted changes are not measured; the clone is of HEAD", file=sys.stderr)
@@ -90,9 +93,9 @@ def main() -> int:
     subprocess.run(["git", "clone", "--quiet", "--no-hardlinks", str(ROOT), str(clone)], check=True)
     load_before = os.getloadavg()
     started = datetime.datetime.now(datetime.timezone.utc)
-    cpu0, t0 = children_cpu(), datetime.datetime.now().timestamp()
+    cpu0, t0 = children_cpu(), time.monotonic()
     rc, steps = run_check(clone, tmp / "check.log")
-    wall, cpu = datetime.datetime.now().timestamp() - t0, children_cpu() - cpu0
+    wall, cpu = time.monotonic() - t0, children_cpu() - cpu0
     load_after = os.getloadavg()
     print(f"\ncheck.sh exited {rc}: {wall:.0f} s wall, {cpu:.0f} s CPU; log {tmp / 'check.log'}")
     if not args.keep:

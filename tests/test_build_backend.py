@@ -61,12 +61,7 @@ def test_progress_reaches_the_terminal_when_stderr_is_captured(monkeypatch, tmp_
     b = backend()
     terminal = tmp_path / "tty"
     terminal.touch()
-    real_open = os.open
-    monkeypatch.setattr(
-        b.os,
-        "open",
-        lambda path, flags, *a: real_open(terminal, os.O_WRONLY) if path == "/dev/tty" else None,
-    )
+    monkeypatch.setattr(b, "_pip_terminal", lambda: str(terminal))
     monkeypatch.delenv("PARASTIFF_BUILD_QUIET", raising=False)
     monkeypatch.setattr(sys.stderr, "isatty", lambda: False)
     with b._stderr_on_terminal():
@@ -79,21 +74,13 @@ def test_progress_reaches_the_terminal_when_stderr_is_captured(monkeypatch, tmp_
     assert terminal.read_text() == shown
 
 
-@pytest.mark.parametrize("why", ["quiet", "no terminal"])
+@pytest.mark.parametrize("why", ["quiet", "pip not on a terminal"])
 def test_nothing_changes_without_a_terminal_or_when_asked(monkeypatch, tmp_path, why) -> None:
     b = backend()
     terminal = tmp_path / "tty"
     terminal.touch()
-    real_open = os.open
-
-    def fake_open(path, flags, *a):
-        if path != "/dev/tty":
-            return real_open(path, flags, *a)
-        if why == "no terminal":
-            raise OSError(6, "No such device or address")
-        return real_open(terminal, os.O_WRONLY)
-
-    monkeypatch.setattr(b.os, "open", fake_open)
+    found = None if why == "pip not on a terminal" else str(terminal)
+    monkeypatch.setattr(b, "_pip_terminal", lambda: found)
     monkeypatch.setattr(sys.stderr, "isatty", lambda: False)
     if why == "quiet":
         monkeypatch.setenv("PARASTIFF_BUILD_QUIET", "1")
@@ -102,3 +89,15 @@ def test_nothing_changes_without_a_terminal_or_when_asked(monkeypatch, tmp_path,
     with b._stderr_on_terminal():
         _child_writes_to_stderr()
     assert terminal.read_text() == ""
+
+
+def test_pip_terminal_is_the_parents_stderr_only_when_it_is_a_terminal() -> None:
+    # Run as pip runs the backend: a child whose parent (this test's interpreter, under pytest's
+    # capture) writes its stderr to a pipe or a file, never a terminal.
+    code = f"import importlib.util as u; s = u.spec_from_file_location('b', {str(BACKEND)!r}); "
+    code += "m = u.module_from_spec(s); s.loader.exec_module(m); print(m._pip_terminal())"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    parent_stderr = os.path.realpath("/proc/self/fd/2")
+    expected = parent_stderr if parent_stderr.startswith(("/dev/pts/", "/dev/tty")) else None
+    assert done.stdout.strip() == str(expected)

@@ -289,10 +289,10 @@ class DeflectionMap:
         """
         path = Path(path)
         arrays: dict[str, Any] = self.arrays()
-        clash = set(extra_arrays or ()) & set(arrays)
+        own = {*arrays, "method", "load", "orientation", "metadata", "grid_x", "grid_y", "grid_z"}
+        clash = set(extra_arrays or ()) & own
         if clash:
             raise ValueError(f"extra_arrays would replace the map's own {sorted(clash)}")
-        arrays.update(extra_arrays or {})
         arrays["method"] = np.asarray(self.method)
         arrays["load"] = np.asarray(self.load)
         if self.orientation is not None:
@@ -301,6 +301,7 @@ class DeflectionMap:
             arrays["metadata"] = np.asarray(json.dumps(self.extra, sort_keys=True))
         if self.grid is not None:
             arrays.update(grid_x=self.grid.x, grid_y=self.grid.y, grid_z=self.grid.z)
+        arrays.update(extra_arrays or {})
         np.savez_compressed(path, **arrays)
         return path
 
