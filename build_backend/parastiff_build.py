@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import threading
 from collections.abc import Iterator
 from typing import Any
 
@@ -43,9 +44,22 @@ def _pip_terminal() -> str | None:
     return path if path.startswith(("/dev/pts/", "/dev/tty")) else None
 
 
+#: maturin's warning that pip "will not use maturin", untrue here (this backend is maturin's).
+NOT_MATURIN = b"`build-backend` in pyproject.toml is not set to `maturin`"
+
+
+def _forward(source: int, terminal: int) -> None:
+    """Copies lines from ``source`` to ``terminal`` until end of file, without NOT_MATURIN."""
+    with os.fdopen(source, "rb", buffering=0) as lines:
+        for line in iter(lines.readline, b""):
+            if NOT_MATURIN not in line:
+                os.write(terminal, line)
+
+
 @contextlib.contextmanager
 def _stderr_on_terminal() -> Iterator[None]:
-    """While inside, file descriptor 2 (inherited by cargo) is pip's terminal, if pip hid it."""
+    """While inside, what cargo and maturin write to file descriptor 2 (which they inherit)
+    reaches pip's terminal, if pip hid it, through a pipe that drops maturin's NOT_MATURIN."""
     terminal = None if os.environ.get("PARASTIFF_BUILD_QUIET") else _pip_terminal()
     if terminal is None or sys.stderr.isatty():
         yield
@@ -57,15 +71,27 @@ def _stderr_on_terminal() -> Iterator[None]:
         return
     sys.stderr.flush()
     saved = os.dup(2)
+    source, sink = os.pipe()
+    forward = threading.Thread(target=_forward, args=(source, tty), daemon=True)
+    color = os.environ.get("CARGO_TERM_COLOR")
+    os.environ["CARGO_TERM_COLOR"] = "always"  # a pipe, but the lines end on a terminal
     try:
         os.write(tty, NOTICE.encode())
-        os.dup2(tty, 2)
+        os.dup2(sink, 2)
+        os.close(sink)
+        forward.start()
         yield
     finally:
         sys.stderr.flush()
-        os.dup2(saved, 2)
+        os.dup2(saved, 2)  # closes the pipe's last writer: the forwarding thread ends
         os.close(saved)
+        if forward.is_alive():
+            forward.join()
         os.close(tty)
+        if color is None:
+            os.environ.pop("CARGO_TERM_COLOR", None)
+        else:
+            os.environ["CARGO_TERM_COLOR"] = color
 
 
 def build_wheel(

@@ -53,8 +53,10 @@ def test_every_pep517_hook_of_maturin_is_exported() -> None:
 
 
 def _child_writes_to_stderr() -> None:
-    # What cargo does: it inherits file descriptor 2.
-    subprocess.run([sys.executable, "-c", "import sys; sys.stderr.write('Compiling x\\n')"])
+    # What maturin and cargo do: they inherit file descriptor 2.
+    warning = "Warning: `build-backend` in pyproject.toml is not set to `maturin`, ...\\n"
+    code = f"import sys; sys.stderr.write('{warning}'); sys.stderr.write('Compiling x\\n')"
+    subprocess.run([sys.executable, "-c", code])
 
 
 def test_progress_reaches_the_terminal_when_stderr_is_captured(monkeypatch, tmp_path) -> None:
@@ -69,6 +71,7 @@ def test_progress_reaches_the_terminal_when_stderr_is_captured(monkeypatch, tmp_
     shown = terminal.read_text()
     assert shown.startswith("parastiff: compiling the Rust extension")
     assert shown.endswith("Compiling x\n")
+    assert "not set to `maturin`" not in shown  # maturin's warning, untrue here, is dropped
     # fd 2 is restored: after the block, a child's output no longer goes to the terminal
     _child_writes_to_stderr()
     assert terminal.read_text() == shown
