@@ -31,10 +31,14 @@ fn _parastiff(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // although the robots have no order (they answered NotImplemented, so `a < b` was
     // Python's TypeError). Deleting the four leaves `==`, `!=` and that TypeError as they were
     // and the classes as a Python class defining only `__eq__` and `__hash__` looks.
+    // Only what the class's own dict holds (`object`'s inherited wrappers are not deleted), so a
+    // CPython or pyo3 that stops adding them changes nothing here.
     for class in ["Tripteron", "Model"] {
         let class = m.getattr(class)?;
         for op in ["__lt__", "__le__", "__gt__", "__ge__"] {
-            class.delattr(op)?;
+            if class.getattr("__dict__")?.contains(op)? {
+                class.delattr(op)?;
+            }
         }
     }
     m.add_function(wrap_pyfunction!(rotation::rpy_matrix, m)?)?;
