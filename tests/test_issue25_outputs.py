@@ -22,7 +22,7 @@ import pytest
 
 import parastiff as ps
 from parastiff import cli, cli_commands
-from parastiff.maps import CSV_HEADER, FLAGS, map_matrices, stiffness_eigenvalues
+from parastiff.maps import CSV_HEADER, FLAGS, map_eigenvalues, map_matrices
 from parastiff.model_source import rpy_matrix
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -75,8 +75,7 @@ def test_to_vtk_reads_back_with_meshio_as_the_api_computes_it(tmp_path):
 
     robot = ps.Tripteron()
     m = ps.deflection_map(robot, ps.grid(5), WRENCH, method="msa", solver="sparse")
-    k = map_matrices(robot, m)
-    path = m.to_vtk(tmp_path / "m.vtu", eigenvalues=stiffness_eigenvalues(k))
+    path = m.to_vtk(tmp_path / "m.vtu", eigenvalues=map_eigenvalues(robot, m))
     mesh = meshio.read(path)
     ok = m.valid
     assert 0 < ok.sum() < ok.size

@@ -34,9 +34,9 @@ from .maps import (
     VTK_HINT,
     DeflectionMap,
     deflection_map,
+    map_eigenvalues,
     map_matrices,
     pose_flags,
-    stiffness_eigenvalues,
     vtk_available,
     worst_case_map,
 )
@@ -383,9 +383,7 @@ def _write_map(
     folder = _map_folder(args)
     writes = _map_writes(args)
     saved = SAVED_MATRICES.get(args.save_stiffness or "")
-    needed = {q for q in ("stiffness" if args.vtk else None, saved) if q is not None}
-    matrices = {q: map_matrices(robot, m, q) for q in sorted(needed)}
-    npz = {saved: matrices[saved]} if saved else {}
+    npz = {saved: map_matrices(robot, m, saved)} if saved else {}
     summary = {
         **m.describe(),
         "grid": m.grid.describe() if m.grid is not None else None,
@@ -412,7 +410,7 @@ def _write_map(
         "slices.png", lambda p: m.plot_slices(title=title).savefig(p, dpi=100, metadata=meta)
     )
     if args.vtk:
-        ev = stiffness_eigenvalues(matrices["stiffness"])
+        ev = map_eigenvalues(robot, m)
         folder.write(VTK_FILE, lambda p: m.to_vtk(p, eigenvalues=ev))
     folder.write_text("map.json", _dumps({**summary, "files": list(writes)}, indent=2) + "\n")
     folder.finish(json.loads(_dumps(summary)))

@@ -62,11 +62,11 @@ __all__ = [
     "deflection_map",
     "grid",
     "leg_distances",
+    "map_eigenvalues",
     "map_matrices",
     "paper_claims",
     "paper_grid",
     "pose_flags",
-    "stiffness_eigenvalues",
     "vtk_available",
     "worst_case_map",
 ]
@@ -317,7 +317,7 @@ class DeflectionMap:
           2 unreachable, 3 invalid, 4 failed);
         * ``stiffness_eigenvalues`` (N, 6), only if ``eigenvalues`` is given: the eigenvalues
           of K per point, ascending (K mixes N/m and N*m/rad, see :data:`MATRIX_UNITS`), as
-          :func:`map_matrices` and :func:`stiffness_eigenvalues` give them.
+          :func:`map_eigenvalues` gives them (the core's ``robot.eigenvalues``).
 
         Vectors and eigenvalues are NaN at flagged points. Needs the optional dependency
         meshio (``pip install 'parastiff[vtk]'``); without it raises ``ImportError`` saying so.
@@ -639,6 +639,18 @@ def map_matrices(robot: Any, m: DeflectionMap, quantity: str = "stiffness") -> n
             value=quantity,
             reason=f"must be one of {sorted(MATRIX_UNITS)}",
         )
+    return _per_point(robot, m, quantity, 36).reshape(-1, 6, 6)
+
+
+def map_eigenvalues(robot: Any, m: DeflectionMap) -> np.ndarray:
+    """The core's eigenvalues of K (``robot.eigenvalues``, the map's method, solver and
+    orientation) at every point of ``m``, ascending, ``(N, 6)``; NaN rows at flagged points.
+    K mixes N/m and N*m/rad (:data:`MATRIX_UNITS`)."""
+    return np.sort(_per_point(robot, m, "eigenvalues", 6), axis=1)
+
+
+def _per_point(robot: Any, m: DeflectionMap, quantity: str, width: int) -> np.ndarray:
+    """``robot.<quantity>`` at the map's regular points, ``(N, width)``, NaN rows elsewhere."""
     fn = getattr(robot, quantity)
     kw = _method_kwargs(m.method, m.solver)
 
@@ -646,19 +658,7 @@ def map_matrices(robot: Any, m: DeflectionMap, quantity: str = "stiffness") -> n
         return fn(p, **kw, on_error=on_error, **o)
 
     codes = codes_of(m.flags)  # a copy: the map's flags are not changed
-    n = m.points.shape[0]
-    return call_batched(call, m.points, m.orientation, codes, 36).reshape(n, 6, 6)
-
-
-def stiffness_eigenvalues(stiffness: np.ndarray) -> np.ndarray:
-    """Eigenvalues of each symmetric ``K`` of an ``(N, 6, 6)`` stack, ascending, ``(N, 6)``;
-    NaN rows where ``K`` is not finite (flagged points of :func:`map_matrices`)."""
-    k = np.asarray(stiffness, dtype=float)
-    out = np.full(k.shape[:-1], np.nan)
-    ok = np.all(np.isfinite(k), axis=(1, 2))
-    if ok.any():
-        out[ok] = np.linalg.eigvalsh(k[ok])
-    return out
+    return call_batched(call, m.points, m.orientation, codes, width)
 
 
 # The Tripteron-specific geometry and the paper's claims live in parastiff.paper; re-exported
