@@ -23,10 +23,7 @@ fn element<'py>(py: Python<'py>, e: &Element) -> PyResult<Bound<'py, PyDict>> {
     let (kind, joint, elastic, axis) = match e {
         Element::Joint(j) => (
             "joint",
-            Some(match j.kind {
-                JointKind::Revolute => "revolute",
-                JointKind::Prismatic => "prismatic",
-            }),
+            Some(j.kind.name()),
             j.stiffness.is_some(),
             Some(vector(py, &j.axis)),
         ),
@@ -122,10 +119,7 @@ pub fn legs_to_py<'py>(
             let item = element(py, e)?;
             match e {
                 Element::Joint(j) => {
-                    let own = match j.kind {
-                        JointKind::Revolute => "revolute",
-                        JointKind::Prismatic => "prismatic",
-                    };
+                    let own = j.kind.name();
                     let (kind, index) = dofs.get(dof).copied().unwrap_or((own, dof));
                     item.set_item("joint_type", kind)?;
                     item.set_item("joint_index", index)?;

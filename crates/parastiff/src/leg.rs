@@ -32,6 +32,21 @@ pub enum JointKind {
     Prismatic,
 }
 
+impl JointKind {
+    /// The joint's name, as model files and the Python bindings write it.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(parastiff::JointKind::Prismatic.name(), "prismatic");
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        }
+    }
+}
+
 /// A one-DOF joint placed in the global frame. Its two nodes coincide at `point`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Joint {

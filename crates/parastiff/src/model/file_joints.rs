@@ -5,7 +5,6 @@
 
 use super::format::JointType;
 use super::{ChainItem, Model};
-use crate::leg::JointKind;
 
 /// One joint of a leg as the model file writes it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,10 +59,7 @@ impl Model {
                         .iter()
                         .filter_map(|item| match item {
                             ChainItem::Joint(j) => Some(FileJoint {
-                                kind: match j.kind {
-                                    JointKind::Prismatic => "prismatic",
-                                    JointKind::Revolute => "revolute",
-                                },
+                                kind: j.kind.name(),
                                 dof: 1,
                             }),
                             _ => None,
