@@ -343,7 +343,7 @@ MAP_FILES: tuple[str, ...] = ("map.csv", "map.npz", "map.png", "slices.png", "ma
 VTK_FILE = "map.vtu"
 #: ``--save-stiffness`` choices -> (``map_matrices`` quantity, which is also the npz key).
 SAVED_MATRICES: dict[str, str] = {"K": "stiffness", "C": "compliance"}
-#: Extra memory per point of ``--vtk`` / ``--save-stiffness``: the (N, 6, 6) matrices (288
+#: Extra memory per point of ``--save-stiffness``: the (N, 6, 6) matrices (288
 #: bytes a point) and the batched call's copies of them, rounded up.
 MATRIX_BYTES_PER_POINT = 1000
 
@@ -451,7 +451,7 @@ def cmd_map(args: argparse.Namespace) -> int:
     robot, record = _load(args)
     orientation = _orientation(args, record)
     _check_method(robot, args, orientation)
-    extra = MATRIX_BYTES_PER_POINT if args.vtk or args.save_stiffness else 0
+    extra = MATRIX_BYTES_PER_POINT if args.save_stiffness else 0  # --vtk: (N, 6) eigenvalues
     g = grid_from_args(args, _region(robot, record, args), BYTES_PER_POINT + extra)
     _check_outputs(args)
     if g.size >= LARGE_MAP and not args.quiet:
