@@ -28,10 +28,16 @@ from maturin import (  # noqa: F401 (the re-exported PEP 517 hooks)
     prepare_metadata_for_build_wheel,
 )
 
-NOTICE = (
-    "parastiff: compiling the Rust extension with cargo (release profile); a first build takes "
-    "several minutes, later builds reuse target/. Cargo's progress:\n"
-)
+
+def _notice() -> str:
+    """The line said before cargo's progress: the profile is maturin's ``--profile`` from
+    ``MATURIN_PEP517_ARGS`` (the test command builds ``dev``), else pyproject's ``release``."""
+    args = os.environ.get("MATURIN_PEP517_ARGS", "").replace("--profile=", "--profile ").split()
+    profile = next((b for a, b in zip(args, args[1:]) if a == "--profile"), "release")
+    return (
+        f"parastiff: compiling the Rust extension with cargo ({profile} profile); a first build "
+        "takes several minutes, later builds reuse target/. Cargo's progress:\n"
+    )
 
 
 def _pip_terminal() -> str | None:
@@ -76,7 +82,7 @@ def _stderr_on_terminal() -> Iterator[None]:
     color = os.environ.get("CARGO_TERM_COLOR")
     os.environ["CARGO_TERM_COLOR"] = "always"  # a pipe, but the lines end on a terminal
     try:
-        os.write(tty, NOTICE.encode())
+        os.write(tty, _notice().encode())
         os.dup2(sink, 2)
         os.close(sink)
         forward.start()

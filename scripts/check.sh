@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The project's one test command (see README): lints, Rust tests, the package as published, then
 # the Python package built into its own virtual environment and its tests, the benches' build and
-# the release wheel.
+# the sdist.
 #
-# Build time is most of its time, so each step reuses an earlier one's build (Cargo.toml's profile
-# notes): clippy's checked dependencies; `cargo test`'s `target/debug` for the packaged crate;
-# `pip install .`'s `target/release` for `cargo bench --no-run` and `maturin build`. Every step
+# Build time is most of its time, so every step builds into one directory, `target/debug`, and
+# reuses an earlier step's build (Cargo.toml's profile notes): clippy's checked dependencies for
+# the packaged crate; `cargo test`'s dependencies and core for the wheel (built by `pip install .`
+# with cargo's dev profile here; a user's `pip install .` builds the release profile) and for the
+# benches (`cargo bench` builds them in release; here they are built, not timed). Every step
 # prints its wall time; the last line sums them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -45,13 +47,23 @@ step "cargo fmt --check"
 cargo fmt --all -- --check
 step "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
-step "cargo test"
-cargo test --workspace
+# The core's unit tests (its libtest harness: the whole library compiled again, with 52 tests)
+# at opt-level 0, where they compile in a twentieth of the time and run in 3 s instead of 0.4 s;
+# at opt-level 1 that compile was the test command's longest step. `--lib` builds nothing that
+# the integration tests link: the library they use stays at the dev profile's opt-level 1.
+# Every selection below keeps `--workspace`, so that cargo resolves the features once and every
+# step shares the dependencies it compiled (`-p parastiff` alone resolves 8 of them differently).
+step "cargo test --lib (the unit tests, the core at opt-level 0)"
+cargo test --workspace --lib --config 'profile.test.package.parastiff.opt-level=0'
+step "cargo test (the integration tests and doctests)"
+cargo test --workspace --test '*'
+cargo test --workspace --doc
 # The crate as it would be published: packaged (the file list, the rewritten manifest, the lock
 # file), then its packaged sources checked standalone, outside the workspace, with every target
 # (`cargo check --all-targets`): a file the package lacks fails it as the build `cargo package`
 # verifies with would, without compiling the library a third time. Standalone, the workspace's
-# features and profiles do not apply, so its dependencies are checked anew (about 110 s of CPU).
+# features (8 dependencies resolve differently) and profiles do not apply, so its dependencies
+# are checked anew: about 40 s wall, 60 s of CPU.
 step "cargo package -p parastiff (--no-verify), then cargo check of the packaged sources"
 cargo package -p parastiff --allow-dirty --no-verify
 read -r TARGET_DIR VERSION < <(cargo metadata --format-version 1 --no-deps | "${PYTHON:-python3}" -c \
@@ -72,23 +84,24 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 VPY="$VENV/bin/python"
 "$VPY" -m pip install --quiet --upgrade pip
-step "pip install .[test] (builds the abi3 wheel with maturin, cargo's release profile)"
-"$VPY" -m pip install ".[test]"
+# The wheel in cargo's dev profile: it links the core and the dependencies that `cargo test`
+# compiled (tests/test_issue_build_sharing.py keeps their features the same), so only pyo3,
+# numpy and the bindings compile; the release profile would compile everything again (about
+# 400 s of CPU) to run the tests 7 % faster.
+step "pip install .[test] (builds the abi3 wheel with maturin, cargo's dev profile)"
+MATURIN_PEP517_ARGS="--profile dev" "$VPY" -m pip install ".[test]"
 step "pytest"
 "$VPY" -m pytest -q
 step "stubtest"
 "$VPY" -m mypy.stubtest parastiff._parastiff
 step "ruff"
 "$VPY" -m ruff check python tests examples benches scripts build_backend
-# The criterion benches compile and link; `cargo bench` shares `target/release` with the wheel.
-step "cargo bench --no-run"
-cargo bench --workspace --no-run
-# The release wheel and sdist: `maturin build` uses pyproject's profile, and so reuses the build
-# of `pip install .` (`--release` would do the same; a profile of its own would not).
-step "maturin build (release wheel) and sdist"
+# The criterion benches compile and link, in the test profile (`cargo bench` builds release).
+step "cargo test --benches --no-run (the benches' build)"
+cargo test --workspace --benches --no-run
+step "maturin sdist"
 "$VPY" -m pip install --quiet "maturin>=1.16,<2"
 rm -rf target/dist
-"$VPY" -m maturin build --out target/dist
 "$VPY" -m maturin sdist --out target/dist
 step "generated docs are current (scripts/regen_docs.py --check)"
 "$VPY" scripts/regen_docs.py --check

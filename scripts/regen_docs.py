@@ -301,7 +301,8 @@ def render_check_time(t: dict[str, Any] | None) -> str:
         f"{t['logical_cpus']} logical CPUs, load average {t['load_average_before']} before, "
         f"{t['load_average_after']} after). `python3 scripts/time_check.py` measured it and "
         "rewrites `docs/check_time.json`, from which this paragraph is generated. Its first "
-        f"`pip install .[test]` (the cold release build, the test extras from pip's cache) took "
+        f"`pip install .[test]` (the bindings in the dev profile, linking the core that `cargo "
+        f"test` compiled; the test extras from pip's cache) took "
         f"{pip['wall_s']} s wall and {pip['cpu_s']} s of CPU.\n\n"
         "| step | wall (s) | CPU (s) |\n|---|---:|---:|\n" + rows + "\n"
     )

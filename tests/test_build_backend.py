@@ -77,6 +77,19 @@ def test_progress_reaches_the_terminal_when_stderr_is_captured(monkeypatch, tmp_
     assert terminal.read_text() == shown
 
 
+@pytest.mark.parametrize(
+    ("args", "profile"),
+    [(None, "release"), ("--profile dev", "dev"), ("--profile=dev --quiet", "dev")],
+)
+def test_the_notice_names_the_profile_that_cargo_builds(monkeypatch, args, profile) -> None:
+    # pyproject's profile is release; the test command asks maturin for dev.
+    if args is None:
+        monkeypatch.delenv("MATURIN_PEP517_ARGS", raising=False)
+    else:
+        monkeypatch.setenv("MATURIN_PEP517_ARGS", args)
+    assert f"({profile} profile)" in backend()._notice()
+
+
 @pytest.mark.parametrize("why", ["quiet", "pip not on a terminal"])
 def test_nothing_changes_without_a_terminal_or_when_asked(monkeypatch, tmp_path, why) -> None:
     b = backend()

@@ -1,6 +1,7 @@
-"""The wheel's release build and `cargo bench` resolve the same dependency features, so that they
-share `target/release` and the test command compiles the dependencies and the core in release
-once, not twice.
+"""The wheel's build and the workspace's resolve the same dependency features, so that they
+share a build directory: the test command's `pip install .` (dev profile) links the dependencies
+and the core that `cargo test --workspace` compiled into `target/debug`, and a user's `pip
+install .` and `cargo bench` share `target/release`.
 
 What broke: criterion, a dev-dependency, turns on features of `serde`, `bitflags` and `either`
 that the bindings' own build (`-p parastiff-py`, as maturin builds it) does not; every crate
