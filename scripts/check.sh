@@ -59,19 +59,25 @@ step "cargo test (the integration tests and doctests)"
 cargo test --workspace --test '*'
 cargo test --workspace --doc
 # The crate as it would be published: packaged (the file list, the rewritten manifest, the lock
-# file), then its packaged sources checked standalone, outside the workspace, with every target
-# (`cargo check --all-targets`): a file the package lacks fails it as the build `cargo package`
-# verifies with would, without compiling the library a third time. Standalone, the workspace's
-# features (8 dependencies resolve differently) and profiles do not apply, so its dependencies
-# are checked anew: about 40 s wall, 60 s of CPU.
+# file), then its packaged sources checked with every target (`cargo check --all-targets`): a
+# file the package lacks fails it as the build `cargo package` verifies with would, without
+# compiling the library a third time. The check runs in a copy of the workspace whose core is the
+# unpacked crate (the other members copied beside it): standalone, the workspace's features (8
+# dependencies resolve differently without the other members) and profiles would not apply, and
+# every dependency would be checked anew (105 s of CPU); here they are clippy's.
 step "cargo package -p parastiff (--no-verify), then cargo check of the packaged sources"
 cargo package -p parastiff --allow-dirty --no-verify
 read -r TARGET_DIR VERSION < <(cargo metadata --format-version 1 --no-deps | "${PYTHON:-python3}" -c \
     'import json, sys; m = json.load(sys.stdin); v = next(p["version"] for p in m["packages"] if p["name"] == "parastiff"); print(m["target_directory"], v)')
 PACKAGED=$(mktemp -d)
-tar -xzf "$TARGET_DIR/package/parastiff-$VERSION.crate" -C "$PACKAGED"
+cp Cargo.toml Cargo.lock "$PACKAGED/"
+mkdir "$PACKAGED/crates"
+cp -R crates/parastiff-py "$PACKAGED/crates/"
+cp -R benches "$PACKAGED/"
+tar -xzf "$TARGET_DIR/package/parastiff-$VERSION.crate" -C "$PACKAGED/crates"
+mv "$PACKAGED/crates/parastiff-$VERSION" "$PACKAGED/crates/parastiff"
 CARGO_TARGET_DIR="$TARGET_DIR" \
-    cargo check --manifest-path "$PACKAGED/parastiff-$VERSION/Cargo.toml" --all-targets --locked
+    cargo check --manifest-path "$PACKAGED/Cargo.toml" --workspace --all-targets --locked
 rm -rf "$PACKAGED"
 PACKAGED=""
 
