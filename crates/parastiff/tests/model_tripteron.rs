@@ -1,7 +1,9 @@
 //! The model built by `Tripteron::to_model()` (numerical IK, generic posing) equals the
-//! closed-form `Tripteron`: the stiffness at ≥ 200 random regular poses and on the whole 21³
-//! grid of [0, 1]³, both elbow branches, VJM and every MSA solver, ≤ 1e-10 relative; and the
-//! singular / unreachable verdicts agree point by point on the grid (same kind, same leg).
+//! closed-form `Tripteron`: the stiffness at ≥ 200 random regular poses, VJM and every MSA
+//! solver, and on the whole 21³ grid of [0, 1]³ (VJM and MSA by chain at every point, the
+//! dense and sparse solves of the same MSA system at every fourth), both elbow branches,
+//! ≤ 1e-10 relative; and the singular / unreachable verdicts agree point by point on the grid
+//! (same kind, same leg).
 //! The shipped `tripteron` preset (a model file) equals the closed form too.
 
 use crate::common;
@@ -65,11 +67,16 @@ fn model_equals_closed_form_on_the_whole_grid() {
     let grid = workspace::grid([0.0; 3], [1.0; 3], 21);
     for robot in robots() {
         let model = robot.to_model();
-        // Each point is posed once per mechanism (in parallel); every method then runs on
-        // the same posed legs, exactly what `stiffness(p, method)` does.
+        // Each point is posed once per mechanism (in parallel); the methods then run on the
+        // same posed legs, exactly what `stiffness(p, method)` does. The dense and sparse MSA
+        // solves (the chain's 102×102 system solved whole, about 70 times its time per map in
+        // docs/paper/summary.md; on every point, this test took 79 s of CPU at opt-level 1, most
+        // of the suite's) run at every fourth point; the random poses above, and `models.rs`,
+        // compare them at other poses.
         let verdicts: Vec<Result<bool, Error>> = grid
             .par_iter()
-            .map(|p| {
+            .enumerate()
+            .map(|(i, p)| {
                 let closed = robot.posed_legs(*p);
                 let numeric = model.posed_legs(*p);
                 assert!(
@@ -79,7 +86,13 @@ fn model_equals_closed_form_on_the_whole_grid() {
                 let (Ok(closed), Ok(numeric)) = (closed, numeric) else {
                     return Ok(false);
                 };
+                let whole_solves = i % 4 == 0;
                 for method in METHODS {
+                    if !whole_solves
+                        && matches!(method, Method::Msa(MsaSolver::Dense | MsaSolver::Sparse))
+                    {
+                        continue;
+                    }
                     let a = stiffness_of_legs(&closed, method)?;
                     let b = stiffness_of_legs(&numeric, method)?;
                     assert!(rel(&a, &b) <= 1e-10, "{p:?} {method:?}: {:e}", rel(&a, &b));
