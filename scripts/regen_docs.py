@@ -126,7 +126,7 @@ def compare_json(old: Any, new: Any, path: str, roundoff: bool = False) -> list[
 
 
 def check_paper(committed: Path, fresh: Path) -> list[str]:
-    from parastiff.cli import summary_markdown
+    from parastiff.paper import summary_markdown
 
     old = json.loads((committed / "summary.json").read_text())
     new = json.loads((fresh / "summary.json").read_text())

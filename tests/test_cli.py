@@ -16,7 +16,8 @@ import pytest
 
 import parastiff as ps
 from parastiff import cli
-from parastiff.maps import CSV_HEADER
+from parastiff.cli.progress import Progress
+from parastiff.map_result import CSV_HEADER
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 CSV_NAMES = ("map_fx.csv", "map_fy.csv", "map_fz.csv", "map_worst.csv")
@@ -25,6 +26,8 @@ WRENCHES = {
     "fy": [0, 1000.0, 0, 0, 0, 0],
     "fz": [0, 0, 1000.0, 0, 0, 0],
 }
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def run(
@@ -171,12 +174,8 @@ def test_stiffness_text():
 
 def test_cli_has_no_linear_algebra():
     """The commands print what the core computes (issue 9): no numpy linear algebra."""
-    import inspect
-
-    from parastiff import cli_commands
-
-    for mod in (cli, cli_commands):
-        assert "linalg" not in inspect.getsource(mod), mod.__name__
+    for path in (ROOT / "python" / "parastiff" / "cli").glob("*.py"):
+        assert "linalg" not in path.read_text(encoding="utf-8"), path.name
 
 
 def test_map_records_the_robot(tmp_path):
@@ -316,7 +315,7 @@ def test_progress_bar_only_on_a_terminal():
             return True
 
     s = Tty()
-    p = cli.Progress(100, stream=s)
+    p = Progress(100, stream=s)
     p.stage("vjm fx")
     p(50)
     p(50)
@@ -325,10 +324,10 @@ def test_progress_bar_only_on_a_terminal():
     assert "vjm fx" in s.getvalue()
     assert "#" * 30 in s.getvalue()
     quiet = Tty()
-    cli.Progress(100, enabled=False, stream=quiet)(100)
+    Progress(100, enabled=False, stream=quiet)(100)
     assert quiet.getvalue() == ""
     pipe = io.StringIO()
-    cli.Progress(100, stream=pipe)(100)
+    Progress(100, stream=pipe)(100)
     assert pipe.getvalue() == ""
 
 
@@ -586,7 +585,10 @@ class StandInModel:
 
 @pytest.fixture
 def stand_in(monkeypatch):
-    monkeypatch.setattr(ps, "Model", StandInModel, raising=False)
+    from parastiff import model_source
+
+    # model_source is the one module that knows the shape of ps.Model's API
+    monkeypatch.setattr(model_source, "Model", StandInModel)
     return StandInModel
 
 

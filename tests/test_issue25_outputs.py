@@ -21,9 +21,12 @@ import numpy as np
 import pytest
 
 import parastiff as ps
-from parastiff import cli, cli_commands
-from parastiff.maps import CSV_HEADER, FLAGS, map_eigenvalues, map_matrices
+from parastiff import cli
+from parastiff.cli import command_map
+from parastiff.map_result import CSV_HEADER
+from parastiff.maps import map_eigenvalues, map_matrices
 from parastiff.model_source import rpy_matrix
+from parastiff.pose_status import FLAGS
 
 ROOT = Path(__file__).resolve().parent.parent
 WRENCH = [300.0, -200.0, 1000.0, 20.0, -10.0, 5.0]
@@ -150,7 +153,7 @@ def test_map_vtk_and_save_stiffness_from_the_cli(tmp_path):
 def test_vtk_without_meshio_is_refused_before_computing(tmp_path, monkeypatch, capsys):
     monkeypatch.setitem(sys.modules, "meshio", None)  # import meshio now raises ImportError
     calls = []
-    monkeypatch.setattr(cli_commands, "_compute_map", lambda *a, **k: calls.append(a))
+    monkeypatch.setattr(command_map, "_compute_map", lambda *a, **k: calls.append(a))
     out = tmp_path / "out"
     assert cli.main(["map", "--grid", "3", "--quiet", "--vtk", "--out", str(out)]) == 2
     line = one_line_error(capsys.readouterr().err)
@@ -164,7 +167,7 @@ def test_vtk_without_meshio_is_refused_before_computing(tmp_path, monkeypatch, c
 @pytest.mark.parametrize("option", [["--vtk"], ["--save-stiffness", "K"]])
 def test_vtk_and_save_stiffness_need_out(option, monkeypatch, capsys):
     calls = []
-    monkeypatch.setattr(cli_commands, "_compute_map", lambda *a, **k: calls.append(a))
+    monkeypatch.setattr(command_map, "_compute_map", lambda *a, **k: calls.append(a))
     assert cli.main(["map", "--grid", "3", "--quiet", *option]) == 2
     assert "give --out DIR" in one_line_error(capsys.readouterr().err)
     assert calls == []
@@ -192,7 +195,7 @@ def _unwritable(tmp_path: Path, kind: str) -> Path:
 def test_unwritable_out_fails_fast_without_computing(tmp_path, monkeypatch, capsys, kind):
     out = _unwritable(tmp_path, kind)
     calls = []
-    monkeypatch.setattr(cli_commands, "_compute_map", lambda *a, **k: calls.append(a))
+    monkeypatch.setattr(command_map, "_compute_map", lambda *a, **k: calls.append(a))
     # a grid that would take minutes: the check must come first
     code = cli.main(["map", "--grid", "150", "--quiet", "--out", str(out)])
     line = one_line_error(capsys.readouterr().err)
@@ -220,7 +223,7 @@ def test_unwritable_out_fails_fast_in_a_subprocess(tmp_path):
 def test_foreign_files_in_out_are_refused_before_computing(tmp_path, monkeypatch, capsys):
     (tmp_path / "map.csv").write_text("mine\n")
     calls = []
-    monkeypatch.setattr(cli_commands, "_compute_map", lambda *a, **k: calls.append(a))
+    monkeypatch.setattr(command_map, "_compute_map", lambda *a, **k: calls.append(a))
     assert cli.main(["map", "--grid", "3", "--quiet", "--out", str(tmp_path)]) == 2
     assert "map.csv" in one_line_error(capsys.readouterr().err)
     assert calls == [] and (tmp_path / "map.csv").read_text() == "mine\n"

@@ -76,12 +76,27 @@ def test_huge_elements_per_link_is_one_line(value, solver):
 
 
 @pytest.mark.parametrize("value", ["100000", str(2**62)])
-def test_elements_per_link_beyond_memory_with_the_dense_solver_is_refused(value):
+@pytest.mark.parametrize(
+    "method", [["--method", "msa-dense"], ["--method", "msa", "--solver", "dense"]]
+)
+def test_elements_per_link_beyond_memory_with_the_dense_solver_is_refused(value, method):
     t0 = time.perf_counter()
-    r = run("stiffness", ".5", ".5", ".5", "--method", "msa", "--elements-per-link", value)
+    r = run("stiffness", ".5", ".5", ".5", *method, "--elements-per-link", value)
     assert_one_line_error(r, "memory")
     assert "--elements-per-link" in r.stderr
     assert time.perf_counter() - t0 < 30
+
+
+def test_msa_without_a_solver_is_not_the_dense_one():
+    """``--method msa`` runs the core's default solver (auto: the chain condensation), whose
+    memory does not grow like the dense system's: the core's element limit refuses instead."""
+    from parastiff.methods import DEFAULT_SOLVER, msa_solver
+
+    assert msa_solver("msa", None) == DEFAULT_SOLVER == ps.SOLVERS[0] != "dense"
+    assert msa_solver("msa-dense", None) == "dense" and msa_solver("vjm", "dense") is None
+    r = run("stiffness", ".5", ".5", ".5", "--method", "msa", "--elements-per-link", "100000")
+    assert_one_line_error(r, "MAX_ELEMENTS_PER_LINK")
+    assert "memory" not in r.stderr
 
 
 @pytest.mark.parametrize("force", ["-5", "0", "-0.0"])
@@ -151,9 +166,10 @@ def test_all_unreachable_map_exits_non_zero(tmp_path):
 
 
 def test_large_maps_print_a_time_estimate_first(monkeypatch, capsys):
-    from parastiff import cli, cli_commands
+    from parastiff import cli
+    from parastiff.cli import command_map
 
-    monkeypatch.setattr(cli_commands, "LARGE_MAP", 8)
+    monkeypatch.setattr(command_map, "LARGE_MAP", 8)
     assert cli.main(["map", "--grid", "2", "--force", "1,0,0"]) == 0
     err = capsys.readouterr().err.splitlines()
     assert err[0].startswith("parastiff: 8 points: about ")

@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 
 from parastiff._output import JOURNAL, OutputConflictError, OutputFolder, verify
-from parastiff.maps import CSV_HEADER
+from parastiff.map_result import CSV_HEADER
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 GRID = 4  # points per axis of the killed runs: small, so a run takes a few seconds

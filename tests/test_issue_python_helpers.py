@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import parastiff as ps
-from parastiff.maps import FLAGS, pose_flags
+from parastiff.pose_status import FLAGS, pose_flags
 
 FX = [1000.0, 0, 0, 0, 0, 0]
 

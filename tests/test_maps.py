@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import parastiff as ps
-from parastiff.maps import CSV_HEADER, FLAGS, pose_flags
+from parastiff.map_result import CSV_HEADER
+from parastiff.pose_status import FLAGS, pose_flags
 
 FX = np.array([1000.0, 0, 0, 0, 0, 0])
 FZ = np.array([0, 0, 1000.0, 0, 0, 0])

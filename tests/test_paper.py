@@ -13,8 +13,9 @@ import pytest
 
 import parastiff as ps
 from parastiff import paper
-from parastiff.maps import CSV_HEADER, pose_flags
+from parastiff.map_result import CSV_HEADER
 from parastiff.paper import leg_distances, paper_claims
+from parastiff.pose_status import pose_flags
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 CSV_NAMES = ("map_fx.csv", "map_fy.csv", "map_fz.csv", "map_worst.csv")
@@ -509,15 +510,26 @@ def test_ellipsoids_match_the_worst_case_of_the_core(robot):
     assert "magnified" in ax.get_legend().get_title().get_text()
 
 
-def test_the_moved_names_stay_importable():
-    """paper_claims and leg_distances moved to parastiff.paper; the old paths re-export them."""
+def test_the_paper_lives_in_its_subpackage_only():
+    """paper_claims and leg_distances are parastiff.paper's; no old path re-exports them."""
     import parastiff.maps
     from parastiff import cli
 
-    assert ps.paper_claims is paper.paper_claims is parastiff.maps.paper_claims
-    assert ps.leg_distances is paper.leg_distances is parastiff.maps.leg_distances
-    assert cli.run_paper is paper.run_paper
-    assert cli.PAPER_FILES == paper.PAPER_FILES
+    assert paper.paper_claims is paper.claims.paper_claims
+    assert paper.leg_distances is paper.claims.leg_distances
+    for where in (ps, parastiff.maps, cli):
+        assert not hasattr(where, "paper_claims") and not hasattr(where, "leg_distances")
+        assert not hasattr(where, "run_paper") and not hasattr(where, "PAPER_FILES")
+
+
+def test_run_paper_reports_progress_through_a_callable(tmp_path):
+    """The paper reports progress to the callable it is given (the CLI passes its bar)."""
+    seen: list[tuple[str, int]] = []
+    g = ps.grid(3)
+    paper.run_paper(ps.Tripteron(), g, tmp_path, figures=False, progress=lambda *a: seen.append(a))
+    stages = [s for s, n in seen if n == 0]
+    assert stages == [f"{m} {k}" for m in ("vjm", "msa") for k in ("fx", "fy", "fz", "worst")]
+    assert sum(n for _, n in seen) == paper.TIMED_MAPS * g.size
 
 
 # ---------------------------------------------------------------- issue 25, item 4
@@ -526,7 +538,7 @@ def test_paper_solver_default_is_one_value_in_help_code_and_docs(tmp_path):
     import inspect
     import re
 
-    from parastiff import cli
+    from parastiff.cli import entry_point
 
     default = paper.PAPER_SOLVER
     assert default in ps.SOLVERS
@@ -536,11 +548,11 @@ def test_paper_solver_default_is_one_value_in_help_code_and_docs(tmp_path):
     assert said is not None and said.group(1) == default
     action = next(
         a
-        for a in cli._build_parser()._subparsers._group_actions[0].choices["paper"]._actions
+        for a in entry_point.build_parser()._subparsers._group_actions[0].choices["paper"]._actions
         if "--solver" in a.option_strings
     )
     assert action.default == default
-    assert inspect.signature(paper.run_paper).parameters["solver"].default is None  # -> default
+    assert inspect.signature(paper.run_paper).parameters["solver"].default == default
     row = next(
         line
         for line in (Path(__file__).parent.parent / "docs" / "cli.md").read_text().splitlines()
@@ -570,19 +582,19 @@ def test_summary_md_states_the_three_agreement_measures(paper_run):
 
 def test_fig6_says_it_is_a_dimensionless_relative_difference(tmp_path, monkeypatch):
     """Fig. 6's colour bar and title name the relative deflection difference, without unit."""
-    from parastiff import plotting
+    from parastiff.plotting import map_figures
 
     seen: dict = {}
-    real = plotting.scatter3d
+    real = map_figures.scatter3d
 
     def spy(m, path=None, **kw):
         if path is not None and Path(path).name.startswith(".fig6"):
             seen.update(kw)
         return real(m, path, **kw)
 
-    monkeypatch.setattr(plotting, "scatter3d", spy)
+    monkeypatch.setattr(map_figures, "scatter3d", spy)
     robot = ps.Tripteron()
-    r = paper.run_paper(robot, ps.grid(3), tmp_path, quiet=True)
+    r = paper.run_paper(robot, ps.grid(3), tmp_path)
     assert seen["unit"] == "1"
     assert "relative" in seen["title"] and "dimensionless" in seen["label"]
     assert "threshold" not in seen and "threshold" not in seen["title"]

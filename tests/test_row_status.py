@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import parastiff as ps
-from parastiff.maps import FLAGS, pose_flags
+from parastiff.pose_status import FLAGS, pose_flags
 
 OK_POINT = [0.5, 0.5, 0.5]
 SINGULAR_POINT = [0.0, 0.0, 0.5]  # on leg Z's actuator line x = y = 0: Z folds (SPEC §4)

@@ -252,7 +252,7 @@ def test_a_robot_without_posed_legs_is_a_typed_error():
 
 def _cli_show(monkeypatch, robot, record, *args):
     """Runs ``parastiff show`` on ``robot``; returns the exit code and the drawn axes."""
-    from parastiff import cli_commands
+    from parastiff.cli import robot_args
 
     drawn = []
 
@@ -260,7 +260,7 @@ def _cli_show(monkeypatch, robot, record, *args):
         drawn.append(plot_mechanism(*a, **kw))
         return drawn[-1]
 
-    monkeypatch.setattr(cli_commands, "load_robot", lambda spec, kw: (robot, record))
+    monkeypatch.setattr(robot_args, "load_model_source", lambda spec, kw: (robot, record))
     monkeypatch.setattr(show, "plot_mechanism", keep)
     code = cli.main(["show", "--model", "fake.toml", "--at", "0.5,0.5,0.5", *args])
     return code, (drawn[0] if drawn else None)

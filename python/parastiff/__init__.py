@@ -38,6 +38,10 @@ accuracy check) and :class:`InternalError` (a bug; please report it).
 status names) come from the core's tables; ``MAX_ELEMENTS_PER_LINK`` (beam elements per link,
 ``elements_per_link`` and a model file's ``elements``) and ``MAX_DOF`` (joint DOF per leg) are
 the core's limits.
+
+Layers: this package is the library (maps, grids, pose status, model sources, output
+folders); :mod:`parastiff.plotting` draws, :mod:`parastiff.paper` reproduces the paper and
+:mod:`parastiff.cli` is the command line, which nothing else imports.
 """
 
 # No ``from __future__ import annotations`` here: it would bind ``annotations`` in this
@@ -62,21 +66,11 @@ from ._parastiff import (
     Tripteron,
     __version__,
 )
-from .maps import (
-    DeflectionMap,
-    Grid,
-    deflection_map,
-    grid,
-    leg_distances,
-    map_matrices,
-    paper_claims,
-    paper_grid,
-    pose_flags,
-    worst_case_map,
-)
-
-#: The legs of the Tripteron, in the order of ``inverse_kinematics`` rows.
-LEGS: tuple[str, str, str] = ("X", "Y", "Z")
+from .grids import Grid, grid, paper_grid
+from .map_result import DeflectionMap
+from .maps import deflection_map, map_matrices, worst_case_map
+from .pose_status import pose_flags
+from .tripteron import LEGS
 
 __all__ = [
     "LEGS",
@@ -100,9 +94,7 @@ __all__ = [
     "__version__",
     "deflection_map",
     "grid",
-    "leg_distances",
     "map_matrices",
-    "paper_claims",
     "paper_grid",
     "pose_flags",
     "worst_case_map",

@@ -20,14 +20,21 @@ from __future__ import annotations
 import hashlib
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, Union
 
 import numpy as np
 
 from ._errors import InvalidParameterError
-from ._parastiff import rpy_matrix  # the core's roll-pitch-yaw rotation (URDF convention)
+from ._parastiff import (
+    Model,
+    Tripteron,
+    rpy_matrix,  # the core's roll-pitch-yaw rotation (URDF convention)
+)
 
-__all__ = ["load_robot", "model_workspace", "preset", "presets", "rpy_matrix"]
+__all__ = ["Robot", "load_robot", "model_workspace", "preset", "presets", "rpy_matrix"]
+
+#: A robot of a model source: the built-in Tripteron or a model (file or preset).
+Robot = Union[Tripteron, Model]
 
 #: The built-in robot's name in records.
 BUILTIN_NAME = "tripteron (the paper's robot, built in)"
@@ -39,23 +46,14 @@ def _invalid(name: str, value: Any, reason: str) -> InvalidParameterError:
     )
 
 
-def _model_class() -> Any:
-    import parastiff as ps
-
-    model = getattr(ps, "Model", None)
-    if model is None:
-        raise _invalid("--model", None, "this build of parastiff has no Model (mechanism files)")
-    return model
-
-
 def presets() -> tuple[str, ...]:
     """The names of the shipped model presets (``ps.Model.presets()``)."""
-    return tuple(_model_class().presets())
+    return tuple(Model.presets())
 
 
-def preset(name: str) -> Any:
+def preset(name: str) -> Model:
     """The shipped preset ``name`` (``ps.Model.preset``)."""
-    return _model_class().preset(name)
+    return Model.preset(name)
 
 
 def _sha256(path: Path) -> str:
@@ -81,7 +79,7 @@ def _plain(v: Any) -> Any:
     return str(v)
 
 
-def _tripteron_parameters(robot: Any) -> dict[str, Any]:
+def _tripteron_parameters(robot: Tripteron) -> dict[str, Any]:
     params = getattr(robot, "params", None)
     if isinstance(params, dict):
         return {k: _plain(v) for k, v in params.items()}
@@ -94,7 +92,7 @@ def _leg_name(leg: Any) -> Any:
     return _plain(getattr(leg, "name", leg))
 
 
-def _model_record(model: Any, source: str, **where: Any) -> dict[str, Any]:
+def _model_record(model: Model, source: str, **where: Any) -> dict[str, Any]:
     legs = getattr(model, "legs", ())
     return {
         "name": getattr(model, "name", None) or where.get("preset") or where.get("path"),
@@ -105,7 +103,7 @@ def _model_record(model: Any, source: str, **where: Any) -> dict[str, Any]:
     }
 
 
-def load_robot(spec: str | None, tripteron_kwargs: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+def load_robot(spec: str | None, tripteron_kwargs: dict[str, Any]) -> tuple[Robot, dict[str, Any]]:
     """The robot for ``--model spec`` and its record.
 
     ``spec`` ``None`` is the built-in ``ps.Tripteron(**tripteron_kwargs)``; otherwise an
@@ -115,10 +113,8 @@ def load_robot(spec: str | None, tripteron_kwargs: dict[str, Any]) -> tuple[Any,
     :class:`InvalidParameterError` for an unknown name, or ``InvalidModelError`` (from the
     core, naming the key) for a bad file.
     """
-    import parastiff as ps
-
     if spec is None:
-        robot = ps.Tripteron(**tripteron_kwargs)
+        robot = Tripteron(**tripteron_kwargs)
         record = {
             "name": BUILTIN_NAME,
             "source": "builtin",
@@ -132,21 +128,20 @@ def load_robot(spec: str | None, tripteron_kwargs: dict[str, Any]) -> tuple[Any,
         )
     if not spec.strip():
         raise _invalid("--model", spec, "must be a model file or a preset name")
-    model_cls = _model_class()
     path = Path(spec)
     if path.is_file():
-        robot = model_cls.from_file(str(path))
-        return robot, _model_record(robot, "file", path=str(path.resolve()), sha256=_sha256(path))
-    names = tuple(model_cls.presets())
+        model = Model.from_file(str(path))
+        return model, _model_record(model, "file", path=str(path.resolve()), sha256=_sha256(path))
+    names = presets()
     if spec in names:
-        robot = model_cls.preset(spec)
-        return robot, _model_record(robot, "preset", preset=spec)
+        model = Model.preset(spec)
+        return model, _model_record(model, "preset", preset=spec)
     raise _invalid(
         "--model", spec, f"no such model file, and not a preset (presets: {', '.join(names)})"
     )
 
 
-def model_workspace(robot: Any) -> dict[str, list[float]] | None:
+def model_workspace(robot: Robot) -> dict[str, list[float]] | None:
     """The model's ``[workspace]`` box ``{"min", "max", "rpy"}`` (m, rad), or ``None``.
 
     Accepts what the bindings expose as ``robot.workspace``: a dict with ``min``/``max``

@@ -19,7 +19,8 @@ Example
 >>> import numpy as np
 >>> import parastiff as ps
 >>> r = ps.Tripteron()
->>> [ps.maps.FLAGS[c] for c in ps.pose_flags(r, [[0.5, 0.5, 0.5], [0, 0, 0.5], [np.nan, 0, 0]])]
+>>> from parastiff.pose_status import FLAGS
+>>> [FLAGS[c] for c in ps.pose_flags(r, [[0.5, 0.5, 0.5], [0, 0, 0.5], [np.nan, 0, 0]])]
 ['ok', 'singular', 'invalid']
 """
 

@@ -10,10 +10,6 @@ files works headless with the Agg canvas and a returned figure displays in noteb
   unreachable) points are drawn as small grey crosses and are not part of the colour scale.
 * :func:`slices` — heat maps of the deflection on z-slices of the grid, one shared colour
   scale, minimum and maximum marked on their slices.
-* :func:`rotation_slices` — the platform's rotation ``‖[rx, ry, rz]‖`` on z-slices, one row
-  per load (:func:`rotations`).
-* :func:`ellipsoids` — compliance ellipsoids: the deflections under every force direction
-  of one magnitude at a few poses, computed by ``robot.deflection``.
 
 ``log=True`` draws a logarithmic colour scale and ``threshold=`` marks a value on the
 colour bar (Fig. 6: the relative VJM − MSA difference against the 1e-11 agreement bound).
@@ -27,51 +23,28 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import figure_layout
+from .figure_style import (
+    CONSTANT_TOLERANCE,
+    LOG_FLOOR,
+    UNITS,
+    cell_edges,
+    colour_norm,
+    point_label,
+    save_figure,
+    slice_indices,
+)
 
 if TYPE_CHECKING:
-    from .maps import DeflectionMap, Grid
+    from ..grids import Grid
+    from ..map_result import DeflectionMap
 
-__all__ = [
-    "UNITS",
-    "ellipsoids",
-    "rotation_slices",
-    "rotations",
-    "scatter3d",
-    "semi_axes",
-    "slices",
-]
-
-#: Display units: name -> scale from metres.
-UNITS: dict[str, float] = {"m": 1.0, "mm": 1e3, "um": 1e6, "1": 1.0}
-#: Smallest value drawn on a logarithmic scale (exact zeros are shown there).
-LOG_FLOOR = 1e-18
-#: A map whose regular values differ by at most this, relative, is constant: no minimum or
-#: maximum is marked and its value is in the title.
-CONSTANT_TOLERANCE = 1e-9
-
-
-def _figure(figsize: tuple[float, float]) -> Any:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=figsize, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def _save(fig: Any, path: str | Path | None, dpi: int) -> None:
-    if path is not None:
-        fig.savefig(Path(path), dpi=dpi)
+__all__ = ["scatter3d", "slices"]
 
 
 def _label(unit: str, what: str = "deflection") -> str:
     if unit == "1":
         return what
     return f"{what} [{'µm' if unit == 'um' else unit}]"
-
-
-def _fmt_point(p: np.ndarray) -> str:
-    return "(" + ", ".join(f"{c:.3g}" for c in p) + ")"
 
 
 def _fmt_value(v: float, unit: str) -> str:
@@ -136,26 +109,6 @@ def _orientation_note(m: DeflectionMap) -> str | None:
 
 #: Marker styles of the extremes: (marker, face colour).
 _EXTREME_STYLE = {"min": ("v", "tab:blue"), "max": ("^", "tab:red")}
-
-
-def _norm(values: np.ndarray, log: bool, threshold: float | None) -> Any:
-    from matplotlib.colors import LogNorm, Normalize
-
-    finite = values[np.isfinite(values)]
-    if not log:
-        lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
-        if hi - lo <= CONSTANT_TOLERANCE * max(abs(lo), abs(hi)):  # a constant: mid-scale
-            pad = 0.01 * abs(lo) or 1.0
-            lo, hi = lo - pad, hi + pad
-        return Normalize(lo, hi)
-    pos = finite[finite > 0]
-    lo = float(pos.min()) if pos.size else LOG_FLOOR
-    hi = float(pos.max()) if pos.size else 10 * LOG_FLOOR
-    if hi <= lo * (1 + CONSTANT_TOLERANCE):
-        lo, hi = lo / 1.1, hi * 1.1
-    if threshold is not None:  # keep the threshold on the scale, whatever the data
-        lo, hi = min(lo, threshold / 10), max(hi, threshold * 10)
-    return LogNorm(max(lo, LOG_FLOOR), hi)
 
 
 def _colorbar(fig: Any, mappable: Any, label: str, unit: str, threshold: float | None, **kw):
@@ -247,7 +200,7 @@ def scatter3d(
     vals = m.deflection * scale
     if log:
         vals = np.maximum(vals, LOG_FLOOR)
-    norm = _norm(vals[v], log, threshold)
+    norm = colour_norm(vals[v], log, threshold)
     sc = ax.scatter(
         p[shown, 0],
         p[shown, 1],
@@ -286,7 +239,7 @@ def scatter3d(
             linewidths=1.0,
             depthshade=False,
             zorder=10,
-            label=f"{kind} {_fmt_value(val, unit)} at {_fmt_point(p[i])} m",
+            label=f"{kind} {_fmt_value(val, unit)} at {point_label(p[i])} m",
         )
     if ax.get_legend_handles_labels()[1]:
         ax.legend(loc="upper left", fontsize=7, frameon=True, framealpha=0.8)
@@ -302,26 +255,8 @@ def scatter3d(
         height = figure_layout.fit_text(fig, text, ax.bbox.x0 + ax.bbox.width / 2)
         box = ax.get_position()
         ax.set_position([box.x0, box.y0, box.width, box.height - height / fig.get_figheight()])
-    _save(fig, path, dpi)
+    save_figure(fig, path, dpi)
     return fig
-
-
-def _slice_indices(nz: int, max_panels: int, must: list[int]) -> np.ndarray:
-    """Evenly spaced z-indices, with the slices holding ``must`` swapped in for their nearest."""
-    ks = np.unique(np.round(np.linspace(0, nz - 1, min(nz, max_panels))).astype(int))
-    for k in must:
-        if k not in ks:
-            ks[np.argmin(np.abs(ks - k))] = k
-    return np.unique(ks)
-
-
-def _edges(a: np.ndarray) -> np.ndarray:
-    """Cell edges around the points ``a``: midway between neighbours (a single point gets a
-    1 m cell: :func:`slices` never draws one, see its flat cases)."""
-    if a.size == 1:
-        return np.array([a[0] - 0.5, a[0] + 0.5])
-    mid = 0.5 * (a[1:] + a[:-1])
-    return np.concatenate([[2 * a[0] - mid[0]], mid, [2 * a[-1] - mid[-1]]])
 
 
 _AXES = "xyz"
@@ -337,7 +272,9 @@ def _heat(ax: Any, g: Grid, axes: tuple[int, int], vals: np.ndarray, norm: Any, 
     from matplotlib.ticker import MaxNLocator
 
     a, b = (_coords(g, i) for i in axes)
-    im = ax.pcolormesh(_edges(a), _edges(b), np.ma.masked_invalid(vals.T), cmap=cm, norm=norm)
+    im = ax.pcolormesh(
+        cell_edges(a), cell_edges(b), np.ma.masked_invalid(vals.T), cmap=cm, norm=norm
+    )
     ax.set_aspect("equal")
     ax.tick_params(labelsize=7)
     for axis in (ax.xaxis, ax.yaxis):  # 4 ticks, not 6: each tick is costly to draw
@@ -356,7 +293,7 @@ def _marks(ax: Any, m: DeflectionMap, ext: list, axes: tuple[int, int], unit: st
             pt = m.points[i]
             ax.plot(pt[axes[0]], pt[axes[1]], marker=marker, ms=9, mfc=color, mec="k", ls="none")
             arrow = "▼" if kind == "min" else "▲"
-            lines.append(f"{arrow} {kind} {_fmt_value(val, unit)} at {_fmt_point(pt)}")
+            lines.append(f"{arrow} {kind} {_fmt_value(val, unit)} at {point_label(pt)}")
     return lines
 
 
@@ -405,7 +342,7 @@ def slices(
         fig = _panels_figure(m, flat, free, kind, max_panels, unit, label, cmap, log, threshold)
     height = figure_layout.fit_text(fig, fig.suptitle(title, fontsize=10, va="top", y=1.0))
     _top(fig, height)
-    _save(fig, path, dpi)
+    save_figure(fig, path, dpi)
     return fig
 
 
@@ -434,7 +371,7 @@ def _panels_figure(m, flat, free, kind, max_panels, unit, label, cmap, log, thre
     vals = flat.reshape(nx, ny, nz)
     ext = _extremes(m, UNITS[unit])
     if kind == "z-slices":
-        ks = _slice_indices(nz, max_panels, [int(i % nz) for _, i, _ in ext])
+        ks = slice_indices(nz, max_panels, [int(i % nz) for _, i, _ in ext])
         panels = [(vals[:, :, k], f"z = {g.z[k]:.3g} m", lambda i, k=k: i % nz == k) for k in ks]
         axes_ab = (0, 1)
     else:
@@ -454,7 +391,7 @@ def _panels_figure(m, flat, free, kind, max_panels, unit, label, cmap, log, thre
     axes = fig.subplots(
         rows, cols, squeeze=False, gridspec_kw={**grid, "wspace": gw / pw, "hspace": gh / ph}
     ).ravel()
-    norm = _norm(flat, log, threshold)
+    norm = colour_norm(flat, log, threshold)
     cm = mpl.colormaps[cmap].with_extremes(bad="0.8")
     im = None
     for ax, (v2, where, on) in zip(axes, panels):
@@ -501,7 +438,7 @@ def _line_figure(m, flat, free, unit, label, log, threshold) -> Any:
             mfc=color,
             mec="k",
             ls="none",
-            label=f"{kind} {_fmt_value(val, unit)} at {_fmt_point(m.points[i])} m",
+            label=f"{kind} {_fmt_value(val, unit)} at {point_label(m.points[i])} m",
         )
     if threshold is not None:
         ax.axhline(threshold, color="cyan", lw=2.0, label=f"threshold {threshold:g}")
@@ -512,191 +449,3 @@ def _line_figure(m, flat, free, unit, label, log, threshold) -> Any:
     ax.set_ylabel(_label(unit, label))
     ax.legend(fontsize=7)
     return fig
-
-
-def rotations(maps: dict[str, DeflectionMap]) -> dict[str, tuple[str, np.ndarray]]:
-    """Rotation rows for :func:`rotation_slices`: ``name -> (load, ‖[rx, ry, rz]‖ in rad)``.
-
-    One row per map, the norm of its twists' rotation part (NaN at flagged points).
-    """
-    return {
-        k: (m.load, np.where(m.valid, np.linalg.norm(m.twists[:, 3:], axis=1), np.nan))
-        for k, m in maps.items()
-    }
-
-
-def rotation_slices(
-    rows: dict[str, tuple[str, np.ndarray]],
-    grid: Grid,
-    path: str | Path | None = None,
-    *,
-    n_slices: int = 3,
-    cmap: str = "cividis",
-    title: str | None = None,
-    dpi: int = 100,
-) -> Any:
-    """Rotations of the platform (mrad) on z-slices of ``grid``, one row per entry of ``rows``.
-
-    ``rows`` maps a short name to ``(label, values)``, ``values`` in rad per grid point (NaN
-    where flagged; e.g. from :func:`rotations`). Each row has its own colour scale and
-    ``n_slices`` z-slices, among them the one holding the row's maximum, which is marked.
-    """
-    import matplotlib as mpl
-
-    if not rows:
-        raise ValueError("rotation_slices needs at least one row")
-    nx, ny, nz = grid.shape
-    points = grid.points
-    ncol = min(nz, n_slices)
-    fig = _figure((3.0 * ncol + 1.6, 2.8 * len(rows) + 0.8))
-    axes = fig.subplots(len(rows), ncol, squeeze=False)
-    cm = mpl.colormaps[cmap].with_extremes(bad="0.8")
-    xe, ye = _edges(grid.x), _edges(grid.y)
-    for r, (row, (key, (label, values))) in enumerate(zip(axes, rows.items())):
-        rot = np.asarray(values, dtype=float).reshape(-1) * 1e3
-        if rot.size != grid.size:
-            raise ValueError(f"row {key!r} has {rot.size} values for {grid.size} grid points")
-        vals = rot.reshape(nx, ny, nz)
-        norm = _norm(rot, False, None)
-        imax = int(np.nanargmax(rot)) if np.isfinite(rot).any() else None
-        ks = _slice_indices(nz, n_slices, [] if imax is None else [imax % nz])
-        im = None
-        for c, (ax, k) in enumerate(zip(row, ks)):
-            im = ax.pcolormesh(xe, ye, np.ma.masked_invalid(vals[:, :, k].T), cmap=cm, norm=norm)
-            text = f"{key}: z = {grid.z[k]:.3g} m"
-            if imax is not None and imax % nz == k:
-                pt = points[imax]
-                ax.plot(pt[0], pt[1], "^", ms=8, mfc="tab:red", mec="k", ls="none")
-                text += f"\n▲ max {rot[imax]:.3g} mrad at {_fmt_point(pt)}"
-            ax.set_title(text, fontsize=8)
-            ax.set_aspect("equal")
-            ax.tick_params(labelsize=6)
-            if r == len(rows) - 1:
-                ax.set_xlabel("x [m]", fontsize=7)
-            if c == 0:
-                ax.set_ylabel("y [m]", fontsize=7)
-        cb = fig.colorbar(im, ax=row.tolist(), shrink=0.85)
-        cb.set_label(f"rotation [mrad]\n{label}", fontsize=7)
-    fig.suptitle(
-        title
-        if title is not None
-        else "Platform rotation |[rx, ry, rz]|, z-slices; grey: singular/unreachable",
-        fontsize=10,
-    )
-    _save(fig, path, dpi)
-    return fig
-
-
-def _sphere(n_az: int = 24, n_el: int = 13) -> np.ndarray:
-    az, el = np.meshgrid(np.linspace(0, 2 * np.pi, n_az), np.linspace(-np.pi / 2, np.pi / 2, n_el))
-    return np.stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)], axis=-1)
-
-
-def semi_axes(robot: Any, points: Any, *, force: float = 1000.0, method: str = "vjm"):
-    """Semi-axes (m, descending) and axes of the compliance ellipsoids at ``points``.
-
-    The deflection under a force ``f`` is ``C_tt f`` (``C_tt`` the translational block of
-    ``K⁻¹``, ``K`` from ``robot.stiffness``), so the forces of norm ``force`` map onto an
-    ellipsoid with semi-axes ``force · eig(C_tt)`` along the eigenvectors. Returns
-    ``(lengths (N, 3), directions (N, 3, 3))``, directions as columns.
-    """
-    pts = np.atleast_2d(np.asarray(points, dtype=float))
-    k = np.reshape(robot.stiffness(pts, method=method), (-1, 6, 6))
-    ctt = np.linalg.inv(k)[:, :3, :3]
-    lam, vec = np.linalg.eigh(0.5 * (ctt + np.swapaxes(ctt, 1, 2)))
-    return force * lam[:, ::-1], vec[:, :, ::-1]
-
-
-def ellipsoids(
-    robot: Any,
-    points: Any,
-    path: str | Path | None = None,
-    *,
-    force: float = 1000.0,
-    method: str = "vjm",
-    size: float = 0.14,
-    dpi: int = 110,
-) -> Any:
-    """Compliance ellipsoids at ``points``: the deflections under every force of ``force`` N.
-
-    The surface at a point is ``{t(F·u) : ‖u‖ = 1}``, the translations of
-    ``robot.deflection(point, [F·u, 0, 0, 0])`` for force directions ``u`` on a sphere
-    (no mechanics re-derived here), drawn around the point magnified so that the largest
-    one has semi-axis ``size`` m (the magnification is in the legend's title). Its principal
-    axes (:func:`semi_axes`) are drawn as lines, the longest in black; the legend gives the
-    three semi-axes in mm — the longest is the worst-case deflection of Fig. 5.
-    """
-    pts = np.atleast_2d(np.asarray(points, dtype=float))
-    if pts.ndim != 2 or pts.shape[1] != 3 or not np.all(np.isfinite(pts)):
-        raise ValueError(f"points must be finite, shape (N, 3), got {np.shape(points)}")
-    u = _sphere()
-    dirs = u.reshape(-1, 3)
-    wr = np.zeros((dirs.shape[0], 6))
-    wr[:, :3] = force * dirs
-    surfaces = []
-    for p in pts:
-        t = np.asarray(robot.deflection(np.repeat(p[None], len(dirs), 0), wr, method=method))
-        surfaces.append(t[:, :3].reshape(u.shape))
-    lengths, axes = semi_axes(robot, pts, force=force, method=method)
-    mag = size / float(lengths.max())
-    fig = _figure((7.6, 6.6))
-    ax = fig.add_subplot(projection="3d")
-    for p, surf, ln, ax3, c in zip(pts, surfaces, lengths, axes, _colors(len(pts))):
-        xyz = p + mag * surf
-        ax.plot_surface(
-            xyz[..., 0],
-            xyz[..., 1],
-            xyz[..., 2],
-            color=c,
-            alpha=0.35,
-            linewidth=0.15,
-            edgecolor="0.3",
-            shade=True,
-        )
-        for j in range(3):
-            seg = np.array([p - mag * ln[j] * ax3[:, j], p + mag * ln[j] * ax3[:, j]])
-            ax.plot(*seg.T, color="k" if j == 0 else c, lw=2.0 if j == 0 else 1.0)
-        ax.plot(
-            [],
-            [],
-            "s",
-            color=c,
-            label=f"{_fmt_point(p)}: semi-axes " + " / ".join(f"{v * 1e3:.3f}" for v in ln) + " mm",
-        )
-    for e in _cube_edges():
-        ax.plot(*e.T, color="0.6", lw=0.8)
-    ax.set_xlim(0, 1)
-    ax.set_ylim(0, 1)
-    ax.set_zlim(0, 1)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
-    ax.legend(
-        loc="upper left",
-        fontsize=7,
-        title=f"deflection magnified ×{mag:.3g}; black: longest axis",
-        title_fontsize=7,
-    )
-    ax.set_title(
-        f"Compliance ellipsoids: deflection under |F| = {force:g} N in every direction "
-        f"({method.upper()})",
-        fontsize=10,
-    )
-    _save(fig, path, dpi)
-    return fig
-
-
-def _colors(n: int) -> list[Any]:
-    """``n`` distinct colours of the default cycle."""
-    import matplotlib as mpl
-
-    cyc = mpl.rcParams["axes.prop_cycle"].by_key()["color"]
-    return [cyc[i % len(cyc)] for i in range(n)]
-
-
-def _cube_edges() -> list[np.ndarray]:
-    c = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
-    return [
-        np.array([a, b]) for i, a in enumerate(c) for b in c[i + 1 :] if np.sum(np.abs(a - b)) == 1
-    ]

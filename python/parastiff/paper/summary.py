@@ -1,16 +1,14 @@
 """``summary.md`` of ``parastiff paper``: the run's numbers beside the paper's.
 
-Split from :mod:`parastiff.paper` (which re-exports :func:`summary_markdown`): this module
-only formats a summary dict (the content of ``summary.json``) as Markdown.
+This module only formats a summary dict (the content of ``summary.json``, as
+:func:`parastiff.paper.run_paper` returns it) as Markdown.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
+from ..report_text import mm_text, point_text
 
 __all__ = ["summary_markdown"]
 
@@ -23,32 +21,9 @@ _ROTATION_LOADS = {
 }
 
 
-def _fmt_point(p: Sequence[float] | None) -> str:
-    return "n/a" if p is None else "(" + ", ".join(f"{c:.4g}" for c in p) + ")"
-
-
 def _cell(text: str) -> str:
     """Escapes a Markdown table cell."""
     return text.replace("|", "\\|")
-
-
-def _mm(v: float | None) -> str:
-    return "n/a" if v is None else f"{v * 1e3:.6g} mm"
-
-
-def _jsonable(v: Any) -> Any:
-    """NaN/inf -> None, numpy scalars -> Python numbers (strict JSON)."""
-    if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
-    if isinstance(v, (np.floating, float)):
-        return float(v) if math.isfinite(v) else None
-    if isinstance(v, np.integer):
-        return int(v)
-    if isinstance(v, np.bool_):
-        return bool(v)
-    return v
 
 
 def summary_markdown(s: dict[str, Any]) -> str:
@@ -75,8 +50,8 @@ def summary_markdown(s: dict[str, Any]) -> str:
     for k, m in s["maps"].items():
         lines.append(
             f"| {figs.get(k, k)} `{k}` | {_cell(m['load'])} | {m['min']['value_m'] * 1e3:.4f} | "
-            f"{_fmt_point(m['min']['at'])} "
-            f"| {m['max']['value_m'] * 1e3:.4f} | {_fmt_point(m['max']['at'])} |"
+            f"{point_text(m['min']['at'])} "
+            f"| {m['max']['value_m'] * 1e3:.4f} | {point_text(m['max']['at'])} |"
             if m["min"]["value_m"] is not None
             else f"| {figs.get(k, k)} `{k}` | {_cell(m['load'])} | n/a | | n/a | |"
         )
@@ -102,11 +77,11 @@ def summary_markdown(s: dict[str, Any]) -> str:
                 f"| {k} | {r['leg']} | {r['variance_explained_by_distance']:.4f} | "
                 f"{r['spearman_rho']:.4f} | "
                 f"{r['max_abs_deviation_within_equal_distance_m'] * 1e3:.4f} | "
-                f"{_fmt_point(r['max_at'])} | "
+                f"{point_text(r['max_at'])} | "
                 f"{r['distance_at_max_m']:.4f} / {r['largest_distance_m']:.4f} |"
             )
         c2 = c["claim2"]
-        far = ", ".join(_fmt_point(p) for p in c2["farthest_points"])
+        far = ", ".join(point_text(p) for p in c2["farthest_points"])
         d = c2["worst_point_distances_m"]
         if c2["exact"]:
             verdict = "holds exactly"
@@ -117,10 +92,10 @@ def summary_markdown(s: dict[str, Any]) -> str:
         lines += [
             "",
             f"**Claim 2** — {c2['statement']}: {verdict}. "
-            f"Worst point {_fmt_point(c2['worst_point'])} with {_mm(c2['worst_deflection_m'])} "
+            f"Worst point {point_text(c2['worst_point'])} with {mm_text(c2['worst_deflection_m'])} "
             f"(distances X {d['X']:.4f}, Y {d['Y']:.4f}, Z {d['Z']:.4f} m); regular point(s) "
             f"farthest from the Y and Z lines (max r_Y² + r_Z²): {far}, deflection "
-            f"{_mm(c2['farthest_point_deflection_m'])} (relative gap {c2['relative_gap']:.2e}, "
+            f"{mm_text(c2['farthest_point_deflection_m'])} (relative gap {c2['relative_gap']:.2e}, "
             f"tolerance {c2['gap_tolerance']:g}; {c2['distance_worst_to_farthest_m']:.3g} m "
             f"apart); {c2['points_farther_than_worst_point']} regular point(s) are farther "
             "than the worst point.",
@@ -145,7 +120,7 @@ def summary_markdown(s: dict[str, Any]) -> str:
         lines += [
             "",
             f"Condition number of K (VJM) over the regular points: {k['min']:.4g} at "
-            f"{_fmt_point(k['min_at'])} … {k['max']:.4g} at {_fmt_point(k['max_at'])} "
+            f"{point_text(k['min_at'])} … {k['max']:.4g} at {point_text(k['max_at'])} "
             "(2-norm; K mixes N/m and N*m/rad).",
         ]
     lines += [
