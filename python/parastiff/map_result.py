@@ -35,9 +35,6 @@ VTK_HINT = "pip install 'parastiff[vtk]' (or: pip install 'meshio>=5')"
 MAP_FLAGS: tuple[str, str, str] = ("ok", "singular", "unreachable")
 
 
-# --------------------------------------------------------------------------------------
-# The result object
-# --------------------------------------------------------------------------------------
 @dataclass(eq=False)
 class DeflectionMap:
     """A deflection map: one load, one method, many points.

@@ -51,6 +51,16 @@ LARGE_MAP = 1_000_000
 #: Points timed for that estimate.
 PROBE_POINTS = 2048
 
+#: The files ``parastiff map --out DIR`` writes (``summary.json`` last, the completion marker).
+MAP_FILES: tuple[str, ...] = ("map.csv", "map.npz", "map.png", "slices.png", "map.json")
+#: Written with ``--vtk``.
+VTK_FILE = "map.vtu"
+#: ``--save-stiffness`` choices -> (``map_matrices`` quantity, which is also the npz key).
+SAVED_MATRICES: dict[str, str] = {"K": "stiffness", "C": "compliance"}
+#: Extra memory per point of ``--save-stiffness``: the (N, 6, 6) matrices (288
+#: bytes a point) and the batched call's copies of them, rounded up.
+MATRIX_BYTES_PER_POINT = 1000
+
 
 def add_map_parser(sub: Any) -> None:
     """``parastiff map``."""
@@ -125,17 +135,6 @@ def _compute_map(
         w = np.array(args.wrench if args.wrench is not None else [*args.force, 0.0, 0.0, 0.0])
         return deflection_map(robot, g, w, **common)
     return worst_case_map(robot, g, 1000.0 if args.worst is None else args.worst, **common)
-
-
-#: The files ``parastiff map --out DIR`` writes (``summary.json`` last, the completion marker).
-MAP_FILES: tuple[str, ...] = ("map.csv", "map.npz", "map.png", "slices.png", "map.json")
-#: Written with ``--vtk``.
-VTK_FILE = "map.vtu"
-#: ``--save-stiffness`` choices -> (``map_matrices`` quantity, which is also the npz key).
-SAVED_MATRICES: dict[str, str] = {"K": "stiffness", "C": "compliance"}
-#: Extra memory per point of ``--save-stiffness``: the (N, 6, 6) matrices (288
-#: bytes a point) and the batched call's copies of them, rounded up.
-MATRIX_BYTES_PER_POINT = 1000
 
 
 def _map_writes(args: argparse.Namespace) -> tuple[str, ...]:
