@@ -171,3 +171,29 @@ def test_a_varying_map_still_marks_its_extremes(robot):
     texts = [t.get_text() for t in plotting.scatter3d(m).axes[0].get_legend().get_texts()]
     assert sum(t.startswith(("min ", "max ")) for t in texts) == 2
     assert "constant" not in plotting.scatter3d(m).axes[0].get_title()
+
+
+def test_a_large_grid_is_drawn_every_kth_point_with_its_extremes(robot):
+    """Past ``SCATTER_POINTS`` shown points, the 3-D scatter draws every k-th point per axis
+    (the title says which) and still marks the minimum and maximum of every point; a grid under
+    the cap is drawn whole."""
+    from parastiff.plotting import map_figures
+
+    g = ps.grid(41)
+    m = ps.deflection_map(robot, g, (1000.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    ax = plotting.scatter3d(m).axes[0]
+    cloud = ax.collections[0]
+    xs, ys, zs = (np.asarray(a) for a in cloud._offsets3d)
+    assert 0 < len(xs) <= map_figures.SCATTER_POINTS
+    assert "every 2nd point per axis" in ax.get_title()
+    step = g.x[2] - g.x[0]  # every other grid coordinate, from the grid itself
+    for c, axis in ((xs, g.x), (ys, g.y), (zs, g.z)):
+        assert np.allclose(np.round((c - axis[0]) / step) * step + axis[0], c)
+    v = np.flatnonzero(m.valid)
+    for kind, i in (("min", v[np.argmin(m.deflection[v])]), ("max", v[np.argmax(m.deflection[v])])):
+        marker = next(c for c in ax.collections if c.get_label().startswith(kind))
+        np.testing.assert_allclose(np.ravel(marker._offsets3d), m.points[i])
+    small = plotting.scatter3d(
+        ps.deflection_map(robot, ps.grid(21), (1000.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    )
+    assert "per axis" not in small.axes[0].get_title()

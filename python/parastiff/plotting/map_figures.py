@@ -41,6 +41,35 @@ if TYPE_CHECKING:
 __all__ = ["scatter3d", "slices"]
 
 
+#: The 3-D scatter draws at most about this many grid points: beyond it, every k-th point along
+#: each axis (the title says k). More points hide one another, and matplotlib's drawing time
+#: grows with them: 1.5 s for the 60,000 shown points of a 41³ map, 30 times its computation.
+#: The slices figure and the files keep every point; the minimum and maximum are always marked.
+SCATTER_POINTS = 12_000
+
+
+def _grid_stride(g: Grid, shown: int) -> int:
+    """The smallest k such that every k-th point along each axis of ``g`` (with more than one
+    point) leaves at most :data:`SCATTER_POINTS` of the ``shown`` points."""
+    axes = sum(len(a) > 1 for a in (g.x, g.y, g.z))
+    k = 1
+    while axes and shown / k**axes > SCATTER_POINTS:
+        k += 1
+    return k
+
+
+def _every_kth(g: Grid, k: int) -> np.ndarray:
+    """Mask of the grid's points whose index along every axis is a multiple of ``k`` (points
+    ordered x slowest, z fastest)."""
+    idx = np.indices((len(g.x), len(g.y), len(g.z))).reshape(3, -1)
+    return np.all(idx % k == 0, axis=0)
+
+
+def _ordinal(k: int) -> str:
+    suffix = "th" if 10 <= k % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(k % 10, "th")
+    return f"{k}{suffix}"
+
+
 def _label(unit: str, what: str = "deflection") -> str:
     if unit == "1":
         return what
@@ -172,6 +201,8 @@ def scatter3d(
         Colour-bar unit (values are stored in m; ``"1"`` for dimensionless maps).
     cut_away : bool
         Leave out the octant facing the viewer (its points are in the slices figure).
+        Of a grid with more than :data:`SCATTER_POINTS` points to show, every k-th point along
+        each axis is drawn (the smallest such k; the title says it).
     alpha : float
         Opacity of the points (the interior shows through).
     log, threshold : bool, float
@@ -193,6 +224,9 @@ def scatter3d(
     v = m.valid
     p = m.points
     keep = _cut_away(p) if cut_away and m.grid is not None else np.ones(len(p), bool)
+    stride = 1 if m.grid is None else _grid_stride(m.grid, int((v & keep).sum()))
+    if stride > 1:
+        keep &= _every_kth(m.grid, stride)
     shown = v & keep
     n = max(int(shown.sum()), 1)
     size = float(np.clip(2000.0 / n ** (2.0 / 3.0), 3.0, 40.0))
@@ -248,6 +282,8 @@ def scatter3d(
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     cut = "; front octant cut away" if cut_away and m.grid is not None else ""
+    if stride > 1:
+        cut += f"; every {_ordinal(stride)} point per axis"
     if title is None:
         title = f"{m.load} ({m.method.upper()}){_orientation_text(m)}"
     text = ax.set_title(title + _constant_text(m, unit) + cut, fontsize=10)
