@@ -881,7 +881,7 @@ def main() -> None:
           f"{bench_tables.takes(FASTEST_MSA, grid[FASTEST_MSA] / grid['vjm'], 'analytic VJM')}, and in "
           f"the paper-style pair {bench_tables.takes('msa-dense', pair, 'vjm-fd')}: the paper's "
           "gap came from its implementations, not from the methods, which are algebraically the "
-          "same condensation (see `crates/parastiff/src/msa/chain.rs`).")
+          "same condensation (see `crates/parastiff/src/stiffness/msa/chain.rs`).")
         w("")
     if numpy_1e5:
         rust_seq = 1e9 / vjm_pose if vjm_pose else None

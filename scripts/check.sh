@@ -45,6 +45,9 @@ step() {
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
+# The core's folders are layers: no import goes up one, no circle between them (ARCHITECTURE.md).
+step "layers of the core (scripts/check_layers.py)"
+"${PYTHON:-python3}" scripts/check_layers.py
 step "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 # The core's unit tests (its libtest harness: the whole library compiled again, with 52 tests)

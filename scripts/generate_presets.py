@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the shipped model presets (crates/parastiff/src/model/presets/*.toml).
+"""Writes the shipped model presets (crates/parastiff/src/mechanism/model/presets/*.toml).
 
 The frames' roll-pitch-yaw angles are computed here, in full precision, from the geometry
 stated below (URDF convention R = Rz(yaw) Ry(pitch) Rx(roll)). Run it from the repository
@@ -9,7 +9,7 @@ root: `python3 scripts/generate_presets.py`. Pure Python, no dependencies.
 import math
 from pathlib import Path
 
-OUT = Path(__file__).resolve().parent.parent / "crates/parastiff/src/model/presets"
+OUT = Path(__file__).resolve().parent.parent / "crates/parastiff/src/mechanism/model/presets"
 
 
 def matmul(a, b):

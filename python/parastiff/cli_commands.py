@@ -226,7 +226,7 @@ def _check_elements(args: argparse.Namespace) -> None:
     """Refuses ``--elements-per-link`` whose dense MSA system does not fit in memory.
 
     A leg of ``N = 2n + 7`` nodes (``n`` elements per link) has a ``12N × 12N`` dense system
-    (``crates/parastiff/src/msa/assembly.rs``), one per worker thread. The dense solver is
+    (``crates/parastiff/src/stiffness/msa/assembly.rs``), one per worker thread. The dense solver is
     the one used by ``msa-dense`` and by ``msa`` without ``--solver``.
     """
     n, method, solver = args.elements_per_link, args.method, args.solver

@@ -66,9 +66,9 @@ pub enum Error {
         /// What was singular.
         detail: &'static str,
     },
-    /// A result failed its verification ([`crate::verify`]): its estimated relative error (or
-    /// asymmetry) exceeds the bound. The system is too ill-conditioned for the method, e.g.
-    /// the LU paths of MSA near a folded leg; the chain path or VJM is accurate there.
+    /// A result failed its verification ([`crate::stiffness::verify`]): its estimated relative
+    /// error (or asymmetry) exceeds the bound. The system is too ill-conditioned for the method,
+    /// e.g. the LU paths of MSA near a folded leg; the chain path or VJM is accurate there.
     #[error(
         "{method}: ill-conditioned, the estimated relative error {} of the result exceeds {}; use the chain solver or VJM",
         crate::error::number(*estimate),
@@ -109,7 +109,7 @@ pub enum Error {
         reason: String,
     },
     /// A leg has more joint DOF than the inverse kinematics handles
-    /// ([`MAX_DOF`](crate::kinematics::ik::MAX_DOF)), refused when a model is built from
+    /// ([`MAX_DOF`](crate::mechanism::kinematics::ik::MAX_DOF)), refused when a model is built from
     /// parts ([`Model::from_parts`](crate::Model::from_parts)); a model file gives an
     /// [`Error::InvalidModel`] with the chain's key path and line instead, like every file
     /// problem.

@@ -851,7 +851,7 @@ fn every_toml_example_of_the_format_document_parses_and_presets_match() {
             .unwrap_or_else(|e| panic!("example {claim:?} does not parse: {e}\n{block}"));
         if let Some(name) = claim {
             assert_eq!(model, Model::preset(name).unwrap(), "{name}");
-            let file = concat!(env!("CARGO_MANIFEST_DIR"), "/src/model/presets/");
+            let file = concat!(env!("CARGO_MANIFEST_DIR"), "/src/mechanism/model/presets/");
             let text = std::fs::read_to_string(format!("{file}{name}.toml")).unwrap();
             assert_eq!(block, &text, "the document shows preset {name} verbatim");
             shown.push(name.as_str());

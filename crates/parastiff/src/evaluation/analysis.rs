@@ -1,0 +1,361 @@
+//! Stiffness, deflection and worst-case deflection at one pose.
+
+//!
+//! The functions taking a mechanism and a pose are written once for every [`Mechanism`]
+//! (the closed-form [`Tripteron`](crate::Tripteron) and any [`Model`](crate::Model)); a pose is
+//! anything [`IntoPose`] (a full [`Isometry3`](nalgebra::Isometry3), or a point with the
+//! mechanism's default orientation).
+
+use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
+
+use crate::error::{Error, Result, finite, positive};
+use crate::mechanism::kinematics::{IntoPose, Mechanism, pose_of};
+use crate::numeric::equilibration::equilibration;
+use crate::stiffness::verify::ldlt::{self, Ldlt};
+use crate::stiffness::{msa, vjm};
+use crate::structure::leg::PosedLeg;
+
+/// The method enum, re-exported where it was defined first (`parastiff::analysis::Method`).
+pub use crate::method::Method;
+
+/// The Cartesian stiffness `K = Σ K_leg` (6×6) of already posed legs, verified before it is
+/// returned ([`crate::stiffness::verify::stiffness`]: finite, symmetric, positive definite, and for
+/// the LU paths and finite differences an a-posteriori error estimate within the bound).
+pub fn stiffness_of_legs(legs: &[PosedLeg], method: Method) -> Result<Matrix6<f64>> {
+    match method {
+        // Verified where it is summed (a 6×6 result is not copied in and out of the check).
+        Method::Vjm => vjm::verified_stiffness(legs),
+        Method::VjmFiniteDifference => {
+            let (k, error) = vjm::finite_difference_stiffness_estimated(legs)?;
+            crate::stiffness::verify::stiffness(k, error, method)
+        }
+        Method::Msa(solver) => msa::stiffness(legs, solver),
+    }
+}
+
+/// [`stiffness_of_legs`] of each leg set into `out[j]` (the `out[j]` of a set that is `None`
+/// must be an error, which is left as it is): the same bits and errors, with the legs of all
+/// the sets condensed together where the method condenses legs in lanes (analytic VJM,
+/// msa-chain), so that a block of batch rows fills the lanes that one pose leaves idle. With
+/// `solves`, analytic VJM and msa-chain also solve the deflections that their verification's
+/// factor allows ([`crate::stiffness::verify::Solves`]; the other methods leave them to the
+/// caller).
+pub(crate) fn stiffness_of_leg_sets(
+    sets: &[Option<&[PosedLeg]>],
+    method: Method,
+    out: &mut [Result<Matrix6<f64>>],
+    solves: Option<&mut crate::stiffness::verify::Solves<'_>>,
+) {
+    match method {
+        Method::Vjm => {
+            vjm::stiffness_of_sets(sets, out);
+            crate::stiffness::verify::stiffnesses_solving(out, 0.0, method, solves);
+        }
+        Method::Msa(solver) => msa::stiffness_of_sets(sets, solver, out, solves),
+        Method::VjmFiniteDifference => {
+            for (set, k) in sets.iter().zip(out) {
+                if let Some(legs) = set {
+                    *k = stiffness_of_legs(legs, method);
+                }
+            }
+        }
+    }
+}
+
+/// The Cartesian stiffness `K` (6×6, global frame at the platform point) of `mechanism` at
+/// `pose` (a pose, or a platform point in m with the default orientation).
+pub fn stiffness<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    method: Method,
+) -> Result<Matrix6<f64>> {
+    let pose = pose_of(mechanism, pose);
+    with_leg_buffer(|legs| {
+        mechanism.pose_legs_into(&pose, legs)?;
+        stiffness_of_legs(legs, method)
+    })
+}
+
+thread_local! {
+    /// Per-thread posed legs reused by the one-pose functions, so that a loop of
+    /// [`stiffness`] calls does not allocate and free every leg's elements each time.
+    static LEG_BUFFER: std::cell::Cell<Vec<PosedLeg>> = const { std::cell::Cell::new(Vec::new()) };
+}
+
+/// Runs `f` with this thread's reusable leg buffer, taken out of it for the call (a
+/// mechanism whose posing calls [`stiffness`] itself finds it empty) and put back after.
+/// `f`'s result is the tail expression, so that it is written where the caller wants it
+/// (returned out of a closure of `LocalKey::with`, a 6×6 result was copied twice).
+fn with_leg_buffer<T>(f: impl FnOnce(&mut Vec<PosedLeg>) -> T) -> T {
+    let mut lent = Lent(
+        LEG_BUFFER
+            .try_with(std::cell::Cell::take)
+            .unwrap_or_default(),
+    );
+    f(&mut lent.0)
+}
+
+/// The leg buffer lent to [`with_leg_buffer`]'s `f`, put back when dropped (also if `f`
+/// unwinds; after the thread's buffer is gone, it is dropped instead).
+struct Lent(Vec<PosedLeg>);
+
+impl Drop for Lent {
+    fn drop(&mut self) {
+        let legs = std::mem::take(&mut self.0);
+        // The buffer's own destructor may have run (a call from another thread-local's
+        // destructor): then `legs` is freed here.
+        let _ = LEG_BUFFER.try_with(|cell| cell.set(legs));
+    }
+}
+
+/// The platform twist `t = K⁻¹ w` (m, rad) of `mechanism` under the wrench `w` (N, N·m) at
+/// `pose`, by a Cholesky solve ([`deflection`]).
+pub fn deflection_at<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    wrench: &Vector6<f64>,
+    method: Method,
+) -> Result<Vector6<f64>> {
+    deflection(&stiffness(mechanism, pose, method)?, wrench)
+}
+
+/// The worst translational deflection of `mechanism` at `pose` over force directions of
+/// magnitude `force` (N): see [`worst_case_deflection`].
+pub fn worst_case_at<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    force: f64,
+    method: Method,
+) -> Result<WorstCase> {
+    worst_case_deflection(&stiffness(mechanism, pose, method)?, force)
+}
+
+/// The condition number of `mechanism`'s stiffness at `pose`: see [`condition_number`].
+pub fn condition_number_at<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    pose: impl IntoPose,
+    method: Method,
+) -> Result<f64> {
+    Ok(condition_number(&stiffness(mechanism, pose, method)?))
+}
+
+fn not_positive_definite() -> Error {
+    Error::SingularSystem {
+        method: "deflection",
+        detail: "stiffness matrix is not positive definite",
+    }
+}
+
+/// The twist `t` (6) solving `K t = w` by an `L D Lᵀ` (Cholesky) factorisation of `K`'s
+/// lower triangle (no explicit inverse): the factorisation the verification's
+/// positive-definiteness test runs, on the stack, with no copy of `K`.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix6, Vector6};
+/// let k = Matrix6::from_diagonal_element(2.0);
+/// let t = parastiff::analysis::deflection(&k, &Vector6::repeat(1.0)).unwrap();
+/// assert!((t - Vector6::repeat(0.5)).amax() < 1e-15);
+/// ```
+pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+    // Compiled for x86-64-v3 too, picked at run time: its three-operand instructions spare
+    // the baseline's register copies (the same IEEE operations, hence the same bits: Rust
+    // contracts nothing into FMAs).
+    pulp::Arch::new().dispatch(Deflection { k, wrench })
+}
+
+/// [`deflection`]'s arguments, for [`pulp`]'s run-time dispatch.
+struct Deflection<'a> {
+    k: &'a Matrix6<f64>,
+    wrench: &'a Vector6<f64>,
+}
+
+impl pulp::WithSimd for Deflection<'_> {
+    type Output = Result<Vector6<f64>>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        solve(self.k, self.wrench)
+    }
+}
+
+/// [`deflection`] itself (no closures: they would not inherit the dispatched CPU features).
+#[inline(always)]
+fn solve(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+    wrench_finite(wrench)?;
+    let (f, scale) = factor(k)?;
+    twist(f.solve(wrench.data.0[0]), scale, wrench)
+}
+
+/// [`deflection`] of a `K` whose unscaled factor (`σ = 1`, see [`factor`]) has been formed
+/// and solved for `wrench` already, giving `t` (the verification's factor, in a map): the
+/// same checks in the same order, hence the same result and error.
+pub(crate) fn deflection_solved(t: &[f64; 6], wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+    wrench_finite(wrench)?;
+    twist(*t, 1.0, wrench)
+}
+
+/// [`deflection`]'s first check: every component of the wrench finite.
+#[inline(always)]
+fn wrench_finite(wrench: &Vector6<f64>) -> Result<()> {
+    for &v in wrench.iter() {
+        finite("wrench", v)?;
+    }
+    Ok(())
+}
+
+/// [`deflection`]'s twist `σ t` from the solution `t` of `(σK) t = w`, or the overflow.
+#[inline(always)]
+fn twist(mut t: [f64; 6], scale: f64, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+    if scale != 1.0 {
+        t = t.map(|v| v * scale);
+    }
+    for v in t {
+        if !v.is_finite() {
+            return Err(overflow("wrench", wrench.amax()));
+        }
+    }
+    Ok(Vector6::from(t))
+}
+
+/// The `L D Lᵀ` factorisation of `σ k` and the power of two `σ` (`K⁻¹ = σ (σK)⁻¹`), or the
+/// error of a `k` that is not positive definite. `σ = 1` unless `k`'s largest diagonal entry
+/// lies outside `[2⁻⁵⁰⁰, 2⁵⁰⁰]`; then `σ` brings it near 1, exactly (a power of two), so
+/// that a `k` of subnormal or near-overflowing scale is factorised as well as any other.
+/// Inlined, so that the factor stays in registers rather than being returned through memory.
+#[inline(always)]
+fn factor(k: &Matrix6<f64>) -> Result<(Ldlt<f64>, f64)> {
+    let largest = (0..6).fold(0.0f64, |m, i| m.max(k[(i, i)].abs()));
+    let scale = equilibration(largest);
+    let factored = if scale == 1.0 {
+        ldlt::factor::<f64>(&k.data.0)
+    } else {
+        ldlt::factor::<f64>(&(k * scale).data.0)
+    };
+    match factored {
+        (f, true) => Ok((f, scale)),
+        (_, false) => Err(not_positive_definite()),
+    }
+}
+
+/// A load so large that the deflection overflows.
+fn overflow(name: &'static str, value: f64) -> Error {
+    Error::InvalidParameter {
+        name,
+        value,
+        reason: "makes the deflection overflow",
+    }
+}
+
+/// The translational compliance block `C_tt` (3×3, m/N) of `C = K⁻¹`, by an `L D Lᵀ`
+/// (Cholesky) solve of `K X = [I₃; 0]` (as [`deflection`]).
+pub fn translational_compliance(k: &Matrix6<f64>) -> Result<Matrix3<f64>> {
+    let (f, scale) = factor(k)?;
+    let column = |j: usize| {
+        let mut e = [0.0; 6];
+        e[j] = 1.0;
+        let x = f.solve(e);
+        Vector3::new(x[0], x[1], x[2]) * scale
+    };
+    let c = Matrix3::from_columns(&[column(0), column(1), column(2)]);
+    if !c.iter().all(|v| v.is_finite()) {
+        // A definite `K` so small (or so ill-conditioned) that its inverse overflows; the
+        // eigen-solver of `worst_case_deflection` would otherwise be handed ∞ entries.
+        return Err(Error::SingularSystem {
+            method: "deflection",
+            detail: "the compliance overflows (stiffness too small or too ill-conditioned)",
+        });
+    }
+    Ok(c)
+}
+
+/// The worst case over force directions (SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorstCase {
+    /// The largest translational deflection `F · λ_max(C_tt)`, m.
+    pub deflection: f64,
+    /// The unit force direction that attains it (sign arbitrary), global frame.
+    pub direction: Vector3<f64>,
+}
+
+/// The worst translational deflection under a pure force of magnitude `force` (N) in any
+/// direction: `force · λ_max(C_tt)`, with its direction (the top eigenvector of `C_tt`).
+pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> {
+    positive("force", force)?;
+    let c = translational_compliance(k)?;
+    let eig = SymmetricEigen::new(0.5 * (c + c.transpose()));
+    let i = eig.eigenvalues.imax();
+    if !(force * eig.eigenvalues[i]).is_finite() {
+        return Err(overflow("force", force));
+    }
+    Ok(WorstCase {
+        deflection: force * eig.eigenvalues[i],
+        direction: eig.eigenvectors.column(i).into_owned(),
+    })
+}
+
+/// The 2-norm condition number `λ_max / λ_min` of a symmetric `K` (∞ if not positive
+/// definite).
+///
+/// It measures the spread of `K`'s eigenvalues, i.e. how anisotropic the stiffness is, in
+/// the units `K` happens to mix (N/m for translations, N·m/rad for rotations, N/rad for the
+/// coupling): rescaling lengths changes it, so it is no dimensionless measure of
+/// closeness to a singularity. In particular it does **not** grow near a folded or
+/// stretched leg of the Tripteron: that is a singularity of the leg's passive kinematics,
+/// not of the mechanism's stiffness, and the condition number stays between about 4 and 6
+/// there (tested in `tests/issue_solver_accuracy.rs`). Use the IK's `|sin q₂|`
+/// ([`crate::Error::Singular`]) to detect folds.
+pub fn condition_number(k: &Matrix6<f64>) -> f64 {
+    let eig = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
+    let (lo, hi) = (eig.min(), eig.max());
+    if lo > 0.0 { hi / lo } else { f64::INFINITY }
+}
+
+/// The compliance `C = K⁻¹` (6×6; m/N, rad/N·m …) of a symmetric positive definite `K`, by
+/// a Cholesky factorisation `K = L Lᵀ` and `C = L⁻ᵀ L⁻¹` (no LU, no explicit pivoting).
+///
+/// `C` is returned exactly symmetric (`½(C + Cᵀ)`). Errors with
+/// [`Error::SingularSystem`] when the Cholesky factorisation fails (`K` not positive
+/// definite) or `K` has a non-finite entry.
+///
+/// # Example
+/// ```
+/// use nalgebra::Matrix6;
+/// let k = Matrix6::from_diagonal(&nalgebra::Vector6::new(1.0, 2.0, 4.0, 8.0, 16.0, 32.0));
+/// let c = parastiff::analysis::compliance(&k)?;
+/// assert!((c * k - Matrix6::identity()).amax() < 1e-15);
+/// assert!(parastiff::analysis::compliance(&(-k)).is_err());
+/// # Ok::<(), parastiff::Error>(())
+/// ```
+pub fn compliance(k: &Matrix6<f64>) -> Result<Matrix6<f64>> {
+    if !k.iter().all(|v| v.is_finite()) {
+        return Err(not_positive_definite());
+    }
+    let c = k.cholesky().ok_or_else(not_positive_definite)?.inverse();
+    Ok(0.5 * (c + c.transpose()))
+}
+
+/// The eigenvalues `λ₁ ≤ … ≤ λ₆` of a symmetric positive definite `K`, ascending.
+///
+/// `K` is first checked by a Cholesky factorisation (so every returned `λᵢ > 0`, and an
+/// indefinite `K` is an [`Error::SingularSystem`] rather than a negative eigenvalue); the
+/// values are those of its symmetric part `½(K + Kᵀ)` (symmetric QR iteration). Units are
+/// mixed (N/m and N·m/rad blocks), so they depend on the unit of length.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix6, Vector6};
+/// let k = Matrix6::from_diagonal(&Vector6::new(3.0, 1.0, 2.0, 6.0, 5.0, 4.0));
+/// let l = parastiff::analysis::eigenvalues(&k)?;
+/// assert_eq!(l.as_slice(), &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+/// # Ok::<(), parastiff::Error>(())
+/// ```
+pub fn eigenvalues(k: &Matrix6<f64>) -> Result<Vector6<f64>> {
+    if !k.iter().all(|v| v.is_finite()) {
+        return Err(not_positive_definite());
+    }
+    k.cholesky().ok_or_else(not_positive_definite)?;
+    let mut l = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
+    l.as_mut_slice().sort_by(f64::total_cmp);
+    Ok(l)
+}

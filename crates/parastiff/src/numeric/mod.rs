@@ -1,0 +1,10 @@
+//! Numeric helpers, layer 1: the SIMD lanes the kernels are written over, compensated sums, a
+//! one-comparison maximum, the equilibration of a 6×6 factorisation, faer ↔ nalgebra, and the
+//! small-displacement spatial algebra of twists and wrenches. No mechanics above [`crate::error`].
+
+pub(crate) mod compensated;
+pub(crate) mod equilibration;
+pub(crate) mod interop;
+pub(crate) mod lane;
+pub(crate) mod larger;
+pub mod spatial;

@@ -1,0 +1,167 @@
+//! MSA with a dense faer LU (partial pivoting) of the aggregated system.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::{Mat, Par};
+use nalgebra::Matrix6;
+
+use super::assembly::{Sink, assemble, balancing_wrench_unit, node_count};
+use crate::error::{Error, Result};
+use crate::numeric::interop::to_matrix6;
+use crate::structure::leg::PosedLeg;
+
+/// [`DENSE_LIMIT`] as a literal, so that [`TOO_LARGE`] can `concat!` it.
+macro_rules! dense_limit {
+    () => {
+        8000
+    };
+}
+
+/// Largest system the dense path accepts (8000² doubles ≈ 0.5 GB), so that a huge
+/// `elements_per_link` gives an error instead of an aborted allocation.
+const DENSE_LIMIT: usize = dense_limit!();
+
+/// The reason of a system beyond [`DENSE_LIMIT`].
+const TOO_LARGE: &str = concat!(
+    "makes the dense MSA system larger than ",
+    dense_limit!(),
+    " unknowns; use the sparse or chain solver"
+);
+
+struct DenseSink<'a>(&'a mut Mat<f64>);
+
+impl Sink for DenseSink<'_> {
+    fn add(&mut self, row: usize, col: usize, value: f64) {
+        self.0[(row, col)] += value;
+    }
+}
+
+/// `K = D − C A⁻¹ B` of one leg by a dense LU of `A` (sequential: parallelism belongs to the
+/// batch over poses).
+///
+/// `equilibrated` balances `A` first ([`equilibrate`]): more robust for extreme stiffness
+/// ratios, but it doubles the cost of a pose, so the caller retries with it only when the
+/// plain solve fails its check.
+pub(crate) fn leg_stiffness(leg: &PosedLeg, equilibrated: bool) -> Result<Matrix6<f64>> {
+    let n = 12 * node_count(leg);
+    let m = n - 6;
+    if m > DENSE_LIMIT {
+        return Err(Error::InvalidParameter {
+            name: "elements_per_link",
+            value: m as f64,
+            reason: TOO_LARGE,
+        });
+    }
+    let mut full = Mat::<f64>::zeros(n, n);
+    assemble(leg, &mut DenseSink(&mut full), balancing_wrench_unit(leg));
+    if equilibrated {
+        equilibrate(&mut full, m);
+    }
+    let a0 = full.as_ref().submatrix(0, 0, m, m);
+    let b = full.as_ref().submatrix(0, m, m, 6);
+    let mut a = a0.to_owned();
+    let mut x = b.to_owned();
+    let (mut fwd, mut bwd) = (vec![0usize; m], vec![0usize; m]);
+    let req = factor::lu_in_place_scratch::<usize, f64>(m, m, Par::Seq, Default::default())
+        .or(solve::solve_in_place_scratch::<usize, f64>(m, 6, Par::Seq));
+    let mut buf = MemBuffer::new(req);
+    let stack = MemStack::new(&mut buf);
+    let (_, perm) = factor::lu_in_place(
+        a.as_mut(),
+        &mut fwd,
+        &mut bwd,
+        Par::Seq,
+        stack,
+        Default::default(),
+    );
+    if (0..m).any(|i| a[(i, i)] == 0.0 || !a[(i, i)].is_finite()) {
+        return Err(Error::SingularSystem {
+            method: "msa-dense",
+            detail: "zero pivot in the LU of A",
+        });
+    }
+    solve::solve_in_place(a.as_ref(), a.as_ref(), perm, x.as_mut(), Par::Seq, stack);
+    // The non-zeros of A, gathered once: the residual walks them once per column of B, and
+    // A is sparse (same entries in the same order as the filtered walk of A: same bits).
+    let entries: Vec<(usize, usize, f64)> = (0..m)
+        .flat_map(|col| {
+            let column = &full.col_as_slice(col)[..m];
+            column
+                .iter()
+                .enumerate()
+                .map(move |(row, v)| (row, col, *v))
+        })
+        .filter(|e| e.2 != 0.0)
+        .collect();
+    let mut r = super::refine::residual(entries.iter().copied(), x.as_ref(), b);
+    solve::solve_in_place(a.as_ref(), a.as_ref(), perm, r.as_mut(), Par::Seq, stack);
+    x += &r;
+    let c = full.as_ref().submatrix(m, 0, 6, m);
+    let d = full.as_ref().submatrix(m, m, 6, 6);
+    let k = d - c * &x;
+    super::finite_or_singular(to_matrix6(k.as_ref()), "msa-dense")
+}
+
+/// Ruiz equilibration of the block `A` (leading `m×m`) of the full system, in place: rows
+/// `0..m` (of `A` and `B`) and columns `0..m` (of `A` and `C`) are scaled by powers of two
+/// until every row and column of `A` has its largest entry within a factor 2 of 1. Exact in
+/// binary arithmetic, and `K = D − (C S)(R A S)⁻¹(R B)` is unchanged; the LU then pivots on a
+/// balanced matrix (without it, `E = 7e20`, `k_a = 1e16` gave a zero pivot; with it the
+/// result is within 6e-14 of the chain path).
+fn equilibrate(full: &mut Mat<f64>, m: usize) {
+    let n = full.nrows();
+    let (mut row, mut col) = (vec![0.0f64; m], vec![0.0f64; m]);
+    for _ in 0..EQUILIBRATION_PASSES {
+        row.fill(0.0);
+        for (j, c) in col.iter_mut().enumerate() {
+            let column = &full.col_as_slice(j)[..m];
+            *c = column.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for (r, v) in row.iter_mut().zip(column) {
+                *r = r.max(v.abs());
+            }
+        }
+        row.iter_mut()
+            .for_each(|v| *v = inverse_sqrt_power_of_two(*v));
+        col.iter_mut()
+            .for_each(|v| *v = inverse_sqrt_power_of_two(*v));
+        if row.iter().chain(&col).all(|s| *s == 1.0) {
+            break;
+        }
+        for j in 0..n {
+            let c = col.get(j).copied().unwrap_or(1.0);
+            let column = full.col_as_slice_mut(j);
+            for (v, r) in column[..m].iter_mut().zip(&row) {
+                *v *= r * c;
+            }
+            for v in &mut column[m..] {
+                *v *= c;
+            }
+        }
+    }
+}
+
+/// Ruiz passes: each halves the logarithmic spread of the row and column norms; a few
+/// suffice to balance the mix of unit, stiffness and wrench-unit entries.
+const EQUILIBRATION_PASSES: usize = 4;
+
+/// The power of two nearest to `1/√v` (1 for zero or non-finite `v`).
+fn inverse_sqrt_power_of_two(v: f64) -> f64 {
+    if v > 0.0 && v.is_finite() {
+        (-(v.log2() / 2.0).round()).exp2()
+    } else {
+        1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_size_message_names_the_limit() {
+        assert!(
+            TOO_LARGE.contains(&format!(" {DENSE_LIMIT} ")),
+            "{TOO_LARGE}"
+        );
+    }
+}
