@@ -47,10 +47,11 @@ def check_elements(args: argparse.Namespace) -> None:
     """Refuses ``--elements-per-link`` whose dense MSA system does not fit in memory.
 
     A leg of ``N = 2n + 7`` nodes (``n`` elements per link) has an aggregated block ``A`` of
-    ``(12N − 6)²`` (``crates/parastiff/src/msa/assembly.rs``), one per worker thread; only the
-    dense solver holds it as a dense matrix. The solver is read from the core's names
-    (:func:`parastiff.methods.msa_solver`): ``msa-dense``, or ``msa`` with ``--solver dense``;
-    ``msa`` without ``--solver`` is the core's default (``auto``), not the dense LU.
+    ``(12N − 6)²`` (``crates/parastiff/src/stiffness/msa/assembly.rs``), one per worker
+    thread; only the dense solver holds it as a dense matrix. The solver is read from the
+    core's names (:func:`parastiff.methods.msa_solver`): ``msa-dense``, or ``msa`` with
+    ``--solver dense``; ``msa`` without ``--solver`` is the core's default (``auto``), not the
+    dense LU.
     """
     n = args.elements_per_link
     if n is None or msa_solver(args.method, args.solver) != "dense":
