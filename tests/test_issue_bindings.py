@@ -122,17 +122,19 @@ def test_ctrl_c_interrupts_a_long_batch() -> None:
             "-c",
             textwrap.dedent(
                 """
+                import time
                 import numpy as np
                 import parastiff as ps
                 r = ps.Tripteron()
                 pts = np.random.default_rng(0).random((10_000_000, 3))
                 print("start", flush=True)
+                t = time.perf_counter()
                 try:
                     r.max_deflection(pts, on_error="nan")
                 except KeyboardInterrupt:
                     print("interrupted", flush=True)
                     raise SystemExit(3)
-                print("finished", flush=True)
+                print(f"finished in {time.perf_counter() - t:.1f} s", flush=True)
                 """
             ),
         ],
@@ -150,7 +152,9 @@ def test_ctrl_c_interrupts_a_long_batch() -> None:
         waited = time.perf_counter() - sent
     finally:
         proc.kill()
-    assert (proc.returncode, out.strip()) == (3, "interrupted"), err
+    # A batch that ran to its end without seeing the signal says how long it took (once in
+    # CI, "finished" with exit 0: whether the signal came late or was missed, this tells).
+    assert (proc.returncode, out.strip()) == (3, "interrupted"), (out, err, waited)
     assert waited < 1.0, f"KeyboardInterrupt took {waited:.2f} s"
 
 
