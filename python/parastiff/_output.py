@@ -93,6 +93,29 @@ def _tmp_name(name: str) -> str:
     return f".{p.stem}{_TMP_TAG}{os.getpid()}{p.suffix}"
 
 
+def write_file_atomic(final: Path, fn: Callable[[Path], Any]) -> Path:
+    """Writes ``final`` by calling ``fn(temporary_path)`` (a hidden file beside it, with its
+    suffix, so ``savefig`` picks the format), syncs it, then renames it over ``final``.
+
+    On any failure (a full disk, Ctrl-C) the temporary file is removed and ``final`` is left
+    as it was: an earlier good file is never replaced by a truncated one.
+    """
+    tmp = final.parent / _tmp_name(final.name)
+    try:
+        fn(tmp)
+        fd = os.open(tmp, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.replace(tmp, final)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    _fsync_dir(final.parent)
+    return final
+
+
 def _listed(doc: Any) -> set[str] | None:
     """Names a summary.json or journal accounts for; None if it is not one of ours."""
     if not isinstance(doc, dict):
@@ -242,21 +265,7 @@ class OutputFolder:
         return self.write(name, lambda p: p.write_text(text, encoding="utf-8"))
 
     def _write_atomic(self, name: str, fn: Callable[[Path], Any]) -> Path:
-        final = self.folder / name
-        tmp = self.folder / _tmp_name(name)
-        try:
-            fn(tmp)
-            fd = os.open(tmp, os.O_RDONLY)
-            try:
-                os.fsync(fd)
-            finally:
-                os.close(fd)
-            os.replace(tmp, final)
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
-        _fsync_dir(self.folder)
-        return final
+        return write_file_atomic(self.folder / name, fn)
 
     def _unlink(self, name: str) -> None:
         (self.folder / name).unlink(missing_ok=True)

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
 from .._errors import InvalidParameterError
+from .._output import write_file_atomic
 from ..report_text import point_text
 from ..show import VIEWS, view_angles
 from .args import floats, out_path, positive_finite
@@ -56,9 +58,34 @@ def add_show_parser(sub: Any) -> None:
         "[-90, 90]; default: matplotlib's -60,30)",
     )
     add_method_options(p)
-    p.add_argument("--out", type=out_path, required=True, metavar="PNG", help="output image")
+    p.add_argument(
+        "--out",
+        type=_image_path,
+        required=True,
+        metavar="FILE",
+        help=f"output image; its extension names the format ({', '.join(IMAGE_SUFFIXES)})",
+    )
     add_robot_options(p)
     p.set_defaults(func=cmd_show)
+
+
+#: The image formats ``--out`` may name (matplotlib's Agg canvas writes each of them).
+IMAGE_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def _image_path(text: str) -> Path:
+    """``--out``: a path ending in one of :data:`IMAGE_SUFFIXES`. Without one, matplotlib
+    would append ``.png`` to a path the command then reported unchanged (and ``/dev/full``
+    would become a new file ``/dev/full.png``)."""
+    path = out_path(text)
+    if path.suffix.lower() not in IMAGE_SUFFIXES:
+        raise argparse.ArgumentTypeError(
+            f"--out: the file name must end in {', '.join(IMAGE_SUFFIXES)} (the image "
+            f"format), got {text!r}"
+        )
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"--out: {text!r} is a folder, not an image file")
+    return path
 
 
 def _view(text: str) -> str | tuple[float, float]:
@@ -86,6 +113,9 @@ def cmd_show(args: argparse.Namespace) -> int:
     )
     ax.set_title(f"{robot_title(record)} at {point_text(args.at)} m{rpy_text(args, robot, record)}")
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    ax.figure.savefig(args.out, dpi=110, bbox_inches="tight", metadata=png_metadata(record))
+    meta = png_metadata(record) if args.out.suffix.lower() == ".png" else None
+    write_file_atomic(
+        args.out, lambda tmp: ax.figure.savefig(tmp, dpi=110, bbox_inches="tight", metadata=meta)
+    )
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
