@@ -136,6 +136,12 @@ def load_robot(spec: str | None, tripteron_kwargs: dict[str, Any]) -> tuple[Robo
     if spec in names:
         model = Model.preset(spec)
         return model, _model_record(model, "preset", preset=spec)
+    if path.exists():  # stat only, never opened: opening a FIFO would block
+        raise _invalid(
+            "--model",
+            spec,
+            "is not a regular file (a folder, a FIFO or a device): a model file is read whole",
+        )
     raise _invalid(
         "--model", spec, f"no such model file, and not a preset (presets: {', '.join(names)})"
     )

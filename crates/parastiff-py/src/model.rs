@@ -109,7 +109,9 @@ impl PyModel {
     /// the key path and the line of a mistake.
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<PyModel> {
-        wrap(py, Model::from_file(path))
+        // Without the GIL: a slow file system then blocks only this thread.
+        let model = py.detach(|| Model::from_file(path));
+        wrap(py, model)
     }
 
     /// The model of a TOML text (the model-file format).

@@ -23,6 +23,7 @@ mod issue_leg_dof_limit;
 mod issue_posed_leg_checks;
 mod issue_solver_accuracy;
 mod issue_soundness_accumulation;
+mod issue_special_files;
 mod kinematics;
 mod map_solves;
 mod model_format;

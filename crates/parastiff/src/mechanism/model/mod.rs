@@ -35,6 +35,7 @@ mod placement_tests;
 mod pose;
 mod presets;
 mod soundness;
+mod source_file;
 
 pub use build::{AXIS_NORM_TOLERANCE, MAX_ELEMENTS_PER_LINK, MIN_LINK_LENGTH};
 pub use file_joints::FileJoint;
@@ -256,7 +257,9 @@ impl Model {
 
     /// Reads a model file. I/O and encoding errors are
     /// [`Error::InvalidModel`](crate::Error::InvalidModel) too, with the file path as
-    /// `source_name` and the operating system's message.
+    /// `source_name` and the operating system's message; so is a path that is not a regular
+    /// file (a folder, a FIFO, a device), which is never opened: reading it could block or
+    /// never end.
     ///
     /// # Example
     /// ```
@@ -267,17 +270,8 @@ impl Model {
     /// ```
     pub fn from_file(path: impl AsRef<Path>) -> crate::error::Result<Model> {
         let path = path.as_ref();
-        let source_name = path.display().to_string();
-        let text =
-            std::fs::read_to_string(path).map_err(|e| crate::error::Error::InvalidModel {
-                source_name: source_name.clone(),
-                path: String::new(),
-                line: None,
-                column: None,
-                snippet: None,
-                reason: format!("cannot read the file: {e}"),
-            })?;
-        Model::from_source(&text, &source_name)
+        let text = source_file::read_model_file(path)?;
+        Model::from_source(&text, &path.display().to_string())
     }
 
     /// A shipped preset by name (see [`Model::presets`]); an unknown name is an
