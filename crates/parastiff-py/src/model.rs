@@ -7,7 +7,7 @@ use parastiff::Model;
 use parastiff::batch::{Oriented, PoseRows, Rotations, rotation_matrix};
 use parastiff::kinematics::Mechanism;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyDict, PyString, PyTuple};
 
 use crate::args::{
     Real, force_arg, on_error_arg, one_point, orientation_arg, points_arg, rotation_row_error,
@@ -116,14 +116,16 @@ impl PyModel {
 
     /// The model of a TOML text (the model-file format).
     #[staticmethod]
-    fn from_toml(py: Python<'_>, text: &str) -> PyResult<PyModel> {
-        wrap(py, Model::from_toml_str(text))
+    fn from_toml(py: Python<'_>, text: &Bound<'_, PyString>) -> PyResult<PyModel> {
+        let text = unicode(py, text, "")?;
+        wrap(py, Model::from_toml_str(&text))
     }
 
     /// The preset model ``name`` (see :meth:`presets`).
     #[staticmethod]
-    fn preset(py: Python<'_>, name: &str) -> PyResult<PyModel> {
-        wrap(py, Model::preset(name))
+    fn preset(py: Python<'_>, name: &Bound<'_, PyString>) -> PyResult<PyModel> {
+        let name = unicode(py, name, "preset")?;
+        wrap(py, Model::preset(&name))
     }
 
     /// The preset names, sorted.
@@ -402,5 +404,27 @@ impl PyModel {
         kw: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         plot_forward(slf.as_any(), point, orientation, ax, kw)
+    }
+}
+
+/// A Python string as Rust text; one that cannot be (a lone surrogate such as `"\udc80"`,
+/// which UTF-8 cannot encode) is an `InvalidModelError` named after `source_name`, not
+/// pyo3's `UnicodeEncodeError`.
+fn unicode(py: Python<'_>, text: &Bound<'_, PyString>, source_name: &str) -> PyResult<String> {
+    match text.to_cow() {
+        Ok(s) => Ok(s.into_owned()),
+        Err(_) => {
+            let error = parastiff::Error::InvalidModel {
+                source_name: source_name.to_owned(),
+                path: String::new(),
+                line: None,
+                column: None,
+                snippet: None,
+                reason: "the text is not valid Unicode: it holds a lone surrogate, which no \
+                         model file can contain"
+                    .to_owned(),
+            };
+            Err(core_error(py, &error, None))
+        }
     }
 }
