@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from parastiff._output import JOURNAL, OutputConflictError, OutputFolder, verify
+from parastiff._output import JOURNAL, LOCK, OutputConflictError, OutputFolder, verify
 from parastiff.map_result import CSV_HEADER
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -246,9 +246,12 @@ def test_a_failing_writer_leaves_the_old_file_and_no_temporary(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         out.write("a.txt", half)
     assert (tmp_path / "a.txt").read_text() == "old"
-    assert sorted(p.name for p in tmp_path.iterdir()) == [JOURNAL, "a.txt"]
+    # the run still holds the folder's lock (a file of its own) until it ends
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([LOCK, JOURNAL, "a.txt"])
     with pytest.raises(RuntimeError, match=r"without writing a\.txt"):
         out.finish({})
+    out.release()
+    assert sorted(p.name for p in tmp_path.iterdir()) == [JOURNAL, "a.txt"]
 
 
 def test_summary_records_sizes_and_hashes(tmp_path):

@@ -9,6 +9,11 @@ interrupted one (no ``summary.json``).
 
 At the start of a run (:meth:`OutputFolder.begin`):
 
+0. the run locks the folder (``fcntl.flock`` on ``.parastiff.lock``, held until
+   :meth:`OutputFolder.finish` or :meth:`OutputFolder.release`, and by the operating system
+   only while the process lives): a second run into the same folder meanwhile fails at once
+   with :class:`OutputConflictError`, instead of both completing with a folder that mixes
+   their files;
 1. the files that look like ours (``produces``) must be accounted for — listed by the old
    ``summary.json`` or by the journal of an interrupted run — otherwise the run refuses
    with :class:`OutputConflictError` rather than overwrite or delete files it does not own;
@@ -49,6 +54,8 @@ __all__ = ["MARKER", "OutputConflictError", "OutputFolder", "verify"]
 MARKER = "summary.json"
 #: The journal of a run in progress (removed when the run completes).
 JOURNAL = ".parastiff-run.json"
+#: The lock file of a run in progress (empty; removed by the run that holds it).
+LOCK = ".parastiff.lock"
 _TMP_TAG = ".partial-"
 
 
@@ -157,6 +164,7 @@ class OutputFolder:
         if unknown:
             raise ValueError(f"writes names outside produces: {sorted(unknown)}")
         self.records: dict[str, dict[str, Any]] = {}
+        self._lock: int | None = None
 
     # ---- start of a run -----------------------------------------------------------
     def check(self) -> None:
@@ -188,6 +196,8 @@ class OutputFolder:
             ) from None
         if self.folder.is_dir():
             self._foreign(self._known())
+            self._acquire()  # another run writing here now: refused before computing too
+            self.release()
 
     def _foreign(self, known: set[str]) -> None:
         present = {n for n in self.produces if (self.folder / n).exists()}
@@ -199,8 +209,55 @@ class OutputFolder:
             )
 
     def begin(self) -> None:
-        """Checks the folder, journals this run, removes the old marker and stale outputs."""
+        """Locks the folder, checks it, journals this run, removes the old marker and stale
+        outputs. The caller must end the run with :meth:`finish` or :meth:`release`."""
         self.folder.mkdir(parents=True, exist_ok=True)
+        self._acquire()
+        try:
+            self._begin_locked()
+        except BaseException:
+            self.release()
+            raise
+
+    def _acquire(self) -> None:
+        """Takes the folder's lock, or raises :class:`OutputConflictError` if another run
+        holds it. The lock file is removed by its holder on release, so a holder checks,
+        once locked, that the path is still the file it locked (else it locked a removed
+        one: it tries again)."""
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - not POSIX: no lock, as before
+            return
+        path = self.folder / LOCK
+        while True:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                os.close(fd)
+                raise OutputConflictError(
+                    f"another parastiff run is writing into {self.folder} now: wait for it to "
+                    "end, or choose another output folder"
+                ) from None
+            try:
+                same = os.path.samestat(os.fstat(fd), os.stat(path))
+            except FileNotFoundError:
+                same = False
+            if same:
+                self._lock = fd
+                return
+            os.close(fd)
+
+    def release(self) -> None:
+        """Ends the run's hold on the folder (its lock); idempotent. :meth:`finish` calls
+        it; call it when a run stops early (an error after :meth:`begin`)."""
+        if self._lock is None:
+            return
+        (self.folder / LOCK).unlink(missing_ok=True)  # before unlocking: see _acquire
+        os.close(self._lock)
+        self._lock = None
+
+    def _begin_locked(self) -> None:
         known = self._known()
         present = {n for n in self.produces if (self.folder / n).exists()}
         self._foreign(known)
@@ -289,6 +346,7 @@ class OutputFolder:
         self._write_atomic(MARKER, lambda p: p.write_text(text, encoding="utf-8"))
         self._unlink(JOURNAL)
         _fsync_dir(self.folder)
+        self.release()
         return doc
 
 

@@ -186,20 +186,25 @@ def _write_map(
         ),
     }
     folder.begin()
-    meta = png_metadata(record)
-    folder.write("map.csv", m.to_csv)
-    folder.write("map.npz", lambda p: m.to_npz(p, npz))
-    title = f"{m.load}, {m.method} — {robot_title(record)}{rpy}"
-    folder.write("map.png", lambda p: m.plot(title=title).savefig(p, dpi=100, metadata=meta))
-    title = f"{m.load}, {m.method}, slices — {robot_title(record)}{rpy}; grey: singular/unreachable"
-    folder.write(
-        "slices.png", lambda p: m.plot_slices(title=title).savefig(p, dpi=100, metadata=meta)
-    )
-    if args.vtk:
-        ev = map_eigenvalues(robot, m)
-        folder.write(VTK_FILE, lambda p: m.to_vtk(p, eigenvalues=ev))
-    folder.write_text("map.json", dumps({**summary, "files": list(writes)}, indent=2) + "\n")
-    folder.finish(json.loads(dumps(summary)))
+    try:
+        meta = png_metadata(record)
+        folder.write("map.csv", m.to_csv)
+        folder.write("map.npz", lambda p: m.to_npz(p, npz))
+        title = f"{m.load}, {m.method} — {robot_title(record)}{rpy}"
+        folder.write("map.png", lambda p: m.plot(title=title).savefig(p, dpi=100, metadata=meta))
+        title = (
+            f"{m.load}, {m.method}, slices — {robot_title(record)}{rpy}; grey: singular/unreachable"
+        )
+        folder.write(
+            "slices.png", lambda p: m.plot_slices(title=title).savefig(p, dpi=100, metadata=meta)
+        )
+        if args.vtk:
+            ev = map_eigenvalues(robot, m)
+            folder.write(VTK_FILE, lambda p: m.to_vtk(p, eigenvalues=ev))
+        folder.write_text("map.json", dumps({**summary, "files": list(writes)}, indent=2) + "\n")
+        folder.finish(json.loads(dumps(summary)))
+    finally:
+        folder.release()  # after finish (which released it), a no-op
     return [*writes, MARKER]
 
 

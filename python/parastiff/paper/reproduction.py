@@ -192,112 +192,117 @@ def run_paper(
         )
     folder = OutputFolder(out, produces=PAPER_FILES, writes=paper_files(figures), command="paper")
     folder.begin()
-    load_before = _load_average()
-    # warm-up (one pose each) so one-time costs are not charged to a method
-    robot.stiffness(regular, method="vjm")
-    robot.stiffness(regular, **method_kwargs("msa", solver))
-    results: dict[str, dict[str, DeflectionMap]] = {}
-    timing: dict[str, float] = {}
-    for method in ("vjm", "msa"):
-        t0 = time.perf_counter()
-        results[method] = _compute_all(robot, g, method, solver, force, report)
-        timing[method] = time.perf_counter() - t0
-    solver_times: dict[str, float] = {}
-    if compare_solvers:
-        w = PAPER_LOADS["fx"][1] * (force / 1000.0)
-        for sol in SOLVERS:
-            report(f"msa {sol} fx", 0)
-            m = deflection_map(
-                robot, g, w, method="msa", solver=sol, chunk_size=progress_chunk_size(g.size)
+    try:
+        load_before = _load_average()
+        # warm-up (one pose each) so one-time costs are not charged to a method
+        robot.stiffness(regular, method="vjm")
+        robot.stiffness(regular, **method_kwargs("msa", solver))
+        results: dict[str, dict[str, DeflectionMap]] = {}
+        timing: dict[str, float] = {}
+        for method in ("vjm", "msa"):
+            t0 = time.perf_counter()
+            results[method] = _compute_all(robot, g, method, solver, force, report)
+            timing[method] = time.perf_counter() - t0
+        solver_times: dict[str, float] = {}
+        if compare_solvers:
+            w = PAPER_LOADS["fx"][1] * (force / 1000.0)
+            for sol in SOLVERS:
+                report(f"msa {sol} fx", 0)
+                m = deflection_map(
+                    robot, g, w, method="msa", solver=sol, chunk_size=progress_chunk_size(g.size)
+                )
+                solver_times[sol] = m.time_s
+            solver_times["vjm"] = deflection_map(robot, g, w, method="vjm").time_s
+        vjm = results["vjm"]
+        diffs, diff, rel = difference_maps(vjm, results["msa"], g, force)
+        cond, cond_summary = condition(robot, g, vjm["worst"].valid)
+        k_rel = np.full(g.size, np.nan)  # the measure the agreement threshold bounds (not timed)
+        ok_points = vjm["worst"].valid & results["msa"]["worst"].valid
+        if ok_points.any():
+            k_rel[ok_points] = stiffness_agreement(
+                robot, g.points[ok_points], solver, progress_chunk_size(g.size)
             )
-            solver_times[sol] = m.time_s
-        solver_times["vjm"] = deflection_map(robot, g, w, method="vjm").time_s
-    vjm = results["vjm"]
-    diffs, diff, rel = difference_maps(vjm, results["msa"], g, force)
-    cond, cond_summary = condition(robot, g, vjm["worst"].valid)
-    k_rel = np.full(g.size, np.nan)  # the measure the agreement threshold bounds (not timed)
-    ok_points = vjm["worst"].valid & results["msa"]["worst"].valid
-    if ok_points.any():
-        k_rel[ok_points] = stiffness_agreement(
-            robot, g.points[ok_points], solver, progress_chunk_size(g.size)
-        )
 
-    for key, m in vjm.items():
-        folder.write(f"map_{key}.csv", m.to_csv)
-    arrays = _arrays(results, g, diff, rel, k_rel, cond, force)
-    folder.write("maps.npz", lambda p: np.savez_compressed(p, **arrays))
-    t_fig = time.perf_counter()
-    if figures:
-        from .figures import write_figures  # matplotlib: only for the figures
+        for key, m in vjm.items():
+            folder.write(f"map_{key}.csv", m.to_csv)
+        arrays = _arrays(results, g, diff, rel, k_rel, cond, force)
+        folder.write("maps.npz", lambda p: np.savez_compressed(p, **arrays))
+        t_fig = time.perf_counter()
+        if figures:
+            from .figures import write_figures  # matplotlib: only for the figures
 
-        report("writing figures", 0)
-        write_figures(folder, robot, g, vjm, diff, rel, force)
-    t_fig = time.perf_counter() - t_fig
+            report("writing figures", 0)
+            write_figures(folder, robot, g, vjm, diff, rel, force)
+        t_fig = time.perf_counter() - t_fig
 
-    counts = vjm["worst"].counts
-    n_ok = counts["ok"]
-    valid = diff.valid
-    max_diff = float(np.max(diff.deflection[valid])) if valid.any() else None
-    max_rel = float(np.max(rel.deflection[valid])) if valid.any() else None
-    summary: dict[str, Any] = {
-        "parastiff_version": __version__,
-        "python": platform.python_version(),
-        "machine": platform.machine(),
-        "grid_points": g.size,
-        "grid": {
-            **g.describe(),
-            "paper_grid": paper_grid,
-            "includes_boundary": bool(np.isclose(g.x.min(), 0) and np.isclose(g.x.max(), 1)),
-        },
-        "point_flags": counts,
-        "parameters": _parameters(robot),
-        "force_N": force,
-        "solver": solver,
-        "time_s": {"vjm": timing["vjm"], "msa": timing["msa"]},
-        "time_s_per_map": {m: {k: results[m][k].time_s for k in results[m]} for m in results},
-        "time_s_note": (
-            "wall time of each method for the four maps over the whole grid "
-            "(3 force maps + worst case), through the batched API, after a one-pose warm-up; "
-            "figures not included"
-        ),
-        "machine_load": {
-            "cpus": os.cpu_count(),
-            "load_average_1min_before": load_before,
-            "load_average_1min_after": _load_average(),
-            "note": "other processes competing for the CPUs inflate the timings",
-        },
-        "msa_time_relative_to_vjm": timing["msa"] / timing["vjm"] if timing["vjm"] > 0 else None,
-        "msa_solver_time_s": solver_times or None,
-        "poses_per_s": {m: 4 * n_ok / timing[m] if timing[m] > 0 else None for m in timing},
-        "max_vjm_msa_difference_m": max_diff,
-        "max_vjm_msa_difference_per_map_m": {
-            k: (float(np.max(d.deflection[d.valid])) if d.valid.any() else None)
-            for k, d in diffs.items()
-        },
-        "max_vjm_msa_relative_difference": max_rel,
-        "max_vjm_msa_stiffness_relative_difference": (
-            float(np.nanmax(k_rel)) if np.isfinite(k_rel).any() else None
-        ),
-        "agreement_threshold": AGREEMENT_THRESHOLD,
-        "agreement_note": AGREEMENT_NOTE,
-        "condition_number": cond_summary,
-        "maps": {
-            k: {
-                key: val
-                for key, val in m.describe().items()
-                if key not in ("method", "solver", "name")
-            }
-            for k, m in vjm.items()
-        },
-        "rotation_max_rad": {
-            k: float(np.nanmax(v)) if n_ok else None
-            for k, (_, v) in rotation_rows(vjm, force).items()
-        },
-        "authors_grid_ranges_mm": reference_ranges(robot),
-        "paper": PAPER_REFERENCE,
-        "claims": paper_claims(robot, vjm, method="vjm") if n_ok else None,
-        "figures_time_s": t_fig,
-    }
-    summary["files"] = [*folder.writes, MARKER]
-    folder.write_text("summary.md", summary_markdown(summary))
-    return folder.finish(jsonable(summary))
+        counts = vjm["worst"].counts
+        n_ok = counts["ok"]
+        valid = diff.valid
+        max_diff = float(np.max(diff.deflection[valid])) if valid.any() else None
+        max_rel = float(np.max(rel.deflection[valid])) if valid.any() else None
+        summary: dict[str, Any] = {
+            "parastiff_version": __version__,
+            "python": platform.python_version(),
+            "machine": platform.machine(),
+            "grid_points": g.size,
+            "grid": {
+                **g.describe(),
+                "paper_grid": paper_grid,
+                "includes_boundary": bool(np.isclose(g.x.min(), 0) and np.isclose(g.x.max(), 1)),
+            },
+            "point_flags": counts,
+            "parameters": _parameters(robot),
+            "force_N": force,
+            "solver": solver,
+            "time_s": {"vjm": timing["vjm"], "msa": timing["msa"]},
+            "time_s_per_map": {m: {k: results[m][k].time_s for k in results[m]} for m in results},
+            "time_s_note": (
+                "wall time of each method for the four maps over the whole grid "
+                "(3 force maps + worst case), through the batched API, after a one-pose warm-up; "
+                "figures not included"
+            ),
+            "machine_load": {
+                "cpus": os.cpu_count(),
+                "load_average_1min_before": load_before,
+                "load_average_1min_after": _load_average(),
+                "note": "other processes competing for the CPUs inflate the timings",
+            },
+            "msa_time_relative_to_vjm": timing["msa"] / timing["vjm"]
+            if timing["vjm"] > 0
+            else None,
+            "msa_solver_time_s": solver_times or None,
+            "poses_per_s": {m: 4 * n_ok / timing[m] if timing[m] > 0 else None for m in timing},
+            "max_vjm_msa_difference_m": max_diff,
+            "max_vjm_msa_difference_per_map_m": {
+                k: (float(np.max(d.deflection[d.valid])) if d.valid.any() else None)
+                for k, d in diffs.items()
+            },
+            "max_vjm_msa_relative_difference": max_rel,
+            "max_vjm_msa_stiffness_relative_difference": (
+                float(np.nanmax(k_rel)) if np.isfinite(k_rel).any() else None
+            ),
+            "agreement_threshold": AGREEMENT_THRESHOLD,
+            "agreement_note": AGREEMENT_NOTE,
+            "condition_number": cond_summary,
+            "maps": {
+                k: {
+                    key: val
+                    for key, val in m.describe().items()
+                    if key not in ("method", "solver", "name")
+                }
+                for k, m in vjm.items()
+            },
+            "rotation_max_rad": {
+                k: float(np.nanmax(v)) if n_ok else None
+                for k, (_, v) in rotation_rows(vjm, force).items()
+            },
+            "authors_grid_ranges_mm": reference_ranges(robot),
+            "paper": PAPER_REFERENCE,
+            "claims": paper_claims(robot, vjm, method="vjm") if n_ok else None,
+            "figures_time_s": t_fig,
+        }
+        summary["files"] = [*folder.writes, MARKER]
+        folder.write_text("summary.md", summary_markdown(summary))
+        return folder.finish(jsonable(summary))
+    finally:
+        folder.release()  # after finish (which released it), a no-op
