@@ -10,12 +10,13 @@ use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn};
 use parastiff::Method;
 use parastiff::batch::{self, Column, Outcome, PoseRows, RowStatus, Summary, WorstCaseOut};
 use parastiff::kinematics::Mechanism;
-use pyo3::exceptions::{PyMemoryError, PyTypeError};
+use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyTuple};
 
 use crate::args::{OnError, method_arg, on_error_arg, rows_arg, wrenches_arg};
 use crate::errors::{Row, core_error, internal};
+use crate::fork;
 
 /// One output array of a batch, allocated by numpy (so a failed allocation is a
 /// `MemoryError`, not an abort) and written in place by the core.
@@ -70,17 +71,24 @@ where
 {
     let mut interrupt: Option<PyErr> = None;
     let result = py.detach(|| {
-        let mut cancel = || {
-            Python::attach(|py| match py.check_signals() {
-                Ok(()) => false,
-                Err(e) => {
-                    interrupt = Some(e);
-                    true
-                }
-            })
-        };
-        catch_unwind(AssertUnwindSafe(|| body(&mut cancel)))
+        fork::in_a_live_pool(|| {
+            let mut cancel = || {
+                Python::attach(|py| match py.check_signals() {
+                    Ok(()) => false,
+                    Err(e) => {
+                        interrupt = Some(e);
+                        true
+                    }
+                })
+            };
+            catch_unwind(AssertUnwindSafe(|| body(&mut cancel)))
+        })
     });
+    let result = result.map_err(|e| {
+        PyRuntimeError::new_err(format!(
+            "cannot start the worker threads of this forked process: {e}"
+        ))
+    })?;
     match result {
         Err(payload) => Err(internal(py, payload.as_ref())),
         Ok(Err(e)) => Err(core_error(py, &e, None)),

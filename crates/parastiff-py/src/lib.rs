@@ -9,6 +9,7 @@
 mod args;
 mod batch;
 mod errors;
+mod fork;
 mod legs;
 mod model;
 mod rotation;
@@ -23,6 +24,7 @@ use pyo3::types::PyTuple;
 /// Native core of parastiff (import :mod:`parastiff` instead).
 #[pymodule]
 fn _parastiff(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    fork::remember_process();
     let py = m.py();
     m.add_class::<tripteron::PyTripteron>()?;
     m.add_class::<model::PyModel>()?;
