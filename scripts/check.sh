@@ -50,6 +50,13 @@ step "layers of the core (scripts/check_layers.py)"
 "${PYTHON:-python3}" scripts/check_layers.py
 step "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
+# The core's API docs, as docs.rs would build them: a broken intra-doc link, an unclosed HTML
+# tag or a bare URL in a doc comment is an error, not a warning nobody reads. `-p parastiff`
+# resolves some dependencies' features apart from the workspace's, so their metadata is checked
+# once more here (about 80 s wall on 2 cores); `--workspace` would share clippy's but document
+# the bindings and the benches too.
+step "cargo doc -p parastiff (RUSTDOCFLAGS=-D warnings)"
+RUSTDOCFLAGS="-D warnings" cargo doc -p parastiff --no-deps
 # The core's unit tests (its libtest harness: the whole library compiled again, with 52 tests)
 # at opt-level 0, where they compile in a twentieth of the time and run in 3 s instead of 0.4 s;
 # at opt-level 1 that compile was the test command's longest step. `--lib` builds nothing that
@@ -101,6 +108,11 @@ step "pip install .[test] (builds the abi3 wheel with maturin, cargo's dev profi
 MATURIN_PEP517_ARGS="--profile dev" "$VPY" -m pip install ".[test]"
 step "pytest"
 "$VPY" -m pytest -q
+# The examples in the package's docstrings, run against the installed wheel: `--pyargs` imports
+# `parastiff` from the virtual environment (the source tree, python/parastiff, lacks the
+# compiled `_parastiff`), and `--doctest-modules` collects every module's examples.
+step "pytest --doctest-modules (the package's docstring examples)"
+"$VPY" -m pytest -q --doctest-modules --pyargs parastiff
 step "stubtest"
 "$VPY" -m mypy.stubtest parastiff._parastiff
 step "ruff"

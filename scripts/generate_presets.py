@@ -55,8 +55,8 @@ def frame(xyz, rpy):
     return f"{{ xyz = {vec(xyz)}, rpy = {vec(rpy)} }}"
 
 
-# The Tripteron's leg bases (SPEC §2, `TripteronLeg::base()`): X: Ty(1)·Ry(π/2)·Rz(π),
-# Y: Tz(1)·Rx(−π/2), Z: identity.
+# The Tripteron's leg bases (docs/conventions.md "The legs", `TripteronLeg::base()`):
+# X: Ty(1)·Ry(π/2)·Rz(π), Y: Tz(1)·Rx(−π/2), Z: identity.
 TRIPTERON_ROTATIONS = {
     "X": matmul(rot_y(math.pi / 2), rot_z(math.pi)),
     "Y": rot_x(-math.pi / 2),

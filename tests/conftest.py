@@ -7,7 +7,7 @@ import pytest
 
 import parastiff as ps
 
-#: Interior of the workspace cube, away from the singular cube edges (SPEC §4).
+#: Interior of the workspace cube, away from the singular cube edges (docs/conventions.md).
 LO, HI = 0.05, 0.95
 
 

@@ -113,7 +113,8 @@ def test_batch_equals_loop(robot: ps.Tripteron, points: np.ndarray) -> None:
 
 
 def test_centre_compliance(robot: ps.Tripteron) -> None:
-    """SPEC §5: at the cube centre the translational compliances are equal, ≈ 1.203e-6 m/N."""
+    """docs/conventions.md, 'What "correct" means': at the cube centre the translational
+    compliances are equal, ≈ 1.203e-6 m/N."""
     c = np.linalg.inv(robot.stiffness(CENTRE, method="msa"))
     diag = np.diag(c)[:3]
     assert diag == pytest.approx([1.203e-6] * 3, rel=1e-3)
@@ -309,7 +310,7 @@ def test_elements_per_link_does_not_change_msa(robot: ps.Tripteron, points: np.n
 
 
 def test_rigid_links_leave_the_actuators() -> None:
-    """SPEC §5: E, G → ∞ gives C_tt → diag(1/k_a)."""
+    """docs/conventions.md, 'What "correct" means': E, G → ∞ gives C_tt → diag(1/k_a)."""
     k_a = 1e6
     rigid = ps.Tripteron(young_modulus=1e22, shear_modulus=1e22, actuator_stiffness=k_a)
     for k in rigid.stiffness(regular_points(5), method="vjm"):
@@ -360,7 +361,7 @@ def test_compliance_is_the_inverse(robot: ps.Tripteron, points: np.ndarray) -> N
     np.testing.assert_array_equal(c, np.swapaxes(c, 1, 2))
     assert rel_err(c, np.linalg.inv(k)) < 1e-9
     assert robot.compliance(CENTRE).shape == (6, 6)
-    # The paper's centre compliance (SPEC §4): C_xx ≈ 1.203e-6 m/N.
+    # The paper's centre compliance (conventions.md, "The paper's robot"): C_xx ≈ 1.203e-6 m/N.
     assert robot.compliance(CENTRE)[0, 0] == pytest.approx(1.203e-6, rel=1e-3)
 
 

@@ -169,7 +169,7 @@ def test_stiffness_text():
     d = json.loads(run("stiffness", "0.5", "0.5", "0.5", "--json").stdout)
     np.testing.assert_allclose(
         np.diag(d["translational_compliance"]), 1.203e-6, rtol=1e-3
-    )  # SPEC §5
+    )  # docs/conventions.md, 'What "correct" means'
 
 
 def test_cli_has_no_linear_algebra():

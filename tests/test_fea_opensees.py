@@ -3,8 +3,9 @@ closed forms and against parastiff.
 
 The frame builder is first checked against closed forms that use neither parastiff nor
 OpenSees (a cantilever, rotational springs behind a rigid offset, Gough–Stewart two-force
-struts), then against ``ps.Tripteron`` (legs built here from the SPEC geometry), then — once
-``ps.Model`` exists — against the ``tripteron-platform`` and ``gough-stewart`` presets.
+struts), then against ``ps.Tripteron`` (legs built here from the geometry of
+``docs/conventions.md``), then — once ``ps.Model`` exists — against the ``tripteron-platform``
+and ``gough-stewart`` presets.
 """
 
 from __future__ import annotations
@@ -198,9 +199,10 @@ def test_two_force_struts_equal_the_closed_form(seed: int) -> None:
     assert rel_err(stiffness_by_opensees(legs, p), expected) < 1e-10
 
 
-# ---- (c) the paper's Tripteron, legs from the SPEC geometry --------------------------------
+# ---- (c) the paper's Tripteron, legs from docs/conventions.md -----------------------------
 
-#: SPEC §2: each leg's base frame (origin, rotation); the actuator axis is its local z.
+#: docs/conventions.md, "The legs": each leg's base frame (origin, rotation); the actuator
+#: axis is its local z.
 TRIPTERON_BASES = {
     "X": (np.array([0.0, 1.0, 0.0]), rot("y", np.pi / 2) @ rot("z", np.pi)),
     "Y": (np.array([0.0, 0.0, 1.0]), rot("x", -np.pi / 2)),
@@ -211,10 +213,10 @@ ALUMINIUM_ROD = rod(0.15, 7.0e10, 2.55e10)
 
 
 def tripteron_legs(p: np.ndarray) -> list[dict[str, Any]]:
-    """P-R-R-R legs at platform point ``p`` (SPEC §2, elbow branch ``sin q₂ > 0``)."""
+    """P-R-R-R legs at platform point ``p`` (``docs/conventions.md``, elbow ``sin q₂ > 0``)."""
     legs = []
     for name, (origin, base) in TRIPTERON_BASES.items():
-        axis = np.round(base[:, 2])  # exactly ±e_i (SPEC: the actuator axes are X, Y, Z)
+        axis = np.round(base[:, 2])  # exactly ±e_i: the actuator axes are X, Y, Z (conventions.md)
         x, y, d = base.T @ (p - origin)
         c2 = (x * x + y * y - 2 * LINK**2) / (2 * LINK**2)
         q1 = np.arctan2(y, x) - np.arctan2(LINK * np.sqrt(1 - c2 * c2), LINK * (1 + c2))

@@ -87,7 +87,7 @@ def test_bad_points_and_bad_wrenches_are_both_invalid_rows(robot) -> None:
     assert status.tolist() == ["ok", "invalid", "invalid", "invalid"]
     assert np.isnan(t[1:]).all() and np.isfinite(t[0]).all()
     # A bad wrench at a pose that fails too: the row has the pose's status (as documented).
-    points[3] = [0.0, 0.0, 0.5]  # on leg Z's actuator line: Z folds (SPEC §4)
+    points[3] = [0.0, 0.0, 0.5]  # on leg Z's actuator line: Z folds (docs/conventions.md)
     _, status = robot.deflection(points, _wrenches(len(POINTS)), on_error="status")
     assert status.tolist() == ["ok", "invalid", "invalid", "singular"]
 

@@ -150,7 +150,7 @@ def test_chunks_and_progress_give_the_same_map(robot):
 def test_cube_centre_and_parameters(robot):
     m = ps.deflection_map(robot, ps.grid(3), FX)
     centre = np.flatnonzero(np.all(m.points == 0.5, axis=1))[0]
-    assert m.deflection[centre] == pytest.approx(1000 * 1.203e-6, rel=1e-3)  # SPEC §5
+    assert m.deflection[centre] == pytest.approx(1000 * 1.203e-6, rel=1e-3)  # conventions.md
     stiff = ps.deflection_map(ps.Tripteron(actuator_stiffness=1e7), ps.grid(3), FX)
     assert stiff.deflection[centre] < 0.5 * m.deflection[centre]
 

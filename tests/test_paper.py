@@ -172,7 +172,7 @@ def test_paper_summary_json(paper_run):
     load = s["machine_load"]  # timings are read against the competition for the CPUs
     assert load["cpus"] == os.cpu_count()
     assert load["load_average_1min_before"] >= 0 and load["load_average_1min_after"] >= 0
-    assert 0 <= s["max_vjm_msa_difference_m"] <= 1e-11 * 2e-3  # SPEC §5: 1e-11 relative
+    assert 0 <= s["max_vjm_msa_difference_m"] <= 1e-11 * 2e-3  # conventions.md: 1e-11 relative
     assert s["parameters"]["link_lengths"] == [0.75, 0.75]
     assert s["parameters"]["actuator_stiffness"] == 1e6
     assert s["grid"]["includes_boundary"] is True

@@ -19,7 +19,7 @@ import parastiff as ps
 from parastiff.pose_status import FLAGS, pose_flags
 
 OK_POINT = [0.5, 0.5, 0.5]
-SINGULAR_POINT = [0.0, 0.0, 0.5]  # on leg Z's actuator line x = y = 0: Z folds (SPEC §4)
+SINGULAR_POINT = [0.0, 0.0, 0.5]  # on leg Z's actuator line x = y = 0: Z folds (conventions.md)
 UNREACHABLE_POINT = [1.6, 0.5, 0.5]  # 1.68 m from legs Y's and Z's lines > l1 + l2 = 1.5 m
 INVALID_POINT = [np.nan, 0.0, 0.0]
 POINTS = np.array([OK_POINT, SINGULAR_POINT, UNREACHABLE_POINT, INVALID_POINT])
@@ -60,7 +60,7 @@ def _alone(robot, name, args, point):
 
 def _line_distances(p):
     """Distances of ``p`` to the actuator lines of legs X (y = 1, z = 0), Y (x = 0, z = 1) and
-    Z (x = y = 0), SPEC §2."""
+    Z (x = y = 0), docs/conventions.md "The legs"."""
     x, y, z = p
     return np.array([np.hypot(y - 1, z), np.hypot(x, z - 1), np.hypot(x, y)])
 

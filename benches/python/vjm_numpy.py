@@ -1,17 +1,17 @@
 """Vectorised pure-NumPy VJM stiffness model of the Tripteron -- a speed baseline.
 
 This module is *not* part of the ``parastiff`` library.  It re-implements the
-virtual-joint model (VJM) of the paper (sections II-IV) with the corrections of
-``SPEC.md`` (section 3, eq. 13) in plain NumPy, vectorised over poses, so that the
+virtual-joint model (VJM) of the paper (sections II-IV) with the corrected eq. 13 of
+``docs/paper.md`` (section 1) in plain NumPy, vectorised over poses, so that the
 benchmark report can compare the Rust implementation against a reasonable
 "best effort" Python baseline rather than against the paper's per-pose loop.
 
-Model (SPEC section 2): three legs X, Y, Z, each an elastic prismatic actuator
-(stiffness ``ka``) followed by a planar 2R chain whose three passive revolute axes
-are parallel to the actuator axis ``a``.  Virtual joints per leg (13): the actuator
-spring, and a 6-DOF spring at the end of each link with the Euler-Bernoulli tip
-compliance ``inv(K22)`` expressed in the link's local frame (x along the link,
-z = a, y = z x x).
+Model (``docs/conventions.md``, "The legs"): three legs X, Y, Z, each an elastic
+prismatic actuator (stiffness ``ka``) followed by a planar 2R chain whose three
+passive revolute axes are parallel to the actuator axis ``a``.  Virtual joints per
+leg (13): the actuator spring, and a 6-DOF spring at the end of each link with the
+Euler-Bernoulli tip compliance ``inv(K22)`` expressed in the link's local frame
+(x along the link, z = a, y = z x x).
 
 Conventions: twist ``t = [dx, dy, dz, rx, ry, rz]`` and wrench
 ``w = [fx, fy, fz, mx, my, mz]``, both in the global frame at the platform point;
@@ -21,7 +21,7 @@ Per leg::
 
     C0 = J_theta K_theta^-1 J_theta^T          (sum of spring compliances)
     K0 = inv(C0)
-    Kc = K0 - K0 Jq (Jq^T K0 Jq)^-1 Jq^T K0   (SPEC section 3, corrected eq. 13)
+    Kc = K0 - K0 Jq (Jq^T K0 Jq)^-1 Jq^T K0   (docs/paper.md section 1, corrected eq. 13)
 
 and the robot stiffness is the sum over the three legs.  The only Python loops
 are over the 3 legs and the 2 link springs; every pose-dependent quantity is a
@@ -62,8 +62,8 @@ def _rz(t: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-#: Leg base frames (SPEC section 2 table): name -> (origin, rotation).  The third
-#: column of the rotation is the actuator axis ``a``.
+#: Leg base frames (``docs/conventions.md``, "The legs", first table): name -> (origin,
+#: rotation).  The third column of the rotation is the actuator axis ``a``.
 LEGS: dict[str, tuple[np.ndarray, np.ndarray]] = {
     "X": (np.array([0.0, 1.0, 0.0]), _ry(np.pi / 2) @ _rz(np.pi)),
     "Y": (np.array([0.0, 0.0, 1.0]), _rx(-np.pi / 2)),

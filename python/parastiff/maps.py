@@ -2,9 +2,10 @@
 
 A deflection map is the platform's small displacement (twist) under one load at every
 point of a grid, with a per-point flag from the core (see :mod:`parastiff.pose_status`):
-``"ok"``, ``"singular"`` (a leg folds), ``"unreachable"`` (SPEC §4), ``"invalid"`` or
-``"failed"``. Flagged points carry NaN values: they are never computed silently and are
-left out of colour scales. The result is a :class:`~parastiff.map_result.DeflectionMap`.
+``"ok"``, ``"singular"`` (a leg folds), ``"unreachable"`` (``docs/conventions.md``, "Singular
+and unreachable poses"), ``"invalid"`` or ``"failed"``. Flagged points carry NaN values: they
+are never computed silently and are left out of colour scales. The result is a
+:class:`~parastiff.map_result.DeflectionMap`.
 
 The robot is anything with the batch API (``ps.Tripteron``, ``ps.Model``): ``deflection``,
 ``worst_case``, ``inverse_kinematics`` (or ``status``), with ``on_error="status"``. A model's

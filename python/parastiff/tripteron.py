@@ -40,7 +40,8 @@ SOLID_SECTION_KEYWORDS: tuple[str, ...] = tuple(
     k for k in TRIPTERON_DEFAULTS if k not in _OTHER_SECTIONS
 )
 
-#: The Tripteron's workspace, the 1 m cube ``(lo, hi)`` in m (SPEC §2): the region of its maps.
+#: The Tripteron's workspace, the 1 m cube ``(lo, hi)`` in m (``docs/conventions.md``, "Frames,
+#: twists, wrenches, K"): the region of its maps.
 TRIPTERON_REGION: tuple[tuple[float, float, float], tuple[float, float, float]] = (
     (0.0, 0.0, 0.0),
     (1.0, 1.0, 1.0),

@@ -13,7 +13,8 @@ use crate::legs::{legs_to_py, plot_forward};
 use crate::tripteron_params::{Keywords, Pair, params_hash, section_name};
 
 /// The Tripteron parallel manipulator: three orthogonal P-R-R-R legs X, Y, Z over the
-/// workspace cube ``[0, 1]³`` m (SPEC §2). The defaults are the paper's robot.
+/// workspace cube ``[0, 1]³`` m (``docs/conventions.md``, "The legs"). The defaults are the
+/// paper's robot.
 ///
 /// Every parameter is keyword-only, in SI units, validated at construction (a NaN, infinite or
 /// non-positive value raises :class:`InvalidParameterError`), and readable back as an

@@ -1,4 +1,5 @@
-//! SPEC §5, beam element: rigid-body null space, symmetry, closed-form cantilever compliance.
+//! `docs/conventions.md`, 'What "correct" means', beam element: rigid-body null space,
+//! symmetry, closed-form cantilever compliance.
 
 use nalgebra::{Matrix6, Point3, Rotation3, SVector, Vector3};
 use parastiff::spatial::twist_transport;
@@ -77,7 +78,8 @@ fn beam_k11_and_k22_are_as_printed_in_the_paper() {
     assert_eq!(k11[(1, 5)], 6.0 * ei_z / (l * l));
     assert_eq!(k22[(1, 5)], -6.0 * ei_z / (l * l));
     assert_eq!(k21, k12.transpose());
-    // SPEC §3.2: the standard K₁₂ has +6EI_z/L² at (v₁, θz₂), the printed one has −.
+    // docs/paper.md, section 2: the standard K₁₂ has +6EI_z/L² at (v₁, θz₂), the printed one
+    // has −.
     assert_eq!(k12[(1, 5)], 6.0 * ei_z / (l * l));
 }
 

@@ -5,18 +5,7 @@
 use parastiff::nalgebra::{Matrix6, Vector6};
 use parastiff::{Error, analysis};
 
-/// A deterministic generator of `f64` in [−1, 1).
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
+use crate::common::Lcg;
 
 fn not_positive_definite() -> Error {
     Error::SingularSystem {
@@ -32,15 +21,15 @@ fn deflection_refuses_and_solves_as_nalgebras_cholesky() {
     let mut rng = Lcg(11);
     let mut solved = 0;
     for n in 0..3000 {
-        let a = Matrix6::from_fn(|_, _| rng.next());
+        let a = Matrix6::from_fn(|_, _| rng.next_signed());
         let shift = (n % 7) as f64 * 0.5 - 1.0;
-        let scale = 10f64.powf(10.0 * rng.next());
+        let scale = 10f64.powf(10.0 * rng.next_signed());
         let mut k = (a * a.transpose() * 0.2 + Matrix6::identity() * shift) * scale;
         if n % 11 == 0 {
             // Only the lower triangle is read, as by nalgebra's Cholesky.
             k[(1, 4)] = f64::NAN;
         }
-        let w = Vector6::from_fn(|_, _| rng.next() * 1e3);
+        let w = Vector6::from_fn(|_, _| rng.next_signed() * 1e3);
         let reference = k.cholesky().map(|c| c.solve(&w));
         match (analysis::deflection(&k, &w), reference) {
             (Ok(t), Some(r)) => {
@@ -95,7 +84,7 @@ fn deflection_errors_come_in_their_order() {
 fn translational_compliance_is_the_block_of_the_inverse() {
     let mut rng = Lcg(5);
     for n in 0..500 {
-        let a = Matrix6::from_fn(|_, _| rng.next());
+        let a = Matrix6::from_fn(|_, _| rng.next_signed());
         let k = (a * a.transpose() + Matrix6::identity() * 0.1) * 1e6;
         let c = analysis::translational_compliance(&k).unwrap();
         let inverse = k.cholesky().unwrap().inverse();

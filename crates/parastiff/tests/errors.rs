@@ -1,4 +1,5 @@
-//! SPEC §4: singular and unreachable poses and bad parameters give typed errors.
+//! `docs/conventions.md`, "Singular and unreachable poses": singular and unreachable poses and
+//! bad parameters give typed errors.
 
 use nalgebra::Vector6;
 use parastiff::{

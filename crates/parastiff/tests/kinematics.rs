@@ -51,7 +51,7 @@ fn inverse_then_forward_kinematics_returns_the_pose_for_both_branches() {
 
 #[test]
 fn elbow_branch_matches_the_global_criterion() {
-    // sin q₂ > 0 ⇔ ((B − C) × (P − B)) · axis > 0 (SPEC §2).
+    // sin q₂ > 0 ⇔ ((B − C) × (P − B)) · axis > 0 (docs/conventions.md, "The legs").
     for elbow in [Elbow::Positive, Elbow::Negative] {
         let robot = Tripteron::new(TripteronParams {
             elbow,

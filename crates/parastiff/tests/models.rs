@@ -1,5 +1,6 @@
-//! SPEC §5: VJM and MSA (dense, sparse, chain) agree; K is symmetric positive definite;
-//! passive motions cost no force; physics limits; subdivision invariance.
+//! `docs/conventions.md`, 'What "correct" means': VJM and MSA (dense, sparse, chain) agree;
+//! K is symmetric positive definite; passive motions cost no force; physics limits;
+//! subdivision invariance.
 
 use crate::common;
 

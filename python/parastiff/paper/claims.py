@@ -24,8 +24,8 @@ __all__ = ["leg_distances", "paper_claims"]
 def leg_distances(points: Any) -> np.ndarray:
     """Distance (m) of each point from each leg's actuator line, shape ``(N, 3)``, legs X, Y, Z.
 
-    Actuator lines of the Tripteron (SPEC §2): X: ``y = 1, z = 0``; Y: ``x = 0, z = 1``;
-    Z: ``x = 0, y = 0``.
+    Actuator lines of the Tripteron (``docs/conventions.md``, "The legs"): X: ``y = 1, z = 0``;
+    Y: ``x = 0, z = 1``; Z: ``x = 0, y = 0``.
     """
     p = np.atleast_2d(np.asarray(points, dtype=float))
     x, y, z = p[:, 0], p[:, 1], p[:, 2]

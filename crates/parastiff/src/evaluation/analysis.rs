@@ -269,7 +269,7 @@ pub fn translational_compliance(k: &Matrix6<f64>) -> Result<Matrix3<f64>> {
     Ok(c)
 }
 
-/// The worst case over force directions (SPEC §2).
+/// The worst case over force directions (`docs/conventions.md`, "Frames, twists, wrenches, `K`").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorstCase {
     /// The largest translational deflection `F · λ_max(C_tt)`, m.

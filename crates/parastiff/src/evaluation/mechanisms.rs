@@ -31,7 +31,8 @@ impl Tripteron {
     }
 
     /// The worst translational deflection (m) over all force directions of magnitude `force`
-    /// (N) at `p`: `force · λ_max(C_tt)` (SPEC §2), with the direction that attains it.
+    /// (N) at `p`: `force · λ_max(C_tt)` (`docs/conventions.md`), with the direction that
+    /// attains it.
     pub fn max_deflection(
         &self,
         pose: impl IntoPose,

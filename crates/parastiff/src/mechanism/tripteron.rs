@@ -1,4 +1,5 @@
-//! The Tripteron of the paper: three orthogonal P-R-R-R legs (SPEC §2, paper eqs. 1–7, 9–10).
+//! The Tripteron of the paper: three orthogonal P-R-R-R legs (`docs/conventions.md`, paper
+//! eqs. 1–7, 9–10).
 //!
 //! Its one-pose methods (`stiffness`, `deflection`, `max_deflection`, `condition_number`) are
 //! defined in the evaluation layer (`evaluation/mechanisms.rs`), which knows
@@ -160,7 +161,8 @@ impl TripteronParams {
     }
 }
 
-/// The Tripteron parallel manipulator (SPEC §2): legs X, Y, Z, workspace the cube `[0, 1]³` m.
+/// The Tripteron parallel manipulator (`docs/conventions.md`, "The legs"): legs X, Y, Z,
+/// workspace the cube `[0, 1]³` m.
 ///
 /// # Example
 /// ```

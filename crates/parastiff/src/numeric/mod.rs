@@ -8,3 +8,6 @@ pub(crate) mod interop;
 pub(crate) mod lane;
 pub(crate) mod larger;
 pub mod spatial;
+// The unit tests' random inputs, in test builds only (no part of the API).
+#[cfg(test)]
+pub(crate) mod test_rng;

@@ -229,16 +229,12 @@ pub fn accuracy(scale: f64, error: f64, method: &'static str, bound: f64) -> Res
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::numeric::test_rng::Lcg;
 
     /// A deterministic matrix `A` with entries in [−1, 1).
     pub(super) fn matrix(seed: u64) -> Matrix6<f64> {
-        let mut state = seed;
-        Matrix6::from_fn(|_, _| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        })
+        let mut rng = Lcg(seed);
+        Matrix6::from_fn(|_, _| rng.next_signed())
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! The Euler–Bernoulli space-frame beam element (SPEC §3.2) and its cantilever compliance.
+//! The Euler–Bernoulli space-frame beam element (`docs/paper.md`, section 2) and its cantilever
+//! compliance.
 //!
 //! Local frame: `x` along the beam from node 1 to node 2, `y` and `z` the section's principal
 //! axes. Nodal displacement order at each node: `[u, v, w, θx, θy, θz]`; the element maps
@@ -122,7 +123,7 @@ impl Beam {
     ///        6EI_y/L² ⋯ 2EI_y/L; −6EI_z/L² ⋯ 2EI_z/L]
     /// K₂₂ = K₁₁ with the signs of the 6EI/L² terms flipped
     /// ```
-    /// (The paper's printed `K₁₂` carries the `K₂₁` signs; SPEC §3.2.)
+    /// (The paper's printed `K₁₂` carries the `K₂₁` signs; `docs/paper.md`, section 2.)
     pub fn local_blocks(&self) -> [[Matrix6<f64>; 2]; 2] {
         let Rigidity { ea, ei_y, ei_z, gj } = self.rigidity;
         let l = self.length;
@@ -379,22 +380,15 @@ impl PosedBeam {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A deterministic stream in `[lo, hi)` (LCG), for random beams.
-    fn lcg(state: &mut u64, lo: f64, hi: f64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((*state >> 11) as f64 / (1u64 << 53) as f64)
-    }
+    use crate::numeric::test_rng::Lcg;
 
     /// The closed form `K₂₂⁻¹` the chain condensation uses against the Cholesky inverse of the
     /// element block it replaced, at random lengths and rigidities spanning several decades.
     #[test]
     fn tip_compliance_equals_cholesky_inverse_of_k22() {
-        let mut s = 7u64;
+        let mut s = Lcg(7);
         for _ in 0..500 {
-            let mut decade = |lo: f64, hi: f64| 10f64.powf(lcg(&mut s, lo, hi));
+            let mut decade = |lo: f64, hi: f64| 10f64.powf(s.next_in(lo, hi));
             let beam = Beam {
                 length: decade(-3.0, 1.0),
                 rigidity: Rigidity {

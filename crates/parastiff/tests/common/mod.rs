@@ -4,16 +4,29 @@
 use nalgebra::{Matrix6, Point3};
 use parastiff::{Elbow, Material, Section, TripteronParams};
 
-/// A tiny deterministic generator (64-bit LCG), so tests need no extra dependency.
+/// A tiny deterministic generator (64-bit LCG, Knuth's MMIX constants), so tests need no extra
+/// dependency. The suite's one copy: the core's unit tests have the same generator
+/// (`numeric::test_rng`, crate-private, which an integration test cannot reach).
 pub struct Lcg(pub u64);
 
 impl Lcg {
-    pub fn next_f64(&mut self) -> f64 {
+    /// Advances the state and returns it.
+    pub fn next_u64(&mut self) -> u64 {
         self.0 = self
             .0
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        self.0
+    }
+
+    /// Uniform in `[0, 1)`: the top 53 bits over 2⁵³.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in `[-1, 1)`: the top 53 bits over 2⁵², minus 1 (`deflection_solve`'s matrices).
+    pub fn next_signed(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
     }
 
     /// A point in `[lo, hi]³`.

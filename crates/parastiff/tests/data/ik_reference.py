@@ -6,7 +6,7 @@ exactly), computes with 60 significant digits (mpmath), from the exact binary va
 point's coordinates:
 
 - the planar 2R solution: sin q2, cos q1, sin q1 (paper eqs. 3-7);
-- the Z leg's VJM Cartesian stiffness K_c (SPEC 3.1: K0 = C^-1 with C the sum of the
+- the Z leg's VJM Cartesian stiffness K_c (docs/paper.md section 1: K0 = C^-1 with C the sum of the
   transported spring compliances, K_c = K0 - K0 Jq (Jq^T K0 Jq)^-1 Jq^T K0), for the paper's
   robot (l1 = l2 = 0.75 m, solid circle 0.15 m, E = 7e10 Pa, G = 2.55e10 Pa, k_a = 1e6 N/m).
 

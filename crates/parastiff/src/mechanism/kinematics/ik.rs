@@ -57,7 +57,7 @@ pub(crate) mod sincos;
 mod start;
 mod strut_start;
 #[cfg(test)]
-pub(crate) mod tests;
+mod tests;
 
 use nalgebra::{Isometry3, Matrix6, SMatrix, Translation3, Vector6};
 

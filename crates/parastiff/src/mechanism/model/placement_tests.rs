@@ -10,7 +10,7 @@ use super::pose::checked_placement;
 use super::{ChainItem, IkSettings, Model};
 use crate::error::Error;
 use crate::mechanism::kinematics::chain::{PlacedJoint, forward_placing};
-use crate::mechanism::kinematics::ik::tests::Lcg;
+use crate::numeric::test_rng::Lcg;
 use crate::structure::leg::{Element, JointKind, PosedLeg};
 use crate::{Mechanism, Tripteron};
 
@@ -69,9 +69,14 @@ fn placed_legs_pass_the_full_validation_on_a_grid_and_at_random_hexapod_poses() 
     assert!(hexapod.sound.iter().all(|s| *s));
     let mut rng = Lcg(5);
     for _ in 0..100 {
-        let t = Vector3::new(0.1 * rng.next(), 0.1 * rng.next(), 0.8 + 0.1 * rng.next());
-        let axis = Vector3::new(rng.next(), rng.next(), rng.next()).normalize();
-        let r = UnitQuaternion::from_scaled_axis(axis * 0.2 * rng.next());
+        let t = Vector3::new(
+            0.1 * rng.next_signed(),
+            0.1 * rng.next_signed(),
+            0.8 + 0.1 * rng.next_signed(),
+        );
+        let axis =
+            Vector3::new(rng.next_signed(), rng.next_signed(), rng.next_signed()).normalize();
+        let r = UnitQuaternion::from_scaled_axis(axis * 0.2 * rng.next_signed());
         assert!(check(
             &hexapod,
             &Isometry3::from_parts(Translation3::from(t), r)

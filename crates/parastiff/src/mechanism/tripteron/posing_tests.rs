@@ -3,13 +3,13 @@
 use nalgebra::{Point3, Vector3};
 
 use super::{FrameLanes, places, rotate, to_local};
-use crate::mechanism::kinematics::ik::tests::Lcg;
 use crate::mechanism::tripteron::TripteronLeg;
+use crate::numeric::test_rng::Lcg;
 
 /// Coordinates that exercise every sign of zero and rounding: ±0, tiny, huge, random.
 fn coordinates(rng: &mut Lcg) -> Vec<f64> {
     let mut v = vec![0.0, -0.0, 1.0, -1.0, 0.5, 1e-300, -1e-300, 1e200, -3.75];
-    v.extend((0..6).map(|_| 2.0 * rng.next()));
+    v.extend((0..6).map(|_| 2.0 * rng.next_signed()));
     v
 }
 

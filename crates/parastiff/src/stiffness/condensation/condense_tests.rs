@@ -4,6 +4,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::*;
 use crate::mechanism::kinematics::Mechanism;
+use crate::numeric::test_rng::Lcg;
 use crate::{Model, Tripteron};
 
 /// A beam callback as a plain function.
@@ -118,22 +119,14 @@ fn mixed_and_failing_legs_fall_back_to_one_at_a_time() {
     );
 }
 
-/// A deterministic stream in `[0, 1)` (LCG).
-fn uniform(state: &mut u64) -> f64 {
-    *state = state
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    (*state >> 11) as f64 / (1u64 << 53) as f64
-}
-
 /// One random change to `leg`: an element removed, duplicated or swapped with its
 /// neighbour, a joint made elastic or passive or of the other kind, a beam subdivided, or a
 /// number made NaN, ∞, zero or negative (what a hand-built `PosedLeg` may hold).
-fn mutate(leg: &mut PosedLeg, s: &mut u64) {
+fn mutate(leg: &mut PosedLeg, s: &mut Lcg) {
     let n = leg.elements.len();
-    let i = ((uniform(s) * n as f64) as usize).min(n - 1);
-    let bad = [f64::NAN, f64::INFINITY, 0.0, -1.0, 1e300][(uniform(s) * 5.0) as usize % 5];
-    match (uniform(s) * 7.0) as usize {
+    let i = ((s.next_f64() * n as f64) as usize).min(n - 1);
+    let bad = [f64::NAN, f64::INFINITY, 0.0, -1.0, 1e300][(s.next_f64() * 5.0) as usize % 5];
+    match (s.next_f64() * 7.0) as usize {
         0 if n > 1 => {
             leg.elements.remove(i);
         }
@@ -161,7 +154,7 @@ fn mutate(leg: &mut PosedLeg, s: &mut u64) {
         }
         5 => {
             if let Element::Beam(b) = &mut leg.elements[i] {
-                b.elements = 1 + (uniform(s) * 3.0) as usize;
+                b.elements = 1 + (s.next_f64() * 3.0) as usize;
             }
         }
         _ => match &mut leg.elements[i] {
@@ -192,16 +185,16 @@ fn mutation_sources() -> [Vec<PosedLeg>; 2] {
 fn mutated_legs_agree_with_one_leg_at_a_time() {
     let sources = mutation_sources();
     let chain: Spring = |elements| elements.max(1);
-    let mut s = 11u64;
+    let mut s = Lcg(11);
     let mut compared = [0usize; 2];
     for _ in 0..3000 {
-        let source = &sources[(uniform(&mut s) * 2.0) as usize % 2];
-        let count = 1 + (uniform(&mut s) * 6.0) as usize;
+        let source = &sources[(s.next_f64() * 2.0) as usize % 2];
+        let count = 1 + (s.next_f64() * 6.0) as usize;
         let mut legs: Vec<PosedLeg> = (0..count)
             .map(|i| source[i % source.len()].clone())
             .collect();
-        for _ in 0..(uniform(&mut s) * 3.0) as usize {
-            let k = (uniform(&mut s) * count as f64) as usize % count;
+        for _ in 0..(s.next_f64() * 3.0) as usize {
+            let k = (s.next_f64() * count as f64) as usize % count;
             mutate(&mut legs[k], &mut s);
         }
         for spring in [springs()[0], chain] {
@@ -260,19 +253,19 @@ fn sets_condensed_together_agree_with_each_set_alone() {
     };
     let rename = |e: Error| crate::stiffness::msa::for_method(e, "renamed");
     let spring = springs()[1];
-    let mut s = 5u64;
+    let mut s = Lcg(5);
     let mut compared = [0usize; 3];
     for _ in 0..400 {
-        let source = &sources[(uniform(&mut s) * 2.0) as usize % 2];
-        let rows = 1 + (uniform(&mut s) * 9.0) as usize;
+        let source = &sources[(s.next_f64() * 2.0) as usize % 2];
+        let rows = 1 + (s.next_f64() * 9.0) as usize;
         let mut block: Vec<Option<Vec<PosedLeg>>> = Vec::new();
         for _ in 0..rows {
             let mut legs = source.clone();
-            for _ in 0..(uniform(&mut s) * 1.6) as usize {
-                let k = (uniform(&mut s) * legs.len() as f64) as usize % legs.len();
+            for _ in 0..(s.next_f64() * 1.6) as usize {
+                let k = (s.next_f64() * legs.len() as f64) as usize % legs.len();
                 mutate(&mut legs[k], &mut s);
             }
-            block.push((uniform(&mut s) > 0.15).then_some(legs));
+            block.push((s.next_f64() > 0.15).then_some(legs));
         }
         let sets: Vec<Option<&[PosedLeg]>> = block.iter().map(|b| b.as_deref()).collect();
         let mut out: Vec<Result<Matrix6<f64>>> = vec![Err(absent()); rows];

@@ -101,15 +101,14 @@ fn entry(k: &[[f64; 4]; 36], f: usize) -> std::arch::x86_64::__m256d {
 #[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use super::*;
+    use crate::numeric::test_rng::Lcg;
 
     /// A deterministic number: mostly ordinary, sometimes ±0, ±∞, NaN or huge, so that the
     /// signed zeros, infinities, NaN and overflow of the sum are exercised.
-    fn number(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        let u = (*state >> 11) as f64 / (1u64 << 53) as f64;
-        match (*state >> 3) % 16 {
+    fn number(rng: &mut Lcg) -> f64 {
+        let u = rng.next_f64();
+        // The kind from the low bits of the same state that gave `u`.
+        match (rng.0 >> 3) % 16 {
             0 => 0.0,
             1 | 2 => -0.0,
             3 => f64::INFINITY,
@@ -138,17 +137,17 @@ mod tests {
         let Some(simd) = pulp::x86::V3::try_new() else {
             return;
         };
-        let mut state = 7;
+        let mut rng = Lcg(7);
         for case in 0..3000 {
             let mut k = [[0.0; 4]; 36];
             for e in k.iter_mut().flatten() {
-                *e = number(&mut state);
+                *e = number(&mut rng);
             }
             let count = 1 + case % 4;
             let start = if case % 3 == 0 {
                 Matrix6::zeros()
             } else {
-                Matrix6::from_fn(|_, _| number(&mut state))
+                Matrix6::from_fn(|_, _| number(&mut rng))
             };
             let mut reference = start;
             for j in 0..count {

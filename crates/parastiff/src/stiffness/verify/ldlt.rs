@@ -100,15 +100,15 @@ mod tests {
     use nalgebra::{Matrix6, Vector6};
 
     use super::*;
-    use crate::mechanism::kinematics::ik::tests::Lcg;
+    use crate::numeric::test_rng::Lcg;
 
     /// A random symmetric positive definite `Q diag(λ) Qᵀ` with eigenvalues spread
     /// log-uniformly over `[1, condition]` times a random scale, `Q` orthogonal.
     fn spd(rng: &mut Lcg, condition: f64) -> Matrix6<f64> {
-        let a = Matrix6::from_fn(|_, _| rng.next());
+        let a = Matrix6::from_fn(|_, _| rng.next_signed());
         let q = a.qr().q();
-        let scale = 10f64.powf(12.0 * rng.next());
-        let l = Vector6::from_fn(|_, _| scale * condition.powf(0.5 + 0.5 * rng.next()));
+        let scale = 10f64.powf(12.0 * rng.next_signed());
+        let l = Vector6::from_fn(|_, _| scale * condition.powf(0.5 + 0.5 * rng.next_signed()));
         let k = q * Matrix6::from_diagonal(&l) * q.transpose();
         0.5 * (k + k.transpose())
     }
@@ -123,7 +123,8 @@ mod tests {
         for n in 0..3000 {
             let condition = 10f64.powi(n % 15);
             let k = spd(&mut rng, condition);
-            let b = Vector6::from_fn(|_, _| rng.next() * 10f64.powf(6.0 * rng.next()));
+            let b =
+                Vector6::from_fn(|_, _| rng.next_signed() * 10f64.powf(6.0 * rng.next_signed()));
             let (f, positive) = factor::<f64>(&k.data.0);
             if !positive {
                 // Rounding may make the factorisation of the worst conditioned ones fail.

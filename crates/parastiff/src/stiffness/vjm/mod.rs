@@ -1,4 +1,4 @@
-//! Virtual Joint Modelling (paper §IV, with the corrected eq. 13 of SPEC §3.1).
+//! Virtual Joint Modelling (paper §IV, with the corrected eq. 13 of `docs/paper.md`, section 1).
 //!
 //! Each leg is a rigid chain with virtual springs: a 1-DOF spring in every elastic joint and a
 //! 6-DOF spring at the distal end of every beam, whose stiffness is the cantilever `K₂₂` in the

@@ -9,20 +9,8 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use super::solve_leg;
 use crate::mechanism::kinematics::chain::{forward, platform_of};
 use crate::mechanism::model::LegModel;
+use crate::numeric::test_rng::Lcg;
 use crate::{Model, Tripteron};
-
-/// A small deterministic generator of numbers in `[-1, 1)` (also the placement tests').
-pub(crate) struct Lcg(pub(crate) u64);
-
-impl Lcg {
-    pub(crate) fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
 
 /// `‖Δp‖/size + ‖Δθ‖` between the platform pose `leg` closes at `q` and `target`.
 fn closure_error(leg: &LegModel, q: &[f64], target: &Isometry3<f64>, size: f64) -> f64 {
@@ -60,11 +48,17 @@ fn cached_kernels_equal_fresh_ones_and_close_the_loop() {
     let hexapod = Model::preset("gough-stewart").unwrap();
     let mut solved = 0;
     for _ in 0..100 {
-        let p = Vector3::new(rng.next(), rng.next(), rng.next()) * 0.5 + Vector3::repeat(0.5);
+        let p = Vector3::new(rng.next_signed(), rng.next_signed(), rng.next_signed()) * 0.5
+            + Vector3::repeat(0.5);
         solved += check_pose(&tripteron, &Isometry3::translation(p.x, p.y, p.z));
-        let t = Vector3::new(0.1 * rng.next(), 0.1 * rng.next(), 0.8 + 0.1 * rng.next());
-        let axis = Vector3::new(rng.next(), rng.next(), rng.next()).normalize();
-        let r = UnitQuaternion::from_scaled_axis(axis * 0.2 * rng.next());
+        let t = Vector3::new(
+            0.1 * rng.next_signed(),
+            0.1 * rng.next_signed(),
+            0.8 + 0.1 * rng.next_signed(),
+        );
+        let axis =
+            Vector3::new(rng.next_signed(), rng.next_signed(), rng.next_signed()).normalize();
+        let r = UnitQuaternion::from_scaled_axis(axis * 0.2 * rng.next_signed());
         solved += check_pose(&hexapod, &Isometry3::from_parts(Translation3::from(t), r));
     }
     assert_eq!(
@@ -110,7 +104,11 @@ fn a_seven_joint_leg_is_solved_by_the_padded_kernel() {
     let mut rng = Lcg(11);
     for _ in 0..20 {
         // A reachable target: the platform pose of joint values near the seed.
-        let q: Vec<f64> = leg.seed.iter().map(|s| s + 0.3 * rng.next()).collect();
+        let q: Vec<f64> = leg
+            .seed
+            .iter()
+            .map(|s| s + 0.3 * rng.next_signed())
+            .collect();
         let target = platform_of(leg, &forward(leg, &q));
         assert_eq!(check_pose(&model, &target), 1, "{q:?}");
     }
@@ -216,9 +214,14 @@ fn the_strut_start_finds_the_continuations_solution() {
     let mut solved = 0;
     for _ in 0..300 {
         // Up to twice the preset's workspace and 0.5 rad about a random axis.
-        let t = Vector3::new(0.2 * rng.next(), 0.2 * rng.next(), 0.8 + 0.2 * rng.next());
-        let axis = Vector3::new(rng.next(), rng.next(), rng.next()).normalize();
-        let r = UnitQuaternion::from_scaled_axis(axis * 0.5 * rng.next());
+        let t = Vector3::new(
+            0.2 * rng.next_signed(),
+            0.2 * rng.next_signed(),
+            0.8 + 0.2 * rng.next_signed(),
+        );
+        let axis =
+            Vector3::new(rng.next_signed(), rng.next_signed(), rng.next_signed()).normalize();
+        let r = UnitQuaternion::from_scaled_axis(axis * 0.5 * rng.next_signed());
         let target = Isometry3::from_parts(Translation3::from(t), r);
         for leg in hexapod.legs() {
             let size = hexapod.size();
@@ -315,7 +318,11 @@ fn the_strut_start_closes_an_odd_strut_leg_like_the_continuation() {
             ..odd_strut_leg()
         };
         assert!(LegKernel::new(&leg, 1.0).unwrap().has_start());
-        let q: Vec<f64> = leg.seed.iter().map(|s| s + 0.3 * rng.next()).collect();
+        let q: Vec<f64> = leg
+            .seed
+            .iter()
+            .map(|s| s + 0.3 * rng.next_signed())
+            .collect();
         let target = platform_of(&leg, &forward(&leg, &q));
         let a = LegKernel::new(&leg, 1.0)
             .unwrap()
@@ -434,7 +441,11 @@ fn the_closed_form_start_finds_the_continuations_solution() {
     let mut rng = Lcg(3);
     let (mut solved, mut crossed) = (0, 0);
     for _ in 0..200 {
-        let q: Vec<f64> = leg.seed.iter().map(|s| s + 0.6 * rng.next()).collect();
+        let q: Vec<f64> = leg
+            .seed
+            .iter()
+            .map(|s| s + 0.6 * rng.next_signed())
+            .collect();
         let target = platform_of(&leg, &forward(&leg, &q));
         let (q, fold) = start_agrees_with_continuation(&leg, &target, 1.0);
         solved += usize::from(q.is_some());
