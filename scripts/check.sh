@@ -50,13 +50,13 @@ step "layers of the core (scripts/check_layers.py)"
 "${PYTHON:-python3}" scripts/check_layers.py
 step "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
-# The core's API docs, as docs.rs would build them: a broken intra-doc link, an unclosed HTML
-# tag or a bare URL in a doc comment is an error, not a warning nobody reads. `-p parastiff`
-# resolves some dependencies' features apart from the workspace's, so their metadata is checked
-# once more here (about 80 s wall on 2 cores); `--workspace` would share clippy's but document
-# the bindings and the benches too.
-step "cargo doc -p parastiff (RUSTDOCFLAGS=-D warnings)"
-RUSTDOCFLAGS="-D warnings" cargo doc -p parastiff --no-deps
+# The API docs, as docs.rs would build them: a broken intra-doc link, an unclosed HTML tag or a
+# bare URL in a doc comment is an error, not a warning nobody reads. The whole workspace (the
+# bindings' and the benches' docs too), because `--workspace` resolves the features as clippy
+# did and so reuses its checked dependencies (7 s); `-p parastiff` alone checked them again
+# (about 80 s wall).
+step "cargo doc --workspace --no-deps (RUSTDOCFLAGS=-D warnings)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 # The core's unit tests (its libtest harness: the whole library compiled again, with 52 tests)
 # at opt-level 0, where they compile in a twentieth of the time and run in 3 s instead of 0.4 s;
 # at opt-level 1 that compile was the test command's longest step. `--lib` builds nothing that

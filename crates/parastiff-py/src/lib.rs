@@ -1,10 +1,11 @@
 //! Python bindings of parastiff: the extension module `parastiff._parastiff`.
 //!
-//! This crate only converts: Python arguments and array-likes into core inputs
-//! ([`args`]), core [`parastiff::Error`]s into the exception classes of `parastiff._errors`
-//! ([`errors`]); every batch runs through one path ([`batch`]) into the core's
-//! [`parastiff::batch`], written straight into the returned numpy arrays, with the GIL
-//! released and Ctrl-C honoured between chunk groups. The classes ([`tripteron`]) are thin.
+//! This crate only converts: Python arguments and array-likes into core inputs (module
+//! `args`), core [`parastiff::Error`]s into the exception classes of `parastiff._errors`
+//! (`errors`); every batch runs through one path (`batch`, in a pool of its own in a forked
+//! child: `fork`) into the core's [`parastiff::batch`], written straight into the returned
+//! numpy arrays, with the GIL released and Ctrl-C honoured between chunk groups. The classes
+//! (`tripteron`, `model`) are thin.
 
 mod args;
 mod batch;
