@@ -202,7 +202,9 @@ impl PyModel {
         h.finish()
     }
 
-    /// Pickle support: rebuilt by ``Model.from_toml(self.to_toml())``.
+    /// Pickle support: rebuilt by ``Model.from_toml(self.to_toml())``, which is lossless
+    /// (the text holds the model's inputs in their shortest exact form: the same model and
+    /// the same ``K`` to the last bit).
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
         let ctor = slf.get_type().getattr("from_toml")?;
         Ok((ctor, (slf.get().model.to_toml(),)))

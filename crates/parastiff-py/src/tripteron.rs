@@ -274,7 +274,9 @@ impl PyTripteron {
         params_hash(self.params())
     }
 
-    /// The same robot as a :class:`Model` (equal results at every point).
+    /// The same robot as a :class:`Model` (equal results at every point), compiled from a
+    /// model file of these parameters: its ``to_toml()`` writes them as given and reads back
+    /// (and pickles) to the same model, bit for bit.
     fn to_model(&self) -> crate::model::PyModel {
         crate::model::PyModel {
             model: self.robot.to_model(),

@@ -6,19 +6,19 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use nalgebra::{Isometry3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result, TwoLinkDetail, finite, positive};
 use crate::mechanism::kinematics::ik::IkSettings;
-use crate::mechanism::kinematics::leg_model::{ChainItem, ChainJoint, LegModel};
 use crate::mechanism::kinematics::planar::{Elbow, TwoLinkChain, TwoLinkReach, TwoLinkSolution};
 use crate::mechanism::kinematics::{IntoPose, Mechanism, pose_of};
 use crate::mechanism::model::Model;
 use crate::structure::beam::Beam;
-use crate::structure::leg::{JointKind, PosedLeg};
+use crate::structure::leg::PosedLeg;
 use crate::structure::material::Material;
 use crate::structure::section::Section;
 
+mod model_file;
 mod posing;
 
 /// One of the Tripteron's legs, named after its actuator axis.
@@ -384,7 +384,9 @@ impl Tripteron {
     /// rotation equal to the base rotation at the platform point, seeds on the elbow branch of
     /// `params.elbow` (the closed-form solution at the cube centre when it is reachable), the
     /// section, material and elements of the parameters, and the singularity tolerance
-    /// carried over.
+    /// carried over. It is compiled from a model file of these parameters (frames as exact
+    /// quaternions), which its [`Model::to_toml`] writes: `Model::from_toml_str(&m.to_toml())`
+    /// is `m` again, with the same stiffness bit for bit.
     ///
     /// # Example
     /// ```
@@ -396,44 +398,9 @@ impl Tripteron {
     /// # Ok::<(), parastiff::Error>(())
     /// ```
     pub fn to_model(&self) -> Model {
-        let [l1, l2] = self.params.link_lengths;
-        let z = Vector3::z_axis();
-        let joint = |kind, stiffness| {
-            ChainItem::Joint(ChainJoint {
-                kind,
-                axis: z,
-                stiffness,
-            })
-        };
-        let link = |beam: Beam| ChainItem::Link {
-            to: Vector3::new(beam.length, 0.0, 0.0),
-            beam,
-            elements: self.params.elements_per_link,
-            local: Rotation3::identity(),
-        };
-        let legs = TripteronLeg::ALL
-            .into_iter()
-            .map(|leg| LegModel {
-                name: leg.name().to_owned(),
-                base: leg.base(),
-                attach: Isometry3::from_parts(Translation3::identity(), leg.base().rotation),
-                seed: self.seed(leg),
-                chain: vec![
-                    joint(JointKind::Prismatic, Some(self.params.actuator_stiffness)),
-                    joint(JointKind::Revolute, None),
-                    link(self.links[0]),
-                    joint(JointKind::Revolute, None),
-                    link(self.links[1]),
-                    joint(JointKind::Revolute, None),
-                ],
-            })
-            .collect();
-        let ik = IkSettings {
-            singularity_tolerance: self.params.singularity_tolerance,
-            ..IkSettings::default()
-        };
-        let name = format!("Tripteron (links {l1} m, {l2} m)");
-        Model::from_parts(Some(name), legs, None, ik)
+        // Compiled from a model file of the parameters, which the model keeps: its `to_toml`
+        // writes those inputs, and reading them back gives this model bit for bit.
+        Model::from_description(model_file::model_file(self))
             .expect("a validated Tripteron gives a valid model")
     }
 

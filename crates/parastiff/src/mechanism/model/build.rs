@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use super::chain_spec;
 use super::format::{FrameSpec, KeyPath, LegSpec, ModelFile, SectionSpec, Shape};
@@ -290,8 +290,40 @@ pub(super) fn rotation(path: &KeyPath, rpy: &Option<[f64; 3]>) -> Checked<UnitQu
 
 fn frame(f: &FrameSpec, path: &KeyPath) -> Checked<Isometry3<f64>> {
     let t = finite3(&path.key("xyz"), &f.xyz)?;
-    let r = rotation(&path.key("rpy"), &f.rpy)?;
+    let r = match (&f.rpy, &f.quaternion) {
+        (Some(_), Some(_)) => {
+            let reason = "a frame takes `rpy` or `quaternion`, not both";
+            return problem(&path.key("quaternion"), reason);
+        }
+        (_, Some(q)) => quaternion(&path.key("quaternion"), q)?,
+        (rpy, None) => rotation(&path.key("rpy"), rpy)?,
+    };
     Ok(Isometry3::from_parts(Translation3::from(t), r))
+}
+
+/// How far from 1 a quaternion's norm may be for it to be used exactly as written: the
+/// rounding of a computed unit quaternion (a few ulp), so that the components `to_toml`
+/// writes compile back to the very same bits (normalising again would move the last bits).
+pub const QUATERNION_ROUNDING: f64 = 1e-15;
+
+/// `quaternion = [w, x, y, z]`: finite, of norm 1 within [`AXIS_NORM_TOLERANCE`]; used as
+/// written when its norm is 1 to rounding ([`QUATERNION_ROUNDING`]), normalised otherwise.
+fn quaternion(path: &KeyPath, q: &[f64; 4]) -> Checked<UnitQuaternion<f64>> {
+    for (i, &v) in q.iter().enumerate() {
+        finite(&path.index(i), v)?;
+    }
+    let q = Quaternion::new(q[0], q[1], q[2], q[3]);
+    let norm = q.norm();
+    if (norm - 1.0).abs() > AXIS_NORM_TOLERANCE {
+        let reason =
+            format!("the quaternion has norm {norm}, not 1 (within {AXIS_NORM_TOLERANCE:e})");
+        return problem(path, reason);
+    }
+    Ok(if (norm - 1.0).abs() <= QUATERNION_ROUNDING {
+        UnitQuaternion::new_unchecked(q)
+    } else {
+        UnitQuaternion::new_normalize(q)
+    })
 }
 
 fn leg(spec: &LegSpec, library: &Library, path: &KeyPath) -> Checked<LegModel> {

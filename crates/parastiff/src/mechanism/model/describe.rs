@@ -1,6 +1,7 @@
 //! A model file describing a [`Model`] built from parts (no file behind it), for `to_toml`.
 //!
-//! Frames become `xyz` + URDF `rpy`; every distinct set of link rigidities becomes one
+//! Base and attachment frames become `xyz` + `quaternion` (exact), rigid offsets `xyz` +
+//! URDF `rpy` (to rounding); every distinct set of link rigidities becomes one
 //! material and one section that reproduce it: a circle when `EI_y = EI_z`, otherwise a
 //! rectangle (`b`, `h` from `EI_z/EA`, `EI_y/EA`; `E` from `EA`; `G` from `GJ`), which can
 //! represent any four positive rigidities. Joints are written one DOF each.
@@ -55,12 +56,21 @@ pub(crate) fn describe(model: &Model) -> ModelFile {
     file
 }
 
+/// A frame as written: exactly (`quaternion`, its components as stored, which the reader
+/// uses as written), for base and attachment frames.
 fn frame(iso: &Isometry3<f64>) -> FrameSpec {
-    let (r, p, y) = iso.rotation.euler_angles();
+    let q = iso.rotation.quaternion();
     FrameSpec {
         xyz: iso.translation.vector.into(),
-        rpy: Some([r, p, y]),
+        rpy: None,
+        quaternion: Some([q.w, q.i, q.j, q.k]),
     }
+}
+
+/// A rigid offset's frame: `rpy` (the chain item's only rotation key), to rounding.
+fn rpy_frame(iso: &Isometry3<f64>) -> ([f64; 3], [f64; 3]) {
+    let (r, p, y) = iso.rotation.euler_angles();
+    (iso.translation.vector.into(), [r, p, y])
 }
 
 fn chain_item(item: &ChainItem, known: &mut Vec<Rigidity>, file: &mut ModelFile) -> ChainItemSpec {
@@ -98,10 +108,10 @@ fn chain_item(item: &ChainItem, known: &mut Vec<Rigidity>, file: &mut ModelFile)
             }
         }
         ChainItem::Rigid(iso) => {
-            let f = frame(iso);
+            let (xyz, rpy) = rpy_frame(iso);
             ChainItemSpec {
-                rigid: Some(f.xyz),
-                rpy: f.rpy,
+                rigid: Some(xyz),
+                rpy: Some(rpy),
                 ..Default::default()
             }
         }

@@ -93,12 +93,14 @@ pub(crate) struct IkSpec {
     pub singularity_tolerance: Option<f64>,
 }
 
-/// `base = { .. }` and `attach = { .. }`.
+/// `base = { .. }` and `attach = { .. }`: a rotation by `rpy` or by an exact unit
+/// `quaternion` (`[w, x, y, z]`), not both (checked in `build`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct FrameSpec {
     pub xyz: [f64; 3],
     pub rpy: Option<[f64; 3]>,
+    pub quaternion: Option<[f64; 4]>,
 }
 
 /// One `[[legs]]` entry.
@@ -440,10 +442,16 @@ fn chain_item(item: &ChainItemSpec) -> String {
 }
 
 fn frame(f: &FrameSpec) -> String {
-    match &f.rpy {
-        Some(rpy) => format!("{{ xyz = {}, rpy = {} }}", vector(&f.xyz), vector(rpy)),
-        None => format!("{{ xyz = {} }}", vector(&f.xyz)),
+    let mut out = format!("{{ xyz = {}", vector(&f.xyz));
+    if let Some(rpy) = &f.rpy {
+        let _ = write!(out, ", rpy = {}", vector(rpy));
     }
+    if let Some(q) = &f.quaternion {
+        let values: Vec<String> = q.iter().map(|&v| float(v)).collect();
+        let _ = write!(out, ", quaternion = [{}]", values.join(", "));
+    }
+    out.push_str(" }");
+    out
 }
 
 fn vector(v: &[f64; 3]) -> String {

@@ -29,14 +29,14 @@ mod build;
 mod chain_spec;
 mod describe;
 mod file_joints;
-mod format;
+pub(crate) mod format;
 #[cfg(test)]
 mod placement_tests;
 mod pose;
 mod presets;
 mod soundness;
 
-pub use build::{AXIS_NORM_TOLERANCE, MAX_ELEMENTS_PER_LINK, MIN_LINK_LENGTH};
+pub use build::{AXIS_NORM_TOLERANCE, MAX_ELEMENTS_PER_LINK, MIN_LINK_LENGTH, QUATERNION_ROUNDING};
 pub use file_joints::FileJoint;
 
 use std::path::Path;
@@ -208,6 +208,21 @@ impl Model {
         self.description = Description(Some(Arc::new(file)));
         self
     }
+
+    /// The model that `file` compiles to, remembering `file` (so that [`Model::to_toml`]
+    /// writes exactly these inputs back): for models built in code from their parameters
+    /// (`Tripteron::to_model`). A problem is an
+    /// [`Error::InvalidModel`](crate::Error::InvalidModel) with its key path (no line).
+    pub(crate) fn from_description(file: format::ModelFile) -> crate::error::Result<Model> {
+        build::compile(&file).map_err(|p| crate::error::Error::InvalidModel {
+            source_name: file.name.clone().unwrap_or_default(),
+            path: p.path.to_string(),
+            line: None,
+            column: None,
+            snippet: None,
+            reason: p.reason,
+        })
+    }
 }
 
 /// Reading and writing model files (`docs/model-format.md`).
@@ -319,12 +334,14 @@ impl Model {
 
     /// The model as a model file: `Model::from_toml_str(&m.to_toml()) == Ok(m)`.
     ///
-    /// A model read from a file writes that file back (without its comments, floats in their
-    /// shortest exact form). A model built from parts ([`Model::from_parts`]) is described
-    /// from its compiled content: frames as `xyz` + `rpy`, each link's rigidities as a
-    /// material and section that reproduce them; that round trip is exact up to the rounding
-    /// of those conversions (about 1e-15 relative). A link is written by its end point, so its
-    /// local frame comes back as the format's rule (see [`ChainItem::Link`]).
+    /// A model read from a file (a preset too) writes that file back (without its comments,
+    /// floats in their shortest exact form), and so does `Tripteron::to_model()` (compiled
+    /// from a file of its parameters): reading it back compiles the same model bit for bit.
+    /// A model built from parts ([`Model::from_parts`]) is described from its compiled
+    /// content: frames exactly (`xyz` + `quaternion`), each link's rigidities as a material
+    /// and section that reproduce them; that round trip is exact up to the rounding of those
+    /// conversions (about 1e-15 relative). A link is written by its end point, so its local
+    /// frame comes back as the format's rule (see [`ChainItem::Link`]).
     ///
     /// Model equality compares the compiled content only (not material or section names).
     ///
