@@ -122,9 +122,14 @@ def test_ctrl_c_interrupts_a_long_batch() -> None:
             "-c",
             textwrap.dedent(
                 """
+                import signal
                 import time
                 import numpy as np
                 import parastiff as ps
+                # Python's own handler, as an interactive interpreter has it: a process started
+                # in the background by a non-interactive shell inherits SIGINT ignored (POSIX),
+                # and Python then leaves it ignored.
+                signal.signal(signal.SIGINT, signal.default_int_handler)
                 r = ps.Tripteron()
                 pts = np.random.default_rng(0).random((10_000_000, 3))
                 print("start", flush=True)
@@ -152,8 +157,8 @@ def test_ctrl_c_interrupts_a_long_batch() -> None:
         waited = time.perf_counter() - sent
     finally:
         proc.kill()
-    # A batch that ran to its end without seeing the signal says how long it took (once in
-    # CI, "finished" with exit 0: whether the signal came late or was missed, this tells).
+    # A batch that ran to its end without seeing the signal says how long it took (it did,
+    # 14.8 s, when the test command ran as a shell's background job: SIGINT was ignored).
     assert (proc.returncode, out.strip()) == (3, "interrupted"), (out, err, waited)
     assert waited < 1.0, f"KeyboardInterrupt took {waited:.2f} s"
 
