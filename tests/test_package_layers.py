@@ -20,6 +20,8 @@ Every checker is also run on a small bad example, so a checker that cannot fail 
 from __future__ import annotations
 
 import ast
+import importlib.util
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -206,39 +208,20 @@ def graph(edges: list[Edge], node=lambda m: m) -> dict[str, set[str]]:
     return out
 
 
-def cycles(g: dict[str, set[str]]) -> list[list[str]]:
-    """The strongly connected components of more than one node (Tarjan), each sorted."""
-    index: dict[str, int] = {}
-    low: dict[str, int] = {}
-    stack: list[str] = []
-    on_stack: set[str] = set()
-    found: list[list[str]] = []
+def _load_check_layers():
+    """scripts/check_layers.py, whose Tarjan `cycles` finds the core's circles too."""
+    path = ROOT / "scripts" / "check_layers.py"
+    spec = importlib.util.spec_from_file_location("check_layers", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("check_layers", module)  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
 
-    def connect(v: str) -> None:
-        index[v] = low[v] = len(index)
-        stack.append(v)
-        on_stack.add(v)
-        for w in sorted(g.get(v, ())):
-            if w not in index:
-                connect(w)
-                low[v] = min(low[v], low[w])
-            elif w in on_stack:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            component = []
-            while True:
-                w = stack.pop()
-                on_stack.discard(w)
-                component.append(w)
-                if w == v:
-                    break
-            if len(component) > 1:
-                found.append(sorted(component))
 
-    for v in sorted(g):
-        if v not in index:
-            connect(v)
-    return found
+#: The strongly connected components of more than one node, each sorted (one algorithm for
+#: both packages' layer checks).
+cycles = _load_check_layers().cycles
 
 
 # --------------------------------------------------------------------------------------
