@@ -135,6 +135,9 @@ class FailsAt(Delegate):
         vals[bad] = np.nan
         if on_error == "status":  # the core names the reason of each row
             return vals, np.where(bad & (why == "ok"), "failed", why)
+        if on_error == "code":  # the same as codes, as the maps ask for them
+            ok, failed = FLAGS.index("ok"), FLAGS.index("failed")
+            return vals, np.where(bad & (why == ok), failed, why).astype(np.uint8)
         return vals, why & ~bad
 
 

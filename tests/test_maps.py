@@ -59,7 +59,7 @@ def test_flags_mark_the_folding_edges(robot):
         | ((p[:, 1] == 1) & (p[:, 2] == 0))
     )
     np.testing.assert_array_equal(codes != 0, on_edge)
-    assert set(np.unique(codes)) == {0, 1}
+    assert {FLAGS[c] for c in codes} == {"ok", "singular"}
 
 
 @pytest.mark.parametrize(
@@ -78,8 +78,8 @@ def test_flags_agree_with_the_core(params):
     codes = pose_flags(robot, pts)
     _, ok = robot.stiffness(pts, method="vjm", on_error="nan")
     np.testing.assert_array_equal(np.asarray(ok, dtype=bool), codes == 0)
-    for code, exc in ((1, ps.SingularPoseError), (2, ps.UnreachablePoseError)):
-        for i in np.flatnonzero(codes == code)[:5]:
+    for name, exc in (("singular", ps.SingularPoseError), ("unreachable", ps.UnreachablePoseError)):
+        for i in np.flatnonzero(codes == FLAGS.index(name))[:5]:
             with pytest.raises(exc):
                 robot.stiffness(pts[i], method="vjm")
 
@@ -290,7 +290,8 @@ def test_per_point_orientations_follow_their_points_through_chunks():
     np.testing.assert_array_equal(m.orientation, rots)
     w = ps.worst_case_map(robot, g, orientation=rots, chunk_size=11)
     np.testing.assert_array_equal(w.deflection, ps.worst_case_map(ps.Tripteron(), g).deflection)
-    assert robot.seen > 3 * g.size
+    # One native call per chunk, each point posed once by each map (no status pre-pass).
+    assert robot.seen == 2 * g.size
 
 
 def test_one_orientation_for_every_point_and_rotation_objects():
@@ -327,3 +328,46 @@ def test_maps_of_every_preset_match_its_batch_api(preset):
     np.testing.assert_array_equal(m.twists[ok], robot.deflection(g.points[ok], FZ))
     w = ps.worst_case_map(robot, g)
     np.testing.assert_allclose(w.deflection[ok], robot.max_deflection(g.points[ok]), rtol=1e-12)
+
+
+# ---------------------------------------------------------------- one native call
+@pytest.mark.parametrize("name", ["tripteron", "gough-stewart"])
+def test_a_map_is_its_batch_call_to_the_bit(name):
+    """A map is the numbers and status codes of one batch call over its points (no posing
+    pass before it, no second stiffness for the worst case's twist)."""
+    if name == "tripteron":
+        robot, g = ps.Tripteron(), ps.grid(7)
+    else:
+        robot, g = ps.Model.preset(name), ps.Grid.cube(5, lo=(-0.1, -0.1, 0.75), hi=(0.1, 0.1, 0.9))
+    pts = g.points
+    w = np.array([100.0, -50.0, 1000.0, 5.0, 0.0, -3.0])
+    m = ps.deflection_map(robot, g, w)
+    t, codes = robot.deflection(pts, w, on_error="code")
+    np.testing.assert_array_equal(m.twists, t)
+    np.testing.assert_array_equal(m.status, codes)
+    assert m.status.dtype == np.uint8
+    np.testing.assert_array_equal(m.deflection, np.linalg.norm(t[:, :3], axis=1))
+    worst = ps.worst_case_map(robot, g, 500.0, method="msa")
+    d, u, codes = robot.worst_case(pts, 500.0, method="msa", on_error="code")
+    np.testing.assert_array_equal(worst.deflection, d)
+    np.testing.assert_array_equal(worst.directions, u)
+    np.testing.assert_array_equal(worst.status, codes)
+    ok = codes == 0
+    wr = np.zeros((ok.sum(), 6))
+    wr[:, :3] = 500.0 * u[ok]
+    np.testing.assert_array_equal(worst.twists[ok], robot.deflection(pts[ok], wr, method="msa"))
+
+
+def test_a_finite_twist_never_shows_an_infinite_deflection():
+    """Issue 24, A7: under a 1e300 N load the twists are finite but ``‖[dx, dy, dz]‖`` of
+    their squares overflowed, and the map showed ``inf`` on ``ok`` rows."""
+    robot = ps.Tripteron()
+    g = ps.grid(4)
+    w = np.array([1e300, 1e300, 1e300, 0.0, 0.0, 0.0])
+    m = ps.deflection_map(robot, g, w)
+    ok = m.valid
+    assert ok.any() and np.all(np.isfinite(m.twists[ok]))
+    import math
+
+    reference = [math.hypot(*row[:3]) for row in m.twists[ok]]  # overflow-free
+    np.testing.assert_allclose(m.deflection[ok], reference, rtol=1e-15)

@@ -337,7 +337,7 @@ def test_claim2_on_the_default_grid_is_one_step_off(robot):
     assert c2["holds"]
     assert 0 <= c2["relative_gap"] < 1e-3
     assert c2["distance_worst_to_farthest_m"] <= 0.05 * np.sqrt(2) + 1e-12
-    assert pose_flags(robot, [[1.0, 1.0, 0.0]]).tolist() == [1]
+    assert pose_flags(robot, [[1.0, 1.0, 0.0]]).tolist() == [ps.STATUSES.index("singular")]
 
 
 # ---------------------------------------------------------------- summary beside the paper

@@ -153,9 +153,10 @@ def test_pose_flags_take_the_reasons_from_one_core_call():
 
 
 def test_maps_do_not_rerun_failing_rows():
-    """Every batch call of a map covers a whole chunk, and the reasons come with the values:
-    a row the stiffness rejects (here "failed" beyond x = 0.6, as the core reports a
-    SingularSystemError) is not re-run alone to find out why."""
+    """Every batch call of a map covers a whole chunk, and the reasons come with the values
+    (as codes): a row the stiffness rejects (here "failed" beyond x = 0.6, as the core reports
+    a SingularSystemError) is not re-run alone to find out why, and no row is posed first to
+    find its status."""
     r = ps.Tripteron()
     sizes = []
 
@@ -168,21 +169,22 @@ def test_maps_do_not_rerun_failing_rows():
 
         def deflection(self, points, wrench, *a, on_error="raise", **kw):
             sizes.append(np.atleast_2d(points).shape[0])
-            assert on_error == "status"
-            vals, why = r.deflection(points, wrench, *a, on_error="status", **kw)
+            assert on_error == "code"
+            vals, why = r.deflection(points, wrench, *a, on_error="code", **kw)
             bad = np.atleast_2d(points)[:, 0] > 0.6
             vals[bad] = np.nan
-            return vals, np.where(bad & (why == "ok"), "failed", why)
+            ok, failed = FLAGS.index("ok"), FLAGS.index("failed")
+            return vals, np.where(bad & (why == ok), failed, why).astype(np.uint8)
 
     g = ps.grid(5)
     m = ps.deflection_map(Counting(), g, FZ, chunk_size=40)
     kinematic = r.status(g.points)
-    assert sum(sizes) == np.count_nonzero(kinematic == "ok") and len(sizes) == 4  # 125 / 40
+    assert sum(sizes) == g.size and len(sizes) == 4  # 125 / 40
     expected = np.where((kinematic == "ok") & (g.points[:, 0] > 0.6), "failed", kinematic)
     assert np.count_nonzero(expected == "failed") > 0
     np.testing.assert_array_equal(m.flags, expected)
 
 
-def test_an_unknown_on_error_names_the_three_policies():
-    with pytest.raises(ps.InvalidParameterError, match='"raise", "nan" or "status"'):
+def test_an_unknown_on_error_names_the_four_policies():
+    with pytest.raises(ps.InvalidParameterError, match='"raise", "nan", "status" or "code"'):
         ps.Tripteron().stiffness(OK_POINT, on_error="mask")

@@ -5,6 +5,7 @@ from typing import Any, Literal, Protocol, TypedDict, final, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from typing_extensions import disjoint_base
 
 _Method = Literal["vjm", "msa", "vjm-fd", "msa-dense", "msa-sparse", "msa-chain"]
 _Solver = Literal["auto", "dense", "sparse", "chain"]
@@ -14,6 +15,8 @@ _Mask = NDArray[np.bool_]
 
 _Status = Literal["ok", "unreachable", "singular", "invalid", "failed"]
 _Statuses = NDArray[np.str_] | _Status
+# Status codes (`on_error="code"`): indices into STATUSES.
+_Codes = NDArray[np.uint8] | int
 
 class _ElementBase(TypedDict):
     kind: Literal["joint", "beam", "rigid"]
@@ -51,6 +54,7 @@ __all__ = [
     "METHODS",
     "SOLVERS",
     "STATUSES",
+    "Mechanism",
     "Model",
     "Tripteron",
     "__version__",
@@ -66,8 +70,415 @@ MAX_DOF: int
 
 def rpy_matrix(rpy: ArrayLike) -> _Floats: ...
 
+class _ModelLeg(TypedDict):
+    name: str
+    dof: int
+
+class _Workspace(TypedDict):
+    min: tuple[float, float, float]
+    max: tuple[float, float, float]
+    rpy: tuple[float, float, float]
+
+class _AsMatrix(Protocol):
+    """Anything with ``.as_matrix()`` giving (3, 3) or (N, 3, 3) rotations (a scipy ``Rotation``)."""
+
+    def as_matrix(self) -> ArrayLike: ...
+
+# What `orientation=` accepts (crates/parastiff-py/src/args.rs `orientation_arg`): None, a
+# (3, 3) or (N, 3, 3) array-like of rotation matrices, or an object with `.as_matrix()`.
+_Orientation = ArrayLike | _AsMatrix | None
+
+@disjoint_base
+class Mechanism:
+    """A parallel mechanism: the base class of ``Tripteron`` and ``Model``, with every batch
+    method."""
+
+    @overload
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
+    def stiffness(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["code"],
+    ) -> tuple[_Floats, _Codes]: ...
+    @overload
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
+    def compliance(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["code"],
+    ) -> tuple[_Floats, _Codes]: ...
+    @overload
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
+    def eigenvalues(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["code"],
+    ) -> tuple[_Floats, _Codes]: ...
+    @overload
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats | float: ...
+    @overload
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Mask | bool]: ...
+    @overload
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Statuses]: ...
+    @overload
+    def condition_number(
+        self,
+        points: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["code"],
+    ) -> tuple[_Floats | float, _Codes]: ...
+    @overload
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
+    def deflection(
+        self,
+        points: ArrayLike,
+        wrench: ArrayLike,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["code"],
+    ) -> tuple[_Floats, _Codes]: ...
+    @overload
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats | float: ...
+    @overload
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Mask | bool]: ...
+    @overload
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Statuses]: ...
+    @overload
+    def max_deflection(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        on_error: Literal["code"],
+    ) -> tuple[_Floats | float, _Codes]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        twist: Literal[False] = False,
+        on_error: Literal["raise"] = "raise",
+    ) -> tuple[_Floats | float, _Floats]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        twist: Literal[False] = False,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Floats, _Mask | bool]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        twist: Literal[False] = False,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Floats, _Statuses]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        twist: Literal[False] = False,
+        on_error: Literal["code"],
+    ) -> tuple[_Floats | float, _Floats, _Codes]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        twist: Literal[True],
+        on_error: Literal["raise"] = "raise",
+    ) -> tuple[_Floats | float, _Floats, _Floats]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        twist: Literal[True],
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats | float, _Floats, _Floats, _Mask | bool]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        twist: Literal[True],
+        on_error: Literal["status"],
+    ) -> tuple[_Floats | float, _Floats, _Floats, _Statuses]: ...
+    @overload
+    def worst_case(
+        self,
+        points: ArrayLike,
+        force: float = 1000.0,
+        method: _Method = "vjm",
+        *,
+        solver: _Solver | None = None,
+        orientation: _Orientation = None,
+        twist: Literal[True],
+        on_error: Literal["code"],
+    ) -> tuple[_Floats | float, _Floats, _Floats, _Codes]: ...
+    @overload
+    def inverse_kinematics(
+        self,
+        points: ArrayLike,
+        orientation: _Orientation = None,
+        *,
+        on_error: Literal["raise"] = "raise",
+    ) -> _Floats: ...
+    @overload
+    def inverse_kinematics(
+        self,
+        points: ArrayLike,
+        orientation: _Orientation = None,
+        *,
+        on_error: Literal["nan"],
+    ) -> tuple[_Floats, _Mask | bool]: ...
+    @overload
+    def inverse_kinematics(
+        self,
+        points: ArrayLike,
+        orientation: _Orientation = None,
+        *,
+        on_error: Literal["status"],
+    ) -> tuple[_Floats, _Statuses]: ...
+    @overload
+    def inverse_kinematics(
+        self,
+        points: ArrayLike,
+        orientation: _Orientation = None,
+        *,
+        on_error: Literal["code"],
+    ) -> tuple[_Floats, _Codes]: ...
+    def status(
+        self, points: ArrayLike, *, orientation: _Orientation = None
+    ) -> NDArray[np.str_] | _Status: ...
+    def posed_legs(self, point: ArrayLike, orientation: _Orientation = None) -> list[_Leg]: ...
+    def plot(
+        self, point: ArrayLike, orientation: _Orientation = None, ax: Any = None, **kw: Any
+    ) -> Any: ...
+
 @final
-class Tripteron:
+class Tripteron(Mechanism):
     """The Tripteron parallel manipulator (the paper's robot by default)."""
 
     def __new__(
@@ -117,243 +528,10 @@ class Tripteron:
     def __eq__(self, value: object, /) -> bool: ...
     def __hash__(self) -> int: ...
     def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, Any]]: ...
-    @overload
-    def stiffness(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats: ...
-    @overload
-    def stiffness(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def stiffness(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats, _Statuses]: ...
-    @overload
-    def deflection(
-        self,
-        points: ArrayLike,
-        wrench: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats: ...
-    @overload
-    def deflection(
-        self,
-        points: ArrayLike,
-        wrench: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def deflection(
-        self,
-        points: ArrayLike,
-        wrench: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats, _Statuses]: ...
-    @overload
-    def max_deflection(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats | float: ...
-    @overload
-    def max_deflection(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats | float, _Mask | bool]: ...
-    @overload
-    def max_deflection(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats | float, _Statuses]: ...
-    @overload
-    def worst_case(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> tuple[_Floats | float, _Floats]: ...
-    @overload
-    def worst_case(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats | float, _Floats, _Mask | bool]: ...
-    @overload
-    def worst_case(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats | float, _Floats, _Statuses]: ...
-    @overload
-    def condition_number(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats | float: ...
-    @overload
-    def condition_number(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats | float, _Mask | bool]: ...
-    @overload
-    def condition_number(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats | float, _Statuses]: ...
-    @overload
-    def inverse_kinematics(
-        self, points: ArrayLike, *, on_error: Literal["raise"] = "raise"
-    ) -> _Floats: ...
-    @overload
-    def inverse_kinematics(
-        self, points: ArrayLike, *, on_error: Literal["nan"]
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def inverse_kinematics(
-        self, points: ArrayLike, *, on_error: Literal["status"]
-    ) -> tuple[_Floats, _Statuses]: ...
-    @overload
-    def compliance(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats: ...
-    @overload
-    def compliance(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def compliance(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats, _Statuses]: ...
-    @overload
-    def eigenvalues(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats: ...
-    @overload
-    def eigenvalues(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def eigenvalues(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats, _Statuses]: ...
-    def status(self, points: ArrayLike) -> NDArray[np.str_] | _Status: ...
-    def posed_legs(self, point: ArrayLike, orientation: ArrayLike | None = None) -> list[_Leg]: ...
     def to_model(self) -> Model: ...
-    def plot(
-        self, point: ArrayLike, orientation: ArrayLike | None = None, ax: Any = None, **kw: Any
-    ) -> Any: ...
-
-class _ModelLeg(TypedDict):
-    name: str
-    dof: int
-
-class _Workspace(TypedDict):
-    min: tuple[float, float, float]
-    max: tuple[float, float, float]
-    rpy: tuple[float, float, float]
-
-class _AsMatrix(Protocol):
-    """Anything with ``.as_matrix()`` giving (3, 3) or (N, 3, 3) rotations (a scipy ``Rotation``)."""
-
-    def as_matrix(self) -> ArrayLike: ...
-
-# What `orientation=` accepts (crates/parastiff-py/src/args.rs `orientation_arg`): None, a
-# (3, 3) or (N, 3, 3) array-like of rotation matrices, or an object with `.as_matrix()`.
-_Orientation = ArrayLike | _AsMatrix | None
 
 @final
-class Model:
+class Model(Mechanism):
     """A parallel mechanism from a model file or a preset."""
 
     @staticmethod
@@ -374,253 +552,3 @@ class Model:
     def __eq__(self, other: object, /) -> bool: ...
     def __hash__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[str]]: ...
-    @overload
-    def stiffness(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats: ...
-    @overload
-    def stiffness(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def stiffness(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats, _Statuses]: ...
-    @overload
-    def compliance(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats: ...
-    @overload
-    def compliance(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def compliance(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats, _Statuses]: ...
-    @overload
-    def eigenvalues(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats: ...
-    @overload
-    def eigenvalues(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def eigenvalues(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats, _Statuses]: ...
-    @overload
-    def condition_number(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats | float: ...
-    @overload
-    def condition_number(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats | float, _Mask | bool]: ...
-    @overload
-    def condition_number(
-        self,
-        points: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats | float, _Statuses]: ...
-    @overload
-    def deflection(
-        self,
-        points: ArrayLike,
-        wrench: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats: ...
-    @overload
-    def deflection(
-        self,
-        points: ArrayLike,
-        wrench: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def deflection(
-        self,
-        points: ArrayLike,
-        wrench: ArrayLike,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats, _Statuses]: ...
-    @overload
-    def max_deflection(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats | float: ...
-    @overload
-    def max_deflection(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats | float, _Mask | bool]: ...
-    @overload
-    def max_deflection(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats | float, _Statuses]: ...
-    @overload
-    def worst_case(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["raise"] = "raise",
-    ) -> tuple[_Floats | float, _Floats]: ...
-    @overload
-    def worst_case(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats | float, _Floats, _Mask | bool]: ...
-    @overload
-    def worst_case(
-        self,
-        points: ArrayLike,
-        force: float = 1000.0,
-        method: _Method = "vjm",
-        *,
-        solver: _Solver | None = None,
-        orientation: _Orientation = None,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats | float, _Floats, _Statuses]: ...
-    def status(
-        self, points: ArrayLike, *, orientation: _Orientation = None
-    ) -> NDArray[np.str_] | _Status: ...
-    @overload
-    def inverse_kinematics(
-        self,
-        points: ArrayLike,
-        orientation: _Orientation = None,
-        *,
-        on_error: Literal["raise"] = "raise",
-    ) -> _Floats: ...
-    @overload
-    def inverse_kinematics(
-        self,
-        points: ArrayLike,
-        orientation: _Orientation = None,
-        *,
-        on_error: Literal["nan"],
-    ) -> tuple[_Floats, _Mask | bool]: ...
-    @overload
-    def inverse_kinematics(
-        self,
-        points: ArrayLike,
-        orientation: _Orientation = None,
-        *,
-        on_error: Literal["status"],
-    ) -> tuple[_Floats, _Statuses]: ...
-    def posed_legs(self, point: ArrayLike, orientation: _Orientation = None) -> list[_Leg]: ...
-    def plot(
-        self, point: ArrayLike, orientation: _Orientation = None, ax: Any = None, **kw: Any
-    ) -> Any: ...

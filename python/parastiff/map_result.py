@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from .grids import Grid
-from .pose_status import FLAGS, codes_of
+from .pose_status import FLAGS, OK, codes_of
 
 __all__ = ["CSV_HEADER", "MAP_FLAGS", "VTK_HINT", "DeflectionMap", "vtk_available"]
 
@@ -45,13 +45,16 @@ class DeflectionMap:
         Platform points, m, global frame.
     twists : ndarray, shape (N, 6)
         Platform twists ``[dx, dy, dz, rx, ry, rz]`` (m, rad) under the load; NaN rows at
-        flagged points. For a worst-case map, the twist under the worst-direction force
-        (whose sign is arbitrary; it is normalised so its largest component is positive).
+        flagged points. For a worst-case map, the twist under the worst-direction force (of
+        the two opposite directions, the one whose largest component is positive).
     deflection : ndarray, shape (N,)
         ``‖[dx, dy, dz]‖``, m; NaN at flagged points.
-    flags : ndarray of str, shape (N,)
-        ``"ok"``, ``"singular"``, ``"unreachable"``, ``"invalid"`` or ``"failed"`` (the core's
-        status of the point, see :mod:`parastiff.pose_status`).
+    status : ndarray of uint8, shape (N,)
+        The core's status code of each point, an index into :data:`parastiff.STATUSES`
+        (``0`` ok, ``1`` unreachable, ``2`` singular, ``3`` invalid, ``4`` failed; see
+        :mod:`parastiff.pose_status`), as the batch call that computed the point returned it.
+        Given as names (a str array), it is converted to their codes. :attr:`flags` holds
+        the names.
     method, solver : str
         How the stiffness was computed (``solver`` ``None`` for VJM or the default).
     load : str
@@ -61,7 +64,8 @@ class DeflectionMap:
     force : float or None
         Force magnitude of a worst-case map (N), else ``None``.
     directions : ndarray (N, 3) or None
-        Worst force direction per point (unit vectors, sign arbitrary); worst-case maps only.
+        Worst force direction per point (unit vectors, signed as the twists'); worst-case
+        maps only.
     time_s : float
         Wall time of the computation (s).
     grid : Grid or None
@@ -78,7 +82,7 @@ class DeflectionMap:
     points: np.ndarray
     twists: np.ndarray
     deflection: np.ndarray
-    flags: np.ndarray
+    status: np.ndarray
     method: str
     solver: str | None
     load: str
@@ -91,18 +95,33 @@ class DeflectionMap:
     extra: dict[str, Any] = field(default_factory=dict)
     orientation: np.ndarray | None = None
 
+    def __post_init__(self) -> None:
+        status = np.asarray(self.status)
+        if status.dtype.kind in "USO":
+            status = codes_of(status)
+        elif status.size and (status.dtype.kind not in "iu" or status.max() >= len(FLAGS)):
+            raise ValueError(f"status codes must be integers below {len(FLAGS)} (FLAGS)")
+        self.status = status.astype(np.uint8, copy=False).reshape(-1)
+
     # ---- basic views -----------------------------------------------------------------
     @property
+    def flags(self) -> np.ndarray:
+        """The status name of each point (``FLAGS[status]``), a str array of shape ``(N,)``:
+        ``"ok"``, ``"unreachable"``, ``"singular"``, ``"invalid"`` or ``"failed"``."""
+        return np.asarray(FLAGS, dtype="U11")[self.status]
+
+    @property
     def valid(self) -> np.ndarray:
-        """Boolean mask of regular points (``flags == "ok"``), shape ``(N,)``."""
-        return self.flags == "ok"
+        """Boolean mask of regular points (status ``"ok"``), shape ``(N,)``."""
+        return self.status == OK
 
     @property
     def counts(self) -> dict[str, int]:
         """Number of points per flag: always ``ok``, ``singular``, ``unreachable``; also
         ``invalid`` and ``failed`` when some point has them."""
-        n = {f: int(np.count_nonzero(self.flags == f)) for f in FLAGS}
-        return {f: k for f, k in n.items() if f in MAP_FLAGS or k}
+        per_code = np.bincount(self.status, minlength=len(FLAGS))
+        n = {f: int(per_code[c]) for c, f in enumerate(FLAGS)}
+        return {f: n[f] for f in (*MAP_FLAGS, *FLAGS) if f in MAP_FLAGS or n[f]}
 
     def _extreme(self, fn: Callable[[np.ndarray], Any]) -> dict[str, Any]:
         v = self.valid
@@ -127,7 +146,7 @@ class DeflectionMap:
             "load": self.load,
             "method": self.method,
             "solver": self.solver,
-            "points": int(self.flags.size),
+            "points": int(self.status.size),
             "flags": self.counts,
             "min": self.min(),
             "max": self.max(),
@@ -142,7 +161,7 @@ class DeflectionMap:
         mxs = "n/a" if mx is None else f"{mx * 1e3:.4g} mm"
         return (
             f"DeflectionMap({self.name!r}, {self.load}, method={self.method!r}, "
-            f"points={self.flags.size} (ok {c['ok']}, singular {c['singular']}, "
+            f"points={self.status.size} (ok {c['ok']}, singular {c['singular']}, "
             f"unreachable {c['unreachable']}), max={mxs})"
         )
 
@@ -156,8 +175,8 @@ class DeflectionMap:
         """
         if self.points.shape != other.points.shape or not np.array_equal(self.points, other.points):
             raise ValueError("maps must share the same points")
-        flags = np.where(
-            self.valid & other.valid, "ok", np.where(self.valid, other.flags, self.flags)
+        status = np.where(
+            self.valid & other.valid, OK, np.where(self.valid, other.status, self.status)
         )
         if self.wrench is not None and other.wrench is not None:
             tw = self.twists - other.twists
@@ -169,7 +188,7 @@ class DeflectionMap:
             points=self.points,
             twists=tw,
             deflection=d,
-            flags=flags,
+            status=status,
             method=f"{self.method}-{other.method}",
             solver=None,
             load=self.load,
@@ -196,12 +215,14 @@ class DeflectionMap:
         return path
 
     def arrays(self, prefix: str = "") -> dict[str, np.ndarray]:
-        """The map's arrays keyed ``{prefix}points``, ``twists``, ``deflection``, ``flags``, … ."""
+        """The map's arrays keyed ``{prefix}points``, ``twists``, ``deflection``, ``flags``
+        (the status names), ``status`` (their codes), … ."""
         out = {
             f"{prefix}points": self.points,
             f"{prefix}twists": self.twists,
             f"{prefix}deflection": self.deflection,
-            f"{prefix}flags": self.flags.astype("U11"),
+            f"{prefix}flags": self.flags,
+            f"{prefix}status": self.status,
         }
         if self.wrench is not None:
             out[f"{prefix}wrench"] = np.asarray(self.wrench, dtype=float)
@@ -243,8 +264,8 @@ class DeflectionMap:
         * ``deflection_m`` (N, 3): the translation ``[dx, dy, dz]``, m;
         * ``rotation_rad`` (N, 3): the rotation vector ``[rx, ry, rz]``, rad;
         * ``deflection_norm_m`` (N,): ``‖[dx, dy, dz]‖``, m;
-        * ``status`` (N,): the flag's code, an index into :data:`FLAGS` (0 ok, 1 singular,
-          2 unreachable, 3 invalid, 4 failed);
+        * ``status`` (N,): the status code, an index into :data:`parastiff.STATUSES` (0 ok,
+          1 unreachable, 2 singular, 3 invalid, 4 failed);
         * ``stiffness_eigenvalues`` (N, 6), only if ``eigenvalues`` is given: the eigenvalues
           of K per point, ascending (K mixes N/m and N*m/rad, see
           :data:`parastiff.maps.MATRIX_UNITS`), as :func:`parastiff.maps.map_eigenvalues`
@@ -260,7 +281,7 @@ class DeflectionMap:
             "deflection_m": np.ascontiguousarray(self.twists[:, :3], dtype=float),
             "rotation_rad": np.ascontiguousarray(self.twists[:, 3:], dtype=float),
             "deflection_norm_m": np.asarray(self.deflection, dtype=float),
-            "status": codes_of(self.flags).astype(np.int32),
+            "status": self.status.astype(np.int32),
         }
         if eigenvalues is not None:
             ev = np.asarray(eigenvalues, dtype=float)

@@ -2,15 +2,17 @@
 
 A deflection map is the platform's small displacement (twist) under one load at every
 point of a grid, with a per-point flag from the core (see :mod:`parastiff.pose_status`):
-``"ok"``, ``"singular"`` (a leg folds), ``"unreachable"`` (``docs/conventions.md``, "Singular
+``"ok"``, ``"unreachable"``, ``"singular"`` (a leg folds; ``docs/conventions.md``, "Singular
 and unreachable poses"), ``"invalid"`` or ``"failed"``. Flagged points carry NaN values: they
 are never computed silently and are left out of colour scales. The result is a
 :class:`~parastiff.map_result.DeflectionMap`.
 
-The robot is anything with the batch API (``ps.Tripteron``, ``ps.Model``): ``deflection``,
-``worst_case``, ``inverse_kinematics`` (or ``status``), with ``on_error="status"``. A model's
-platform orientation is the ``orientation=`` keyword ((3, 3), (N, 3, 3) or a scipy
-``Rotation``); ``None`` is the robot's default.
+The robot is a :class:`parastiff.Mechanism` (``ps.Tripteron``, ``ps.Model``; anything with
+their ``deflection`` and ``worst_case`` batch methods). A map is one native call per chunk
+(one for all its points without ``chunk_size``): one posing, one ``K`` and one factorisation
+per point, and each point's status code as the core found it (``on_error="code"``), stored
+as it is (:attr:`DeflectionMap.status`). The platform orientation is the ``orientation=``
+keyword ((3, 3), (N, 3, 3) or a scipy ``Rotation``); ``None`` is the robot's default.
 
 Example
 -------
@@ -33,7 +35,7 @@ import math
 import operator
 import time
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -41,17 +43,10 @@ from ._errors import InvalidParameterError
 from .grids import Grid, as_points
 from .map_result import DeflectionMap
 from .methods import method_kwargs, takes_solver
-from .pose_status import (
-    FLAGS,
-    OK,
-    call_batched,
-    codes_of,
-    orientation_kwargs,
-    orientation_rows,
-    pose_flags,
-    row_codes,
-    take_rows,
-)
+from .pose_status import orientation_kwargs, orientation_rows, take_rows
+
+if TYPE_CHECKING:
+    from ._parastiff import Mechanism
 
 __all__ = [
     "BYTES_PER_POINT",
@@ -110,20 +105,6 @@ def _chunks(n: int, chunk_size: int | None) -> list[slice]:
     return [slice(i, min(i + size, n)) for i in range(0, n, size)]
 
 
-def _check_arguments(robot: Any, kw: dict[str, Any], orientation: np.ndarray | None) -> None:
-    """Lets the core reject the method, solver and orientation before any work (0 rows).
-
-    Of per-point orientations only the first is checked here (it stands for the argument's
-    type). The others are checked by the core in the map's first batch call (the pose flags),
-    which checks every rotation of a call before computing any row: one that is not a
-    rotation makes the whole map raise :class:`InvalidParameterError` (``name ==
-    "orientation"``); no point is flagged for it.
-    """
-    if orientation is not None and orientation.ndim == 3:
-        orientation = orientation[0] if orientation.shape[0] else None
-    robot.stiffness(np.empty((0, 3)), **kw, **orientation_kwargs(orientation))
-
-
 def _describe_wrench(w: np.ndarray) -> str:
     f, m = w[:3], w[3:]
     nz = np.flatnonzero(w)
@@ -138,20 +119,47 @@ def _describe_wrench(w: np.ndarray) -> str:
     return ", ".join(parts) or "no load"
 
 
-def _flag_names(codes: np.ndarray) -> np.ndarray:
-    return np.asarray(FLAGS, dtype="U11")[codes]
-
-
-def _setup(robot: Any, where: Any, orientation: Any, method: str, solver: str | None) -> Any:
+def _setup(where: Any, orientation: Any) -> Any:
     pts, g = as_points(where)
-    orient = orientation_rows(orientation, pts.shape[0])
-    kw = method_kwargs(method, solver)
-    _check_arguments(robot, kw, orient)
-    return pts, g, orient, kw
+    return pts, g, orientation_rows(orientation, pts.shape[0])
+
+
+def _batched(
+    call: Callable[..., tuple[np.ndarray, ...]],
+    pts: np.ndarray,
+    orient: np.ndarray | None,
+    chunk_size: int | None,
+    progress: ProgressFn | None,
+) -> list[np.ndarray]:
+    """``call(points, **orientation)`` (a batch method with ``on_error="code"``) over the rows
+    in chunks, its outputs joined: one native call per chunk (one for all rows without a
+    ``chunk_size``), each row's status code straight from the core."""
+    parts = []
+    for s in _chunks(pts.shape[0], chunk_size):
+        parts.append(call(pts[s], **orientation_kwargs(take_rows(orient, s))))
+        if progress is not None:
+            progress(s.stop - s.start)
+    if len(parts) == 1:
+        return list(parts[0])
+    return [np.concatenate(column) for column in zip(*parts)]
+
+
+def translation_norm(twists: np.ndarray) -> np.ndarray:
+    """``‖[dx, dy, dz]‖`` of each twist row, m; rescaled where the plain norm overflows
+    although the twist is finite (a load near the largest float), so that a finite twist
+    never shows an infinite deflection."""
+    with np.errstate(over="ignore"):
+        d = np.linalg.norm(twists[:, :3], axis=1)
+    over = np.isinf(d) & np.all(np.isfinite(twists[:, :3]), axis=1)
+    if over.any():
+        t = twists[over, :3]
+        big = np.max(np.abs(t), axis=1)
+        d[over] = big * np.linalg.norm(t / big[:, None], axis=1)
+    return d
 
 
 def deflection_map(
-    robot: Any,
+    robot: Mechanism,
     grid: Grid | Any,
     wrench: Sequence[float] | np.ndarray,
     *,
@@ -179,7 +187,8 @@ def deflection_map(
         by the VJM methods; the core rejects one that conflicts with the method
         (``"msa-dense"`` with ``"sparse"``).
     orientation : (3, 3), (N, 3, 3) or scipy Rotation, optional
-        Platform orientation (models only); ``None`` is the robot's default.
+        Platform orientation; ``None`` is the robot's default (the Tripteron: ``None`` or the
+        identity).
     chunk_size : int, optional
         Poses per batched call (``None``: all at once; else an integer ``>= 1``). Smaller
         chunks let ``progress`` report.
@@ -202,25 +211,19 @@ def deflection_map(
             value=np.asarray(wrench).tolist(),
             reason="must be 6 finite numbers",
         )
-    pts, g, orient, kw = _setup(robot, grid, orientation, method, solver)
-    slices = _chunks(pts.shape[0], chunk_size)
+    pts, g, orient = _setup(grid, orientation)
+    kw = method_kwargs(method, solver)
     t0 = time.perf_counter()
-    codes = pose_flags(robot, pts, orient)
 
-    def call(p: np.ndarray, on_error: str = "raise", **o: Any) -> Any:
-        return robot.deflection(p, w, **kw, on_error=on_error, **o)
+    def call(p: np.ndarray, **o: Any) -> Any:
+        return robot.deflection(p, w, **kw, **o, on_error="code")
 
-    twists = np.full((pts.shape[0], 6), np.nan)
-    for s in slices:
-        sub = codes[s]  # a view: call_batched updates the flags of rows the core rejects
-        twists[s] = call_batched(call, pts[s], take_rows(orient, s), sub, 6)
-        if progress is not None:
-            progress(s.stop - s.start)
+    twists, status = _batched(call, pts, orient, chunk_size, progress)
     return DeflectionMap(
         points=pts,
         twists=twists,
-        deflection=np.linalg.norm(twists[:, :3], axis=1),
-        flags=_flag_names(codes),
+        deflection=translation_norm(twists),
+        status=status,
         method=method,
         solver=solver if takes_solver(method) else None,
         load=_describe_wrench(w),
@@ -233,7 +236,7 @@ def deflection_map(
 
 
 def worst_case_map(
-    robot: Any,
+    robot: Mechanism,
     grid: Grid | Any,
     force: float = 1000.0,
     *,
@@ -261,56 +264,24 @@ def worst_case_map(
             value=force,
             reason="must be finite and > 0 N",
         )
-    pts, g, orient, kw = _setup(robot, grid, orientation, method, solver)
-    slices = _chunks(pts.shape[0], chunk_size)
+    pts, g, orient = _setup(grid, orientation)
+    kw = method_kwargs(method, solver)
     t0 = time.perf_counter()
-    codes = pose_flags(robot, pts, orient)
-    n = pts.shape[0]
-    twists = np.full((n, 6), np.nan)
-    defl = np.full(n, np.nan)
-    dirs = np.full((n, 3), np.nan)
 
-    def worst(p: np.ndarray, on_error: str = "raise", **o: Any) -> Any:
-        # The core's worst case, (deflection, direction[, status]) packed as ((n, 4)[, status]).
-        r = robot.worst_case(p, force, **kw, on_error=on_error, **o)
-        packed = np.column_stack([np.atleast_1d(r[0]), np.reshape(r[1], (-1, 3))])
-        return packed if on_error == "raise" else (packed, r[2])
+    def call(p: np.ndarray, **o: Any) -> Any:
+        return robot.worst_case(p, force, **kw, **o, twist=True, on_error="code")
 
-    for s in slices:
-        sub = codes[s]
-        o = take_rows(orient, s)
-        dv = call_batched(worst, pts[s], o, sub, 4)
-        ok = np.flatnonzero(sub == 0)
-        if ok.size:
-            v = dv[ok, 1:]
-            big = np.take_along_axis(v, np.argmax(np.abs(v), axis=1)[:, None], axis=1)
-            v = v * np.where(big < 0, -1.0, 1.0)
-            wr = np.zeros((ok.size, 6))
-            wr[:, :3] = force * v
-            # The twist under that force; a row the core rejects here takes the core's reason.
-            res = robot.deflection(
-                pts[s][ok], wr, **kw, on_error="status", **orientation_kwargs(take_rows(o, ok))
-            )
-            tw = np.asarray(res[0], dtype=float).reshape(ok.size, 6)
-            got = row_codes(res[-1], tw)
-            good = got == OK
-            sub[ok[~good]] = got[~good]
-            idx = ok[good] + s.start
-            twists[idx] = tw[good]
-            defl[idx] = dv[ok[good], 0]
-            dirs[idx] = v[good]
-        if progress is not None:
-            progress(s.stop - s.start)
+    deflection, directions, twists, status = _batched(call, pts, orient, chunk_size, progress)
     return DeflectionMap(
         points=pts,
         twists=twists,
-        deflection=defl,
-        flags=_flag_names(codes),
+        deflection=deflection,
+        status=status,
         method=method,
         solver=solver if takes_solver(method) else None,
         load=f"worst case of |F| = {force:g} N over all directions",
         force=force,
-        directions=dirs,
+        directions=directions,
         time_s=time.perf_counter() - t0,
         grid=g,
         name=name,
@@ -318,7 +289,7 @@ def worst_case_map(
     )
 
 
-def map_matrices(robot: Any, m: DeflectionMap, quantity: str = "stiffness") -> np.ndarray:
+def map_matrices(robot: Mechanism, m: DeflectionMap, quantity: str = "stiffness") -> np.ndarray:
     """The core's 6×6 stiffness ``K`` (or compliance ``C = K⁻¹``) at every point of ``m``.
 
     Computed by ``robot.stiffness`` (or ``robot.compliance``) with the map's method, solver
@@ -336,20 +307,24 @@ def map_matrices(robot: Any, m: DeflectionMap, quantity: str = "stiffness") -> n
     return _per_point(robot, m, quantity, 36).reshape(-1, 6, 6)
 
 
-def map_eigenvalues(robot: Any, m: DeflectionMap) -> np.ndarray:
+def map_eigenvalues(robot: Mechanism, m: DeflectionMap) -> np.ndarray:
     """The core's eigenvalues of K (``robot.eigenvalues``, the map's method, solver and
     orientation) at every point of ``m``, ascending, ``(N, 6)``; NaN rows at flagged points.
     K mixes N/m and N*m/rad (:data:`MATRIX_UNITS`)."""
     return np.sort(_per_point(robot, m, "eigenvalues", 6), axis=1)
 
 
-def _per_point(robot: Any, m: DeflectionMap, quantity: str, width: int) -> np.ndarray:
-    """``robot.<quantity>`` at the map's regular points, ``(N, width)``, NaN rows elsewhere."""
-    fn = getattr(robot, quantity)
-    kw = method_kwargs(m.method, m.solver)
-
-    def call(p: np.ndarray, on_error: str = "raise", **o: Any) -> Any:
-        return fn(p, **kw, on_error=on_error, **o)
-
-    codes = codes_of(m.flags)  # a copy: the map's flags are not changed
-    return call_batched(call, m.points, m.orientation, codes, width)
+def _per_point(robot: Mechanism, m: DeflectionMap, quantity: str, width: int) -> np.ndarray:
+    """``robot.<quantity>`` at the map's regular points, ``(N, width)``, NaN rows elsewhere
+    (and at a point where the core fails)."""
+    out = np.full((m.points.shape[0], width), np.nan)
+    rows = np.flatnonzero(m.valid)
+    if rows.size:
+        values, _ = getattr(robot, quantity)(
+            m.points[rows],
+            **method_kwargs(m.method, m.solver),
+            **orientation_kwargs(take_rows(m.orientation, rows)),
+            on_error="code",
+        )
+        out[rows] = np.asarray(values, dtype=float).reshape(rows.size, width)
+    return out

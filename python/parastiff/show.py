@@ -35,11 +35,14 @@ Example
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._errors import InvalidParameterError
+
+if TYPE_CHECKING:
+    from ._parastiff import Mechanism
 
 __all__ = ["JOINT_MARKERS", "VIEWS", "plot_mechanism", "view_angles"]
 
@@ -249,7 +252,7 @@ def _extent(legs: list[dict[str, Any]], point: np.ndarray) -> tuple[np.ndarray, 
 
 def _draw_deflection(
     ax: Any,
-    robot: Any,
+    robot: Mechanism,
     point: np.ndarray,
     ring: np.ndarray,
     wrench: np.ndarray,
@@ -283,7 +286,7 @@ def _draw_deflection(
 
 
 def plot_mechanism(
-    robot: Any,
+    robot: Mechanism,
     point: Any,
     orientation: Any = None,
     ax: Any = None,

@@ -21,6 +21,9 @@ pub enum OnError {
     /// Fill failing rows with NaN and return each row's status name (the core's
     /// [`parastiff::batch::RowStatus::name`]) next to the values: why a row failed.
     Status,
+    /// As `Status`, with each row's status code (`RowStatus as u8`, an index into
+    /// `STATUSES`) instead of its name.
+    Code,
 }
 
 /// `on_error=`.
@@ -29,11 +32,12 @@ pub fn on_error_arg(py: Python<'_>, on_error: &str) -> PyResult<OnError> {
         "raise" => Ok(OnError::Raise),
         "nan" => Ok(OnError::Nan),
         "status" => Ok(OnError::Status),
+        "code" => Ok(OnError::Code),
         other => Err(invalid(
             py,
             "on_error",
             other,
-            "must be \"raise\", \"nan\" or \"status\"",
+            "must be \"raise\", \"nan\", \"status\" or \"code\"",
         )),
     }
 }
@@ -263,31 +267,22 @@ pub fn one_point(py: Python<'_>, point: &Bound<'_, PyAny>) -> PyResult<Point3<f6
     }
 }
 
-/// `orientation=` of a translational platform: `None`, or the identity (within 1e-12).
-pub fn identity_orientation(
-    py: Python<'_>,
-    orientation: Option<&Bound<'_, PyAny>>,
-) -> PyResult<()> {
-    let Some(o) = orientation.filter(|o| !o.is_none()) else {
-        return Ok(());
+/// The orientations (row-major 3×3 matrices) given to a translational platform: each must
+/// be the identity (within 1e-12).
+pub fn identity_orientations(py: Python<'_>, matrices: &[[f64; 9]]) -> PyResult<()> {
+    let identity = |m: &[f64; 9]| {
+        m.iter()
+            .enumerate()
+            .all(|(k, v)| (v - if k % 4 == 0 { 1.0 } else { 0.0 }).abs() <= 1e-12)
     };
-    let m = rows_arg::<3>(o, "orientation")?;
-    let rows = m.rows::<3>()?;
-    let identity = rows.len() == 3
-        && rows.iter().enumerate().all(|(i, r)| {
-            r.iter()
-                .enumerate()
-                .all(|(j, v)| (v - if i == j { 1.0 } else { 0.0 }).abs() <= 1e-12)
-        });
-    if identity {
-        Ok(())
-    } else {
-        Err(invalid(
+    match matrices.iter().position(|m| !identity(m)) {
+        None => Ok(()),
+        Some(i) => Err(invalid(
             py,
             "orientation",
-            o,
+            PyTuple::new(py, matrices[i])?,
             "must be None or the identity: the Tripteron's platform does not rotate",
-        ))
+        )),
     }
 }
 

@@ -129,6 +129,7 @@ pub fn finish<'py>(
         OnError::Raise => {}
         OnError::Nan => values.push(mask(py, status, single)?),
         OnError::Status => values.push(status_names(py, status, single)?),
+        OnError::Code => values.push(status_codes(py, status, single)?),
     }
     if values.len() == 1 {
         Ok(values.remove(0))
@@ -146,6 +147,16 @@ fn mask<'py>(py: Python<'py>, status: &[u8], single: bool) -> PyResult<Bound<'py
             .into_any());
     }
     PyArray1::from_slice(py, status).call_method1("__eq__", (ok,))
+}
+
+/// The status codes of every row (`uint8` array, indices into `STATUSES`), or one `int`
+/// for a single row.
+fn status_codes<'py>(py: Python<'py>, status: &[u8], single: bool) -> PyResult<Bound<'py, PyAny>> {
+    if single {
+        let code = status.first().copied().unwrap_or(RowStatus::Failed as u8);
+        return Ok(code.into_pyobject(py)?.into_any());
+    }
+    Ok(PyArray1::from_slice(py, status).into_any())
 }
 
 /// The status names of every row (`numpy` str array), or one `str` for a single row.
@@ -288,16 +299,30 @@ pub fn per_row<'py, M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     )
 }
 
-/// The worst-case deflection under `force` at every row, with its force direction when
-/// `with_direction` (`worst_case`; without it, `max_deflection`).
+/// What a worst-case call returns besides the deflection.
+#[derive(Clone, Copy)]
+pub enum Worst {
+    /// The deflection alone (`max_deflection`).
+    Deflection,
+    /// And its force direction (`worst_case`).
+    WithDirection,
+    /// And the twist under the worst force (`worst_case(..., twist=True)`).
+    WithTwist,
+}
+
+/// The worst-case deflection under `force` at every row, with the outputs `worst` names.
 pub fn worst<'py, M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     py: Python<'py>,
     (mechanism, rows, single): (&M, &R, bool),
     call: Call,
     force: f64,
-    with_direction: bool,
+    worst: Worst,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let shapes: &[&[usize]] = if with_direction { &[&[], &[3]] } else { &[&[]] };
+    let shapes: &[&[usize]] = match worst {
+        Worst::Deflection => &[&[]],
+        Worst::WithDirection => &[&[], &[3]],
+        Worst::WithTwist => &[&[], &[3], &[6]],
+    };
     evaluate(
         py,
         rows.rows(),
@@ -305,20 +330,18 @@ pub fn worst<'py, M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         call.policy,
         shapes,
         |out, st, cancel| {
-            let (deflection, direction) = match out {
-                [d, dir] => (&mut **d, Some(&mut **dir)),
-                [d] => (&mut **d, None),
-                _ => {
-                    return Err(parastiff::Error::InvalidParameter {
-                        name: "output",
-                        value: out.len() as f64,
-                        reason: "internal: worst_case takes 1 or 2 outputs",
-                    });
-                }
+            let mut out = out.iter_mut();
+            let (Some(deflection), direction, twist) = (out.next(), out.next(), out.next()) else {
+                return Err(parastiff::Error::InvalidParameter {
+                    name: "output",
+                    value: 0.0,
+                    reason: "internal: worst_case takes 1 to 3 outputs",
+                });
             };
             let out = WorstCaseOut {
                 deflection,
-                direction,
+                direction: direction.map(|d| &mut **d),
+                twist: twist.map(|t| &mut **t),
             };
             batch::worst_case(mechanism, rows, force, call.method, out, st, cancel)
         },

@@ -5,11 +5,15 @@ use parastiff::batch::RowStatus;
 use parastiff::names::NameError;
 use pyo3::BoundObject;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyModule};
 
 /// The Python module holding the exception classes (pure Python, so they carry attributes,
 /// docstrings and pickle cleanly).
 const ERRORS_MODULE: &str = "parastiff._errors";
+
+/// That module, imported once per process (the first error), not at every error.
+static ERRORS: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
 
 /// Instantiates `parastiff._errors.<class>(message, **kwargs)` as a `PyErr`.
 pub fn make_error<'py>(
@@ -19,7 +23,8 @@ pub fn make_error<'py>(
     kwargs: impl FnOnce(&Bound<'py, PyDict>) -> PyResult<()>,
 ) -> PyErr {
     let build = || -> PyResult<PyErr> {
-        let cls = py.import(ERRORS_MODULE)?.getattr(class)?;
+        let module = ERRORS.get_or_try_init(py, || py.import(ERRORS_MODULE).map(Bound::unbind))?;
+        let cls = module.bind(py).getattr(class)?;
         let kw = PyDict::new(py);
         kwargs(&kw)?;
         Ok(PyErr::from_value(cls.call((message,), Some(&kw))?))

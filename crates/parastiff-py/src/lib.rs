@@ -4,14 +4,16 @@
 //! `args`), core [`parastiff::Error`]s into the exception classes of `parastiff._errors`
 //! (`errors`); every batch runs through one path (`batch`, in a pool of its own in a forked
 //! child: `fork`) into the core's [`parastiff::batch`], written straight into the returned
-//! numpy arrays, with the GIL released and Ctrl-C honoured between chunk groups. The classes
-//! (`tripteron`, `model`) are thin.
+//! numpy arrays, with the GIL released and Ctrl-C honoured between chunk groups. Every batch
+//! method is written once, on the base class `mechanism`; the classes `tripteron` and `model`
+//! only add their constructors and parameters.
 
 mod args;
 mod batch;
 mod errors;
 mod fork;
 mod legs;
+mod mechanism;
 mod model;
 mod rotation;
 mod tripteron;
@@ -27,6 +29,7 @@ use pyo3::types::PyTuple;
 fn _parastiff(m: &Bound<'_, PyModule>) -> PyResult<()> {
     fork::remember_process();
     let py = m.py();
+    m.add_class::<mechanism::PyMechanism>()?;
     m.add_class::<tripteron::PyTripteron>()?;
     m.add_class::<model::PyModel>()?;
     // `__eq__` makes pyo3 fill the type's rich-comparison slot, and CPython then puts all six

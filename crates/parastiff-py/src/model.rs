@@ -1,31 +1,21 @@
-//! The `Model` class: any mechanism of a model file or preset, with the batch methods of
-//! `Tripteron` plus `orientation=`.
+//! The `Model` class: any mechanism of a model file or preset: how it is read, written and
+//! compared (its batch methods are the `Mechanism` base class's).
 
 use std::hash::{DefaultHasher, Hash, Hasher};
+use std::sync::Arc;
 
 use parastiff::Model;
-use parastiff::batch::{Oriented, PoseRows, Rotations, rotation_matrix};
-use parastiff::kinematics::Mechanism;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 
-use crate::args::{
-    Real, force_arg, on_error_arg, one_point, orientation_arg, points_arg, rotation_row_error,
-};
-use crate::batch::{self, Call, Quantity};
 use crate::errors::core_error;
-use crate::legs::{legs_to_py, plot_forward};
+use crate::mechanism::PyMechanism;
 
 /// A parallel mechanism described by a model file (``docs/model-format.md``) or a preset.
 ///
-/// Build it with :meth:`from_file`, :meth:`from_toml` or :meth:`preset`. Every batch method
-/// takes the arguments of the same ``Tripteron`` method plus ``orientation=``: ``None`` (the
-/// model's default platform orientation), a ``(3, 3)`` rotation matrix for every point, an
-/// ``(N, 3, 3)`` array (one per point), or any object with ``.as_matrix()`` (a scipy
-/// ``Rotation``). Each matrix must be a rotation (``|RᵀR − I| <= 1e-9``, ``det R = +1``),
-/// else :class:`InvalidParameterError` for the whole call, whatever ``on_error`` (for an
-/// ``(N, 3, 3)`` array the message and ``index`` name the first bad row, ``failed`` counts
-/// them). A ``Model`` is immutable, compares by its content, hashes by its TOML text and
+/// Build it with :meth:`from_file`, :meth:`from_toml` or :meth:`preset`. Its batch methods
+/// are those of :class:`Mechanism` (``orientation=None`` is the model's default platform
+/// orientation). A ``Model`` is immutable, compares by its content, hashes by its legs and
 /// pickles.
 ///
 /// Examples
@@ -33,74 +23,23 @@ use crate::legs::{legs_to_py, plot_forward};
 /// >>> import parastiff as ps
 /// >>> ps.Model.preset("tripteron").stiffness([0.5, 0.5, 0.5]).shape
 /// (6, 6)
-#[pyclass(frozen, module = "parastiff._parastiff", name = "Model")]
+#[pyclass(frozen, extends = PyMechanism, module = "parastiff._parastiff", name = "Model")]
 pub struct PyModel {
-    pub model: Model,
-}
-
-/// Row `i`'s poses of `points` under `orientation`, checked, handed to `f`.
-fn oriented<'py, T>(
-    py: Python<'py>,
-    model: &Model,
-    points: &Bound<'py, PyAny>,
-    orientation: Option<&Bound<'py, PyAny>>,
-    f: impl FnOnce(&Oriented<'_>, bool) -> PyResult<T>,
-) -> PyResult<T> {
-    let pts = points_arg(points)?;
-    let rows = pts.rows::<3>()?;
-    let given = orientation_arg(py, orientation, rows.len())?;
-    let rotations = match &given {
-        None => Rotations::One(model.default_orientation()),
-        Some((m, true)) => Rotations::One(
-            rotation_matrix(&m.rows::<9>()?[0]).map_err(|e| core_error(py, &e, None))?,
-        ),
-        Some((m, false)) => Rotations::PerRow(m.rows::<9>()?),
-    };
-    let poses = Oriented::new(rows, rotations).map_err(|e| match rotations {
-        Rotations::PerRow(ms) => {
-            rotation_row_error(py, ms).unwrap_or_else(|| core_error(py, &e, None))
-        }
-        Rotations::One(_) => core_error(py, &e, None),
-    })?;
-    f(&poses, pts.single)
+    /// The model, shared with the base class.
+    pub model: Arc<Model>,
 }
 
 impl PyModel {
-    /// A [`Quantity`] at `points` under `orientation`.
-    fn per_row<'py>(
-        &self,
-        py: Python<'py>,
-        (points, orientation): (&Bound<'py, PyAny>, Option<&Bound<'py, PyAny>>),
-        call: Call,
-        quantity: Quantity,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let model = &self.model;
-        oriented(py, model, points, orientation, |rows, single| {
-            batch::per_row(py, (model, rows, single), call, quantity)
-        })
-    }
-
-    /// `max_deflection` (`with_direction = false`) and `worst_case`.
-    fn worst<'py>(
-        &self,
-        py: Python<'py>,
-        (points, orientation): (&Bound<'py, PyAny>, Option<&Bound<'py, PyAny>>),
-        force: &Real,
-        (method, solver, on_error): (&str, Option<&str>, &str),
-        with_direction: bool,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let call = Call::new(py, method, solver, on_error)?;
-        let force = force_arg(py, force)?;
-        let model = &self.model;
-        oriented(py, model, points, orientation, |rows, single| {
-            batch::worst(py, (model, rows, single), call, force, with_direction)
-        })
+    /// The Python object of `model`: its base and its typed handle.
+    pub fn initializer(model: Model) -> PyClassInitializer<Self> {
+        let model = Arc::new(model);
+        PyClassInitializer::from(PyMechanism::model(model.clone())).add_subclass(PyModel { model })
     }
 }
 
-fn wrap(py: Python<'_>, r: parastiff::Result<Model>) -> PyResult<PyModel> {
-    r.map(|model| PyModel { model })
-        .map_err(|e| core_error(py, &e, None))
+fn wrap(py: Python<'_>, r: parastiff::Result<Model>) -> PyResult<Bound<'_, PyModel>> {
+    let model = r.map_err(|e| core_error(py, &e, None))?;
+    Bound::new(py, PyModel::initializer(model))
 }
 
 #[pymethods]
@@ -108,7 +47,7 @@ impl PyModel {
     /// The model of the TOML file at ``path``; :class:`InvalidModelError` names the file,
     /// the key path and the line of a mistake.
     #[staticmethod]
-    fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<PyModel> {
+    fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Bound<'_, PyModel>> {
         // Without the GIL: a slow file system then blocks only this thread.
         let model = py.detach(|| Model::from_file(path));
         wrap(py, model)
@@ -116,14 +55,17 @@ impl PyModel {
 
     /// The model of a TOML text (the model-file format).
     #[staticmethod]
-    fn from_toml(py: Python<'_>, text: &Bound<'_, PyString>) -> PyResult<PyModel> {
+    fn from_toml<'py>(
+        py: Python<'py>,
+        text: &Bound<'_, PyString>,
+    ) -> PyResult<Bound<'py, PyModel>> {
         let text = unicode(py, text, "")?;
         wrap(py, Model::from_toml_str(&text))
     }
 
     /// The preset model ``name`` (see :meth:`presets`).
     #[staticmethod]
-    fn preset(py: Python<'_>, name: &Bound<'_, PyString>) -> PyResult<PyModel> {
+    fn preset<'py>(py: Python<'py>, name: &Bound<'_, PyString>) -> PyResult<Bound<'py, PyModel>> {
         let name = unicode(py, name, "preset")?;
         wrap(py, Model::preset(&name))
     }
@@ -212,200 +154,6 @@ impl PyModel {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
         let ctor = slf.get_type().getattr("from_toml")?;
         Ok((ctor, (slf.get().model.to_toml(),)))
-    }
-
-    /// The stiffness ``K`` (6×6) at one or many points: as ``Tripteron.stiffness``, plus
-    /// ``orientation``.
-    #[pyo3(signature = (points, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
-    fn stiffness<'py>(
-        &self,
-        py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        method: &str,
-        solver: Option<&str>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let call = Call::new(py, method, solver, on_error)?;
-        self.per_row(py, (points, orientation), call, Quantity::Stiffness)
-    }
-
-    /// The compliance ``C = K⁻¹``: as ``Tripteron.compliance``, plus ``orientation``.
-    #[pyo3(signature = (points, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
-    fn compliance<'py>(
-        &self,
-        py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        method: &str,
-        solver: Option<&str>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let call = Call::new(py, method, solver, on_error)?;
-        self.per_row(py, (points, orientation), call, Quantity::Compliance)
-    }
-
-    /// The eigenvalues of ``K``, ascending: as ``Tripteron.eigenvalues``, plus ``orientation``.
-    #[pyo3(signature = (points, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
-    fn eigenvalues<'py>(
-        &self,
-        py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        method: &str,
-        solver: Option<&str>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let call = Call::new(py, method, solver, on_error)?;
-        self.per_row(py, (points, orientation), call, Quantity::Eigenvalues)
-    }
-
-    /// ``λ_max / λ_min`` of ``K``: as ``Tripteron.condition_number``, plus ``orientation``.
-    #[pyo3(signature = (points, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
-    fn condition_number<'py>(
-        &self,
-        py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        method: &str,
-        solver: Option<&str>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let call = Call::new(py, method, solver, on_error)?;
-        self.per_row(py, (points, orientation), call, Quantity::ConditionNumber)
-    }
-
-    /// The deflection twists ``t = K⁻¹ w``: as ``Tripteron.deflection``, plus ``orientation``.
-    ///
-    /// A non-finite row of a per-row wrench array makes that row ``"invalid"`` (the pose's
-    /// own status if its pose fails too; NaN with ``on_error="nan"``/``"status"``, raised
-    /// naming the row with ``"raise"``); one wrench of shape ``(6,)`` that is not finite is
-    /// an argument error, whatever ``on_error``.
-    #[pyo3(signature = (points, wrench, method = "vjm", *, solver = None, orientation = None, on_error = "raise"))]
-    #[allow(clippy::too_many_arguments)]
-    fn deflection<'py>(
-        &self,
-        py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        wrench: &Bound<'py, PyAny>,
-        method: &str,
-        solver: Option<&str>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let call = Call::new(py, method, solver, on_error)?;
-        let model = &self.model;
-        oriented(py, model, points, orientation, |rows, single| {
-            batch::deflection(py, (model, rows, single), wrench, call)
-        })
-    }
-
-    /// The worst translational deflection over all force directions (m): as
-    /// ``Tripteron.max_deflection``, plus ``orientation``.
-    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, orientation = None, on_error = "raise"),
-        text_signature = "(self, /, points, force=1000.0, method='vjm', *, solver=None, orientation=None, on_error='raise')")]
-    #[allow(clippy::too_many_arguments)]
-    fn max_deflection<'py>(
-        &self,
-        py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        force: Real,
-        method: &str,
-        solver: Option<&str>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let args = (method, solver, on_error);
-        self.worst(py, (points, orientation), &force, args, false)
-    }
-
-    /// The worst deflection and its unit force direction: as ``Tripteron.worst_case``, plus
-    /// ``orientation``.
-    #[pyo3(signature = (points, force = Real::from(1000.0), method = "vjm", *, solver = None, orientation = None, on_error = "raise"),
-        text_signature = "(self, /, points, force=1000.0, method='vjm', *, solver=None, orientation=None, on_error='raise')")]
-    #[allow(clippy::too_many_arguments)]
-    fn worst_case<'py>(
-        &self,
-        py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        force: Real,
-        method: &str,
-        solver: Option<&str>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let args = (method, solver, on_error);
-        self.worst(py, (points, orientation), &force, args, true)
-    }
-
-    /// Each row's status (``"ok"``, ``"unreachable"``, ``"singular"``, ``"invalid"``).
-    #[pyo3(signature = (points, *, orientation = None))]
-    fn status<'py>(
-        &self,
-        py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        orientation: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let model = &self.model;
-        oriented(py, model, points, orientation, |rows, single| {
-            batch::statuses(py, (model, rows, single))
-        })
-    }
-
-    /// The joint values, shape ``(total_dof,)`` or ``(N, total_dof)``: the legs' values
-    /// concatenated in the order of :attr:`legs` (each leg's chain joints in file order; m
-    /// for prismatic, rad for revolute).
-    #[pyo3(signature = (points, orientation = None, *, on_error = "raise"))]
-    fn inverse_kinematics<'py>(
-        &self,
-        py: Python<'py>,
-        points: &Bound<'py, PyAny>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        on_error: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let policy = on_error_arg(py, on_error)?;
-        let model = &self.model;
-        let dof: usize = model.legs().iter().map(|l| l.dof()).sum();
-        oriented(py, model, points, orientation, |rows, single| {
-            let default = model.default_orientation();
-            batch::joints(py, (rows.rows(), single), policy, &[dof], |i, out| {
-                let legs = model.inverse_kinematics(rows.pose(i, &default))?;
-                for (v, q) in out.iter_mut().zip(legs.iter().flatten().copied()) {
-                    *v = q;
-                }
-                Ok(())
-            })
-        })
-    }
-
-    /// The posed legs at one pose, as ``Tripteron.posed_legs``; each joint's ``"joint_type"``
-    /// is the model file's joint it is a DOF of (``"universal"``, ``"spherical"``, …).
-    #[pyo3(signature = (point, orientation = None))]
-    fn posed_legs<'py>(
-        &self,
-        py: Python<'py>,
-        point: &Bound<'py, PyAny>,
-        orientation: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        one_point(py, point)?;
-        let model = &self.model;
-        let legs = oriented(py, model, point, orientation, |rows, _| {
-            let pose = rows.pose(0, &model.default_orientation());
-            model.posed_legs(pose).map_err(|e| core_error(py, &e, None))
-        })?;
-        Ok(legs_to_py(py, &legs, Some(&model.file_joints()))?.into_any())
-    }
-
-    /// Draws the posed mechanism in 3-D: forwards to :func:`parastiff.show.plot_mechanism`.
-    #[pyo3(signature = (point, orientation = None, ax = None, **kw))]
-    fn plot<'py>(
-        slf: &Bound<'py, Self>,
-        point: &Bound<'py, PyAny>,
-        orientation: Option<&Bound<'py, PyAny>>,
-        ax: Option<&Bound<'py, PyAny>>,
-        kw: Option<&Bound<'py, PyDict>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        plot_forward(slf.as_any(), point, orientation, ax, kw)
     }
 }
 

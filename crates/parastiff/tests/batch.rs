@@ -140,6 +140,7 @@ fn worst_case_matches_the_analysis_of_each_k() {
     let pts = points(50);
     let n = pts.len();
     let (mut d, mut dir, mut st) = (vec![0.0; n], vec![0.0; 3 * n], vec![0; n]);
+    let mut twist = vec![0.0; 6 * n];
     finished(
         batch::worst_case(
             &robot,
@@ -149,6 +150,7 @@ fn worst_case_matches_the_analysis_of_each_k() {
             batch::WorstCaseOut {
                 deflection: &mut d,
                 direction: Some(&mut dir),
+                twist: Some(&mut twist),
             },
             &mut st,
             &mut || false,
@@ -163,7 +165,18 @@ fn worst_case_matches_the_analysis_of_each_k() {
         // The direction is a unit eigenvector of C_tt for the deflection / force.
         assert!((u.norm() - 1.0).abs() < 1e-12);
         assert!((ctt * u * 1000.0 - u * d[i]).amax() < 1e-9 * d[i]);
+        // Signed: its largest component is positive.
+        assert!(u.iter().all(|v| v.abs() <= u.amax()) && u.amax() == u.max());
+        // The twist is the deflection under that force, to the bit, and the force's own
+        // displacement along it is the worst deflection.
+        let w = nalgebra::Vector6::new(1000.0 * u.x, 1000.0 * u.y, 1000.0 * u.z, 0.0, 0.0, 0.0);
+        let t = analysis::deflection(&k, &w).unwrap();
+        assert_eq!(&twist[6 * i..6 * i + 6], t.as_slice());
+        let along = u.dot(&nalgebra::Vector3::new(t[0], t[1], t[2]));
+        assert!((along - d[i]).abs() < 1e-9 * d[i]);
     }
+    // The singular rows (the last three) are NaN in every output.
+    assert!(twist[6 * (n - 1)..].iter().all(|v| v.is_nan()));
 }
 
 #[test]
@@ -316,6 +329,7 @@ fn the_default_orientation_is_asked_once_per_batch() {
         let out = batch::WorstCaseOut {
             deflection: &mut d,
             direction: None,
+            twist: None,
         };
         finished(batch::worst_case(&robot, &pts, 1e3, m, out, &mut st, no).unwrap());
     });

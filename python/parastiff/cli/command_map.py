@@ -28,7 +28,6 @@ from ..maps import (
     worst_case_map,
 )
 from ..model_source import Robot
-from ..pose_status import pose_flags
 from ..report_text import mm_text, point_text
 from ..strict_json import dumps
 from .args import floats, out_path, positive_finite
@@ -225,14 +224,14 @@ def _time_estimate(
     hi = np.array([g.x.max(), g.y.max(), g.z.max()])
     sample = lo + rng.random((PROBE_POINTS, 3)) * (hi - lo)
     okw: dict[str, Any] = {} if orient is None else {"orientation": orient}
+    kw = {**method_kwargs(args), **okw, "on_error": "code"}
     t0 = time.perf_counter()
-    pose_flags(robot, sample, orient)
-    t1 = time.perf_counter()
-    robot.deflection(sample, np.zeros(6), **method_kwargs(args), on_error="nan", **okw)
-    t2 = time.perf_counter()
-    # The status pass, then per point a deflection (a worst case and a deflection for --worst).
-    factor = 1 if args.wrench is not None or args.force is not None else 2
-    seconds = g.size * ((t1 - t0) + factor * (t2 - t1)) / PROBE_POINTS
+    # The call the map makes, once per point (docs of `parastiff.maps`).
+    if args.wrench is not None or args.force is not None:
+        robot.deflection(sample, np.zeros(6), **kw)
+    else:
+        robot.worst_case(sample, 1000.0, twist=True, **kw)
+    seconds = g.size * (time.perf_counter() - t0) / PROBE_POINTS
     return (
         f"{g.size:.4g} points: about {seconds:.2g} s to compute (timed on {PROBE_POINTS} "
         "points now; a busy machine takes longer), more to write figures"

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .figure_style import new_figure, point_label, save_figure
+
+if TYPE_CHECKING:
+    from .._parastiff import Mechanism
 
 __all__ = ["ellipsoids", "semi_axes"]
 
@@ -17,7 +20,7 @@ def _sphere(n_az: int = 24, n_el: int = 13) -> np.ndarray:
     return np.stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)], axis=-1)
 
 
-def semi_axes(robot: Any, points: Any, *, force: float = 1000.0, method: str = "vjm"):
+def semi_axes(robot: Mechanism, points: Any, *, force: float = 1000.0, method: str = "vjm"):
     """Semi-axes (m, descending) and axes of the compliance ellipsoids at ``points``.
 
     The deflection under a force ``f`` is ``C_tt f`` (``C_tt`` the translational block of
@@ -33,7 +36,7 @@ def semi_axes(robot: Any, points: Any, *, force: float = 1000.0, method: str = "
 
 
 def ellipsoids(
-    robot: Any,
+    robot: Mechanism,
     points: Any,
     path: str | Path | None = None,
     *,

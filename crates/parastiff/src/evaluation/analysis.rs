@@ -251,6 +251,12 @@ fn overflow(name: &'static str, value: f64) -> Error {
 /// (Cholesky) solve of `K X = [I₃; 0]` (as [`deflection`]).
 pub fn translational_compliance(k: &Matrix6<f64>) -> Result<Matrix3<f64>> {
     let (f, scale) = factor(k)?;
+    translational_block(&f, scale)
+}
+
+/// [`translational_compliance`] from `K`'s factor `f` of `σK` (see [`factor`]).
+#[inline(always)]
+fn translational_block(f: &Ldlt<f64>, scale: f64) -> Result<Matrix3<f64>> {
     let column = |j: usize| {
         let mut e = [0.0; 6];
         e[j] = 1.0;
@@ -274,15 +280,44 @@ pub fn translational_compliance(k: &Matrix6<f64>) -> Result<Matrix3<f64>> {
 pub struct WorstCase {
     /// The largest translational deflection `F · λ_max(C_tt)`, m.
     pub deflection: f64,
-    /// The unit force direction that attains it (sign arbitrary), global frame.
+    /// The unit force direction that attains it, global frame; of the two opposite
+    /// directions, the one whose largest component (in magnitude; the first of equals) is
+    /// positive.
     pub direction: Vector3<f64>,
 }
 
 /// The worst translational deflection under a pure force of magnitude `force` (N) in any
-/// direction: `force · λ_max(C_tt)`, with its direction (the top eigenvector of `C_tt`).
+/// direction: `force · λ_max(C_tt)`, with its direction (the top eigenvector of `C_tt`,
+/// signed as [`WorstCase::direction`] says).
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix6, Vector6};
+/// let k = Matrix6::from_diagonal(&Vector6::new(4.0, 1.0, 2.0, 1.0, 1.0, 1.0));
+/// let w = parastiff::analysis::worst_case_deflection(&k, 10.0)?;
+/// assert_eq!((w.deflection, w.direction.y), (10.0, 1.0));
+/// # Ok::<(), parastiff::Error>(())
+/// ```
 pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> {
     positive("force", force)?;
-    let c = translational_compliance(k)?;
+    worst_of(translational_compliance(k)?, force)
+}
+
+/// [`worst_case_deflection`] and the twist `t = K⁻¹ [force · direction; 0]` (m, rad) that the
+/// worst force gives, from one factorisation of `K`: the same bits as
+/// [`worst_case_deflection`] and as [`deflection`] of that wrench.
+pub fn worst_case_with_twist(k: &Matrix6<f64>, force: f64) -> Result<(WorstCase, Vector6<f64>)> {
+    positive("force", force)?;
+    let (f, scale) = factor(k)?;
+    let worst = worst_of(translational_block(&f, scale)?, force)?;
+    let d = worst.direction;
+    let wrench = Vector6::new(force * d.x, force * d.y, force * d.z, 0.0, 0.0, 0.0);
+    let t = twist(f.solve(wrench.data.0[0]), scale, &wrench)?;
+    Ok((worst, t))
+}
+
+/// The worst case of the translational compliance `c` under `force`.
+fn worst_of(c: Matrix3<f64>, force: f64) -> Result<WorstCase> {
     let eig = SymmetricEigen::new(0.5 * (c + c.transpose()));
     let i = eig.eigenvalues.imax();
     if !(force * eig.eigenvalues[i]).is_finite() {
@@ -290,8 +325,20 @@ pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> 
     }
     Ok(WorstCase {
         deflection: force * eig.eigenvalues[i],
-        direction: eig.eigenvectors.column(i).into_owned(),
+        direction: signed_direction(eig.eigenvectors.column(i).into_owned()),
     })
+}
+
+/// `v` or `-v`: the one whose largest component in magnitude (the first of equals) is
+/// positive, so that a worst case has one direction, not an arbitrary sign.
+fn signed_direction(v: Vector3<f64>) -> Vector3<f64> {
+    let mut largest = 0;
+    for i in 1..3 {
+        if v[i].abs() > v[largest].abs() {
+            largest = i;
+        }
+    }
+    if v[largest] < 0.0 { -v } else { v }
 }
 
 /// The 2-norm condition number `λ_max / λ_min` of a symmetric `K` (∞ if not positive

@@ -262,10 +262,14 @@ pub struct WorstCaseOut<'a> {
     pub deflection: &'a mut [f64],
     /// If given, the unit force direction that attains it (3 values per row).
     pub direction: Option<&'a mut [f64]>,
+    /// If given, the twist under the worst force `force · direction`, m and rad (6 values per
+    /// row), from the same factorisation of `K` ([`analysis::worst_case_with_twist`]).
+    pub twist: Option<&'a mut [f64]>,
 }
 
 /// The worst-case translational deflection `force · λ_max(C_tt)`
-/// ([`analysis::worst_case_deflection`]) and, if asked, its unit force direction.
+/// ([`analysis::worst_case_deflection`]) and, if asked, its unit force direction and the twist
+/// under that force: one posing, one `K` and one factorisation per row.
 pub fn worst_case<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
     points: &R,
@@ -276,10 +280,14 @@ pub fn worst_case<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
     let mut cols = vec![Column::new(out.deflection, 1)];
-    if let Some(d) = out.direction {
+    let direction = out.direction.map(|d| {
         cols.push(Column::new(d, 3));
-    }
-    let with_direction = cols.len() == 2;
+        cols.len() - 1
+    });
+    let twist = out.twist.map(|t| {
+        cols.push(Column::new(t, 6));
+        cols.len() - 1
+    });
     stiffness_rows(
         mechanism,
         points,
@@ -288,10 +296,17 @@ pub fn worst_case<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         status,
         cancel,
         |_, k, o| {
-            let w = analysis::worst_case_deflection(k, force)?;
+            let w = match twist {
+                Some(c) => {
+                    let (w, t) = analysis::worst_case_with_twist(k, force)?;
+                    o.column(c).copy_from_slice(t.as_slice());
+                    w
+                }
+                None => analysis::worst_case_deflection(k, force)?,
+            };
             o.column(0)[0] = w.deflection;
-            if with_direction {
-                o.column(1).copy_from_slice(w.direction.as_slice());
+            if let Some(c) = direction {
+                o.column(c).copy_from_slice(w.direction.as_slice());
             }
             Ok(())
         },
