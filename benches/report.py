@@ -57,6 +57,7 @@ sys.path.insert(0, str(ROOT / "benches" / "python"))
 import bench_tables  # noqa: E402  (benches/python, put on the path above)
 import flop_count  # noqa: E402
 import limit  # noqa: E402
+import map_overhead  # noqa: E402
 
 TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 CRITERION = Path(os.environ.get("CRITERION_HOME", TARGET / "criterion"))
@@ -559,6 +560,9 @@ def main() -> None:
     if py_default and py_default.get("available"):
         py_one = run_json([PY, "benches/python/py_bindings.py", "--n", n_py], env={"RAYON_NUM_THREADS": "1"})
     sbs, sbs_cmd = run_side_by_side(int(n_py), 3 if q else 7)
+    grid_n, rounds = ("11", "3") if q else ("41", "7")
+    maps_vs_batch = run_json([PY, "benches/python/map_overhead.py", "--n", grid_n, "--rounds", rounds])
+    maps_cmd = f".venv/bin/python benches/python/map_overhead.py --n {grid_n} --rounds {rounds}"
     py_rust = None
     if py_default and py_default.get("available"):
         py_rust = run_json([PY, "benches/python/py_vs_rust.py", "--big-map", bin_path("big_map"),
@@ -857,6 +861,9 @@ def main() -> None:
         w(line)
     for line in limit.side_by_side_markdown(sbs, sbs_cmd, quick=q):
         w(line)
+    for line in map_overhead.markdown(maps_vs_batch, maps_cmd):
+        w(line)
+    w("")
 
     # ---- paper & numpy
     w("## Against the paper and a NumPy baseline")

@@ -141,8 +141,13 @@ class Grid:
     @property
     def points(self) -> np.ndarray:
         """All points, shape ``(N, 3)``, m; ``x`` slowest, ``z`` fastest."""
-        gx, gy, gz = np.meshgrid(self.x, self.y, self.z, indexing="ij")
-        return np.stack([gx.ravel(), gy.ravel(), gz.ravel()], axis=1)
+        nx, ny, nz = self.x.size, self.y.size, self.z.size
+        out = np.empty((nx * ny * nz, 3))
+        # Each column repeats its axis: the values of a meshgrid, written once (no temporaries).
+        out[:, 0] = np.repeat(self.x, ny * nz)
+        out[:, 1] = np.tile(np.repeat(self.y, nz), nx)
+        out[:, 2] = np.tile(self.z, nx * ny)
+        return out
 
     def describe(self) -> dict[str, Any]:
         """JSON-friendly description (shape and ranges)."""

@@ -148,10 +148,14 @@ def translation_norm(twists: np.ndarray) -> np.ndarray:
     """``‖[dx, dy, dz]‖`` of each twist row, m; rescaled where the plain norm overflows
     although the twist is finite (a load near the largest float), so that a finite twist
     never shows an infinite deflection."""
+    x, y, z = twists[:, 0], twists[:, 1], twists[:, 2]
+    # `np.linalg.norm(twists[:, :3], axis=1)`'s sum, in its order ((x² + y²) + z²), without
+    # its temporaries: the same bits.
     with np.errstate(over="ignore"):
-        d = np.linalg.norm(twists[:, :3], axis=1)
-    over = np.isinf(d) & np.all(np.isfinite(twists[:, :3]), axis=1)
+        d = np.sqrt(x * x + y * y + z * z)
+    over = np.isinf(d)
     if over.any():
+        over &= np.all(np.isfinite(twists[:, :3]), axis=1)
         t = twists[over, :3]
         big = np.max(np.abs(t), axis=1)
         d[over] = big * np.linalg.norm(t / big[:, None], axis=1)

@@ -12,6 +12,7 @@ mod beam;
 mod block_rows;
 mod deflection_solve;
 mod errors;
+mod issue_array_lengths;
 mod issue_error_method_names;
 mod issue_hostile_inputs;
 mod issue_ik_accuracy;

@@ -13,7 +13,9 @@ use std::fmt;
 
 use serde::Deserialize;
 
+mod exact;
 mod write;
+use exact::{exact, exact_axes, exact_option};
 pub(crate) use write::write;
 
 /// The whole model file.
@@ -83,8 +85,11 @@ pub(crate) struct DefaultsSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct WorkspaceSpec {
+    #[serde(deserialize_with = "exact")]
     pub min: [f64; 3],
+    #[serde(deserialize_with = "exact")]
     pub max: [f64; 3],
+    #[serde(default, deserialize_with = "exact_option")]
     pub rpy: Option<[f64; 3]>,
 }
 
@@ -101,8 +106,11 @@ pub(crate) struct IkSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct FrameSpec {
+    #[serde(deserialize_with = "exact")]
     pub xyz: [f64; 3],
+    #[serde(default, deserialize_with = "exact_option")]
     pub rpy: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact_option")]
     pub quaternion: Option<[f64; 4]>,
 }
 
@@ -144,14 +152,19 @@ impl JointType {
 #[serde(deny_unknown_fields)]
 pub(crate) struct ChainItemSpec {
     pub joint: Option<JointType>,
+    #[serde(default, deserialize_with = "exact_option")]
     pub axis: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact_axes")]
     pub axes: Option<[[f64; 3]; 2]>,
     pub stiffness: Option<f64>,
+    #[serde(default, deserialize_with = "exact_option")]
     pub link: Option<[f64; 3]>,
     pub section: Option<String>,
     pub material: Option<String>,
     pub elements: Option<i64>,
+    #[serde(default, deserialize_with = "exact_option")]
     pub rigid: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact_option")]
     pub rpy: Option<[f64; 3]>,
 }
 
