@@ -206,7 +206,14 @@ fn float_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, 
         let dtype = array.getattr("dtype")?.str()?.to_string();
         return Err(not_real(format!("got dtype {dtype}")));
     }
-    np.call_method1("ascontiguousarray", (array, "float64"))?
+    // `ascontiguousarray` makes a 0-d array 1-d, and its shape was then reported as (1,).
+    let ndim: usize = array.getattr("ndim")?.extract()?;
+    let convert = if ndim == 0 {
+        "asarray"
+    } else {
+        "ascontiguousarray"
+    };
+    np.call_method1(convert, (array, "float64"))?
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|_| not_real("not convertible to float64".to_owned()))
 }

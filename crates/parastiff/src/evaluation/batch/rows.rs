@@ -165,7 +165,11 @@ pub fn rotation_matrix(m: &[f64; 9]) -> Result<UnitQuaternion<f64>> {
         reason,
     };
     match rotation_fault(&r, ROTATION_TOLERANCE) {
-        Some(RotationFault::NonFinite) => Err(bad(f64::NAN, "must be finite")),
+        Some(RotationFault::NonFinite) => {
+            // The offending entry itself (an infinity was reported as NaN).
+            let entry = m.iter().copied().find(|v| !v.is_finite());
+            Err(bad(entry.unwrap_or(f64::NAN), "must be finite"))
+        }
         Some(RotationFault::NotOrthonormal(off)) => Err(bad(off, ORTHONORMAL_REASON)),
         Some(RotationFault::Improper(det)) => {
             Err(bad(det, "must be a proper rotation (det R = +1)"))

@@ -165,7 +165,7 @@ fn joint(
 
 fn link(item: &ChainItemSpec, to: &[f64; 3], lib: &Library, path: &KeyPath) -> Checked<ChainItem> {
     let to = finite3(&path.key("link"), to)?;
-    let length = to.norm();
+    let length = length_of(&to);
     if length < MIN_LINK_LENGTH {
         let reason = format!("a link of length {length} m (zero-length links are not allowed)");
         return problem(&path.key("link"), reason);
@@ -226,4 +226,15 @@ pub(crate) fn link_frame(to: &Vector3<f64>) -> Rotation3<f64> {
     let z = z.normalize();
     let y = z.cross(&x);
     Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]))
+}
+
+/// `‖v‖`, rescaled where the plain norm overflows although `v` is finite (a 1e200 m link was
+/// reported as "length = inf"); the plain norm, bit for bit, everywhere else.
+fn length_of(v: &Vector3<f64>) -> f64 {
+    let plain = v.norm();
+    if plain.is_finite() || !v.iter().all(|c| c.is_finite()) {
+        return plain;
+    }
+    let big = v.amax();
+    big * (v / big).norm()
 }
