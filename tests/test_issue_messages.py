@@ -36,3 +36,17 @@ def test_a_link_too_long_for_its_norm_is_reported_with_its_length() -> None:
     with pytest.raises(ps.InvalidModelError, match=r"length = 1e200\b") as e:
         ps.Model.from_toml(text)
     assert "inf" not in str(e.value)
+
+
+def test_show_refuses_a_scale_that_cannot_be_drawn(tmp_path, capsys) -> None:
+    """``show --scale 1e308`` printed 11 lines of matplotlib warnings ending in "Singular
+    matrix"; now one line names the scale and the most that is drawn."""
+    from parastiff import cli
+
+    out = tmp_path / "s.png"
+    args = ["show", "--at", "0.5,0.5,0.5", "--wrench", "1000,0,0,0,0,0", "--out", str(out)]
+    assert cli.main([*args, "--scale", "1e308"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "scale" in err[0] and "at most 1000" in err[0], err
+    assert not out.exists()
+    assert cli.main([*args, "--scale", "100"]) == 0 and out.stat().st_size > 0

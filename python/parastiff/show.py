@@ -250,6 +250,11 @@ def _extent(legs: list[dict[str, Any]], point: np.ndarray) -> tuple[np.ndarray, 
     return a.min(axis=0), a.max(axis=0)
 
 
+#: The largest exaggerated deflection :func:`plot_mechanism` draws, in units of the
+#: mechanism's size (the default scale draws 0.2).
+MAX_DRAWN_DEFLECTION = 1e3
+
+
 def _draw_deflection(
     ax: Any,
     robot: Mechanism,
@@ -266,6 +271,18 @@ def _draw_deflection(
     norm = float(np.linalg.norm(d))
     if scale is None:
         scale = 0.2 * size / norm if norm > 0 else 1.0
+    # The exaggerated motion of the platform ring, in units of the mechanism's size: past
+    # MAX_DRAWN_DEFLECTION the figure shows nothing but the arrow (and past the float range
+    # matplotlib's projection fails with "Singular matrix").
+    reach = max(norm, float(np.linalg.norm(theta)) * size)
+    drawn = scale * reach / size
+    if not drawn <= MAX_DRAWN_DEFLECTION:
+        raise _invalid(
+            "scale",
+            scale,
+            f"draws the deflection {drawn:.3g} times the mechanism's size; at most "
+            f"{MAX_DRAWN_DEFLECTION:g} (omit --scale for 20 %)",
+        )
     label = f"platform deflection ×{scale:.3g} (|d| = {norm * 1e3:.4g} mm)"
     ax.quiver(*point, *(scale * d), color=ELASTIC_COLOUR, lw=2.0, label=label)
     tip = point + scale * d
