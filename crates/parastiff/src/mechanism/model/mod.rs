@@ -43,6 +43,8 @@ pub use file_joints::FileJoint;
 use std::path::Path;
 use std::sync::Arc;
 
+use nalgebra::Isometry3;
+
 // The chain types a model's legs are made of, defined by the kinematics that poses them
 // (re-exported here, their path before the layers).
 pub use crate::mechanism::kinematics::ik::IkSettings;
@@ -179,18 +181,6 @@ impl Model {
                 "ik.singularity_tolerance: {t} must be in [0, 1)"
             )));
         }
-        let reach = |leg: &LegModel| -> f64 {
-            leg.chain
-                .iter()
-                .map(|c| match c {
-                    ChainItem::Link { beam, .. } => beam.length,
-                    ChainItem::Rigid(iso) => iso.translation.vector.norm(),
-                    ChainItem::Joint(_) => 0.0,
-                })
-                .sum::<f64>()
-                + leg.base.translation.vector.norm()
-                + leg.attach.translation.vector.norm()
-        };
         let size = legs.iter().map(reach).fold(0.0, f64::max).max(1e-3);
         Ok(Model {
             name,
@@ -371,4 +361,31 @@ impl Model {
             reason: p.reason,
         })
     }
+}
+
+/// The length scale of `leg` (m): its links' lengths and the distances its rigid offsets
+/// span, plus its base's and attachment's offsets. The model's size (the largest) divides
+/// translations in the IK's residual and singularity measure. Consecutive rigid offsets count
+/// by the distance they span together: `+1e6 m` then `−1e6 m` changes no geometry, and made
+/// every other leg's measure 10⁶ times too small (every pose singular, another leg blamed).
+fn reach(leg: &LegModel) -> f64 {
+    let mut chain = 0.0;
+    let mut offset: Option<Isometry3<f64>> = None;
+    for item in &leg.chain {
+        match item {
+            ChainItem::Rigid(iso) => offset = Some(offset.map_or(*iso, |o| o * iso)),
+            other => {
+                if let Some(o) = offset.take() {
+                    chain += o.translation.vector.norm();
+                }
+                if let ChainItem::Link { beam, .. } = other {
+                    chain += beam.length;
+                }
+            }
+        }
+    }
+    if let Some(o) = offset {
+        chain += o.translation.vector.norm();
+    }
+    chain + leg.base.translation.vector.norm() + leg.attach.translation.vector.norm()
 }
