@@ -19,7 +19,7 @@ def _robots():
         yield name, model, ps.Grid.cube(4, lo=w["min"], hi=w["max"]).points
 
 
-@pytest.mark.parametrize("name,robot,points", list(_robots()), ids=lambda v: str(v)[:20])
+@pytest.mark.parametrize(("name", "robot", "points"), list(_robots()), ids=lambda v: str(v)[:20])
 def test_vjm_fd_is_within_1e_9_of_analytic_vjm(name, robot, points) -> None:
     exact, ok = robot.stiffness(points, "vjm", on_error="nan")
     fd, ok_fd = robot.stiffness(points, "vjm-fd", on_error="nan")
