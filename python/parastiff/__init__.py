@@ -32,8 +32,9 @@ Examples
 
 Errors derive from :class:`ParastiffError` (a :class:`ValueError`):
 :class:`UnreachablePoseError`, :class:`SingularPoseError`, :class:`InvalidParameterError`,
-:class:`SingularSystemError`, :class:`IllConditionedError` (a result that failed its
-accuracy check) and :class:`InternalError` (a bug; please report it).
+:class:`SingularSystemError` and its :class:`UnheldPlatformError` (the legs do not hold the
+platform, or too weakly for a derived quantity to be resolved), :class:`IllConditionedError` (a
+result that failed its accuracy check) and :class:`InternalError` (a bug; please report it).
 ``METHODS``, ``SOLVERS`` (accepted ``method=`` / ``solver=`` names) and ``STATUSES`` (per-row
 status names) come from the core's tables; ``MAX_ELEMENTS_PER_LINK`` (beam elements per link,
 ``elements_per_link`` and a model file's ``elements``) and ``MAX_DOF`` (joint DOF per leg) are
@@ -54,6 +55,7 @@ from ._errors import (
     ParastiffError,
     SingularPoseError,
     SingularSystemError,
+    UnheldPlatformError,
     UnreachablePoseError,
 )
 from ._parastiff import (
@@ -90,6 +92,7 @@ __all__ = [
     "SingularPoseError",
     "SingularSystemError",
     "Tripteron",
+    "UnheldPlatformError",
     "UnreachablePoseError",
     "__version__",
     "deflection_map",

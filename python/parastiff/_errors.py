@@ -18,6 +18,7 @@ __all__ = [
     "ParastiffError",
     "SingularPoseError",
     "SingularSystemError",
+    "UnheldPlatformError",
     "UnreachablePoseError",
 ]
 
@@ -285,6 +286,60 @@ class SingularSystemError(ParastiffError):
         super().__init__(message, index=index, failed=failed, status=status)
         self.method = method
         self.detail = detail
+
+
+class UnheldPlatformError(SingularSystemError):
+    """The legs do not hold the platform, or hold it too weakly for a quantity derived from
+    ``K`` (compliance, deflection, worst case, eigenvalues, condition number) to be resolved
+    in double precision: its error bound from the conditioning of ``K`` exceeds ``limit``
+    (``docs/conventions.md``, "Held platforms and error bounds"). A passive actuator, a
+    missing leg, an actuator of 1e-30 N/m. The row's status is ``"singular"``. ``K`` itself
+    (``stiffness``) is still returned where it is positive definite: it is correct entry by
+    entry, a (nearly) singular matrix.
+
+    Attributes
+    ----------
+    method : str
+        The quantity refused (``"deflection"``, ``"compliance"``, ``"worst case"``,
+        ``"eigenvalues"``, ``"condition number"``), or the method whose ``K`` is singular to
+        within its rounding.
+    condition : float
+        The condition measure of the bound (``inf`` when ``K`` is not positive definite).
+    bound : float
+        The error bound (relative) that exceeds ``limit``.
+    limit : float
+        The largest error bound returned (1e-6).
+    free_directions : list of list of float
+        The free (or nearly free) directions, unit twists ``[vx, vy, vz, wx, wy, wz]``,
+        softest first.
+    """
+
+    condition: float | None
+    bound: float | None
+    limit: float | None
+    free_directions: list[list[float]] | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        method: str | None = None,
+        detail: str | None = None,
+        condition: float | None = None,
+        bound: float | None = None,
+        limit: float | None = None,
+        free_directions: list[list[float]] | None = None,
+        index: int | None = None,
+        failed: int | None = None,
+        status: str | None = None,
+    ) -> None:
+        super().__init__(
+            message, method=method, detail=detail, index=index, failed=failed, status=status
+        )
+        self.condition = condition
+        self.bound = bound
+        self.limit = limit
+        self.free_directions = free_directions
 
 
 class IllConditionedError(ParastiffError):

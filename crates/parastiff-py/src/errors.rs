@@ -199,6 +199,22 @@ fn convert(py: Python<'_>, error: &Error, row: Option<Row>, message: String) -> 
             kw.set_item("bound", bound)?;
             position(kw)
         }),
+        Error::Unheld {
+            quantity,
+            condition,
+            bound,
+            limit,
+            free,
+        } => make_error(py, "UnheldPlatformError", message, |kw| {
+            kw.set_item("method", quantity)?;
+            kw.set_item("detail", "the legs do not hold the platform")?;
+            kw.set_item("condition", condition)?;
+            kw.set_item("bound", bound)?;
+            kw.set_item("limit", limit)?;
+            let twists: Vec<Vec<f64>> = free.iter().map(|t| t.to_vec()).collect();
+            kw.set_item("free_directions", twists)?;
+            position(kw)
+        }),
         Error::InvalidModel {
             source_name,
             path,

@@ -70,9 +70,10 @@ pub enum Error {
     /// error (or asymmetry) exceeds the bound. The system is too ill-conditioned for the method,
     /// e.g. the LU paths of MSA near a folded leg; the chain path or VJM is accurate there.
     #[error(
-        "{method}: ill-conditioned, the estimated relative error {} of the result exceeds {}; use the chain solver or VJM",
+        "{method}: ill-conditioned, the estimated relative error {} of the result exceeds {}; {}",
         crate::error::number(*estimate),
-        crate::error::number(*bound)
+        crate::error::number(*bound),
+        ill_conditioned_hint(method)
     )]
     IllConditioned {
         /// The method that produced the result.
@@ -81,6 +82,39 @@ pub enum Error {
         estimate: f64,
         /// The bound it exceeds.
         bound: f64,
+    },
+    /// The legs do not hold the platform, or hold it too weakly for `quantity` (a compliance,
+    /// deflection, worst case, eigenvalue or condition number) to be resolved in double
+    /// precision: its error bound from `K`'s conditioning exceeds `limit`
+    /// ([`crate::stiffness::verify::held`]). A passive actuator, a missing leg, an actuator of
+    /// 1e-30 N/m. `free` names the free (or nearly free) directions as unit twists
+    /// `[vx, vy, vz, ωx, ωy, ωz]`, softest first. A batch row with this error is
+    /// [`RowStatus::Singular`](crate::batch::RowStatus::Singular): a singularity of the
+    /// mechanism, which no method or solver resolves.
+    #[error(
+        "{quantity}: the legs do not hold the platform (or too weakly to resolve in double precision): \
+         condition bound {} of the equilibrated stiffness, error bound {} > {}; free direction{} \
+         (unit twists [vx, vy, vz, wx, wy, wz]): {}",
+        crate::error::number(*condition),
+        crate::error::number(*bound),
+        crate::error::number(*limit),
+        if free.len() == 1 { "" } else { "s" },
+        twists(free)
+    )]
+    Unheld {
+        /// What was refused (`"deflection"`, `"compliance"`, `"worst case"`, `"eigenvalues"`,
+        /// `"condition number"`, or the method whose `K` is singular to within its rounding).
+        quantity: &'static str,
+        /// The condition measure of the bound: `κ̄ = 6 Σ Kᵢᵢ (K⁻¹)ᵢᵢ` of the equilibrated `K`,
+        /// or `cond₂(K)` for the eigenvalues and the condition number (∞ when `K` is not
+        /// positive definite).
+        condition: f64,
+        /// The error bound (relative) that exceeds `limit`.
+        bound: f64,
+        /// The largest error bound returned.
+        limit: f64,
+        /// The free directions as unit twists, softest first. (Boxed: it keeps `Error` small.)
+        free: Box<[[f64; 6]]>,
     },
     /// A model description (file or parts) is invalid: unknown or missing key, wrong type,
     /// zero-length link, non-unit axis, unknown material, NaN, …
@@ -133,6 +167,45 @@ pub(crate) fn number(v: f64) -> String {
     } else {
         format!("{v:e}")
     }
+}
+
+/// What to do about an [`Error::IllConditioned`] result of `method`: only alternatives that
+/// exist and are more accurate. The LU paths of MSA have the chain solver and VJM; finite
+/// differences have the analytic VJM; the analytic VJM and the chain condensation (which
+/// `msa` with the automatic solver is, for serial legs) are the round-off accurate
+/// formulations themselves, so no other method does better.
+fn ill_conditioned_hint(method: &str) -> &'static str {
+    match method {
+        "msa-dense" | "msa-sparse" => "use the chain solver (solver=\"chain\") or VJM",
+        "vjm-fd" => "use the analytic VJM (method=\"vjm\")",
+        _ => {
+            "no other method condenses this leg more accurately (the leg itself is too \
+             ill-conditioned: check its stiffnesses and sections)"
+        }
+    }
+}
+
+/// Twists as `[1, 0, 0, 0, 0, 0]`, four decimals, `; `-separated (`none` for none).
+fn twists(free: &[[f64; 6]]) -> String {
+    if free.is_empty() {
+        return "none".to_owned();
+    }
+    let one = |t: &[f64; 6]| {
+        let parts: Vec<String> = t
+            .iter()
+            .map(|&v| {
+                let s = format!("{v:.4}");
+                let s = s.trim_end_matches('0').trim_end_matches('.');
+                if s == "-0" {
+                    "0".to_owned()
+                } else {
+                    s.to_owned()
+                }
+            })
+            .collect();
+        format!("[{}]", parts.join(", "))
+    };
+    free.iter().map(one).collect::<Vec<_>>().join("; ")
 }
 
 /// The numbers of a planar two-link (2R) leg, as the closed-form Tripteron reports them in

@@ -3,6 +3,7 @@
 //! implementation): the same refusals, the same errors, and the same numbers to rounding.
 
 use parastiff::nalgebra::{Matrix6, Vector6};
+use parastiff::verify::held;
 use parastiff::{Error, analysis};
 
 use crate::common::Lcg;
@@ -14,12 +15,14 @@ fn not_positive_definite() -> Error {
     }
 }
 
-/// Symmetric matrices, definite or not, of condition up to ~1e10: refused exactly when
-/// nalgebra's Cholesky refuses, and otherwise within rounding of its solve.
+/// Symmetric matrices, definite or not, of condition up to ~1e10: refused when nalgebra's
+/// Cholesky refuses, or (issue 24) when the twist's error bound from the equilibrated `K`'s
+/// conditioning exceeds its limit (`Error::Unheld`), and otherwise within rounding of its
+/// solve.
 #[test]
 fn deflection_refuses_and_solves_as_nalgebras_cholesky() {
     let mut rng = Lcg(11);
-    let mut solved = 0;
+    let (mut solved, mut unresolved) = (0, 0);
     for n in 0..3000 {
         let a = Matrix6::from_fn(|_, _| rng.next_signed());
         let shift = (n % 7) as f64 * 0.5 - 1.0;
@@ -39,13 +42,26 @@ fn deflection_refuses_and_solves_as_nalgebras_cholesky() {
                 assert!(residual < 1e-15, "{n}: residual {residual:e}");
                 let condition = kl.norm() * kl.try_inverse().unwrap().norm();
                 assert!((t - r).norm() <= 1e-15 * condition * r.norm(), "{n}");
+                let bound = held::compliance_bound(held::condition_bound(&kl));
+                assert!(bound <= held::DERIVED_BOUND, "{n}: {bound:e}");
                 solved += 1;
             }
+            (Err(Error::Unheld { bound, limit, .. }), Some(_)) => {
+                assert!(bound > limit, "{n}");
+                assert!(
+                    held::compliance_bound(held::condition_bound(&k)) > held::DERIVED_BOUND,
+                    "{n}"
+                );
+                unresolved += 1;
+            }
+            // An indefinite K, or (Unheld) one semi-definite to within its rounding.
+            (Err(Error::Unheld { .. }), None) => {}
             (Err(e), None) => assert_eq!(e, not_positive_definite(), "{n}"),
             (t, r) => panic!("{n}: {t:?} but nalgebra {r:?}"),
         }
     }
     assert!(solved > 500 && solved < 2500, "{solved}");
+    assert!(unresolved > 0, "{unresolved}");
 }
 
 /// A non-finite wrench is refused first (even with an indefinite `K`), then an indefinite
@@ -63,10 +79,11 @@ fn deflection_errors_come_in_their_order() {
     }
     let w = Vector6::repeat(1.0);
     assert_eq!(analysis::deflection(&-k, &w), Err(not_positive_definite()));
-    assert_eq!(
-        analysis::deflection(&Matrix6::zeros(), &w),
-        Err(not_positive_definite())
-    );
+    // A zero `K` holds nothing: every unit twist is free (issue 24).
+    let Err(Error::Unheld { free, .. }) = analysis::deflection(&Matrix6::zeros(), &w) else {
+        panic!()
+    };
+    assert_eq!(free.len(), 6);
     let huge = Vector6::new(1e300, 0.0, -2e300, 0.0, 0.0, 0.0);
     assert_eq!(
         analysis::deflection(&k, &huge),

@@ -11,6 +11,7 @@ use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
 use crate::error::{Error, Result, finite, positive};
 use crate::mechanism::kinematics::{IntoPose, Mechanism, pose_of};
 use crate::numeric::equilibration::equilibration;
+use crate::stiffness::verify::held;
 use crate::stiffness::verify::ldlt::{self, Ldlt};
 use crate::stiffness::{msa, vjm};
 use crate::structure::leg::PosedLeg;
@@ -116,7 +117,11 @@ pub fn deflection_at<M: Mechanism + ?Sized>(
     wrench: &Vector6<f64>,
     method: Method,
 ) -> Result<Vector6<f64>> {
-    deflection(&stiffness(mechanism, pose, method)?, wrench)
+    deflection_resolved(
+        &stiffness(mechanism, pose, method)?,
+        wrench,
+        held::resolution(method),
+    )
 }
 
 /// The worst translational deflection of `mechanism` at `pose` over force directions of
@@ -127,7 +132,11 @@ pub fn worst_case_at<M: Mechanism + ?Sized>(
     force: f64,
     method: Method,
 ) -> Result<WorstCase> {
-    worst_case_deflection(&stiffness(mechanism, pose, method)?, force)
+    worst_case_resolved(
+        &stiffness(mechanism, pose, method)?,
+        force,
+        held::resolution(method),
+    )
 }
 
 /// The condition number of `mechanism`'s stiffness at `pose`: see [`condition_number`].
@@ -136,14 +145,24 @@ pub fn condition_number_at<M: Mechanism + ?Sized>(
     pose: impl IntoPose,
     method: Method,
 ) -> Result<f64> {
-    Ok(condition_number(&stiffness(mechanism, pose, method)?))
+    condition_number_resolved(
+        &stiffness(mechanism, pose, method)?,
+        held::resolution(method),
+    )
 }
 
-fn not_positive_definite() -> Error {
-    Error::SingularSystem {
-        method: "deflection",
-        detail: "stiffness matrix is not positive definite",
-    }
+/// The error of a `k` that is not positive definite: [`Error::Unheld`] where it is
+/// semi-definite to within its rounding (a platform the legs do not hold), else
+/// [`Error::SingularSystem`].
+#[cold]
+fn not_positive_definite(k: &Matrix6<f64>) -> Error {
+    held::classify(
+        Error::SingularSystem {
+            method: "deflection",
+            detail: "stiffness matrix is not positive definite",
+        },
+        k,
+    )
 }
 
 /// The twist `t` (6) solving `K t = w` by an `L D Lᵀ` (Cholesky) factorisation of `K`'s
@@ -157,17 +176,36 @@ fn not_positive_definite() -> Error {
 /// let t = parastiff::analysis::deflection(&k, &Vector6::repeat(1.0)).unwrap();
 /// assert!((t - Vector6::repeat(0.5)).amax() < 1e-15);
 /// ```
+///
+/// Refused with [`Error::Unheld`] when the twist's error bound from `K`'s conditioning
+/// ([`held`]) exceeds [`held::DERIVED_BOUND`]; `K` is taken as rounded entry by entry
+/// (`resolution` 0, as analytic VJM and the chain condensation give it).
 pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+    deflection_resolved(k, wrench, 0.0)
+}
+
+/// [`deflection`] of a `K` whose absolute error is up to `resolution · max|K|`
+/// ([`held::resolution`] of its method).
+pub(crate) fn deflection_resolved(
+    k: &Matrix6<f64>,
+    wrench: &Vector6<f64>,
+    resolution: f64,
+) -> Result<Vector6<f64>> {
     // Compiled for x86-64-v3 too, picked at run time: its three-operand instructions spare
     // the baseline's register copies (the same IEEE operations, hence the same bits: Rust
     // contracts nothing into FMAs).
-    pulp::Arch::new().dispatch(Deflection { k, wrench })
+    pulp::Arch::new().dispatch(Deflection {
+        k,
+        wrench,
+        resolution,
+    })
 }
 
 /// [`deflection`]'s arguments, for [`pulp`]'s run-time dispatch.
 struct Deflection<'a> {
     k: &'a Matrix6<f64>,
     wrench: &'a Vector6<f64>,
+    resolution: f64,
 }
 
 impl pulp::WithSimd for Deflection<'_> {
@@ -175,24 +213,48 @@ impl pulp::WithSimd for Deflection<'_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        solve(self.k, self.wrench)
+        solve(self.k, self.wrench, self.resolution)
     }
 }
 
 /// [`deflection`] itself (no closures: they would not inherit the dispatched CPU features).
 #[inline(always)]
-fn solve(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+fn solve(k: &Matrix6<f64>, wrench: &Vector6<f64>, resolution: f64) -> Result<Vector6<f64>> {
     wrench_finite(wrench)?;
     let (f, scale) = factor(k)?;
+    held_for(k, &f, scale, "deflection", resolution)?;
     twist(f.solve(wrench.data.0[0]), scale, wrench)
+}
+
+/// The check that `k` (factorised as `f` of `σ k`, `σ = scale`) holds the platform well
+/// enough for `quantity`: its condition bound `κ̄` from the factor ([`held`]), `Ok` with the
+/// quantity's error bound, or [`Error::Unheld`].
+#[inline(always)]
+fn held_for(
+    k: &Matrix6<f64>,
+    f: &Ldlt<f64>,
+    scale: f64,
+    quantity: &'static str,
+    resolution: f64,
+) -> Result<f64> {
+    let condition = f.condition_bound(std::array::from_fn(|i| k[(i, i)] * scale));
+    let bound = held::compliance_bound_of(condition, k, resolution);
+    held::check(quantity, condition, bound, k, resolution)
 }
 
 /// [`deflection`] of a `K` whose unscaled factor (`σ = 1`, see [`factor`]) has been formed
 /// and solved for `wrench` already, giving `t` (the verification's factor, in a map): the
 /// same checks in the same order, hence the same result and error.
-pub(crate) fn deflection_solved(t: &[f64; 6], wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
+pub(crate) fn deflection_solved(
+    t: &crate::stiffness::verify::Solved,
+    k: &Matrix6<f64>,
+    wrench: &Vector6<f64>,
+    resolution: f64,
+) -> Result<Vector6<f64>> {
     wrench_finite(wrench)?;
-    twist(*t, 1.0, wrench)
+    let bound = held::compliance_bound_of(t.condition, k, resolution);
+    held::check("deflection", t.condition, bound, k, resolution)?;
+    twist(t.twist, 1.0, wrench)
 }
 
 /// [`deflection`]'s first check: every component of the wrench finite.
@@ -234,7 +296,7 @@ fn factor(k: &Matrix6<f64>) -> Result<(Ldlt<f64>, f64)> {
     };
     match factored {
         (f, true) => Ok((f, scale)),
-        (_, false) => Err(not_positive_definite()),
+        (_, false) => Err(not_positive_definite(k)),
     }
 }
 
@@ -249,8 +311,21 @@ fn overflow(name: &'static str, value: f64) -> Error {
 
 /// The translational compliance block `C_tt` (3×3, m/N) of `C = K⁻¹`, by an `L D Lᵀ`
 /// (Cholesky) solve of `K X = [I₃; 0]` (as [`deflection`]).
+///
+/// Refused with [`Error::Unheld`] when its error bound from `K`'s conditioning exceeds
+/// [`held::DERIVED_BOUND`] (see [`held`]).
 pub fn translational_compliance(k: &Matrix6<f64>) -> Result<Matrix3<f64>> {
+    translational_compliance_for(k, "compliance", 0.0)
+}
+
+/// [`translational_compliance`], refused as `quantity`, of a `K` computed to `resolution`.
+fn translational_compliance_for(
+    k: &Matrix6<f64>,
+    quantity: &'static str,
+    resolution: f64,
+) -> Result<Matrix3<f64>> {
     let (f, scale) = factor(k)?;
+    held_for(k, &f, scale, quantity, resolution)?;
     let column = |j: usize| {
         let mut e = [0.0; 6];
         e[j] = 1.0;
@@ -280,9 +355,20 @@ pub struct WorstCase {
 
 /// The worst translational deflection under a pure force of magnitude `force` (N) in any
 /// direction: `force · λ_max(C_tt)`, with its direction (the top eigenvector of `C_tt`).
+///
+/// Refused with [`Error::Unheld`] as [`translational_compliance`] is.
 pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> {
+    worst_case_resolved(k, force, 0.0)
+}
+
+/// [`worst_case_deflection`] of a `K` computed to `resolution` ([`held::resolution`]).
+pub(crate) fn worst_case_resolved(
+    k: &Matrix6<f64>,
+    force: f64,
+    resolution: f64,
+) -> Result<WorstCase> {
     positive("force", force)?;
-    let c = translational_compliance(k)?;
+    let c = translational_compliance_for(k, "worst case", resolution)?;
     let eig = SymmetricEigen::new(0.5 * (c + c.transpose()));
     let i = eig.eigenvalues.imax();
     if !(force * eig.eigenvalues[i]).is_finite() {
@@ -305,10 +391,45 @@ pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> 
 /// not of the mechanism's stiffness, and the condition number stays between about 4 and 6
 /// there (tested in `tests/issue_solver_accuracy.rs`). Use the IK's `|sin q₂|`
 /// ([`crate::Error::Singular`]) to detect folds.
+///
+/// This is the measure of the matrix given, with no error bound: a nearly singular `K` gives
+/// a large finite number where the exact one is ∞. [`checked_condition_number`] (which
+/// [`condition_number_at`] and the batches use) refuses it when it is not resolved.
 pub fn condition_number(k: &Matrix6<f64>) -> f64 {
     let eig = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
     let (lo, hi) = (eig.min(), eig.max());
     if lo > 0.0 { hi / lo } else { f64::INFINITY }
+}
+
+/// [`condition_number`] with its error bound `6 · ROUNDING · cond₂(K)` ([`held`]): an
+/// [`Error::Unheld`] when the bound exceeds [`held::DERIVED_BOUND`] (or `K` is not positive
+/// definite, e.g. the platform is not held), rather than a large finite number.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix6, Vector6};
+/// use parastiff::{Error, analysis};
+/// let k = Matrix6::from_diagonal(&Vector6::new(1.0, 2.0, 4.0, 8.0, 16.0, 32.0));
+/// assert_eq!(analysis::checked_condition_number(&k)?, 32.0);
+/// // A direction held 1e-20 times as stiffly as the others: not resolved.
+/// let weak = Matrix6::from_diagonal(&Vector6::new(1e-20, 1.0, 1.0, 1.0, 1.0, 1.0));
+/// let Err(Error::Unheld { free, .. }) = analysis::checked_condition_number(&weak) else {
+///     panic!()
+/// };
+/// assert_eq!(&*free, &[[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]]);
+/// # Ok::<(), parastiff::Error>(())
+/// ```
+pub fn checked_condition_number(k: &Matrix6<f64>) -> Result<f64> {
+    condition_number_resolved(k, 0.0)
+}
+
+/// [`checked_condition_number`] of a `K` computed to `resolution` ([`held::resolution`]).
+pub(crate) fn condition_number_resolved(k: &Matrix6<f64>, resolution: f64) -> Result<f64> {
+    let l = eigenvalues_unbounded(k)?;
+    let condition = l[5] / l[0];
+    let bound = held::eigenvalue_bound(condition, resolution);
+    held::check("condition number", condition, bound, k, resolution)?;
+    Ok(condition)
 }
 
 /// The compliance `C = K⁻¹` (6×6; m/N, rad/N·m …) of a symmetric positive definite `K`, by
@@ -327,12 +448,33 @@ pub fn condition_number(k: &Matrix6<f64>) -> f64 {
 /// assert!(parastiff::analysis::compliance(&(-k)).is_err());
 /// # Ok::<(), parastiff::Error>(())
 /// ```
+///
+/// Refused with [`Error::Unheld`] when its error bound `ROUNDING · κ̄`, `κ̄ = 6 Σ Kᵢᵢ Cᵢᵢ`,
+/// exceeds [`held::DERIVED_BOUND`] ([`held`]): the platform is not held, or too weakly to
+/// resolve.
 pub fn compliance(k: &Matrix6<f64>) -> Result<Matrix6<f64>> {
+    compliance_resolved(k, 0.0)
+}
+
+/// [`compliance`] of a `K` computed to `resolution` ([`held::resolution`]).
+pub(crate) fn compliance_resolved(k: &Matrix6<f64>, resolution: f64) -> Result<Matrix6<f64>> {
     if !k.iter().all(|v| v.is_finite()) {
-        return Err(not_positive_definite());
+        return Err(not_positive_definite(k));
     }
-    let c = k.cholesky().ok_or_else(not_positive_definite)?.inverse();
-    Ok(0.5 * (c + c.transpose()))
+    let c = k
+        .cholesky()
+        .ok_or_else(|| not_positive_definite(k))?
+        .inverse();
+    let c = 0.5 * (c + c.transpose());
+    let condition = 6.0 * (0..6).map(|i| k[(i, i)] * c[(i, i)]).sum::<f64>();
+    let condition = if condition.is_nan() {
+        f64::INFINITY
+    } else {
+        condition
+    };
+    let bound = held::compliance_bound_of(condition, k, resolution);
+    held::check("compliance", condition, bound, k, resolution)?;
+    Ok(c)
 }
 
 /// The eigenvalues `λ₁ ≤ … ≤ λ₆` of a symmetric positive definite `K`, ascending.
@@ -350,12 +492,33 @@ pub fn compliance(k: &Matrix6<f64>) -> Result<Matrix6<f64>> {
 /// assert_eq!(l.as_slice(), &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
 /// # Ok::<(), parastiff::Error>(())
 /// ```
+///
+/// Refused with [`Error::Unheld`] when their error bound `6 · ROUNDING · λ₆/λ₁` (relative, of
+/// the smallest; [`held`]) exceeds [`held::DERIVED_BOUND`].
 pub fn eigenvalues(k: &Matrix6<f64>) -> Result<Vector6<f64>> {
+    eigenvalues_resolved(k, 0.0)
+}
+
+/// [`eigenvalues`] of a `K` computed to `resolution` ([`held::resolution`]).
+pub(crate) fn eigenvalues_resolved(k: &Matrix6<f64>, resolution: f64) -> Result<Vector6<f64>> {
+    let l = eigenvalues_unbounded(k)?;
+    let condition = l[5] / l[0];
+    let bound = held::eigenvalue_bound(condition, resolution);
+    held::check("eigenvalues", condition, bound, k, resolution)?;
+    Ok(l)
+}
+
+/// [`eigenvalues`] without the error bound's check (`λ₁ ≤ 0` is refused as not positive
+/// definite).
+fn eigenvalues_unbounded(k: &Matrix6<f64>) -> Result<Vector6<f64>> {
     if !k.iter().all(|v| v.is_finite()) {
-        return Err(not_positive_definite());
+        return Err(not_positive_definite(k));
     }
-    k.cholesky().ok_or_else(not_positive_definite)?;
+    k.cholesky().ok_or_else(|| not_positive_definite(k))?;
     let mut l = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues;
     l.as_mut_slice().sort_by(f64::total_cmp);
+    if l[0].is_nan() || l[0] <= 0.0 {
+        return Err(not_positive_definite(k));
+    }
     Ok(l)
 }

@@ -36,6 +36,7 @@ use crate::error::{Error, Result};
 use crate::evaluation::analysis;
 use crate::mechanism::kinematics::Mechanism;
 use crate::method::Method;
+use crate::stiffness::verify::held;
 
 mod chunks;
 mod posing;
@@ -53,7 +54,9 @@ pub enum RowStatus {
     Ok = 0,
     /// A leg cannot reach the pose ([`Error::Unreachable`]).
     Unreachable = 1,
-    /// A leg is singular at the pose ([`Error::Singular`]).
+    /// A leg is singular at the pose ([`Error::Singular`]), or the legs do not hold the
+    /// platform there, or too weakly to resolve ([`Error::Unheld`]): a singularity of the
+    /// mechanism, which no method or solver resolves.
     Singular = 2,
     /// The row's input is invalid: non-finite coordinate or wrench ([`Error::InvalidParameter`]).
     Invalid = 3,
@@ -75,7 +78,7 @@ impl RowStatus {
     pub fn of(error: &Error) -> RowStatus {
         match error {
             Error::Unreachable { .. } => RowStatus::Unreachable,
-            Error::Singular { .. } => RowStatus::Singular,
+            Error::Singular { .. } | Error::Unheld { .. } => RowStatus::Singular,
             Error::InvalidParameter { .. } => RowStatus::Invalid,
             _ => RowStatus::Failed,
         }
@@ -173,7 +176,8 @@ pub fn compliance<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         status,
         cancel,
         |_, k, o| {
-            write_matrix(&analysis::compliance(k)?, o.column(0));
+            let c = analysis::compliance_resolved(k, held::resolution(method))?;
+            write_matrix(&c, o.column(0));
             Ok(())
         },
     )
@@ -223,8 +227,9 @@ pub fn eigenvalues<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         status,
         cancel,
         |_, k, o| {
-            o.column(0)
-                .copy_from_slice(analysis::eigenvalues(k)?.as_slice());
+            o.column(0).copy_from_slice(
+                analysis::eigenvalues_resolved(k, held::resolution(method))?.as_slice(),
+            );
             Ok(())
         },
     )
@@ -249,7 +254,7 @@ pub fn condition_number<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         status,
         cancel,
         |_, k, o| {
-            o.column(0)[0] = analysis::condition_number(k);
+            o.column(0)[0] = analysis::condition_number_resolved(k, held::resolution(method))?;
             Ok(())
         },
     )
@@ -288,7 +293,7 @@ pub fn worst_case<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         status,
         cancel,
         |_, k, o| {
-            let w = analysis::worst_case_deflection(k, force)?;
+            let w = analysis::worst_case_resolved(k, force, held::resolution(method))?;
             o.column(0)[0] = w.deflection;
             if with_direction {
                 o.column(1).copy_from_slice(w.direction.as_slice());
@@ -331,8 +336,8 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
             let k = Posing::new(mechanism, points, method).stiffness(0, &mut Vec::new());
             run(ws.len(), &mut cols, status, cancel, |i, _, o| {
                 let k = k.as_ref().map_err(Clone::clone)?;
-                o.column(0)
-                    .copy_from_slice(analysis::deflection(k, &wrench(i))?.as_slice());
+                let t = analysis::deflection_resolved(k, &wrench(i), held::resolution(method))?;
+                o.column(0).copy_from_slice(t.as_slice());
                 Ok(())
             })
         }

@@ -28,6 +28,7 @@ use crate::numeric::larger::larger_lanes;
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod columns;
+pub mod held;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
 pub(crate) mod ldlt;
@@ -110,11 +111,29 @@ pub(crate) struct Solves<'a> {
     /// unscaled by [`crate::evaluation::analysis::deflection`] too; the other rows are left as they
     /// are (`None`, for the caller to solve alone). Not checked: the wrench's finiteness and the
     /// twist's overflow ([`crate::evaluation::analysis::deflection_solved`] does, in its order).
-    pub(crate) twists: &'a mut [Option<[f64; 6]>],
+    pub(crate) twists: &'a mut [Option<Solved>],
+}
+
+/// A twist solved by the verification's factor, with the condition bound of its `K` from the
+/// same factor ([`held`]: the twist's error bound).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Solved {
+    /// The twist `t` solving `K t = w`.
+    pub(crate) twist: [f64; 6],
+    /// `κ̄` of `K` ([`ldlt::Ldlt::condition_bound`]).
+    pub(crate) condition: f64,
 }
 
 /// The checks of [`stiffness`]: in AVX2 where the CPU has it ([`columns`]), else scalar.
+/// A `K` that is not positive definite but semi-definite to within its rounding is the
+/// stiffness of a platform that the legs do not hold: [`Error::Unheld`] ([`held::classify`]).
 fn check(k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
+    checked(k, error, method).map_err(|e| held::classify(e, k))
+}
+
+/// [`check`] before the classification of a `K` that is not positive definite.
+#[inline(always)]
+fn checked(k: &Matrix6<f64>, error: f64, method: Method) -> Result<()> {
     #[cfg(target_arch = "x86_64")]
     if let Some(simd) = pulp::x86::V3::try_new() {
         return columns::check(simd, k, error, method);

@@ -103,7 +103,7 @@ pub(crate) struct Block {
     start: usize,
     legs: Vec<Vec<PosedLeg>>,
     k: Vec<Result<Matrix6<f64>>>,
-    twists: Vec<Option<[f64; 6]>>,
+    twists: Vec<Option<crate::stiffness::verify::Solved>>,
 }
 
 impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
@@ -132,9 +132,10 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
             Some(Wrenches::PerRow(ws)) => ws[i],
             None => return Err(no_wrench()),
         });
+        let resolution = crate::stiffness::verify::held::resolution(self.method);
         match &block.twists[i - start] {
-            Some(t) => analysis::deflection_solved(t, &wrench),
-            None => analysis::deflection(k, &wrench),
+            Some(t) => analysis::deflection_solved(t, k, &wrench, resolution),
+            None => analysis::deflection_resolved(k, &wrench, resolution),
         }
     }
 

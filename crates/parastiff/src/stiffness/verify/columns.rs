@@ -256,7 +256,11 @@ mod tests {
                 let reference = decide(scalar.0, scalar.1, || positive_definite(&k), error, method);
                 let verdict = check(simd, &k, error, method);
                 assert_eq!(verdict, reference, "seed {seed}");
-                assert_eq!(any_check(&k, error, method), reference, "seed {seed}");
+                // The dispatcher then tells an unheld platform's semi-definite `K` apart.
+                let classified = reference
+                    .clone()
+                    .map_err(|e| crate::stiffness::verify::held::classify(e, &k));
+                assert_eq!(any_check(&k, error, method), classified, "seed {seed}");
                 kinds[match verdict {
                     Ok(()) => 0,
                     Err(crate::Error::SingularSystem { .. }) => 1,

@@ -5,7 +5,7 @@
 
 use nalgebra::Matrix6;
 
-use super::{Solves, decide, larger_lanes, ldlt, stiffness_in_place, sweep};
+use super::{Solved, Solves, decide, larger_lanes, ldlt, stiffness_in_place, sweep};
 use crate::error::Result;
 use crate::method::Method;
 use crate::numeric::equilibration::equilibration;
@@ -97,9 +97,10 @@ impl pulp::WithSimd for InLanes<'_, '_> {
                     error,
                     method,
                 );
-                match verdict {
-                    Ok(()) => solvable[lane] = equilibration(largest.lane(lane)) == 1.0,
-                    Err(e) => *row = Err(e),
+                match (verdict, &*row) {
+                    (Ok(()), _) => solvable[lane] = equilibration(largest.lane(lane)) == 1.0,
+                    (Err(e), Ok(k)) => *row = Err(super::held::classify(e, k)),
+                    (Err(e), Err(_)) => *row = Err(e),
                 }
             }
             if let Some(s) = self.solves.as_deref_mut()
@@ -118,13 +119,20 @@ impl pulp::WithSimd for InLanes<'_, '_> {
                     }
                 }
                 let t = factor.solve(b);
+                // The conditioning of each row's `K`, from the same factor (the bound of its
+                // twist, `super::held`): the one-row `analysis::deflection`'s bits.
+                let condition =
+                    factor.condition_bound([k[0][0], k[1][1], k[2][2], k[3][3], k[4][4], k[5][5]]);
                 for lane in 0..4 {
                     if solvable[lane] {
                         let mut twist = [0.0; 6];
                         for i in 0..6 {
                             twist[i] = t[i].lane(lane);
                         }
-                        s.twists[4 * g + lane] = Some(twist);
+                        s.twists[4 * g + lane] = Some(Solved {
+                            twist,
+                            condition: condition.lane(lane),
+                        });
                     }
                 }
             }

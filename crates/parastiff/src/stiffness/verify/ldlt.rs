@@ -95,6 +95,42 @@ impl<L: Lane> Ldlt<L> {
     }
 }
 
+impl<L: Lane> Ldlt<L> {
+    /// The condition bound `κ̄ = 6 Σᵢ Kᵢᵢ (K⁻¹)ᵢᵢ` of the factorised `K` (whose diagonal is
+    /// `diagonal`), an upper bound on the 2-norm condition number of the equilibrated
+    /// `D K D` (`D = diag(Kᵢᵢ)^{-1/2}`, unit diagonal), within a factor 36 of it
+    /// ([`super::held`]). `(K⁻¹)ᵢᵢ = Σ_{j ≥ i} (L⁻¹)ⱼᵢ² / dⱼ` from the columns of `L⁻¹`
+    /// (about 90 operations; no solve). Invariant to the power-of-two scaling of the
+    /// factorised matrix (`(σK)ᵢᵢ ((σK)⁻¹)ᵢᵢ = Kᵢᵢ (K⁻¹)ᵢᵢ`, exactly).
+    #[allow(clippy::needless_range_loop)] // index form of a small dense kernel
+    #[inline(always)]
+    pub(crate) fn condition_bound(&self, diagonal: [L; 6]) -> L {
+        let t = diagonal[0].token();
+        let zero = L::splat(t, 0.0);
+        let mut total = zero;
+        for i in 0..6 {
+            // Column `i` of `L⁻¹`: `x_i = 1`, `x_j = −Σ_{i ≤ p < j} L_jp x_p` for `j > i`.
+            let mut x = [zero; 6];
+            x[i] = L::splat(t, 1.0);
+            let mut c = self.inv[i];
+            for j in 0..6 {
+                if j > i {
+                    let mut s = zero;
+                    for p in 0..6 {
+                        if p >= i && p < j {
+                            s += self.w[j][p] * (self.inv[p] * x[p]);
+                        }
+                    }
+                    x[j] = -s;
+                    c += x[j] * x[j] * self.inv[j];
+                }
+            }
+            total += diagonal[i] * c;
+        }
+        L::splat(t, 6.0) * total
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use nalgebra::{Matrix6, Vector6};
