@@ -17,6 +17,7 @@ use crate::evaluation::analysis::{self, WorstCase};
 use crate::evaluation::batch::{BLOCK_ROWS, Block, PoseRows, Posing, Wrenches};
 use crate::mechanism::kinematics::Mechanism;
 use crate::method::Method;
+use crate::stiffness::verify::held;
 
 /// Evaluates `f(K)` at every pose, in parallel; `K` is the stiffness by `method`.
 ///
@@ -104,8 +105,10 @@ pub fn worst_case_map<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     force: f64,
     method: Method,
 ) -> Vec<Result<WorstCase>> {
+    // The method's resolution, as the batch and the one-pose call use it (the same verdict).
+    let resolution = held::resolution(method);
     map_stiffness(mechanism, points, method, |k| {
-        analysis::worst_case_deflection(k, force)
+        analysis::worst_case_resolved(k, force, resolution)
     })
 }
 
