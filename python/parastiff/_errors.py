@@ -58,7 +58,9 @@ class ParastiffError(ValueError):
 
 
 class InternalError(ParastiffError):
-    """A bug in parastiff (a Rust panic caught at the boundary); please report it.
+    """A bug in parastiff (a Rust panic caught at the boundary, or an inconsistency the core
+    found between its own layers: a batch row with it has status ``"failed"``); please report
+    it.
 
     It never stands for bad input: bad input raises one of the other classes.
     """

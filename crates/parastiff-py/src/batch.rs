@@ -8,7 +8,9 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn};
 use parastiff::Method;
-use parastiff::batch::{self, Column, Outcome, PoseRows, RowStatus, Summary, WorstCaseOut};
+use parastiff::batch::{
+    self, Column, Outcome, PoseRows, Quantity, RowStatus, Summary, WorstCaseOut,
+};
 use parastiff::kinematics::Mechanism;
 use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
@@ -238,46 +240,12 @@ impl Call {
     }
 }
 
-/// A quantity of the stiffness with one output per row, and the core batch computing it.
-#[derive(Clone, Copy)]
-pub enum Quantity {
-    /// `K`, 6×6 per row.
-    Stiffness,
-    /// `C = K⁻¹`, 6×6 per row.
-    Compliance,
-    /// The eigenvalues of `K`, 6 per row.
-    Eigenvalues,
-    /// `λ_max / λ_min` of `K`, one per row.
-    ConditionNumber,
-}
-
-impl Quantity {
-    /// The shape of one row's output.
-    fn row_shape(self) -> &'static [usize] {
-        match self {
-            Quantity::Stiffness | Quantity::Compliance => &[6, 6],
-            Quantity::Eigenvalues => &[6],
-            Quantity::ConditionNumber => &[],
-        }
-    }
-
-    /// Runs the core batch of this quantity.
-    fn run<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
-        self,
-        mechanism: &M,
-        rows: &R,
-        method: Method,
-        out: &mut [f64],
-        status: &mut [u8],
-        cancel: &mut dyn FnMut() -> bool,
-    ) -> parastiff::Result<Outcome> {
-        let f = match self {
-            Quantity::Stiffness => batch::stiffness::<M, R>,
-            Quantity::Compliance => batch::compliance::<M, R>,
-            Quantity::Eigenvalues => batch::eigenvalues::<M, R>,
-            Quantity::ConditionNumber => batch::condition_number::<M, R>,
-        };
-        f(mechanism, rows, method, out, status, cancel)
+/// The shape of one row's output of `quantity` (its values as numpy shows them).
+fn row_shape(quantity: Quantity) -> &'static [usize] {
+    match quantity {
+        Quantity::Stiffness | Quantity::Compliance => &[6, 6],
+        Quantity::Eigenvalues => &[6],
+        _ => &[],
     }
 }
 
@@ -294,8 +262,10 @@ pub fn per_row<'py, M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         rows.rows(),
         single,
         call.policy,
-        &[quantity.row_shape()],
-        |out, st, cancel| quantity.run(mechanism, rows, call.method, out[0], st, cancel),
+        &[row_shape(quantity)],
+        |out, st, cancel| {
+            batch::evaluate(mechanism, rows, call.method, quantity, out[0], st, cancel)
+        },
     )
 }
 
@@ -332,10 +302,8 @@ pub fn worst<'py, M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         |out, st, cancel| {
             let mut out = out.iter_mut();
             let (Some(deflection), direction, twist) = (out.next(), out.next(), out.next()) else {
-                return Err(parastiff::Error::InvalidParameter {
-                    name: "output",
-                    value: 0.0,
-                    reason: "internal: worst_case takes 1 to 3 outputs",
+                return Err(parastiff::Error::Internal {
+                    detail: "worst_case takes 1 to 3 outputs",
                 });
             };
             let out = WorstCaseOut {

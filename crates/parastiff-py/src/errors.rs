@@ -189,7 +189,7 @@ fn convert(py: Python<'_>, error: &Error, row: Option<Row>, message: String) -> 
         }),
         Error::SingularSystem { method, detail } => {
             make_error(py, "SingularSystemError", message, |kw| {
-                kw.set_item("method", method)?;
+                kw.set_item("method", method.map_or("deflection", |m| m.name()))?;
                 kw.set_item("detail", detail)?;
                 position(kw)
             })
@@ -199,7 +199,7 @@ fn convert(py: Python<'_>, error: &Error, row: Option<Row>, message: String) -> 
             estimate,
             bound,
         } => make_error(py, "IllConditionedError", message, |kw| {
-            kw.set_item("method", method)?;
+            kw.set_item("method", method.name())?;
             kw.set_item("estimate", estimate)?;
             kw.set_item("bound", bound)?;
             position(kw)
@@ -220,6 +220,7 @@ fn convert(py: Python<'_>, error: &Error, row: Option<Row>, message: String) -> 
             kw.set_item("free_directions", twists)?;
             position(kw)
         }),
+        Error::Internal { .. } => make_error(py, "InternalError", message, position),
         Error::InvalidModel {
             source_name,
             path,

@@ -9,7 +9,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::args::{Real, on_error_arg, one_point};
-use crate::batch::{self, Call, Quantity, Worst};
+use parastiff::batch::Quantity;
+
+use crate::batch::{self, Call, Worst};
 use crate::errors::core_error;
 use crate::legs::{legs_to_py, plot_forward};
 

@@ -1,5 +1,7 @@
 //! The crate's error type.
 
+use crate::method::{Method, MsaSolver};
+
 /// Everything that can go wrong in parastiff.
 ///
 /// Every variant carries the numbers that explain it, so a caller (or the Python layer) can
@@ -59,10 +61,11 @@ pub enum Error {
     },
     /// A linear solve failed: the assembled structure is singular (e.g. a leg without elastic
     /// elements, or a mechanism with a non-rigid platform).
-    #[error("{method}: singular system ({detail})")]
+    #[error("{}: singular system ({detail})", solve_name(*method))]
     SingularSystem {
-        /// The method that failed (`"vjm"`, `"msa-dense"`, …).
-        method: &'static str,
+        /// The method that failed, or `None` for the solve of a quantity derived from a
+        /// given `K` (a deflection or compliance; named `"deflection"`).
+        method: Option<Method>,
         /// What was singular.
         detail: &'static str,
     },
@@ -70,14 +73,15 @@ pub enum Error {
     /// error (or asymmetry) exceeds the bound. The system is too ill-conditioned for the method,
     /// e.g. the LU paths of MSA near a folded leg; the chain path or VJM is accurate there.
     #[error(
-        "{method}: ill-conditioned, the estimated relative error {} of the result exceeds {}; {}",
+        "{}: ill-conditioned, the estimated relative error {} of the result exceeds {}; {}",
+        method.name(),
         crate::error::number(*estimate),
         crate::error::number(*bound),
-        ill_conditioned_hint(method)
+        ill_conditioned_hint(*method)
     )]
     IllConditioned {
         /// The method that produced the result.
-        method: &'static str,
+        method: Method,
         /// The a-posteriori estimate of `max |δK| / max |K|` (or the relative asymmetry).
         estimate: f64,
         /// The bound it exceeds.
@@ -115,6 +119,15 @@ pub enum Error {
         limit: f64,
         /// The free directions as unit twists, softest first. (Boxed: it keeps `Error` small.)
         free: Box<[[f64; 6]]>,
+    },
+    /// A bug of parastiff, not of the input: a buffer of the wrong length handed between its
+    /// own layers, a row asked of a block that does not hold it, … A batch row with it is
+    /// [`RowStatus::Failed`](crate::batch::RowStatus::Failed), never `invalid`; Python raises
+    /// `InternalError`. Please report it.
+    #[error("internal error of parastiff ({detail}); please report it")]
+    Internal {
+        /// What went wrong.
+        detail: &'static str,
     },
     /// A model description (file or parts) is invalid: unknown or missing key, wrong type,
     /// zero-length link, non-unit axis, unknown material, NaN, …
@@ -174,15 +187,22 @@ pub(crate) fn number(v: f64) -> String {
 /// differences have the analytic VJM; the analytic VJM and the chain condensation (which
 /// `msa` with the automatic solver is, for serial legs) are the round-off accurate
 /// formulations themselves, so no other method does better.
-fn ill_conditioned_hint(method: &str) -> &'static str {
+fn ill_conditioned_hint(method: Method) -> &'static str {
     match method {
-        "msa-dense" | "msa-sparse" => "use the chain solver (solver=\"chain\") or VJM",
-        "vjm-fd" => "use the analytic VJM (method=\"vjm\")",
+        Method::Msa(MsaSolver::Dense | MsaSolver::Sparse) => {
+            "use the chain solver (solver=\"chain\") or VJM"
+        }
+        Method::VjmFiniteDifference => "use the analytic VJM (method=\"vjm\")",
         _ => {
             "no other method condenses this leg more accurately (the leg itself is too \
              ill-conditioned: check its stiffnesses and sections)"
         }
     }
+}
+
+/// The name of a failed solve: its method's, or `"deflection"` for a quantity's own solve.
+pub(crate) fn solve_name(method: Option<Method>) -> &'static str {
+    method.map_or("deflection", Method::name)
 }
 
 /// Twists as `[1, 0, 0, 0, 0, 0]`, four decimals, `; `-separated (`none` for none).

@@ -242,7 +242,7 @@ fn empty_batch_is_finished() {
 #[test]
 fn status_of_each_error_kind() {
     let e = Error::SingularSystem {
-        method: "msa-dense",
+        method: Some(Method::Msa(parastiff::MsaSolver::Dense)),
         detail: "x",
     };
     assert_eq!(RowStatus::of(&e), RowStatus::Failed);
@@ -252,6 +252,10 @@ fn status_of_each_error_kind() {
         reason: "must be finite",
     };
     assert_eq!(RowStatus::of(&e), RowStatus::Invalid);
+    // A bug of parastiff is `failed`, never the user's `invalid`.
+    let e = Error::Internal { detail: "x" };
+    assert_eq!(RowStatus::of(&e), RowStatus::Failed);
+    assert!(e.to_string().contains("please report it"));
     for s in RowStatus::ALL {
         assert_eq!(RowStatus::from_code(s as u8), Some(s));
     }
@@ -407,6 +411,53 @@ fn a_non_finite_row_wrench_is_that_rows_invalid_status() {
             let k = robot.stiffness(p, Method::Vjm).unwrap();
             let r = k * Vector6::from_column_slice(t) - Vector6::from(*w);
             assert!(r.amax() < 1e-9 * Vector6::from(*w).amax(), "row {i}");
+        }
+    }
+}
+
+/// The one engine of the per-row quantities: each quantity's rows are its own function of
+/// the same `K` (the per-pose API's bits), at its width.
+#[test]
+fn evaluate_is_every_per_row_quantity() {
+    let robot = Tripteron::default();
+    let pts = points(40);
+    let n = pts.len();
+    let mut k = vec![0.0; 36 * n];
+    let mut st = vec![0; n];
+    let no = &mut || false;
+    finished(
+        batch::evaluate(
+            &robot,
+            &pts,
+            Method::Vjm,
+            batch::Quantity::Stiffness,
+            &mut k,
+            &mut st,
+            no,
+        )
+        .unwrap(),
+    );
+    for q in batch::Quantity::ALL {
+        let mut out = vec![0.0; q.width() * n];
+        let mut st_q = vec![0; n];
+        finished(batch::evaluate(&robot, &pts, Method::Vjm, q, &mut out, &mut st_q, no).unwrap());
+        assert_eq!(st_q, st, "{q:?}");
+        for i in (0..n).filter(|&i| st[i] == 0) {
+            let ki = Matrix6::from_row_slice(&k[36 * i..36 * i + 36]);
+            let row = &out[q.width() * i..q.width() * (i + 1)];
+            let want: Vec<f64> = match q {
+                batch::Quantity::Stiffness => ki.transpose().as_slice().to_vec(),
+                batch::Quantity::Compliance => analysis::compliance(&ki)
+                    .unwrap()
+                    .transpose()
+                    .as_slice()
+                    .to_vec(),
+                batch::Quantity::Eigenvalues => {
+                    analysis::eigenvalues(&ki).unwrap().as_slice().to_vec()
+                }
+                _ => vec![analysis::checked_condition_number(&ki).unwrap()],
+            };
+            assert_eq!(row, want.as_slice(), "{q:?} row {i}");
         }
     }
 }

@@ -10,7 +10,7 @@ use crate::common::Lcg;
 
 fn not_positive_definite() -> Error {
     Error::SingularSystem {
-        method: "deflection",
+        method: None,
         detail: "stiffness matrix is not positive definite",
     }
 }

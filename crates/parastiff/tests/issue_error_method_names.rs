@@ -24,10 +24,15 @@ fn legs_with_a_negative_beam() -> Vec<PosedLeg> {
     legs
 }
 
-/// The method an error is reported under, for the two kinds a failed solve gives.
+/// The method an error is reported under (typed: `Error` carries the `Method`), by name, for
+/// the two kinds a failed solve gives.
 fn method_of(error: &Error) -> Option<&'static str> {
     match error {
-        Error::SingularSystem { method, .. } | Error::IllConditioned { method, .. } => Some(method),
+        Error::SingularSystem {
+            method: Some(method),
+            ..
+        }
+        | Error::IllConditioned { method, .. } => Some(method.name()),
         _ => None,
     }
 }

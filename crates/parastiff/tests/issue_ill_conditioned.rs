@@ -219,16 +219,27 @@ fn ill_conditioned_messages_suggest_only_alternatives_that_exist() {
         estimate: 2e-11,
         bound: 1e-11,
     };
-    for method in ["vjm", "msa", "msa-chain"] {
+    for method in [
+        Method::Vjm,
+        Method::Msa(MsaSolver::Auto),
+        Method::Msa(MsaSolver::Chain),
+    ] {
         let m = error(method).to_string();
         assert!(!m.contains("use the chain solver"), "{m}");
         assert!(m.contains("no other method"), "{m}");
     }
-    for method in ["msa-dense", "msa-sparse"] {
+    for method in [
+        Method::Msa(MsaSolver::Dense),
+        Method::Msa(MsaSolver::Sparse),
+    ] {
         let m = error(method).to_string();
         assert!(m.contains("chain solver") && m.contains("VJM"), "{m}");
     }
-    assert!(error("vjm-fd").to_string().contains("analytic VJM"));
+    let fd = error(Method::VjmFiniteDifference).to_string();
+    assert!(
+        fd.starts_with("vjm-fd: ") && fd.contains("analytic VJM"),
+        "{fd}"
+    );
     // And from a real leg: every actuator at 1e-30 N/m, refused by the leg condensation.
     let robot = tripteron([1e-30; 3]);
     for method in [Method::Vjm, Method::Msa(MsaSolver::Chain)] {

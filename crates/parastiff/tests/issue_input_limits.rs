@@ -235,7 +235,7 @@ fn numbers_in_messages_are_short() {
     };
     assert_eq!(e.to_string(), "invalid parameter x = 0.15: r");
     let e = Error::IllConditioned {
-        method: "msa-dense",
+        method: parastiff::Method::Msa(parastiff::MsaSolver::Dense),
         estimate: 1.234_567_890_123e-5,
         bound: 1e-11,
     };

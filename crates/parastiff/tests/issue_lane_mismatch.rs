@@ -94,7 +94,7 @@ fn msa_chain_reports_the_first_failing_leg() {
         matches!(
             first,
             Error::SingularSystem {
-                method: "msa-chain",
+                method: Some(parastiff::Method::Msa(MsaSolver::Chain)),
                 ..
             }
         ),

@@ -12,7 +12,9 @@ use super::PyMechanism;
 use crate::args::{
     Real, force_arg, identity_orientations, orientation_arg, points_arg, rotation_row_error,
 };
-use crate::batch::{self, Call, Quantity, Worst};
+use parastiff::batch::Quantity;
+
+use crate::batch::{self, Call, Worst};
 use crate::errors::core_error;
 
 /// The core mechanism a Python object wraps, shared with its subclass's typed handle.

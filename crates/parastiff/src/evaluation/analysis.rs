@@ -158,7 +158,7 @@ pub fn condition_number_at<M: Mechanism + ?Sized>(
 fn not_positive_definite(k: &Matrix6<f64>) -> Error {
     held::classify(
         Error::SingularSystem {
-            method: "deflection",
+            method: None,
             detail: "stiffness matrix is not positive definite",
         },
         k,
@@ -343,7 +343,7 @@ fn translational_block(f: &Ldlt<f64>, scale: f64) -> Result<Matrix3<f64>> {
         // A definite `K` so small (or so ill-conditioned) that its inverse overflows; the
         // eigen-solver of `worst_case_deflection` would otherwise be handed ∞ entries.
         return Err(Error::SingularSystem {
-            method: "deflection",
+            method: None,
             detail: "the compliance overflows (stiffness too small or too ill-conditioned)",
         });
     }

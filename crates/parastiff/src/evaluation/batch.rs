@@ -133,7 +133,98 @@ fn write_matrix(m: &Matrix6<f64>, out: &mut [f64]) {
     }
 }
 
-/// The stiffness `K` (6×6, row-major, 36 values per row) at every point.
+/// A quantity of the stiffness with one output per row, computed by [`evaluate`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Quantity {
+    /// `K`, 6×6 row-major (36 values per row).
+    Stiffness,
+    /// `C = K⁻¹` ([`analysis::compliance`]), 6×6 row-major (36 values per row).
+    Compliance,
+    /// The eigenvalues of `K`, ascending ([`analysis::eigenvalues`]; 6 values per row).
+    Eigenvalues,
+    /// `λ_max / λ_min` of `K` ([`analysis::checked_condition_number`]; 1 value per row).
+    ConditionNumber,
+}
+
+impl Quantity {
+    /// Every quantity.
+    pub const ALL: [Quantity; 4] = [
+        Quantity::Stiffness,
+        Quantity::Compliance,
+        Quantity::Eigenvalues,
+        Quantity::ConditionNumber,
+    ];
+
+    /// The values per row.
+    pub fn width(self) -> usize {
+        match self {
+            Quantity::Stiffness | Quantity::Compliance => 36,
+            Quantity::Eigenvalues => 6,
+            Quantity::ConditionNumber => 1,
+        }
+    }
+
+    /// Writes this quantity of `k` (a `K` by `method`, whose resolution bounds the derived
+    /// quantities' errors) into `out` (its [`width`](Self::width) values).
+    fn write(self, k: &Matrix6<f64>, method: Method, out: &mut [f64]) -> Result<()> {
+        let resolution = held::resolution(method);
+        match self {
+            // Straight from the block into the output: no copy of `K` in between.
+            Quantity::Stiffness => write_matrix(k, out),
+            Quantity::Compliance => {
+                write_matrix(&analysis::compliance_resolved(k, resolution)?, out);
+            }
+            Quantity::Eigenvalues => {
+                let l = analysis::eigenvalues_resolved(k, resolution)?;
+                out.copy_from_slice(l.as_slice());
+            }
+            Quantity::ConditionNumber => {
+                out[0] = analysis::condition_number_resolved(k, resolution)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `quantity` at every point (its [`Quantity::width`] values per row into `out`): the one
+/// batch engine of every per-row quantity of `K`.
+///
+/// # Example
+/// ```
+/// use parastiff::{Method, Tripteron, batch::{self, Outcome, Quantity}};
+/// let points = [[0.5, 0.5, 0.5]];
+/// let mut c = vec![0.0; Quantity::ConditionNumber.width()];
+/// let mut status = [0u8];
+/// let q = Quantity::ConditionNumber;
+/// let robot = Tripteron::default();
+/// let done = batch::evaluate(&robot, &points, Method::Vjm, q, &mut c, &mut status, &mut || false)?;
+/// assert!(matches!(done, Outcome::Finished(_)) && c[0] >= 1.0);
+/// # Ok::<(), parastiff::Error>(())
+/// ```
+pub fn evaluate<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
+    mechanism: &M,
+    points: &R,
+    method: Method,
+    quantity: Quantity,
+    out: &mut [f64],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    let mut cols = [Column::new(out, quantity.width())];
+    stiffness_rows(
+        mechanism,
+        points,
+        method,
+        &mut cols,
+        status,
+        cancel,
+        |_, k, o| quantity.write(k, method, o.column(0)),
+    )
+}
+
+/// The stiffness `K` (6×6, row-major, 36 values per row) at every point:
+/// [`evaluate`] of [`Quantity::Stiffness`].
 pub fn stiffness<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
     points: &R,
@@ -142,23 +233,19 @@ pub fn stiffness<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     status: &mut [u8],
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
-    let mut cols = [Column::new(out, 36)];
-    // Straight from the block into the output: no copy of `K` in between.
-    stiffness_rows(
+    evaluate(
         mechanism,
         points,
         method,
-        &mut cols,
+        Quantity::Stiffness,
+        out,
         status,
         cancel,
-        |_, k, o| {
-            write_matrix(k, o.column(0));
-            Ok(())
-        },
     )
 }
 
-/// The compliance `C = K⁻¹` ([`analysis::compliance`], 36 values per row) at every point.
+/// The compliance `C = K⁻¹` (36 values per row) at every point: [`evaluate`] of
+/// [`Quantity::Compliance`].
 pub fn compliance<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     mechanism: &M,
     points: &R,
@@ -167,19 +254,56 @@ pub fn compliance<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     status: &mut [u8],
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
-    let mut cols = [Column::new(out, 36)];
-    stiffness_rows(
+    evaluate(
         mechanism,
         points,
         method,
-        &mut cols,
+        Quantity::Compliance,
+        out,
         status,
         cancel,
-        |_, k, o| {
-            let c = analysis::compliance_resolved(k, held::resolution(method))?;
-            write_matrix(&c, o.column(0));
-            Ok(())
-        },
+    )
+}
+
+/// The eigenvalues of `K`, ascending (6 values per row): [`evaluate`] of
+/// [`Quantity::Eigenvalues`].
+pub fn eigenvalues<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
+    mechanism: &M,
+    points: &R,
+    method: Method,
+    out: &mut [f64],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    evaluate(
+        mechanism,
+        points,
+        method,
+        Quantity::Eigenvalues,
+        out,
+        status,
+        cancel,
+    )
+}
+
+/// The condition number `λ_max / λ_min` of `K` (1 value per row): [`evaluate`] of
+/// [`Quantity::ConditionNumber`].
+pub fn condition_number<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
+    mechanism: &M,
+    points: &R,
+    method: Method,
+    out: &mut [f64],
+    status: &mut [u8],
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    evaluate(
+        mechanism,
+        points,
+        method,
+        Quantity::ConditionNumber,
+        out,
+        status,
+        cancel,
     )
 }
 
@@ -206,57 +330,6 @@ where
         cancel,
         Block::default,
         |i, block, o| f(i, posing.stiffness_in_block(i, block)?, o),
-    )
-}
-
-/// The eigenvalues of `K`, ascending ([`analysis::eigenvalues`], 6 values per row).
-pub fn eigenvalues<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
-    mechanism: &M,
-    points: &R,
-    method: Method,
-    out: &mut [f64],
-    status: &mut [u8],
-    cancel: &mut dyn FnMut() -> bool,
-) -> Result<Outcome> {
-    let mut cols = [Column::new(out, 6)];
-    stiffness_rows(
-        mechanism,
-        points,
-        method,
-        &mut cols,
-        status,
-        cancel,
-        |_, k, o| {
-            o.column(0).copy_from_slice(
-                analysis::eigenvalues_resolved(k, held::resolution(method))?.as_slice(),
-            );
-            Ok(())
-        },
-    )
-}
-
-/// The condition number `λ_max / λ_min` of `K` ([`analysis::condition_number`], 1 value
-/// per row).
-pub fn condition_number<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
-    mechanism: &M,
-    points: &R,
-    method: Method,
-    out: &mut [f64],
-    status: &mut [u8],
-    cancel: &mut dyn FnMut() -> bool,
-) -> Result<Outcome> {
-    let mut cols = [Column::new(out, 1)];
-    stiffness_rows(
-        mechanism,
-        points,
-        method,
-        &mut cols,
-        status,
-        cancel,
-        |_, k, o| {
-            o.column(0)[0] = analysis::condition_number_resolved(k, held::resolution(method))?;
-            Ok(())
-        },
     )
 }
 

@@ -57,10 +57,8 @@ where
 
 /// What a row of a map holds until it is evaluated (every row is).
 fn pending() -> Error {
-    Error::InvalidParameter {
-        name: "row",
-        value: f64::NAN,
-        reason: "not evaluated",
+    Error::Internal {
+        detail: "a row of the map was not evaluated",
     }
 }
 

@@ -153,24 +153,24 @@ fn decide(
     error: f64,
     method: Method,
 ) -> Result<()> {
-    let (name, bound) = (method.name(), bound(method));
+    let bound = bound(method);
     if !scale.is_finite() {
         return Err(Error::SingularSystem {
-            method: name,
+            method: Some(method),
             detail: "non-finite stiffness",
         });
     }
     if asymmetry > SYMMETRY_BOUND * scale {
         return Err(Error::IllConditioned {
-            method: name,
+            method,
             estimate: asymmetry / scale,
             bound: SYMMETRY_BOUND,
         });
     }
-    accuracy(scale, error, name, bound)?;
+    accuracy(scale, error, method, bound)?;
     if !definite() {
         return Err(Error::SingularSystem {
-            method: name,
+            method: Some(method),
             detail: "stiffness matrix is not positive definite",
         });
     }
@@ -233,7 +233,7 @@ fn positive_definite(k: &Matrix6<f64>) -> bool {
 
 /// Checks an absolute error estimate `error` against `bound` relative to `scale` (the
 /// largest entry of the result).
-pub fn accuracy(scale: f64, error: f64, method: &'static str, bound: f64) -> Result<()> {
+pub fn accuracy(scale: f64, error: f64, method: Method, bound: f64) -> Result<()> {
     let estimate = error / scale;
     if estimate.is_nan() || estimate > bound {
         return Err(Error::IllConditioned {

@@ -1,7 +1,5 @@
 //! The one place that turns the rows of a batch into posed legs of a mechanism.
 
-use std::sync::atomic::{AtomicU64, Ordering};
-
 use nalgebra::{Matrix6, UnitQuaternion, Vector6};
 
 use super::{PoseRows, Wrenches};
@@ -25,13 +23,7 @@ pub(crate) struct Posing<'a, M: ?Sized, R: ?Sized> {
     method: Method,
     /// The wrenches the twists of [`Posing::deflection_in_block`] are for (`None`: none).
     wrenches: Option<Wrenches<'a>>,
-    /// This posing's own number, never another's: what a [`Block`] records it was filled by.
-    id: u64,
 }
-
-/// The next [`Posing::id`]. From 1 (a [`Block`]'s 0 stands for "empty"); 2⁶⁴ batches would
-/// take centuries at a billion per second, so it does not wrap in practice.
-static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
 impl<'a, M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'a, M, R> {
     /// `rows` of `mechanism` by `method`, its default orientation taken now.
@@ -42,8 +34,6 @@ impl<'a, M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'a, M, R> {
             orientation: mechanism.default_orientation(),
             method,
             wrenches: None,
-            // Only uniqueness matters, not ordering with other memory.
-            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
         }
     }
 
@@ -92,14 +82,13 @@ const _: () = assert!(super::CHUNK_ROWS.is_multiple_of(BLOCK_ROWS));
 /// The per-thread scratch of [`Posing::stiffness_in_block`]: the legs of one block of rows
 /// and their stiffnesses (the same bits and errors as [`Posing::stiffness`] row by row), and
 /// for [`Posing::deflection_in_block`] the twists its verification solved. Its buffers are
-/// reused from block to block (the batch's scratch of a pool thread serves one batch; a
-/// block could serve several), but its results only by the posing that filled it: it records the [`Posing`]'s number (unique to the posing, which fixes the
-/// mechanism, rows, method and wrenches) and the first row, and a request that differs in
-/// either refills it.
+/// reused from block to block. The rows of a batch are asked in order, block by block (a
+/// chunk's rows in order, a chunk a whole number of blocks), so a block is filled when its
+/// first row is asked, by the posing asking: a block's results are never another posing's
+/// (no record of who filled it is needed), and a row asked out of order refills its block.
 #[derive(Debug, Default)]
 pub(crate) struct Block {
-    /// The [`Posing::id`] that filled it (0: never filled).
-    owner: u64,
+    /// The first row of the block; `k` is empty until it is filled.
     start: usize,
     legs: Vec<Vec<PosedLeg>>,
     k: Vec<Result<Matrix6<f64>>>,
@@ -139,14 +128,14 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
         }
     }
 
-    /// The first row of row `i`'s block, `block` filled with it by this posing (unless it
-    /// already is). Inlined into every row's call, the filling not: the check is
+    /// The first row of row `i`'s block, `block` filled with it by this posing when `i` is
+    /// that first row (or the block holds other rows). Inlined into every row's call, the filling not: the check is
     /// a few instructions, the call of a function as large as `fill` (its saved registers and
     /// frame) some forty.
     #[inline(always)]
     fn filled(&self, i: usize, block: &mut Block) -> usize {
         let start = i - i % BLOCK_ROWS;
-        if block.owner != self.id || block.start != start {
+        if i == start || block.start != start || block.k.is_empty() {
             self.fill(start, block);
         }
         start
@@ -158,7 +147,7 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
     #[inline(never)]
     fn fill(&self, start: usize, block: &mut Block) {
         let rows = BLOCK_ROWS.min(self.rows() - start);
-        (block.owner, block.start) = (self.id, start);
+        block.start = start;
         block.legs.resize_with(rows, Vec::new);
         // A row's stiffness is overwritten where it lies (`Ok` with any matrix stands for a
         // posed row), rather than zeroed and moved in.
@@ -195,18 +184,19 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
     }
 }
 
-/// The error of a deflection asked of a posing without wrenches (a bug of the caller).
+/// The error of a deflection asked of a posing without wrenches (a bug of the caller, inside
+/// the crate).
 fn no_wrench() -> crate::Error {
-    crate::Error::InvalidParameter {
-        name: "wrench",
-        value: f64::NAN,
-        reason: "no wrench was given for the batch",
+    crate::Error::Internal {
+        detail: "a deflection was asked of a batch without wrenches",
     }
 }
 
 #[cfg(test)]
 mod tests {
-    //! A block reused by another posing: its results must not leak into the new one's.
+    //! A block reused by another posing (the batches give each one a block of its own; here
+    //! one block serves several): its results must not leak into the new one's, which fills
+    //! it again from the first row of the block it asks.
     use nalgebra::Vector6;
 
     use super::{BLOCK_ROWS, Block, Posing};

@@ -76,7 +76,7 @@ pub(super) fn place_beam<L: Lane>(
     // any lane's failure sends the legs one by one, where each gets its own error).
     if !terms_positive_definite(&c) {
         return Err(Fault::Failed(Error::SingularSystem {
-            method: "vjm",
+            method: Some(crate::method::Method::Vjm),
             detail: "beam element block K22 is not positive definite",
         }));
     }

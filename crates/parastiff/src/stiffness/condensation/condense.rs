@@ -364,7 +364,7 @@ fn joint_twists<L: Lane>(
 /// The error of a leg whose geometry is not finite (a hand-built leg).
 fn non_finite_geometry() -> Fault {
     Fault::Failed(Error::SingularSystem {
-        method: "vjm",
+        method: Some(crate::method::Method::Vjm),
         detail: "non-finite leg geometry",
     })
 }

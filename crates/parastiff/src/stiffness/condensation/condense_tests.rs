@@ -4,6 +4,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::*;
 use crate::mechanism::kinematics::Mechanism;
+use crate::method::Method;
 use crate::numeric::test_rng::Lcg;
 use crate::{Model, Tripteron};
 
@@ -114,7 +115,13 @@ fn mixed_and_failing_legs_fall_back_to_one_at_a_time() {
     let err = condense_legs(&broken, spring).unwrap_err();
     assert_eq!(err, condense_serial(&broken[2], spring).unwrap_err());
     assert!(
-        matches!(err, Error::SingularSystem { method: "vjm", .. }),
+        matches!(
+            err,
+            Error::SingularSystem {
+                method: Some(Method::Vjm),
+                ..
+            }
+        ),
         "{err:?}"
     );
 }
@@ -251,7 +258,8 @@ fn sets_condensed_together_agree_with_each_set_alone() {
             Ok(())
         }
     };
-    let rename = |e: Error| crate::stiffness::msa::for_method(e, "renamed");
+    // Renamed to a method the condensation never reports itself.
+    let rename = |e: Error| crate::stiffness::msa::for_method(e, Method::VjmFiniteDifference);
     let spring = springs()[1];
     let mut s = Lcg(5);
     let mut compared = [0usize; 3];

@@ -49,7 +49,7 @@ impl Fault {
         match self {
             Fault::Failed(e) => e,
             Fault::Lanes => Error::SingularSystem {
-                method: "vjm",
+                method: Some(crate::method::Method::Vjm),
                 detail: "internal: one leg's lanes disagree (please report)",
             },
         }
@@ -224,7 +224,7 @@ pub(in crate::stiffness) fn stiffness_from_restricted_compliance<L: Lane, const 
     }
     if L::any(not_definite) {
         return Err(Fault::Failed(Error::SingularSystem {
-            method: "vjm",
+            method: Some(crate::method::Method::Vjm),
             detail: "leg compliance is not positive definite on the transmitted wrenches",
         }));
     }
@@ -241,7 +241,7 @@ pub(in crate::stiffness) fn stiffness_from_restricted_compliance<L: Lane, const 
     let bound = crate::stiffness::verify::ACCURACY_BOUND;
     if let Some(lane) = L::first(estimate.gt(L::splat(t, bound))) {
         return Err(Fault::Failed(Error::IllConditioned {
-            method: "vjm",
+            method: crate::method::Method::Vjm,
             estimate: estimate.lane(lane),
             bound,
         }));

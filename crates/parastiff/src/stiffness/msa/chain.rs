@@ -43,7 +43,10 @@ pub(crate) fn stiffness_of_sets(sets: &[Option<&[PosedLeg]>], out: &mut [Result<
 /// The condensation's error under this method's name: the caller asked for msa-chain, so
 /// keep the cause and name the method.
 fn named(e: Error) -> Error {
-    super::for_method(e, "msa-chain")
+    super::for_method(
+        e,
+        crate::method::Method::Msa(crate::method::MsaSolver::Chain),
+    )
 }
 
 /// One piece per beam element (at least one), each contributing its `K₂₂⁻¹` (local) at its

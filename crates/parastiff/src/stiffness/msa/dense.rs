@@ -1,5 +1,6 @@
 //! MSA with a dense faer LU (partial pivoting) of the aggregated system.
 
+use crate::method::{Method, MsaSolver};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, Par};
@@ -76,7 +77,7 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, equilibrated: bool) -> Result<Matrix
     );
     if (0..m).any(|i| a[(i, i)] == 0.0 || !a[(i, i)].is_finite()) {
         return Err(Error::SingularSystem {
-            method: "msa-dense",
+            method: Some(crate::method::Method::Msa(crate::method::MsaSolver::Dense)),
             detail: "zero pivot in the LU of A",
         });
     }
@@ -99,7 +100,7 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, equilibrated: bool) -> Result<Matrix
     let c = full.as_ref().submatrix(m, 0, 6, m);
     let d = full.as_ref().submatrix(m, m, 6, 6);
     let k = d - c * &x;
-    super::finite_or_singular(to_matrix6(k.as_ref()), "msa-dense")
+    super::finite_or_singular(to_matrix6(k.as_ref()), Method::Msa(MsaSolver::Dense))
 }
 
 /// Ruiz equilibration of the block `A` (leading `m×m`) of the full system, in place: rows

@@ -126,8 +126,8 @@ pub fn leg_stiffness_estimated(leg: &PosedLeg, solver: MsaSolver) -> Result<Esti
     }
     // The a-posteriori check of an LU result: its distance to the serial condensation of
     // the same leg, which is round-off accurate and costs O(N) next to the LU's O(m^1.5..3).
-    let reference = chain::leg_stiffness(leg)
-        .map_err(|e| for_method(e, crate::method::Method::Msa(solver).name()))?;
+    let reference =
+        chain::leg_stiffness(leg).map_err(|e| for_method(e, crate::method::Method::Msa(solver)))?;
     let check = |k: Matrix6<f64>| Estimated {
         k,
         error: (k - reference).amax(),
@@ -149,9 +149,12 @@ pub fn leg_stiffness_estimated(leg: &PosedLeg, solver: MsaSolver) -> Result<Esti
 
 /// `error` of the chain reference as an error of `method`, the LU path the caller asked for:
 /// its cause is kept, but a user who asked for `msa-dense` must not read `msa-chain`.
-pub(crate) fn for_method(error: Error, method: &'static str) -> Error {
+pub(crate) fn for_method(error: Error, method: crate::method::Method) -> Error {
     match error {
-        Error::SingularSystem { detail, .. } => Error::SingularSystem { method, detail },
+        Error::SingularSystem { detail, .. } => Error::SingularSystem {
+            method: Some(method),
+            detail,
+        },
         Error::IllConditioned {
             estimate, bound, ..
         } => Error::IllConditioned {
@@ -172,7 +175,7 @@ pub fn leg_stiffness(leg: &PosedLeg, solver: MsaSolver) -> Result<Matrix6<f64>> 
     crate::stiffness::verify::accuracy(
         e.k.amax(),
         e.error,
-        crate::method::Method::Msa(solver).name(),
+        crate::method::Method::Msa(solver),
         crate::stiffness::verify::ACCURACY_BOUND,
     )?;
     Ok(e.k)
@@ -282,12 +285,12 @@ pub fn aggregated_system(
 }
 
 /// Rejects a result that a (numerically) singular solve made non-finite.
-fn finite_or_singular(k: Matrix6<f64>, method: &'static str) -> Result<Matrix6<f64>> {
+fn finite_or_singular(k: Matrix6<f64>, method: crate::method::Method) -> Result<Matrix6<f64>> {
     if k.iter().all(|v| v.is_finite()) {
         Ok(k)
     } else {
         Err(Error::SingularSystem {
-            method,
+            method: Some(method),
             detail: "non-finite stiffness (singular A)",
         })
     }

@@ -1,6 +1,7 @@
 //! MSA with a sparse faer LU of the aggregated system; the symbolic analysis is done once per
 //! leg structure ([`Signature`]) and reused across poses.
 
+use crate::method::{Method, MsaSolver};
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, LazyLock, RwLock};
@@ -121,7 +122,7 @@ thread_local! {
 
 fn singular(detail: &'static str) -> Error {
     Error::SingularSystem {
-        method: "msa-sparse",
+        method: Some(crate::method::Method::Msa(crate::method::MsaSolver::Sparse)),
         detail,
     }
 }
@@ -186,5 +187,5 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
     let c = sink.cd.as_ref().submatrix(0, 0, 6, m);
     let d = sink.cd.as_ref().submatrix(0, m, 6, 6);
     let k = d - c * &x;
-    super::finite_or_singular(to_matrix6(k.as_ref()), "msa-sparse")
+    super::finite_or_singular(to_matrix6(k.as_ref()), Method::Msa(MsaSolver::Sparse))
 }

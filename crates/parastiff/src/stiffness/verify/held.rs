@@ -32,6 +32,7 @@
 //! finite-difference VJM's `K` carries its truncation error ([`super::FINITE_DIFFERENCE_BOUND`])
 //! on top, amplified by the same `κ̄`.
 
+use crate::error::solve_name;
 use nalgebra::{Matrix6, SymmetricEigen};
 
 use crate::error::{Error, Result};
@@ -256,7 +257,7 @@ pub(crate) fn classify(error: Error, k: &Matrix6<f64>) -> Error {
     }
     let largest = (0..6).fold(0.0f64, |m, i| m.max(k[(i, i)]));
     if largest == 0.0 {
-        return unheld(method, f64::INFINITY, f64::INFINITY, k, 0.0);
+        return unheld(solve_name(method), f64::INFINITY, f64::INFINITY, k, 0.0);
     }
     let d: [f64; 6] = std::array::from_fn(|i| {
         let v = k[(i, i)];
@@ -269,7 +270,7 @@ pub(crate) fn classify(error: Error, k: &Matrix6<f64>) -> Error {
     let m = Matrix6::from_fn(|r, c| k[(r, c)] * d[r] * d[c]);
     let eig = SymmetricEigen::new(0.5 * (m + m.transpose())).eigenvalues;
     if eig.min() >= -EIGENVALUE_FACTOR * ROUNDING * eig.max() {
-        unheld(method, f64::INFINITY, f64::INFINITY, k, 0.0)
+        unheld(solve_name(method), f64::INFINITY, f64::INFINITY, k, 0.0)
     } else {
         error
     }

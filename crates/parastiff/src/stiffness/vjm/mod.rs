@@ -219,7 +219,7 @@ impl pulp::WithSimd for Eliminate<'_> {
 fn eliminate(compliance: &Matrix6<f64>, passive: &[Vector6<f64>]) -> Result<Matrix6<f64>> {
     if !(compliance.iter().chain(passive.iter().flatten())).all(|v| v.is_finite()) {
         return Err(crate::error::Error::SingularSystem {
-            method: "vjm",
+            method: Some(crate::method::Method::Vjm),
             detail: "non-finite compliance or passive twist",
         });
     }
