@@ -173,7 +173,7 @@ fn assert_unheld(robot: &Model, point: [f64; 3], free: &[f64; 6], tolerance: f64
             }) => {
                 // The conditioning is huge, or (the LU paths) the free direction's diagonal
                 // lies at the level of K's absolute error.
-                let noise = held::resolution(method) > 0.0;
+                let noise = held::resolution(method).relative > 0.0;
                 assert!(
                     bound > limit && (condition > 1e10 || noise),
                     "{name} {what}"
@@ -216,7 +216,7 @@ fn assert_unheld(robot: &Model, point: [f64; 3], free: &[f64; 6], tolerance: f64
                 "eigenvalues",
                 one_row(robot, point, method, batch::eigenvalues, 6),
             );
-            if held::resolution(method) == 0.0 {
+            if held::resolution(method).relative == 0.0 {
                 check(
                     "compliance",
                     analysis::compliance(&k).map(|c| format!("{c:?}")),

@@ -120,7 +120,7 @@ pub fn deflection_at<M: Mechanism + ?Sized>(
     deflection_resolved(
         &stiffness(mechanism, pose, method)?,
         wrench,
-        held::resolution(method),
+        held::resolution(method).with_length(mechanism.length_scale()),
     )
 }
 
@@ -135,7 +135,7 @@ pub fn worst_case_at<M: Mechanism + ?Sized>(
     worst_case_resolved(
         &stiffness(mechanism, pose, method)?,
         force,
-        held::resolution(method),
+        held::resolution(method).with_length(mechanism.length_scale()),
     )
 }
 
@@ -147,7 +147,7 @@ pub fn condition_number_at<M: Mechanism + ?Sized>(
 ) -> Result<f64> {
     condition_number_resolved(
         &stiffness(mechanism, pose, method)?,
-        held::resolution(method),
+        held::resolution(method).with_length(mechanism.length_scale()),
     )
 }
 
@@ -181,7 +181,7 @@ fn not_positive_definite(k: &Matrix6<f64>) -> Error {
 /// ([`held`]) exceeds [`held::DERIVED_BOUND`]; `K` is taken as rounded entry by entry
 /// (`resolution` 0, as analytic VJM and the chain condensation give it).
 pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64>> {
-    deflection_resolved(k, wrench, 0.0)
+    deflection_resolved(k, wrench, held::Resolution::EXACT)
 }
 
 /// [`deflection`] of a `K` whose absolute error is up to `resolution · max|K|`
@@ -189,7 +189,7 @@ pub fn deflection(k: &Matrix6<f64>, wrench: &Vector6<f64>) -> Result<Vector6<f64
 pub(crate) fn deflection_resolved(
     k: &Matrix6<f64>,
     wrench: &Vector6<f64>,
-    resolution: f64,
+    resolution: held::Resolution,
 ) -> Result<Vector6<f64>> {
     // Compiled for x86-64-v3 too, picked at run time: its three-operand instructions spare
     // the baseline's register copies (the same IEEE operations, hence the same bits: Rust
@@ -205,7 +205,7 @@ pub(crate) fn deflection_resolved(
 struct Deflection<'a> {
     k: &'a Matrix6<f64>,
     wrench: &'a Vector6<f64>,
-    resolution: f64,
+    resolution: held::Resolution,
 }
 
 impl pulp::WithSimd for Deflection<'_> {
@@ -219,7 +219,11 @@ impl pulp::WithSimd for Deflection<'_> {
 
 /// [`deflection`] itself (no closures: they would not inherit the dispatched CPU features).
 #[inline(always)]
-fn solve(k: &Matrix6<f64>, wrench: &Vector6<f64>, resolution: f64) -> Result<Vector6<f64>> {
+fn solve(
+    k: &Matrix6<f64>,
+    wrench: &Vector6<f64>,
+    resolution: held::Resolution,
+) -> Result<Vector6<f64>> {
     wrench_finite(wrench)?;
     let (f, scale) = factor(k)?;
     held_for(k, &f, scale, "deflection", resolution)?;
@@ -235,7 +239,7 @@ fn held_for(
     f: &Ldlt<f64>,
     scale: f64,
     quantity: &'static str,
-    resolution: f64,
+    resolution: held::Resolution,
 ) -> Result<f64> {
     let condition = f.condition_bound(std::array::from_fn(|i| k[(i, i)] * scale));
     let bound = held::compliance_bound_of(condition, k, resolution);
@@ -249,7 +253,7 @@ pub(crate) fn deflection_solved(
     t: &crate::stiffness::verify::Solved,
     k: &Matrix6<f64>,
     wrench: &Vector6<f64>,
-    resolution: f64,
+    resolution: held::Resolution,
 ) -> Result<Vector6<f64>> {
     wrench_finite(wrench)?;
     let bound = held::compliance_bound_of(t.condition, k, resolution);
@@ -315,14 +319,14 @@ fn overflow(name: &'static str, value: f64) -> Error {
 /// Refused with [`Error::Unheld`] when its error bound from `K`'s conditioning exceeds
 /// [`held::DERIVED_BOUND`] (see [`held`]).
 pub fn translational_compliance(k: &Matrix6<f64>) -> Result<Matrix3<f64>> {
-    translational_compliance_for(k, "compliance", 0.0)
+    translational_compliance_for(k, "compliance", held::Resolution::EXACT)
 }
 
 /// [`translational_compliance`], refused as `quantity`, of a `K` computed to `resolution`.
 fn translational_compliance_for(
     k: &Matrix6<f64>,
     quantity: &'static str,
-    resolution: f64,
+    resolution: held::Resolution,
 ) -> Result<Matrix3<f64>> {
     let (f, scale) = factor(k)?;
     held_for(k, &f, scale, quantity, resolution)?;
@@ -376,14 +380,14 @@ pub struct WorstCase {
 /// # Ok::<(), parastiff::Error>(())
 /// ```
 pub fn worst_case_deflection(k: &Matrix6<f64>, force: f64) -> Result<WorstCase> {
-    worst_case_resolved(k, force, 0.0)
+    worst_case_resolved(k, force, held::Resolution::EXACT)
 }
 
 /// [`worst_case_deflection`] of a `K` computed to `resolution` ([`held::resolution`]).
 pub(crate) fn worst_case_resolved(
     k: &Matrix6<f64>,
     force: f64,
-    resolution: f64,
+    resolution: held::Resolution,
 ) -> Result<WorstCase> {
     positive("force", force)?;
     worst_of(
@@ -396,14 +400,14 @@ pub(crate) fn worst_case_resolved(
 /// worst force gives, from one factorisation of `K`: the same bits as
 /// [`worst_case_deflection`] and as [`deflection`] of that wrench, and refused as they are.
 pub fn worst_case_with_twist(k: &Matrix6<f64>, force: f64) -> Result<(WorstCase, Vector6<f64>)> {
-    worst_case_with_twist_resolved(k, force, 0.0)
+    worst_case_with_twist_resolved(k, force, held::Resolution::EXACT)
 }
 
 /// [`worst_case_with_twist`] of a `K` computed to `resolution` ([`held::resolution`]).
 pub(crate) fn worst_case_with_twist_resolved(
     k: &Matrix6<f64>,
     force: f64,
-    resolution: f64,
+    resolution: held::Resolution,
 ) -> Result<(WorstCase, Vector6<f64>)> {
     positive("force", force)?;
     let (f, scale) = factor(k)?;
@@ -480,11 +484,14 @@ pub fn condition_number(k: &Matrix6<f64>) -> f64 {
 /// # Ok::<(), parastiff::Error>(())
 /// ```
 pub fn checked_condition_number(k: &Matrix6<f64>) -> Result<f64> {
-    condition_number_resolved(k, 0.0)
+    condition_number_resolved(k, held::Resolution::EXACT)
 }
 
 /// [`checked_condition_number`] of a `K` computed to `resolution` ([`held::resolution`]).
-pub(crate) fn condition_number_resolved(k: &Matrix6<f64>, resolution: f64) -> Result<f64> {
+pub(crate) fn condition_number_resolved(
+    k: &Matrix6<f64>,
+    resolution: held::Resolution,
+) -> Result<f64> {
     let l = eigenvalues_unbounded(k)?;
     let condition = l[5] / l[0];
     let bound = held::eigenvalue_bound(condition, resolution);
@@ -513,11 +520,14 @@ pub(crate) fn condition_number_resolved(k: &Matrix6<f64>, resolution: f64) -> Re
 /// exceeds [`held::DERIVED_BOUND`] ([`held`]): the platform is not held, or too weakly to
 /// resolve.
 pub fn compliance(k: &Matrix6<f64>) -> Result<Matrix6<f64>> {
-    compliance_resolved(k, 0.0)
+    compliance_resolved(k, held::Resolution::EXACT)
 }
 
 /// [`compliance`] of a `K` computed to `resolution` ([`held::resolution`]).
-pub(crate) fn compliance_resolved(k: &Matrix6<f64>, resolution: f64) -> Result<Matrix6<f64>> {
+pub(crate) fn compliance_resolved(
+    k: &Matrix6<f64>,
+    resolution: held::Resolution,
+) -> Result<Matrix6<f64>> {
     if !k.iter().all(|v| v.is_finite()) {
         return Err(not_positive_definite(k));
     }
@@ -556,11 +566,14 @@ pub(crate) fn compliance_resolved(k: &Matrix6<f64>, resolution: f64) -> Result<M
 /// Refused with [`Error::Unheld`] when their error bound `6 · ROUNDING · λ₆/λ₁` (relative, of
 /// the smallest; [`held`]) exceeds [`held::DERIVED_BOUND`].
 pub fn eigenvalues(k: &Matrix6<f64>) -> Result<Vector6<f64>> {
-    eigenvalues_resolved(k, 0.0)
+    eigenvalues_resolved(k, held::Resolution::EXACT)
 }
 
 /// [`eigenvalues`] of a `K` computed to `resolution` ([`held::resolution`]).
-pub(crate) fn eigenvalues_resolved(k: &Matrix6<f64>, resolution: f64) -> Result<Vector6<f64>> {
+pub(crate) fn eigenvalues_resolved(
+    k: &Matrix6<f64>,
+    resolution: held::Resolution,
+) -> Result<Vector6<f64>> {
     let l = eigenvalues_unbounded(k)?;
     let condition = l[5] / l[0];
     let bound = held::eigenvalue_bound(condition, resolution);

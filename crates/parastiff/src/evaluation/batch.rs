@@ -165,10 +165,9 @@ impl Quantity {
         }
     }
 
-    /// Writes this quantity of `k` (a `K` by `method`, whose resolution bounds the derived
+    /// Writes this quantity of `k` (a `K` computed to `resolution`, which bounds the derived
     /// quantities' errors) into `out` (its [`width`](Self::width) values).
-    fn write(self, k: &Matrix6<f64>, method: Method, out: &mut [f64]) -> Result<()> {
-        let resolution = held::resolution(method);
+    fn write(self, k: &Matrix6<f64>, resolution: held::Resolution, out: &mut [f64]) -> Result<()> {
         match self {
             // Straight from the block into the output: no copy of `K` in between.
             Quantity::Stiffness => write_matrix(k, out),
@@ -212,6 +211,7 @@ pub fn evaluate<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
     let mut cols = [Column::new(out, quantity.width())];
+    let resolution = held::resolution(method).with_length(mechanism.length_scale());
     stiffness_rows(
         mechanism,
         points,
@@ -219,7 +219,7 @@ pub fn evaluate<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         &mut cols,
         status,
         cancel,
-        |_, k, o| quantity.write(k, method, o.column(0)),
+        |_, k, o| quantity.write(k, resolution, o.column(0)),
     )
 }
 
@@ -366,6 +366,7 @@ pub fn worst_case<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         cols.push(Column::new(t, 6));
         cols.len() - 1
     });
+    let resolution = held::resolution(method).with_length(mechanism.length_scale());
     stiffness_rows(
         mechanism,
         points,
@@ -374,7 +375,6 @@ pub fn worst_case<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         status,
         cancel,
         |_, k, o| {
-            let resolution = held::resolution(method);
             let w = match twist {
                 Some(c) => {
                     let (w, t) = analysis::worst_case_with_twist_resolved(k, force, resolution)?;
@@ -419,13 +419,14 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         Wrenches::PerRow(ws) => Vector6::from(ws[i]),
     };
     let mut cols = [Column::new(out, 6)];
+    let resolution = held::resolution(method).with_length(mechanism.length_scale());
     match wrenches {
         Wrenches::PerRow(ws) if points.rows() == 1 => {
             // One pose, many wrenches: one stiffness, one Cholesky solve per wrench.
             let k = Posing::new(mechanism, points, method).stiffness(0, &mut Vec::new());
             run(ws.len(), &mut cols, status, cancel, |i, _, o| {
                 let k = k.as_ref().map_err(Clone::clone)?;
-                let t = analysis::deflection_resolved(k, &wrench(i), held::resolution(method))?;
+                let t = analysis::deflection_resolved(k, &wrench(i), resolution)?;
                 o.column(0).copy_from_slice(t.as_slice());
                 Ok(())
             })

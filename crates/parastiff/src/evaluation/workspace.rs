@@ -104,7 +104,7 @@ pub fn worst_case_map<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     method: Method,
 ) -> Vec<Result<WorstCase>> {
     // The method's resolution, as the batch and the one-pose call use it (the same verdict).
-    let resolution = held::resolution(method);
+    let resolution = held::resolution(method).with_length(mechanism.length_scale());
     map_stiffness(mechanism, points, method, |k| {
         analysis::worst_case_resolved(k, force, resolution)
     })

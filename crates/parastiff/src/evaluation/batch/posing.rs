@@ -121,7 +121,8 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
             Some(Wrenches::PerRow(ws)) => ws[i],
             None => return Err(no_wrench()),
         });
-        let resolution = crate::stiffness::verify::held::resolution(self.method);
+        let resolution = crate::stiffness::verify::held::resolution(self.method)
+            .with_length(self.mechanism.length_scale());
         match &block.twists[i - start] {
             Some(t) => analysis::deflection_solved(t, k, &wrench, resolution),
             None => analysis::deflection_resolved(k, &wrench, resolution),

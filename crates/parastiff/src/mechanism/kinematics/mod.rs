@@ -41,6 +41,15 @@ pub trait Mechanism: Sync {
         UnitQuaternion::identity()
     }
 
+    /// The mechanism's length scale, m (its size: the links and offsets of its largest leg).
+    /// The rounding of its posed positions is relative to it, which bounds how well a
+    /// rotational stiffness made of forces through moment arms is known
+    /// ([`crate::stiffness::verify::held::geometric_resolution`]). 0 (the default) claims no
+    /// scale: the derived quantities' bounds then take `K`'s entries as exact.
+    fn length_scale(&self) -> f64 {
+        0.0
+    }
+
     /// The posed legs at platform pose `pose`.
     fn pose_legs(&self, pose: &Isometry3<f64>) -> Result<Vec<PosedLeg>> {
         let mut legs = Vec::new();

@@ -53,6 +53,11 @@ impl Mechanism for Model {
             .map(|w| UnitQuaternion::from_euler_angles(w.rpy[0], w.rpy[1], w.rpy[2]))
             .unwrap_or_else(UnitQuaternion::identity)
     }
+
+    /// The model's size ([`Model::size`]).
+    fn length_scale(&self) -> f64 {
+        self.size()
+    }
 }
 
 /// A leg's IK solution: joint values and the `[sin, cos]` of its revolute joints.

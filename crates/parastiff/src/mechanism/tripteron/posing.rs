@@ -51,6 +51,11 @@ impl Mechanism for Tripteron {
         }
         self.pose_each(&p, legs)
     }
+
+    /// `1 + l₁ + l₂` m: the size of the equivalent [`Model`](crate::Model).
+    fn length_scale(&self) -> f64 {
+        1.0 + self.params().link_lengths[0] + self.params().link_lengths[1]
+    }
 }
 
 /// [`Tripteron::pose_in_lanes`]'s arguments, for the x86-64-v3 kernel.

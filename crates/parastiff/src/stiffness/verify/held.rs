@@ -59,28 +59,85 @@ pub fn compliance_bound(condition: f64) -> f64 {
     ROUNDING * condition
 }
 
-/// [`compliance_bound`] of a `K` computed by a method whose error is absolute, up to
-/// `resolution · max|K|` ([`resolution`]): that error, relative to the equilibrated `K`, is up
-/// to `resolution · maxᵢ Kᵢᵢ / minᵢ Kᵢᵢ` per entry, hence
-/// `κ̄ (ROUNDING + 6 · resolution · maxᵢ Kᵢᵢ / minᵢ Kᵢᵢ)`. A diagonal entry at the level of the
-/// absolute error (the rounding of an unheld direction by an LU solve) is then not resolved.
+/// What a `K`'s entries are accurate to beyond their own rounding: an absolute error of its
+/// method, and the rounding of the geometry it was computed from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Resolution {
+    /// The absolute error of the method's `K`, relative to `max |K|` ([`resolution`]).
+    pub relative: f64,
+    /// The mechanism's length scale `L` (m), whose posed positions are rounded to about
+    /// `ROUNDING · L`; 0 for a `K` given alone (no geometric term).
+    pub length: f64,
+}
+
+impl Resolution {
+    /// A `K` taken as rounded entry by entry, with no geometry (a `K` given alone).
+    pub const EXACT: Resolution = Resolution {
+        relative: 0.0,
+        length: 0.0,
+    };
+
+    /// This resolution for a mechanism of length scale `length` (m).
+    pub fn with_length(self, length: f64) -> Resolution {
+        Resolution { length, ..self }
+    }
+}
+
+/// [`compliance_bound`] of a `K` computed to `resolution`. Two terms are added to the
+/// rounding:
+///
+/// - a method whose error is absolute, up to `relative · max|K|` ([`resolution`]): that error,
+///   relative to the equilibrated `K`, is up to `relative · maxᵢ Kᵢᵢ / minᵢ Kᵢᵢ` per entry,
+///   hence `κ̄ (ROUNDING + 6 · relative · maxᵢ Kᵢᵢ / minᵢ Kᵢᵢ)`: a diagonal entry at the level
+///   of the absolute error (the rounding of an unheld direction by an LU solve) is then not
+///   resolved;
+/// - the geometry ([`geometric_resolution`]): a rotational stiffness made of forces through
+///   moment arms is known only as well as the arms, which the posing rounds to about
+///   `ROUNDING · L`.
 #[inline(always)]
-pub fn compliance_bound_of(condition: f64, k: &Matrix6<f64>, resolution: f64) -> f64 {
-    if resolution == 0.0 {
+pub fn compliance_bound_of(condition: f64, k: &Matrix6<f64>, resolution: Resolution) -> f64 {
+    if resolution.relative == 0.0 && resolution.length == 0.0 {
         return compliance_bound(condition);
     }
-    let (lo, hi) = (0..6).fold((f64::INFINITY, 0.0f64), |(lo, hi), i| {
-        (lo.min(k[(i, i)]), hi.max(k[(i, i)]))
-    });
-    condition * (ROUNDING + EIGENVALUE_FACTOR * resolution * (hi / lo))
+    let mut extra = geometric_resolution(k, resolution.length);
+    if resolution.relative != 0.0 {
+        let (lo, hi) = (0..6).fold((f64::INFINITY, 0.0f64), |(lo, hi), i| {
+            (lo.min(k[(i, i)]), hi.max(k[(i, i)]))
+        });
+        extra += resolution.relative * (hi / lo);
+    }
+    condition * (ROUNDING + EIGENVALUE_FACTOR * extra)
+}
+
+/// The relative error of `k`'s rotational entries (in the equilibrated `K`) from the rounding
+/// of the moment arms they are made of, for a mechanism of length scale `length` (0: none).
+///
+/// A force `k` (N/m) through an arm `a` gives a rotational stiffness `k a²` and a coupling
+/// `k a`; with the arm rounded by `δ = ROUNDING · length`, their errors relative to
+/// `√(Kᵢᵢ Kⱼⱼ)` are about `2δ / a`, and `a ≥ √(Kᵣᵣ / max Kₜₜ)` for each rotational diagonal
+/// `Kᵣᵣ`. So `2 δ √(max Kₜₜ / min Kᵣᵣ)`: small for any platform held in rotation by arms
+/// longer than about 1e-12 of its size, and above 1 for struts that meet at the platform
+/// point, whose rotational stiffness is the rounding of zero arms (a concurrent hexapod's
+/// `Kᵣᵣ ≈ 1e-24` N·m/rad next to `Kₜₜ ≈ 1e7` N/m).
+#[inline(always)]
+pub fn geometric_resolution(k: &Matrix6<f64>, length: f64) -> f64 {
+    if length == 0.0 {
+        return 0.0;
+    }
+    let translational = k[(0, 0)].max(k[(1, 1)]).max(k[(2, 2)]);
+    let rotational = k[(3, 3)].min(k[(4, 4)]).min(k[(5, 5)]);
+    if rotational.is_nan() || rotational <= 0.0 {
+        return f64::INFINITY;
+    }
+    2.0 * ROUNDING * length * (translational / rotational).sqrt()
 }
 
 /// The error bound of the eigenvalues and the condition number of a `K` whose 2-norm condition
 /// number is `condition` (`λmax / λmin`), computed to `resolution · max|K|` ([`resolution`]):
 /// `6 (ROUNDING + resolution) · cond₂(K)`.
 #[inline(always)]
-pub fn eigenvalue_bound(condition: f64, resolution: f64) -> f64 {
-    EIGENVALUE_FACTOR * (ROUNDING + resolution) * condition
+pub fn eigenvalue_bound(condition: f64, resolution: Resolution) -> f64 {
+    EIGENVALUE_FACTOR * (ROUNDING + resolution.relative) * condition
 }
 
 /// The absolute error of `method`'s `K`, relative to `max |K|`, that the bounds add to the
@@ -88,13 +145,17 @@ pub fn eigenvalue_bound(condition: f64, resolution: f64) -> f64 {
 /// distance to the chain condensation, an absolute error), so an entry of `K` at that level is
 /// noise. Analytic VJM and the chain condensation round each entry relative to its own scale
 /// (0 here); finite-difference VJM's truncation error is not covered (0, see the module docs).
-pub fn resolution(method: crate::method::Method) -> f64 {
+pub fn resolution(method: crate::method::Method) -> Resolution {
     use crate::method::{Method, MsaSolver};
-    match method {
+    let relative = match method {
         Method::Msa(s) if matches!(s.resolved(), MsaSolver::Dense | MsaSolver::Sparse) => {
             super::ACCURACY_BOUND
         }
         _ => 0.0,
+    };
+    Resolution {
+        relative,
+        length: 0.0,
     }
 }
 
@@ -107,7 +168,7 @@ pub(crate) fn check(
     condition: f64,
     bound: f64,
     k: &Matrix6<f64>,
-    resolution: f64,
+    resolution: Resolution,
 ) -> Result<f64> {
     if bound <= DERIVED_BOUND {
         Ok(bound)
@@ -150,18 +211,18 @@ pub fn condition_bound(k: &Matrix6<f64>) -> f64 {
 /// resolved (`6 ROUNDING μmax / μ > DERIVED_BOUND`, or `μ ≤ 0`), softest first; at least the
 /// softest one. Empty for a `k` with a non-finite entry.
 pub fn free_directions(k: &Matrix6<f64>) -> Vec<[f64; 6]> {
-    free_directions_resolved(k, 0.0)
+    free_directions_resolved(k, Resolution::EXACT)
 }
 
 /// [`free_directions`] of a `K` computed to `resolution · max|K|` ([`resolution`]): with
 /// `resolution > 0`, first the eigenvectors of `K` itself whose eigenvalue is not resolved
 /// above that absolute error (`6 (ROUNDING + resolution) λmax / λ > DERIVED_BOUND`), where
 /// the equilibration would take noise for stiffness.
-fn free_directions_resolved(k: &Matrix6<f64>, resolution: f64) -> Vec<[f64; 6]> {
+fn free_directions_resolved(k: &Matrix6<f64>, resolution: Resolution) -> Vec<[f64; 6]> {
     if !k.iter().all(|v| v.is_finite()) {
         return Vec::new();
     }
-    if resolution > 0.0 {
+    if resolution.relative > 0.0 {
         let eig = SymmetricEigen::new(0.5 * (k + k.transpose()));
         let top = eig.eigenvalues.max().max(0.0);
         let mut order: Vec<usize> = (0..6).collect();
@@ -231,7 +292,7 @@ pub(crate) fn unheld(
     condition: f64,
     bound: f64,
     k: &Matrix6<f64>,
-    resolution: f64,
+    resolution: Resolution,
 ) -> Error {
     Error::Unheld {
         quantity,
@@ -257,7 +318,13 @@ pub(crate) fn classify(error: Error, k: &Matrix6<f64>) -> Error {
     }
     let largest = (0..6).fold(0.0f64, |m, i| m.max(k[(i, i)]));
     if largest == 0.0 {
-        return unheld(solve_name(method), f64::INFINITY, f64::INFINITY, k, 0.0);
+        return unheld(
+            solve_name(method),
+            f64::INFINITY,
+            f64::INFINITY,
+            k,
+            Resolution::EXACT,
+        );
     }
     let d: [f64; 6] = std::array::from_fn(|i| {
         let v = k[(i, i)];
@@ -270,7 +337,13 @@ pub(crate) fn classify(error: Error, k: &Matrix6<f64>) -> Error {
     let m = Matrix6::from_fn(|r, c| k[(r, c)] * d[r] * d[c]);
     let eig = SymmetricEigen::new(0.5 * (m + m.transpose())).eigenvalues;
     if eig.min() >= -EIGENVALUE_FACTOR * ROUNDING * eig.max() {
-        unheld(solve_name(method), f64::INFINITY, f64::INFINITY, k, 0.0)
+        unheld(
+            solve_name(method),
+            f64::INFINITY,
+            f64::INFINITY,
+            k,
+            Resolution::EXACT,
+        )
     } else {
         error
     }
