@@ -90,14 +90,7 @@ fn an_actuator_of_1e_minus_30_is_not_resolved() {
     let robot = tripteron([1e-30, 1e6, 1e6]);
     let w = Vector6::new(1000.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let (mut unheld, mut refused) = (0, 0);
-    for method in [
-        Method::Vjm,
-        Method::VjmFiniteDifference,
-        Method::Msa(MsaSolver::Auto),
-        Method::Msa(MsaSolver::Chain),
-        Method::Msa(MsaSolver::Dense),
-        Method::Msa(MsaSolver::Sparse),
-    ] {
+    for method in crate::common::every_method() {
         for point in [[0.5, 0.5, 0.5], [0.2, 0.7, 0.4]] {
             let results = [
                 analysis::deflection_at(&robot, point, &w, method).map(|_| ()),

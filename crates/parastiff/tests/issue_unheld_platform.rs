@@ -11,18 +11,7 @@
 
 use parastiff::batch::{self, Outcome, RowStatus, Wrenches};
 use parastiff::nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
-use parastiff::{Error, Method, Model, MsaSolver, analysis, verify::held};
-
-fn methods() -> [Method; 6] {
-    [
-        Method::Vjm,
-        Method::VjmFiniteDifference,
-        Method::Msa(MsaSolver::Auto),
-        Method::Msa(MsaSolver::Chain),
-        Method::Msa(MsaSolver::Dense),
-        Method::Msa(MsaSolver::Sparse),
-    ]
-}
+use parastiff::{Error, Method, Model, analysis, verify::held};
 
 /// The Tripteron preset with the X leg's actuator passive (the reproducer).
 fn tripteron_x_passive() -> Model {
@@ -160,7 +149,7 @@ fn one_row(
 fn assert_unheld(robot: &Model, point: [f64; 3], free: &[f64; 6], tolerance: f64) -> usize {
     let w = Vector6::new(1000.0, -300.0, 200.0, 5.0, -2.0, 1.0);
     let mut unheld = 0;
-    for method in methods() {
+    for method in crate::common::every_method() {
         let name = method.name();
         let mut check = |what: &str, r: Result<String, Error>| match r {
             Ok(v) => panic!("{name} {what} at {point:?}: ok {v}"),
@@ -284,7 +273,7 @@ fn unheld_rows_of_a_batch_are_singular() {
         })
         .collect();
     let n = points.len();
-    for method in methods() {
+    for method in crate::common::every_method() {
         let mut status = vec![0u8; n];
         let mut out = vec![0.0; 6 * n];
         let w = Wrenches::One([1000.0, 0.0, 0.0, 0.0, 0.0, 0.0]);

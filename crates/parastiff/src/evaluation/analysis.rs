@@ -109,6 +109,16 @@ impl Drop for Lent {
     }
 }
 
+/// What `method`'s `K` of `mechanism` is accurate to ([`held::resolution`] of the method,
+/// with the mechanism's [`Mechanism::length_scale`]): the one place every front end takes
+/// the resolution of the derived quantities' bounds from.
+pub(crate) fn resolution_of<M: Mechanism + ?Sized>(
+    mechanism: &M,
+    method: Method,
+) -> held::Resolution {
+    held::resolution(method).with_length(mechanism.length_scale())
+}
+
 /// The platform twist `t = K⁻¹ w` (m, rad) of `mechanism` under the wrench `w` (N, N·m) at
 /// `pose`, by a Cholesky solve ([`deflection`]).
 pub fn deflection_at<M: Mechanism + ?Sized>(
@@ -120,7 +130,7 @@ pub fn deflection_at<M: Mechanism + ?Sized>(
     deflection_resolved(
         &stiffness(mechanism, pose, method)?,
         wrench,
-        held::resolution(method).with_length(mechanism.length_scale()),
+        resolution_of(mechanism, method),
     )
 }
 
@@ -135,7 +145,7 @@ pub fn worst_case_at<M: Mechanism + ?Sized>(
     worst_case_resolved(
         &stiffness(mechanism, pose, method)?,
         force,
-        held::resolution(method).with_length(mechanism.length_scale()),
+        resolution_of(mechanism, method),
     )
 }
 
@@ -147,7 +157,7 @@ pub fn condition_number_at<M: Mechanism + ?Sized>(
 ) -> Result<f64> {
     condition_number_resolved(
         &stiffness(mechanism, pose, method)?,
-        held::resolution(method).with_length(mechanism.length_scale()),
+        resolution_of(mechanism, method),
     )
 }
 

@@ -211,7 +211,7 @@ pub fn evaluate<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
     let mut cols = [Column::new(out, quantity.width())];
-    let resolution = held::resolution(method).with_length(mechanism.length_scale());
+    let resolution = analysis::resolution_of(mechanism, method);
     stiffness_rows(
         mechanism,
         points,
@@ -366,7 +366,7 @@ pub fn worst_case<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         cols.push(Column::new(t, 6));
         cols.len() - 1
     });
-    let resolution = held::resolution(method).with_length(mechanism.length_scale());
+    let resolution = analysis::resolution_of(mechanism, method);
     stiffness_rows(
         mechanism,
         points,
@@ -419,7 +419,7 @@ pub fn deflection<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
         Wrenches::PerRow(ws) => Vector6::from(ws[i]),
     };
     let mut cols = [Column::new(out, 6)];
-    let resolution = held::resolution(method).with_length(mechanism.length_scale());
+    let resolution = analysis::resolution_of(mechanism, method);
     match wrenches {
         Wrenches::PerRow(ws) if points.rows() == 1 => {
             // One pose, many wrenches: one stiffness, one Cholesky solve per wrench.

@@ -17,7 +17,6 @@ use crate::evaluation::analysis::{self, WorstCase};
 use crate::evaluation::batch::{BLOCK_ROWS, Block, PoseRows, Posing, Wrenches};
 use crate::mechanism::kinematics::Mechanism;
 use crate::method::Method;
-use crate::stiffness::verify::held;
 
 /// Evaluates `f(K)` at every pose, in parallel; `K` is the stiffness by `method`.
 ///
@@ -104,7 +103,7 @@ pub fn worst_case_map<M: Mechanism + ?Sized, R: PoseRows + ?Sized>(
     method: Method,
 ) -> Vec<Result<WorstCase>> {
     // The method's resolution, as the batch and the one-pose call use it (the same verdict).
-    let resolution = held::resolution(method).with_length(mechanism.length_scale());
+    let resolution = analysis::resolution_of(mechanism, method);
     map_stiffness(mechanism, points, method, |k| {
         analysis::worst_case_resolved(k, force, resolution)
     })

@@ -97,3 +97,17 @@ pub fn parameter_sets() -> Vec<(&'static str, TripteronParams)> {
         ),
     ]
 }
+
+/// Every method and MSA solver a caller can ask for, in the order of `ps.METHODS` and the
+/// solvers.
+pub fn every_method() -> [parastiff::Method; 6] {
+    use parastiff::{Method, MsaSolver};
+    [
+        Method::Vjm,
+        Method::VjmFiniteDifference,
+        Method::Msa(MsaSolver::Auto),
+        Method::Msa(MsaSolver::Chain),
+        Method::Msa(MsaSolver::Dense),
+        Method::Msa(MsaSolver::Sparse),
+    ]
+}

@@ -23,6 +23,9 @@ pub(crate) struct Posing<'a, M: ?Sized, R: ?Sized> {
     method: Method,
     /// The wrenches the twists of [`Posing::deflection_in_block`] are for (`None`: none).
     wrenches: Option<Wrenches<'a>>,
+    /// What the method's `K` of this mechanism is accurate to, for the twists' bounds
+    /// ([`analysis::resolution_of`]), taken once per batch.
+    resolution: crate::stiffness::verify::held::Resolution,
 }
 
 impl<'a, M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'a, M, R> {
@@ -34,6 +37,7 @@ impl<'a, M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'a, M, R> {
             orientation: mechanism.default_orientation(),
             method,
             wrenches: None,
+            resolution: analysis::resolution_of(mechanism, method),
         }
     }
 
@@ -121,8 +125,7 @@ impl<M: Mechanism + ?Sized, R: PoseRows + ?Sized> Posing<'_, M, R> {
             Some(Wrenches::PerRow(ws)) => ws[i],
             None => return Err(no_wrench()),
         });
-        let resolution = crate::stiffness::verify::held::resolution(self.method)
-            .with_length(self.mechanism.length_scale());
+        let resolution = self.resolution;
         match &block.twists[i - start] {
             Some(t) => analysis::deflection_solved(t, k, &wrench, resolution),
             None => analysis::deflection_resolved(k, &wrench, resolution),

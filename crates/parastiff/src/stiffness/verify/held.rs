@@ -245,16 +245,7 @@ fn free_directions_resolved(k: &Matrix6<f64>, resolution: Resolution) -> Vec<[f6
             .map(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))))
             .collect();
     }
-    // A diagonal entry that is 0 (or negative: not a stiffness) is scaled like the largest.
-    let d: [f64; 6] = std::array::from_fn(|i| {
-        let v = k[(i, i)];
-        if v > 0.0 {
-            1.0 / v.sqrt()
-        } else {
-            1.0 / largest.sqrt()
-        }
-    });
-    let m = Matrix6::from_fn(|r, c| k[(r, c)] * d[r] * d[c]);
+    let (d, m) = equilibrated(k, largest);
     let eig = SymmetricEigen::new(0.5 * (m + m.transpose()));
     let mut order: Vec<usize> = (0..6).collect();
     order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
@@ -326,15 +317,7 @@ pub(crate) fn classify(error: Error, k: &Matrix6<f64>) -> Error {
             Resolution::EXACT,
         );
     }
-    let d: [f64; 6] = std::array::from_fn(|i| {
-        let v = k[(i, i)];
-        if v > 0.0 {
-            1.0 / v.sqrt()
-        } else {
-            1.0 / largest.sqrt()
-        }
-    });
-    let m = Matrix6::from_fn(|r, c| k[(r, c)] * d[r] * d[c]);
+    let (_, m) = equilibrated(k, largest);
     let eig = SymmetricEigen::new(0.5 * (m + m.transpose())).eigenvalues;
     if eig.min() >= -EIGENVALUE_FACTOR * ROUNDING * eig.max() {
         unheld(
@@ -347,4 +330,19 @@ pub(crate) fn classify(error: Error, k: &Matrix6<f64>) -> Error {
     } else {
         error
     }
+}
+
+/// `D` (its diagonal) and `D k D`, with `D = diag(kᵢᵢ)^{-1/2}`: unit diagonal wherever
+/// `kᵢᵢ > 0`; a diagonal entry that is 0 (or negative: not a stiffness) is scaled like
+/// `largest`, the largest `|kᵢᵢ|`.
+fn equilibrated(k: &Matrix6<f64>, largest: f64) -> ([f64; 6], Matrix6<f64>) {
+    let d: [f64; 6] = std::array::from_fn(|i| {
+        let v = k[(i, i)];
+        if v > 0.0 {
+            1.0 / v.sqrt()
+        } else {
+            1.0 / largest.sqrt()
+        }
+    });
+    (d, Matrix6::from_fn(|r, c| k[(r, c)] * d[r] * d[c]))
 }
