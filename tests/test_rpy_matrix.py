@@ -39,6 +39,7 @@ def test_rpy_matrix_is_rz_ry_rx(rpy):
 
 def test_model_source_uses_the_bindings_function():
     assert model_source.rpy_matrix is _parastiff.rpy_matrix
+    assert ps.rpy_matrix is _parastiff.rpy_matrix  # public, for `orientation=`
     # A positive yaw turns x towards y.
     np.testing.assert_allclose(
         model_source.rpy_matrix((0, 0, np.pi / 2)) @ [1, 0, 0], [0, 1, 0], atol=1e-15

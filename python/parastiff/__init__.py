@@ -68,6 +68,7 @@ from ._parastiff import (
     Model,
     Tripteron,
     __version__,
+    rpy_matrix,
 )
 from .grids import Grid, grid, paper_grid
 from .map_result import DeflectionMap
@@ -102,5 +103,6 @@ __all__ = [
     "map_matrices",
     "paper_grid",
     "pose_flags",
+    "rpy_matrix",
     "worst_case_map",
 ]

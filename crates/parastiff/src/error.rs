@@ -186,7 +186,8 @@ pub(crate) fn number(v: f64) -> String {
 /// exist and are more accurate. The LU paths of MSA have the chain solver and VJM; finite
 /// differences have the analytic VJM; the analytic VJM and the chain condensation (which
 /// `msa` with the automatic solver is, for serial legs) are the round-off accurate
-/// formulations themselves, so no other method does better.
+/// formulations themselves and the reference of the LU paths, so no other method does better
+/// (an LU result is refused with its reference's error, named msa-chain).
 fn ill_conditioned_hint(method: Method) -> &'static str {
     match method {
         Method::Msa(MsaSolver::Dense | MsaSolver::Sparse) => {
@@ -194,8 +195,8 @@ fn ill_conditioned_hint(method: Method) -> &'static str {
         }
         Method::VjmFiniteDifference => "use the analytic VJM (method=\"vjm\")",
         _ => {
-            "no other method condenses this leg more accurately (the leg itself is too \
-             ill-conditioned: check its stiffnesses and sections)"
+            "no other method does better: every method is checked against this leg's serial \
+             condensation (the leg is too ill-conditioned: check its stiffnesses and sections)"
         }
     }
 }

@@ -55,8 +55,6 @@ pub(crate) trait Lane:
     fn abs(self) -> Self;
     /// [`f64::max`] per lane (a NaN operand yields the other).
     fn max(self, other: Self) -> Self;
-    /// [`f64::min`] per lane.
-    fn min(self, other: Self) -> Self;
     /// `self > other` per lane (false if either is NaN).
     fn gt(self, other: Self) -> Self::Mask;
     /// Per-lane `a && b`.
@@ -124,10 +122,6 @@ impl Lane for f64 {
     #[inline(always)]
     fn max(self, other: Self) -> Self {
         f64::max(self, other)
-    }
-    #[inline(always)]
-    fn min(self, other: Self) -> Self {
-        f64::min(self, other)
     }
     #[inline(always)]
     fn gt(self, other: Self) -> bool {
@@ -305,10 +299,6 @@ mod avx {
         #[inline(always)]
         fn max(self, other: Self) -> Self {
             self.nan_aware(other, self.simd.avx._mm256_max_pd(other.v, self.v))
-        }
-        #[inline(always)]
-        fn min(self, other: Self) -> Self {
-            self.nan_aware(other, self.simd.avx._mm256_min_pd(other.v, self.v))
         }
         #[inline(always)]
         fn gt(self, other: Self) -> Mask4 {

@@ -45,8 +45,12 @@ pub(super) fn place_beam<L: Lane>(
     let Some(first) = beams[0] else {
         return Err(Fault::Lanes); // no leg: never
     };
-    let pieces = rule(first.elements);
-    if beams.iter().flatten().any(|b| rule(b.elements) != pieces) {
+    let pieces = rule.pieces(first.elements);
+    if beams
+        .iter()
+        .flatten()
+        .any(|b| rule.pieces(b.elements) != pieces)
+    {
         return Err(Fault::Lanes);
     }
     // Built lane by lane, not zeroed first and overwritten (a `memset` per beam);

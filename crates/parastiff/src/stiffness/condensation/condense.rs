@@ -50,8 +50,28 @@ use crate::structure::leg::{Element, Joint, JointKind, PosedLeg};
 /// [`PosedBeam::elements`]), applied at the end of each piece. Analytic VJM takes one piece
 /// (the whole beam's tip compliance); MSA's chain condensation one per element (each
 /// element's `K₂₂⁻¹`).
-pub(crate) trait BeamPieces: Fn(usize) -> usize {}
-impl<F: Fn(usize) -> usize> BeamPieces for F {}
+///
+/// The rule also says what confirms a leg whose a-priori error estimate exceeds the accuracy
+/// bound ([`BeamPieces::confirm`]); a bare function `Fn(usize) -> usize` (the tests' rules)
+/// confirms nothing.
+pub(crate) trait BeamPieces: Copy {
+    /// The number of pieces of a beam that MSA splits into `elements` elements.
+    fn pieces(&self, elements: usize) -> usize;
+
+    /// `k`, the condensation of `leg` whose a-priori estimate `estimate` exceeds
+    /// [`crate::stiffness::verify::ACCURACY_BOUND`], if an independent formulation agrees
+    /// with it to that bound; otherwise the [`Error::IllConditioned`] that refuses it.
+    fn confirm(&self, leg: &PosedLeg, k: Matrix6<f64>, estimate: f64) -> Result<Matrix6<f64>> {
+        let _ = (leg, k);
+        Err(super::passive::unconfirmed(estimate))
+    }
+}
+
+impl<F: Fn(usize) -> usize + Copy> BeamPieces for F {
+    fn pieces(&self, elements: usize) -> usize {
+        self(elements)
+    }
+}
 
 /// One leg's stiffness `K_c` (6×6) by serial condensation.
 pub(crate) fn condense_serial(leg: &PosedLeg, rule: impl BeamPieces) -> Result<Matrix6<f64>> {
@@ -182,7 +202,7 @@ pub(crate) fn condense_each<T: Borrow<PosedLeg>>(
         );
     }
     for (i, leg) in legs.iter().enumerate() {
-        sink.leg(i, condense_serial(leg.borrow(), &rule));
+        sink.leg(i, condense_serial(leg.borrow(), rule));
     }
 }
 
@@ -201,12 +221,17 @@ impl<F: BeamPieces> pulp::WithSimd for Condense<'_, F> {
     }
 }
 
-/// One leg at width 1.
+/// One leg at width 1; a result past its a-priori estimate goes to the rule to be confirmed.
 #[inline(always)]
 fn one_leg(leg: &PosedLeg, rule: &impl BeamPieces) -> Result<Matrix6<f64>> {
     let mut k = [[0.0; 4]; 36];
-    condense::<f64>((), &[leg], rule, &mut k).map_err(Fault::into_error)?;
-    Ok(Matrix6::from_fn(|r, c| k[6 * r + c][0]))
+    let condensed = condense::<f64>((), &[leg], rule, &mut k);
+    let k = Matrix6::from_fn(|r, c| k[6 * r + c][0]);
+    match condensed {
+        Ok(()) => Ok(k),
+        Err(Fault::Unconfirmed { estimate }) => rule.confirm(leg, k, estimate),
+        Err(fault) => Err(fault.into_error()),
+    }
 }
 
 /// [`condense_each`]'s arguments, for the AVX2 variant only ([`Lanes4`] needs it).

@@ -9,5 +9,5 @@ pub(in crate::stiffness) mod passive;
 mod sets;
 mod sink;
 
-pub(crate) use condense::{condense_legs, condense_legs_verified, condense_serial};
+pub(crate) use condense::{BeamPieces, condense_legs, condense_legs_verified, condense_serial};
 pub(crate) use sets::condense_sets;

@@ -34,6 +34,13 @@ pub(in crate::stiffness) enum Fault {
     Lanes,
     /// A leg failed (at width 1: this leg's error).
     Failed(Error),
+    /// A leg's `K_c` is written, but its a-priori error estimate (the first such lane's)
+    /// exceeds [`crate::stiffness::verify::ACCURACY_BOUND`]: at width 1 it is kept only if an
+    /// independent formulation confirms it ([`super::condense::BeamPieces::confirm`]).
+    Unconfirmed {
+        /// The estimate ([`rounding_estimate`]).
+        estimate: f64,
+    },
 }
 
 impl From<Error> for Fault {
@@ -48,11 +55,22 @@ impl Fault {
     pub(in crate::stiffness) fn into_error(self) -> Error {
         match self {
             Fault::Failed(e) => e,
+            Fault::Unconfirmed { estimate } => unconfirmed(estimate),
             Fault::Lanes => Error::SingularSystem {
                 method: Some(crate::method::Method::Vjm),
                 detail: "internal: one leg's lanes disagree (please report)",
             },
         }
+    }
+}
+
+/// The error of a condensation whose estimate `estimate` exceeds the accuracy bound and that
+/// nothing confirmed.
+pub(in crate::stiffness) fn unconfirmed(estimate: f64) -> Error {
+    Error::IllConditioned {
+        method: crate::method::Method::Vjm,
+        estimate,
+        bound: crate::stiffness::verify::ACCURACY_BOUND,
     }
 }
 
@@ -193,8 +211,9 @@ fn reflect<L: Lane>(x: &mut Vec6<L>, v: &Vec6<L>, tau: L, k: usize) {
 /// mirrored.
 ///
 /// Errors ([`Error::SingularSystem`]) if `G` is not positive definite (a leg rigid in a
-/// direction it must transmit) and ([`Error::IllConditioned`]) if the rounding of `G`,
-/// amplified by its condition, could exceed [`crate::stiffness::verify::ACCURACY_BOUND`].
+/// direction it must transmit) and ([`Fault::Unconfirmed`], with `out` written) if the
+/// rounding of `G`, propagated to `K_c` ([`rounding_estimate`]), could exceed
+/// [`crate::stiffness::verify::ACCURACY_BOUND`].
 #[inline(always)]
 pub(in crate::stiffness) fn stiffness_from_restricted_compliance<L: Lane, const M: usize>(
     t: L::Token,
@@ -228,24 +247,6 @@ pub(in crate::stiffness) fn stiffness_from_restricted_compliance<L: Lane, const 
             detail: "leg compliance is not positive definite on the transmitted wrenches",
         }));
     }
-    // A-posteriori check: the rounding of `G`'s entries (relative to `√(g_ii g_jj)`, the
-    // scale Cholesky is invariant to) is amplified by the condition of the unit-diagonal
-    // `Ĝ = D^{-1/2} G D^{-1/2}`, estimated by its smallest pivot `l_ii² / g_ii` (≥ λmin(Ĝ)).
-    // Hostile parameters (k_a = 1e-39 N/m, G = 4 Pa for E = 7e10) made it ~1e14 and VJM
-    // off by 1e-8…1e-3 without a word.
-    let mut smallest_pivot = L::splat(t, 1.0);
-    for (i, li) in l.iter().enumerate().take(m) {
-        smallest_pivot = smallest_pivot.min(li[i] * li[i] / g[i][i]);
-    }
-    let estimate = L::splat(t, RESTRICTED_ROUNDING) / smallest_pivot;
-    let bound = crate::stiffness::verify::ACCURACY_BOUND;
-    if let Some(lane) = L::first(estimate.gt(L::splat(t, bound))) {
-        return Err(Fault::Failed(Error::IllConditioned {
-            method: crate::method::Method::Vjm,
-            estimate: estimate.lane(lane),
-            bound,
-        }));
-    }
     let mut z = [[zero; 6]; M];
     for i in 0..m {
         let inv = L::splat(t, 1.0) / l[i][i];
@@ -272,5 +273,60 @@ pub(in crate::stiffness) fn stiffness_from_restricted_compliance<L: Lane, const 
             out[6 * c + r] = v;
         }
     }
+    let estimate = rounding_estimate::<L, M>(t, g, &l, &z, out);
+    let bound = crate::stiffness::verify::ACCURACY_BOUND;
+    if let Some(lane) = L::first(estimate.gt(L::splat(t, bound))) {
+        return Err(Fault::Unconfirmed {
+            estimate: estimate.lane(lane),
+        });
+    }
     Ok(())
+}
+
+/// The a-posteriori bound of `K_c`'s error, each entry relative to its own scale
+/// `√(K_c(r, r) K_c(c, c))` (the scale the derived quantities' bounds assume,
+/// [`crate::stiffness::verify::held`]), from the rounding of `G`: entries off by at most
+/// `δ = RESTRICTED_ROUNDING` relative to `√(g_ii g_jj)` (the scale Cholesky is invariant to)
+/// move `K_c = N G⁻¹ Nᵀ` by `δK_c = −Y δG Yᵀ` to first order, `Y = N G⁻¹ = Z L⁻¹`, so
+///
+/// ```text
+/// |δK_c(r, c)| ≤ δ a_r a_c,   a_r = Σᵢ |Y_ri| √g_ii,   estimate = δ maxᵣ a_r² / K_c(r, r)
+/// ```
+///
+/// (`a_r a_c / √(K_rr K_cc)` is at most the larger of `a_r² / K_rr` and `a_c² / K_cc`). It
+/// is at least `δ` (`K_c(r, r) = y_r G y_rᵀ ≤ a_r²`), and large where a row's entry is the
+/// cancellation of much larger terms: the worst case `δ M κ(Ĝ)` of the unit-diagonal
+/// `Ĝ = D^{-1/2} G D^{-1/2}` when a row of `N` lies along `Ĝ`'s softest direction. A row
+/// that the leg does not resist at all (`K_c(r, r) = 0`, so `a_r = 0`) has nothing to round. Hostile parameters (k_a = 1e-39 N/m, G = 4 Pa for E = 7e10)
+/// made `κ(Ĝ)` about 1e14 and VJM off by 1e-8…1e-3 without a word; the worst case alone
+/// (`δ / λmin(Ĝ)`) refused a polymer 3-UPU (E = 2.1 GPa) at 1.6e-11 whose `K` is right to
+/// 1e-13 (`tests/test_issue_condensation_bound.py` checks both against exact arithmetic).
+#[inline(always)]
+fn rounding_estimate<L: Lane, const M: usize>(
+    t: L::Token,
+    g: &[[L; M]; M],
+    l: &[[L; M]; M],
+    z: &[Vec6<L>; M],
+    out: &LaneStiffnesses,
+) -> L {
+    let zero = L::splat(t, 0.0);
+    let scale: [L; M] = std::array::from_fn(|i| g[i][i].sqrt());
+    let mut estimate = zero;
+    for r in 0..6 {
+        // Row r of Y from y_r L = z_r (L lower triangular), last entry first.
+        let mut y = [zero; M];
+        let mut a = zero;
+        for i in (0..M).rev() {
+            let mut v = z[i][r];
+            for k in i + 1..M {
+                v = y[k].neg_mul_add(l[k][i], v);
+            }
+            y[i] = v / l[i][i];
+            a = y[i].abs().mul_add(scale[i], a);
+        }
+        let diagonal = L::from_lanes(t, out[7 * r]);
+        let row = L::select(diagonal.gt(zero), a * a / diagonal, zero);
+        estimate = estimate.max(row);
+    }
+    L::splat(t, RESTRICTED_ROUNDING) * estimate
 }

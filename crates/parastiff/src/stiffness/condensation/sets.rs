@@ -43,7 +43,7 @@ pub(crate) fn condense_sets(
     out: &mut [Result<Matrix6<f64>>],
 ) {
     for (sets, out) in sets.chunks(SETS).zip(out.chunks_mut(SETS)) {
-        condense_few(sets, &rule, &precheck, &rename, out);
+        condense_few(sets, rule, &precheck, &rename, out);
     }
 }
 

@@ -20,24 +20,24 @@
 use nalgebra::Matrix6;
 
 use crate::error::{Error, Result};
-use crate::stiffness::condensation::{condense_legs, condense_serial, condense_sets};
+use crate::stiffness::condensation::{BeamPieces, condense_legs, condense_serial, condense_sets};
 use crate::structure::leg::PosedLeg;
 
 /// One leg's stiffness by node-by-node condensation.
 pub(crate) fn leg_stiffness(leg: &PosedLeg) -> Result<Matrix6<f64>> {
-    condense_serial(leg, element_pieces).map_err(named)
+    condense_serial(leg, ElementPieces).map_err(named)
 }
 
 /// `K = Σ K_leg` of the legs by node-by-node condensation (several legs at once).
 pub(crate) fn stiffness(legs: &[PosedLeg]) -> Result<Matrix6<f64>> {
-    condense_legs(legs, element_pieces).map_err(named)
+    condense_legs(legs, ElementPieces).map_err(named)
 }
 
 /// `K` of each leg set into `out[j]` (`None` sets are left as they are), all the sets' legs
 /// condensed together: the same bits and errors as [`super::stiffness_estimated`] of each set
 /// alone (the first leg failing [`super::check_subdivision`] ends its set's legs).
 pub(crate) fn stiffness_of_sets(sets: &[Option<&[PosedLeg]>], out: &mut [Result<Matrix6<f64>>]) {
-    condense_sets(sets, element_pieces, super::check_subdivision, named, out);
+    condense_sets(sets, ElementPieces, super::check_subdivision, named, out);
 }
 
 /// The condensation's error under this method's name: the caller asked for msa-chain, so
@@ -55,6 +55,15 @@ fn named(e: Error) -> Error {
 /// ([`crate::structure::beam::Beam::tip_compliance_terms`]; tested equal to the Cholesky inverse of
 /// `K₂₂` at random beams). Definiteness is checked by the condensation itself, for VJM and
 /// the chain alike.
-fn element_pieces(elements: usize) -> usize {
-    elements.max(1)
+#[derive(Clone, Copy)]
+struct ElementPieces;
+
+impl BeamPieces for ElementPieces {
+    fn pieces(&self, elements: usize) -> usize {
+        elements.max(1)
+    }
+
+    fn confirm(&self, leg: &PosedLeg, k: Matrix6<f64>, estimate: f64) -> Result<Matrix6<f64>> {
+        super::confirm::confirmed(leg, k, estimate)
+    }
 }

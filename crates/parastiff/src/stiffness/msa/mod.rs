@@ -41,6 +41,7 @@
 
 pub mod assembly;
 mod chain;
+pub(crate) mod confirm;
 mod dense;
 pub(crate) mod refine;
 mod sparse;
@@ -126,8 +127,12 @@ pub fn leg_stiffness_estimated(leg: &PosedLeg, solver: MsaSolver) -> Result<Esti
     }
     // The a-posteriori check of an LU result: its distance to the serial condensation of
     // the same leg, which is round-off accurate and costs O(N) next to the LU's O(m^1.5..3).
-    let reference =
-        chain::leg_stiffness(leg).map_err(|e| for_method(e, crate::method::Method::Msa(solver)))?;
+    // A reference refused as ill-conditioned keeps its own name (msa-chain): its message
+    // says that the condensation is every method's reference, which no solver replaces.
+    let reference = chain::leg_stiffness(leg).map_err(|e| match e {
+        Error::IllConditioned { .. } => e,
+        e => for_method(e, crate::method::Method::Msa(solver)),
+    })?;
     let check = |k: Matrix6<f64>| Estimated {
         k,
         error: (k - reference).amax(),

@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
 use crate::error::Result;
 use crate::numeric::spatial::{rotate6, twist_transport};
 use crate::stiffness::condensation::{
-    condense_legs, condense_legs_verified, condense_serial, condense_sets, passive,
+    BeamPieces, condense_legs, condense_legs_verified, condense_serial, condense_sets, passive,
 };
 use crate::structure::leg::{Element, PosedLeg};
 
@@ -270,21 +270,32 @@ fn restricted<const M: usize>(
 /// spring compliances `Σ J_k K_k⁻¹ J_kᵀ` directly, on the stack.
 pub fn leg_stiffness(leg: &PosedLeg, jacobians: Jacobians) -> Result<Matrix6<f64>> {
     match jacobians {
-        Jacobians::Analytic => condense_serial(leg, whole_beam),
+        Jacobians::Analytic => condense_serial(leg, WholeBeam),
         Jacobians::FiniteDifference => VjmLeg::new(leg, jacobians).stiffness(leg),
     }
 }
 
 /// VJM's beam spring: one piece, the cantilever tip compliance of the whole beam at its end
 /// (whatever the number of elements MSA would split it into).
-fn whole_beam(_elements: usize) -> usize {
-    1
+#[derive(Clone, Copy)]
+struct WholeBeam;
+
+impl BeamPieces for WholeBeam {
+    fn pieces(&self, _elements: usize) -> usize {
+        1
+    }
+
+    /// A leg past its a-priori estimate is kept if its MSA by dense LU agrees
+    /// ([`crate::stiffness::msa::confirm`]).
+    fn confirm(&self, leg: &PosedLeg, k: Matrix6<f64>, estimate: f64) -> Result<Matrix6<f64>> {
+        crate::stiffness::msa::confirm::confirmed(leg, k, estimate)
+    }
 }
 
 /// The mechanism's VJM Cartesian stiffness `K = Σ K_c` (6×6) from its posed legs.
 pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>> {
     if jacobians == Jacobians::Analytic {
-        return condense_legs(legs, whole_beam);
+        return condense_legs(legs, WholeBeam);
     }
     let mut k = Matrix6::zeros();
     for leg in legs {
@@ -297,14 +308,14 @@ pub fn stiffness(legs: &[PosedLeg], jacobians: Jacobians) -> Result<Matrix6<f64>
 /// ([`crate::stiffness::verify::stiffness_in_place`]): the same result and error as verifying it
 /// after.
 pub(crate) fn verified_stiffness(legs: &[PosedLeg]) -> Result<Matrix6<f64>> {
-    condense_legs_verified(legs, whole_beam, crate::method::Method::Vjm)
+    condense_legs_verified(legs, WholeBeam, crate::method::Method::Vjm)
 }
 
 /// Analytic VJM `K = Σ K_c` of each leg set into `out[j]` (sets that are `None` are left as
 /// they are), the legs of all the sets condensed together ([`condense_sets`]): the same bits
 /// and errors as [`stiffness`] of each set alone.
 pub(crate) fn stiffness_of_sets(sets: &[Option<&[PosedLeg]>], out: &mut [Result<Matrix6<f64>>]) {
-    condense_sets(sets, whole_beam, |_| Ok(()), |e| e, out);
+    condense_sets(sets, WholeBeam, |_| Ok(()), |e| e, out);
 }
 
 /// Finite-difference VJM `K` with its a-posteriori error estimate: its distance (largest
