@@ -264,3 +264,20 @@ def test_map_summary_json_fields_are_documented_and_match_the_api(tmp_path):
     assert {k: v for k, v in s.items() if k not in ("command", "files", "outputs")} == {
         k: v for k, v in mj.items() if k != "files"
     }
+
+
+def test_no_figures_writes_the_data_only_and_removes_old_figures(tmp_path):
+    """Issue 25, item 3: the figures cost a fixed second or two against a 0.05 s map;
+    ``--no-figures`` skips them (and a later run removes the earlier run's PNGs, ours)."""
+    args = ["map", "--grid", "3", "--quiet", "--out", str(tmp_path)]
+    assert run(*args).returncode == 0
+    assert (tmp_path / "map.png").exists() and (tmp_path / "slices.png").exists()
+    r = run(*args, "--no-figures")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert "map.png" not in s["files"] and "slices.png" not in s["outputs"]
+    assert not (tmp_path / "map.png").exists() and not (tmp_path / "slices.png").exists()
+    z = np.load(tmp_path / "map.npz", allow_pickle=False)
+    np.testing.assert_array_equal(
+        z["deflection"], ps.worst_case_map(ps.Tripteron(), ps.grid(3), force=1000.0).deflection
+    )

@@ -54,6 +54,9 @@ PROBE_POINTS = 2048
 MAP_FILES: tuple[str, ...] = ("map.csv", "map.npz", "map.png", "slices.png", "map.json")
 #: Written with ``--vtk``.
 VTK_FILE = "map.vtu"
+#: Left out with ``--no-figures``: drawing them costs a fixed second or two (matplotlib's
+#: import and rendering), against a few hundredths for the default 21³ map itself.
+FIGURE_FILES: tuple[str, ...] = ("map.png", "slices.png")
 #: ``--save-stiffness`` choices -> (``map_matrices`` quantity, which is also the npz key).
 SAVED_MATRICES: dict[str, str] = {"K": "stiffness", "C": "compliance"}
 #: Extra memory per point of ``--save-stiffness``: the (N, 6, 6) matrices (288
@@ -116,6 +119,12 @@ def add_map_parser(sub: Any) -> None:
         "N/rad, N*m/m, N*m/rad) or C = K^-1 (key 'compliance'), shape (N, 6, 6), global frame "
         "at the platform point, rows/columns [x,y,z,rx,ry,rz], NaN at flagged points; needs --out",
     )
+    p.add_argument(
+        "--no-figures",
+        action="store_true",
+        help="skip map.png and slices.png (the data files only; the figures cost a fixed "
+        "second or two)",
+    )
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
     add_robot_options(p)
     p.set_defaults(func=cmd_map)
@@ -137,7 +146,8 @@ def _compute_map(
 
 
 def _map_writes(args: argparse.Namespace) -> tuple[str, ...]:
-    return (*MAP_FILES, VTK_FILE) if args.vtk else MAP_FILES
+    files = tuple(f for f in MAP_FILES if not (args.no_figures and f in FIGURE_FILES))
+    return (*files, VTK_FILE) if args.vtk else files
 
 
 def _map_folder(args: argparse.Namespace) -> OutputFolder:
@@ -189,14 +199,8 @@ def _write_map(
         meta = png_metadata(record)
         folder.write("map.csv", m.to_csv)
         folder.write("map.npz", lambda p: m.to_npz(p, npz))
-        title = f"{m.load}, {m.method} — {robot_title(record)}{rpy}"
-        folder.write("map.png", lambda p: m.plot(title=title).savefig(p, dpi=100, metadata=meta))
-        title = (
-            f"{m.load}, {m.method}, slices — {robot_title(record)}{rpy}; grey: singular/unreachable"
-        )
-        folder.write(
-            "slices.png", lambda p: m.plot_slices(title=title).savefig(p, dpi=100, metadata=meta)
-        )
+        if not args.no_figures:
+            _write_figures(m, folder, title=f"{robot_title(record)}{rpy}", meta=meta)
         if args.vtk:
             ev = map_eigenvalues(robot, m)
             folder.write(VTK_FILE, lambda p: m.to_vtk(p, eigenvalues=ev))
@@ -205,6 +209,19 @@ def _write_map(
     finally:
         folder.release()  # after finish (which released it), a no-op
     return [*writes, MARKER]
+
+
+def _write_figures(m: DeflectionMap, folder: OutputFolder, title: str, meta: dict) -> None:
+    """map.png and slices.png, titled with the load, the method and ``title``."""
+    head = f"{m.load}, {m.method}"
+    folder.write(
+        "map.png", lambda p: m.plot(title=f"{head} — {title}").savefig(p, dpi=100, metadata=meta)
+    )
+    slices_title = f"{head}, slices — {title}; grey: singular/unreachable"
+    folder.write(
+        "slices.png",
+        lambda p: m.plot_slices(title=slices_title).savefig(p, dpi=100, metadata=meta),
+    )
 
 
 def _check_method(robot: Robot, args: argparse.Namespace, orient: np.ndarray | None) -> None:
