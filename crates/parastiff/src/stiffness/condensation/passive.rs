@@ -248,8 +248,10 @@ pub(in crate::stiffness) fn stiffness_from_restricted_compliance<L: Lane, const 
         }));
     }
     let mut z = [[zero; 6]; M];
+    let mut inverse = [zero; M];
     for i in 0..m {
         let inv = L::splat(t, 1.0) / l[i][i];
+        inverse[i] = inv;
         let mut v = n[i];
         for (zk, lik) in z[..i].iter().zip(&l[i][..i]) {
             for r in 0..6 {
@@ -273,14 +275,24 @@ pub(in crate::stiffness) fn stiffness_from_restricted_compliance<L: Lane, const 
             out[6 * c + r] = v;
         }
     }
-    let estimate = rounding_estimate::<L, M>(t, g, &l, &z, out);
-    let bound = crate::stiffness::verify::ACCURACY_BOUND;
-    if let Some(lane) = L::first(estimate.gt(L::splat(t, bound))) {
-        return Err(Fault::Unconfirmed {
-            estimate: estimate.lane(lane),
-        });
+    // The estimate's test `δ a_r² > bound · K_c(r, r)` without a division; the estimate
+    // itself only for a leg past it.
+    let a = row_sensitivities::<L, M>(t, g, &l, &inverse, &z);
+    let (delta, bound) = (
+        L::splat(t, RESTRICTED_ROUNDING),
+        L::splat(t, crate::stiffness::verify::ACCURACY_BOUND),
+    );
+    let mut past = L::gt(zero, zero);
+    for r in 0..6 {
+        let diagonal = L::from_lanes(t, out[7 * r]);
+        past = L::or(past, (delta * a[r] * a[r]).gt(bound * diagonal));
     }
-    Ok(())
+    match L::first(past) {
+        Some(lane) => Err(Fault::Unconfirmed {
+            estimate: rounding_estimate(&a.map(|a| a.lane(lane)), out, lane),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// The a-posteriori bound of `K_c`'s error, each entry relative to its own scale
@@ -297,36 +309,48 @@ pub(in crate::stiffness) fn stiffness_from_restricted_compliance<L: Lane, const 
 /// is at least `δ` (`K_c(r, r) = y_r G y_rᵀ ≤ a_r²`), and large where a row's entry is the
 /// cancellation of much larger terms: the worst case `δ M κ(Ĝ)` of the unit-diagonal
 /// `Ĝ = D^{-1/2} G D^{-1/2}` when a row of `N` lies along `Ĝ`'s softest direction. A row
-/// that the leg does not resist at all (`K_c(r, r) = 0`, so `a_r = 0`) has nothing to round. Hostile parameters (k_a = 1e-39 N/m, G = 4 Pa for E = 7e10)
-/// made `κ(Ĝ)` about 1e14 and VJM off by 1e-8…1e-3 without a word; the worst case alone
-/// (`δ / λmin(Ĝ)`) refused a polymer 3-UPU (E = 2.1 GPa) at 1.6e-11 whose `K` is right to
-/// 1e-13 (`tests/test_issue_condensation_bound.py` checks both against exact arithmetic).
+/// that the leg does not resist at all (`K_c(r, r) = 0`, so `a_r = 0`) has nothing to round.
+///
+/// Hostile parameters (k_a = 1e-39 N/m, G = 4 Pa for E = 7e10) made `κ(Ĝ)` about 1e14 and
+/// VJM off by 1e-8…1e-3 without a word. Being a worst case, the estimate also flags legs
+/// that are right: a polymer 3-UPU (E = 2.1 GPa, 20 mm struts) at about 1.2e-11 whose `K` is
+/// within a few 1e-12 of exact arithmetic; those are confirmed by an independent formulation
+/// ([`Fault::Unconfirmed`]; `tests/test_issue_condensation_bound.py`).
+fn rounding_estimate(a: &[f64; 6], out: &LaneStiffnesses, lane: usize) -> f64 {
+    let mut estimate = 0.0f64;
+    for (r, a) in a.iter().enumerate() {
+        let diagonal = out[7 * r][lane];
+        if diagonal > 0.0 {
+            estimate = estimate.max(a * a / diagonal);
+        }
+    }
+    RESTRICTED_ROUNDING * estimate
+}
+
+/// `a_r = Σᵢ |Y_ri| √g_ii` of [`rounding_estimate`] for each row `r` of `K_c`, with row `r`
+/// of `Y = Z L⁻¹` from `y_r L = z_r` (`L` lower triangular, `inverse` its diagonal's
+/// reciprocals), last entry first.
 #[inline(always)]
-fn rounding_estimate<L: Lane, const M: usize>(
+fn row_sensitivities<L: Lane, const M: usize>(
     t: L::Token,
     g: &[[L; M]; M],
     l: &[[L; M]; M],
+    inverse: &[L; M],
     z: &[Vec6<L>; M],
-    out: &LaneStiffnesses,
-) -> L {
+) -> [L; 6] {
     let zero = L::splat(t, 0.0);
     let scale: [L; M] = std::array::from_fn(|i| g[i][i].sqrt());
-    let mut estimate = zero;
-    for r in 0..6 {
-        // Row r of Y from y_r L = z_r (L lower triangular), last entry first.
+    let mut a = [zero; 6];
+    for (r, a) in a.iter_mut().enumerate() {
         let mut y = [zero; M];
-        let mut a = zero;
         for i in (0..M).rev() {
             let mut v = z[i][r];
             for k in i + 1..M {
                 v = y[k].neg_mul_add(l[k][i], v);
             }
-            y[i] = v / l[i][i];
-            a = y[i].abs().mul_add(scale[i], a);
+            y[i] = v * inverse[i];
+            *a = y[i].abs().mul_add(scale[i], *a);
         }
-        let diagonal = L::from_lanes(t, out[7 * r]);
-        let row = L::select(diagonal.gt(zero), a * a / diagonal, zero);
-        estimate = estimate.max(row);
     }
-    L::splat(t, RESTRICTED_ROUNDING) * estimate
+    a
 }
