@@ -275,13 +275,19 @@ pub(in crate::stiffness) fn stiffness_from_restricted_compliance<L: Lane, const 
             out[6 * c + r] = v;
         }
     }
-    // The estimate's test `δ a_r² > bound · K_c(r, r)` without a division; the estimate
-    // itself only for a leg past it.
-    let a = row_sensitivities::<L, M>(t, g, &l, &inverse, &z);
     let (delta, bound) = (
         L::splat(t, RESTRICTED_ROUNDING),
         L::splat(t, crate::stiffness::verify::ACCURACY_BOUND),
     );
+    // A cheap sufficient test first (a fraction of the rows' sensitivities' cost): every
+    // `a_r² / K_c(r, r)` is at most `M / λmin(Ĝ) ≤ M trace(Ĝ⁻¹)` (see [`rounding_estimate`]).
+    let gate = L::splat(t, M as f64) * delta * inverse_trace::<L, M>(t, g, &l, &inverse);
+    if !L::any(gate.gt(bound)) {
+        return Ok(());
+    }
+    // The estimate's test `δ a_r² > bound · K_c(r, r)` without a division; the estimate
+    // itself only for a leg past it.
+    let a = row_sensitivities::<L, M>(t, g, &l, &inverse, &z);
     let mut past = L::gt(zero, zero);
     for r in 0..6 {
         let diagonal = L::from_lanes(t, out[7 * r]);
@@ -327,6 +333,38 @@ fn rounding_estimate(a: &[f64; 6], out: &LaneStiffnesses, lane: usize) -> f64 {
     RESTRICTED_ROUNDING * estimate
 }
 
+/// `trace(Ĝ⁻¹) = ‖L̂⁻¹‖_F² = Σ_ij (L⁻¹)_ij² g_jj` of the unit-diagonal `Ĝ = D^{-1/2} G D^{-1/2}`
+/// (`L̂ = D^{-1/2} L`), at least `1 / λmin(Ĝ)`: `L⁻¹` column by column by forward
+/// substitution (`inverse` the reciprocals of `L`'s diagonal).
+///
+/// For `ŷ_r = (Y_ri √g_ii)ᵢ`, `K_c(r, r) = ŷ_r Ĝ ŷ_rᵀ ≥ λmin(Ĝ) ‖ŷ_r‖²` and
+/// `a_r = ‖ŷ_r‖₁ ≤ √M ‖ŷ_r‖`, so `a_r² / K_c(r, r) ≤ M / λmin(Ĝ) ≤ M trace(Ĝ⁻¹)`.
+#[inline(always)]
+fn inverse_trace<L: Lane, const M: usize>(
+    t: L::Token,
+    g: &[[L; M]; M],
+    l: &[[L; M]; M],
+    inverse: &[L; M],
+) -> L {
+    let zero = L::splat(t, 0.0);
+    let mut trace = zero;
+    for j in 0..M {
+        let mut column = [zero; M];
+        column[j] = inverse[j];
+        let mut squares = inverse[j] * inverse[j];
+        for i in j + 1..M {
+            let mut v = zero;
+            for k in j..i {
+                v = l[i][k].mul_add(column[k], v);
+            }
+            column[i] = v.neg_mul_add(inverse[i], zero);
+            squares = column[i].mul_add(column[i], squares);
+        }
+        trace = squares.mul_add(g[j][j], trace);
+    }
+    trace
+}
+
 /// `a_r = Σᵢ |Y_ri| √g_ii` of [`rounding_estimate`] for each row `r` of `K_c`, with row `r`
 /// of `Y = Z L⁻¹` from `y_r L = z_r` (`L` lower triangular, `inverse` its diagonal's
 /// reciprocals), last entry first.
@@ -353,4 +391,98 @@ fn row_sensitivities<L: Lane, const M: usize>(
         }
     }
     a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::numeric::test_rng::Lcg;
+
+    /// A random `G = B Bᵀ` (3×3) with diagonal scales spread over `spread` decades and
+    /// `N`'s first three columns the identity's: the kernel's inputs at width 1.
+    fn case(s: &mut Lcg, spread: f64) -> ([[f64; 6]; 3], [[f64; 3]; 3]) {
+        let mut b = [[0.0; 3]; 3];
+        for (i, row) in b.iter_mut().enumerate() {
+            let scale = 10f64.powf(spread * s.next_f64()) * (i + 1) as f64;
+            for v in row.iter_mut() {
+                *v = scale * s.next_signed();
+            }
+        }
+        let mut g = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                g[i][j] = (0..3).map(|k| b[i][k] * b[j][k]).sum();
+            }
+        }
+        let mut n = [[0.0; 6]; 3];
+        for (i, col) in n.iter_mut().enumerate() {
+            col[i] = 1.0;
+        }
+        (n, g)
+    }
+
+    /// The cheap gate is never below the estimate (so passing it passes every row), and the
+    /// estimate bounds the change of `K_c` under a perturbation of `G` within its model.
+    #[test]
+    fn the_gate_bounds_the_estimate_and_the_estimate_bounds_a_perturbation() {
+        let mut s = Lcg(5);
+        let mut flagged = 0;
+        for _ in 0..2000 {
+            let (n, g) = case(&mut s, 4.0);
+            let mut out = [[0.0; 4]; 36];
+            let result = stiffness_from_restricted_compliance::<f64, 3>((), &n, &g, &mut out);
+            // Recompute the pieces the kernel's test uses.
+            let mut l = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..=i {
+                    let dot: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
+                    let v = g[i][j] - dot;
+                    l[i][j] = if i == j { v.sqrt() } else { v / l[j][j] };
+                }
+            }
+            let inverse = [1.0 / l[0][0], 1.0 / l[1][1], 1.0 / l[2][2]];
+            let mut z = [[0.0; 6]; 3];
+            for i in 0..3 {
+                for r in 0..6 {
+                    let v = n[i][r] - (0..i).map(|k| z[k][r] * l[i][k]).sum::<f64>();
+                    z[i][r] = v * inverse[i];
+                }
+            }
+            let a = row_sensitivities::<f64, 3>((), &g, &l, &inverse, &z);
+            let estimate = rounding_estimate(&a, &out, 0);
+            let gate = 3.0 * RESTRICTED_ROUNDING * inverse_trace::<f64, 3>((), &g, &l, &inverse);
+            assert!(estimate <= gate * (1.0 + 1e-12), "{estimate:e} > {gate:e}");
+            assert_eq!(
+                result.is_err(),
+                estimate > crate::stiffness::verify::ACCURACY_BOUND,
+                "{estimate:e}"
+            );
+            flagged += usize::from(result.is_err());
+            // G perturbed by δ√(g_ii g_jj) with random signs moves K_c within the estimate
+            // (first order: at most twice it here, where δ is tiny).
+            let delta = 1e-9;
+            let mut h = g;
+            for i in 0..3 {
+                for j in 0..=i {
+                    let e = delta * (g[i][i] * g[j][j]).sqrt() * s.next_signed();
+                    h[i][j] += e;
+                    h[j][i] = h[i][j];
+                }
+            }
+            let mut moved = [[0.0; 4]; 36];
+            let perturbed = stiffness_from_restricted_compliance::<f64, 3>((), &n, &h, &mut moved);
+            if !matches!(perturbed, Err(Fault::Failed(_))) {
+                let bound = estimate / RESTRICTED_ROUNDING * delta;
+                for r in 0..6 {
+                    for c in 0..6 {
+                        let scale = (out[7 * r][0] * out[7 * c][0]).sqrt();
+                        let change = (moved[6 * r + c][0] - out[6 * r + c][0]).abs();
+                        assert!(change <= 2.0 * bound * scale + 1e-12 * scale, "{change:e}");
+                    }
+                }
+            }
+        }
+        // Both sides of the bound are exercised.
+        assert!((100..1900).contains(&flagged), "{flagged} flagged");
+    }
 }
