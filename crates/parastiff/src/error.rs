@@ -10,7 +10,9 @@ use crate::method::{Method, MsaSolver};
 #[non_exhaustive]
 pub enum Error {
     /// No closure exists for a leg: the least-squares residual of its closure
-    /// `base · chain(q) = T(p, R) · attach` stays above the tolerance.
+    /// `base · chain(q) = T(p, R) · attach` stays above the tolerance. The numerical IK
+    /// searches the seed's branch only ([`crate::kinematics::ik`]): a pose that only another
+    /// branch closes, or that the seed's branch reaches only through a fold, is unreachable.
     ///
     /// `residual = ‖Δp‖ / size + ‖Δθ‖` (dimensionless: the translation error in m over the
     /// model's length scale plus the rotation error in rad). The closed-form Tripteron fills

@@ -16,6 +16,7 @@ mod issue_array_lengths;
 mod issue_error_method_names;
 mod issue_hostile_inputs;
 mod issue_ik_accuracy;
+mod issue_ik_branch;
 mod issue_ik_settings;
 mod issue_ill_conditioned;
 mod issue_input_limits;

@@ -25,17 +25,44 @@
 //! Every pose starts from the seed, so a result never depends on other poses, the chunking
 //! or the thread count.
 //!
+//! **Branch invariant.** Near a fold (where `J` loses rank and two branches meet: a spherical
+//! RRR leg's three axes coplanar, a stretched elbow, a RUS crank tangent to its rod's sphere)
+//! the two branches' solutions are close, and a corrector started far away (the full step from
+//! the seed) can close the leg, regular, on the other one. So every corrector result that moved
+//! from its start must keep the orientation of a reference point on the seed's branch — the
+//! seed for the full step and for a closed-form start's polish, then the last regular
+//! continuation point (a step starts there, so the continuation carries the branch point by
+//! point): with `J₀` the reference's twists, `det(J₀ᵀ J(q)) > 0` (`gram::same_orientation`;
+//! with the thin QR `J₀ = Q R`, `sign det(Qᵀ J(q)) = sign det R`). For six joints this is
+//! `sign det J = sign det J₀`; for a spherical RRR leg the sign of `det[u w v]` of its three
+//! axes; for a planar leg its elbow. A result that fails is not converged: the step is halved,
+//! so the continuation follows the seed's branch up to its fold. The least-squares descent
+//! refuses steps onto another branch as it refuses steps that do not descend. The IK thus
+//! returns the seed's branch or an error, never the other branch: [`Error::Unreachable`] when
+//! the seed's branch does not reach the target along the path (beyond its fold, or a path
+//! through a fold point: the residual is the smallest found on the branch),
+//! [`Error::Singular`] when its solution is within the singularity tolerance. A singular
+//! result passes the test (its orientation is rounding; it has no branch, and is reported as
+//! singular), and every result does for a seed that is itself singular (no branch to keep)
+//! or a leg of more than six joints (a self-motion, no discrete branches). For fewer than six
+//! joints `J`'s column space may turn between a far seed and the target; the test may then
+//! refuse a full step on the seed's branch, which only costs continuation steps. The test is
+//! one `n×n` product and elimination per closed corrector result, on the stack; an
+//! unpolished closed-form start is on the seed's branch by construction (its signs imply the
+//! seed's orientation; a test checks it) and is not tested.
+//!
 //! **Planar legs** (three revolutes about one coordinate axis of their current frames, at
 //! most one prismatic joint along it: the Tripteron's legs) and **strut legs** (universal,
 //! prismatic strut, spherical: the Gough–Stewart platform's) first try a closed-form start
 //! on the seed's branch (elbow; strut, universal and spherical signs), closed by the same
-//! corrector to the same tolerance; only if that fails do they take the continuation. The two give the same
-//! solution wherever the continuation keeps the seed's elbow; where its straight path passes
-//! through a fold (possible outside a Tripteron's unit cube) the start keeps the seed's elbow,
-//! as the closed-form [`Tripteron`](crate::Tripteron) does, and the continuation would not
-//! (a test compares both over a grid). If the continuation stalls, a damped (Levenberg–Marquardt)
-//! least-squares descent of `‖e‖²` at the target gives the residual reported by
-//! [`Error::Unreachable`].
+//! corrector to the same tolerance; only if that fails do they take the continuation. The two
+//! give the same solution except where the straight path passes through a fold point
+//! (possible outside a Tripteron's unit cube, through a leg's folded configuration): there
+//! the continuation cannot keep the seed's elbow and reports the pose unreachable, while the
+//! start keeps the seed's elbow, as the closed-form [`Tripteron`](crate::Tripteron) does (a
+//! test compares both over a grid). If the continuation stalls, a damped
+//! (Levenberg–Marquardt) least-squares descent of `‖e‖²` at the target on the seed's branch
+//! gives the residual reported by [`Error::Unreachable`].
 //!
 //! **Singularity.** At the solution the scale-free measure `σ_min / σ_max` of `J` (its
 //! `min(n, 6)` singular values) must exceed the singularity tolerance, otherwise
@@ -121,7 +148,18 @@ struct Solver<'a, const N: usize> {
     seed_factor: Option<&'a gram::Factor<N>>,
     /// The closed-form start of a leg of a recognised shape ([`start`]).
     start: Option<&'a start::Start>,
+    /// The rank measure of the seed's twists (NaN: no branch test, a padded leg).
+    seed_measure: f64,
     dof: usize,
+}
+
+/// The branch a corrector's result must keep: the orientation of the twists `from` of a
+/// regular point on the seed's branch (`None`: nothing to keep, the seed being singular or
+/// the leg redundant), unless the result itself is singular (see the module documentation).
+#[derive(Clone, Copy)]
+struct Branch<'a, const N: usize> {
+    from: Option<&'a [Vector6<f64>; N]>,
+    singularity_tolerance: f64,
 }
 
 /// A joint vector with its evaluation. Every point is written as a pair (`q`, then the
@@ -165,10 +203,11 @@ impl<const N: usize> Solver<'_, N> {
     }
 
     /// Newton corrector from slot `cur` towards `goal`: `Some` (the slot of the solution and
-    /// its exact residual) when every iteration contracts the Newton error and the residual
-    /// falls below `tolerance` within [`CORRECTOR_ITERATIONS`]; otherwise `None` with slot
-    /// `cur` as it was. The iterates alternate between `pts[0]` and `pts[1]` (no copies; the
-    /// seed's slot is never written).
+    /// its exact residual) when every iteration contracts the Newton error, the residual
+    /// falls below `tolerance` within [`CORRECTOR_ITERATIONS`] and the solution keeps
+    /// `branch` (a solution that moved from the start; the start keeps its own); otherwise
+    /// `None` with slot `cur` as it was. The iterates alternate between `pts[0]` and `pts[1]`
+    /// (no copies; the seed's slot is never written).
     #[inline(never)] // one body per N, called from the continuation loop
     fn correct(
         &self,
@@ -176,14 +215,19 @@ impl<const N: usize> Solver<'_, N> {
         cur: usize,
         goal: &Frame,
         tolerance: f64,
+        branch: Branch<'_, N>,
     ) -> Option<(usize, f64)> {
         let start = self.slot(pts, cur).q;
         let mut here = cur;
         let mut miss = self.slot(pts, here).at.misclosure(goal);
         let mut norm = miss.newton().norm();
+        // The closed point: its slot, residual and whether it moved from the start.
+        let mut closed = None;
+        let mut moved = false;
         for _ in 0..CORRECTOR_ITERATIONS {
             if let Some(residual) = miss.accepted(tolerance) {
-                return Some((here, residual));
+                closed = Some((here, residual, moved));
+                break;
             }
             let from = self.slot(pts, here);
             // The seed's factor is model data; any other point's is formed here.
@@ -207,15 +251,16 @@ impl<const N: usize> Solver<'_, N> {
             let next_norm = next_miss.newton().norm();
             if next_norm.is_nan() || next_norm > CONTRACTION * norm {
                 // Not contracting; accept only a final step that already closes the loop.
-                if let Some(residual) = next_miss.accepted(tolerance) {
-                    return Some((next, residual));
-                }
+                closed = next_miss.accepted(tolerance).map(|r| (next, r, true));
                 break;
             }
-            (here, miss, norm) = (next, next_miss, next_norm);
+            (here, miss, norm, moved) = (next, next_miss, next_norm, true);
         }
-        if let Some(residual) = miss.accepted(tolerance) {
-            return Some((here, residual));
+        let closed = closed.or_else(|| miss.accepted(tolerance).map(|r| (here, r, moved)));
+        if let Some((solved, residual, moved)) = closed
+            && (!moved || self.keeps(branch, &self.slot(pts, solved).at.jac))
+        {
+            return Some((solved, residual));
         }
         // Failed: restore the start if an iterate overwrote its slot (same q, same bits).
         if cur != SEED && pts[cur].q != start {
@@ -224,10 +269,31 @@ impl<const N: usize> Solver<'_, N> {
         None
     }
 
+    /// Whether a closed point with twists `jac` keeps `branch`: the orientation of
+    /// `branch.from` on its column space ([`gram::same_orientation`]), or no branch to keep
+    /// (the point singular within the singularity tolerance, which [`finish`](Self::finish)
+    /// reports for a solution; the test is for regular points).
+    fn keeps(&self, branch: Branch<'_, N>, jac: &[Vector6<f64>; N]) -> bool {
+        match branch.from {
+            None => true,
+            Some(from) => {
+                gram::same_orientation(from, jac)
+                    || self.singular(jac, branch.singularity_tolerance).is_some()
+            }
+        }
+    }
+
     /// Levenberg–Marquardt descent of `‖e‖²` (the exact residual vector) from `start` at
-    /// `goal` (the least-squares fallback when the continuation stalls): the final point
-    /// and its residual.
-    fn descend(&self, start: &Point<N>, goal: &Frame, tolerance: f64) -> (Point<N>, f64) {
+    /// `goal` (the least-squares fallback when the continuation stalls), every step keeping
+    /// `branch` (a step onto another branch is refused like one that does not descend): the
+    /// final point and its residual.
+    fn descend(
+        &self,
+        start: &Point<N>,
+        goal: &Frame,
+        tolerance: f64,
+        branch: Branch<'_, N>,
+    ) -> (Point<N>, f64) {
         let mut here = *start;
         let mut miss = here.at.misclosure(goal);
         let mut mu = 1e-6;
@@ -242,7 +308,9 @@ impl<const N: usize> Solver<'_, N> {
             };
             let next = self.moved(&here, &dq);
             let next_miss = next.at.misclosure(goal);
-            if next_miss.exact().norm_squared() < e.norm_squared() {
+            if next_miss.exact().norm_squared() < e.norm_squared()
+                && self.keeps(branch, &next.at.jac)
+            {
                 (here, miss) = (next, next_miss);
                 mu = (mu * 0.1).max(1e-12);
             } else {
@@ -263,6 +331,11 @@ impl<const N: usize> Solver<'_, N> {
         let (leg, tolerance) = (self.leg, settings.tolerance);
         let seed = self.seed;
         let goal = leg_goal(target, leg);
+        // The seed's branch, if the seed has one (is regular).
+        let seed_branch = Branch {
+            from: (self.seed_measure > settings.singularity_tolerance).then_some(&seed.at.jac),
+            singularity_tolerance: settings.singularity_tolerance,
+        };
         // A recognised leg's closed-form start on the seed's branch, if the corrector closes it.
         if let Some(q) = self.start.and_then(|s| s.guess::<N>(&goal)) {
             let frame = Frame::of(&goal);
@@ -274,8 +347,11 @@ impl<const N: usize> Solver<'_, N> {
             if let Some(residual) = first.at.misclosure(&frame).accepted(tolerance) {
                 return self.finish(&first, residual, settings, turns);
             }
+            // The start is on the seed's branch by construction; so must its polished form be.
             let mut pts = [first, Point::blank()];
-            if let Some((solved, residual)) = self.correct(&mut pts, 0, &frame, tolerance) {
+            if let Some((solved, residual)) =
+                self.correct(&mut pts, 0, &frame, tolerance, seed_branch)
+            {
                 return self.finish(&pts[solved], residual, settings, turns);
             }
         }
@@ -292,6 +368,9 @@ impl<const N: usize> Solver<'_, N> {
         let mut cur = SEED;
         let (mut sigma, mut h) = (0.0, 1.0);
         let mut closed = None;
+        // The twists of the last regular continuation point, whose branch the next steps keep
+        // (the seed's until then).
+        let mut carried: Option<[Vector6<f64>; N]> = None;
         while sigma < 1.0 && h >= MIN_STEP {
             let next = (sigma + h).min(1.0);
             // Intermediate points only guide the branch: a looser closure is enough there.
@@ -300,11 +379,22 @@ impl<const N: usize> Solver<'_, N> {
             } else {
                 tolerance
             };
-            match self.correct(&mut pts, cur, &goal_at(next), tol) {
+            let branch = Branch {
+                from: carried.as_ref().or(seed_branch.from),
+                ..seed_branch
+            };
+            match self.correct(&mut pts, cur, &goal_at(next), tol, branch) {
                 Some((solved, residual)) => {
                     (cur, sigma) = (solved, next);
                     closed = Some(residual);
                     h *= 2.0;
+                    let jac = &self.slot(&pts, solved).at.jac;
+                    if sigma < 1.0
+                        && seed_branch.from.is_some()
+                        && self.singular(jac, settings.singularity_tolerance).is_none()
+                    {
+                        carried = Some(*jac);
+                    }
                 }
                 None => h *= 0.5,
             }
@@ -315,7 +405,11 @@ impl<const N: usize> Solver<'_, N> {
             Some(residual) if sigma >= 1.0 => residual,
             _ => {
                 let residual;
-                (best, residual) = self.descend(here, &goal_at(1.0), tolerance);
+                let branch = Branch {
+                    from: carried.as_ref().or(seed_branch.from),
+                    ..seed_branch
+                };
+                (best, residual) = self.descend(here, &goal_at(1.0), tolerance, branch);
                 if residual.is_nan() || residual > tolerance {
                     return Err(Error::Unreachable {
                         leg: leg.name.clone(),
@@ -361,19 +455,24 @@ impl<const N: usize> Solver<'_, N> {
     /// [`Error::Singular`] unless the rank measure of the (unpadded) twists exceeds
     /// `tolerance`.
     fn check_regular(&self, jac: &[Vector6<f64>; N], tolerance: f64) -> Result<()> {
-        if self.dof == N && gram::clearly_regular(jac, tolerance) {
-            return Ok(());
-        }
-        let measure = rank_measure(&jac[..self.dof]);
-        if measure.is_nan() || measure <= tolerance {
-            return Err(Error::Singular {
+        match self.singular(jac, tolerance) {
+            None => Ok(()),
+            Some(measure) => Err(Error::Singular {
                 leg: self.leg.name.clone(),
                 measure,
                 tolerance,
                 detail: None,
-            });
+            }),
         }
-        Ok(())
+    }
+
+    /// The rank measure of the (unpadded) twists if it is at most `tolerance` (or NaN).
+    fn singular(&self, jac: &[Vector6<f64>; N], tolerance: f64) -> Option<f64> {
+        if self.dof == N && gram::clearly_regular(jac, tolerance) {
+            return None;
+        }
+        let measure = rank_measure(&jac[..self.dof]);
+        (measure.is_nan() || measure <= tolerance).then_some(measure)
     }
 }
 
@@ -435,12 +534,14 @@ fn interpolate(from: &Isometry3<f64>, to: &Isometry3<f64>, sigma: f64) -> Isomet
     Isometry3::from_parts(Translation3::from(t), r)
 }
 
-/// Solves one leg's closure for the platform pose `target` on the seed's branch.
+/// Solves one leg's closure for the platform pose `target` on the seed's branch (see the
+/// module documentation: never on another branch).
 ///
 /// `size` is the model's length scale (m); `settings` the tolerances.
 ///
 /// # Errors
-/// [`Error::Unreachable`] when the least-squares residual stays above `settings.tolerance`;
+/// [`Error::Unreachable`] when the least-squares residual on the seed's branch stays above
+/// `settings.tolerance`;
 /// [`Error::Singular`] when the closed leg's rank measure is at most
 /// `settings.singularity_tolerance`; [`Error::InvalidModel`] for a leg with more than
 /// [`MAX_DOF`] joints or a seed of the wrong length.

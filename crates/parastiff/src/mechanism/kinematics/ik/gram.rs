@@ -1,6 +1,7 @@
 //! The Gram matrix `JᵀJ` of a leg's `N` joint twists: the Gauss–Newton normal equations
-//! and a cheap regularity bound, both through its Cholesky factor. `N` is a constant, so
-//! the kernels are fully unrolled on the stack.
+//! and a cheap regularity bound, both through its Cholesky factor; and the sign of the
+//! cross-Gram determinant `det(J₀ᵀJ)`, the IK's branch test. `N` is a constant, so the
+//! kernels are fully unrolled on the stack.
 
 use nalgebra::Vector6;
 
@@ -145,4 +146,100 @@ pub(super) fn clearly_regular<const N: usize>(cols: &[Vector6<f64>; N], toleranc
     }
     let bound_sq = 1.0 / (trace * inverse_sq);
     bound_sq.is_finite() && bound_sq > 4.0 * tolerance * tolerance
+}
+
+/// Whether `det(J₀ᵀ J) > 0` for the `N ≤ 6` columns `from` of `J₀` and `to` of `J`: `J` has
+/// the orientation of `J₀` on its column space (the IK's branch test, see the module
+/// documentation of [`ik`](super)). With `J₀ = Q R` (thin QR), `det(J₀ᵀJ) = det R ·
+/// det(QᵀJ)`, so this is `sign det(QᵀJ) = sign det(QᵀJ₀)` without forming `Q`; for six
+/// columns it is `sign det J = sign det J₀`. Gaussian elimination with partial pivoting of
+/// the `N×N` product; `false` when a pivot is zero or not finite (no orientation).
+#[allow(clippy::needless_range_loop)] // index form of a small dense kernel
+pub(super) fn same_orientation<const N: usize>(
+    from: &[Vector6<f64>; N],
+    to: &[Vector6<f64>; N],
+) -> bool {
+    let mut m = [[0.0; N]; N];
+    for i in 0..N {
+        for j in 0..N {
+            m[i][j] = dot6(&from[i], &to[j]);
+        }
+    }
+    let mut positive = true;
+    for k in 0..N {
+        let mut p = k;
+        for i in k + 1..N {
+            if m[i][k].abs() > m[p][k].abs() {
+                p = i;
+            }
+        }
+        let pivot = m[p][k];
+        // Zero, NaN or infinite (whose elimination would give NaN).
+        if !(pivot.abs() > 0.0 && pivot.is_finite()) {
+            return false;
+        }
+        if p != k {
+            m.swap(p, k);
+            positive = !positive;
+        }
+        if pivot < 0.0 {
+            positive = !positive;
+        }
+        for i in k + 1..N {
+            let f = m[i][k] / pivot;
+            for j in k + 1..N {
+                m[i][j] -= f * m[k][j];
+            }
+        }
+    }
+    positive
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{DMatrix, Vector6};
+
+    use super::same_orientation;
+    use crate::numeric::test_rng::Lcg;
+
+    /// `same_orientation` against nalgebra's determinant of `J₀ᵀJ`, for random `J₀` and
+    /// perturbed, reflected or rank-deficient `J`.
+    fn check<const N: usize>(rng: &mut Lcg) {
+        let column = |rng: &mut Lcg| Vector6::from_fn(|_, _| rng.next_signed());
+        for trial in 0..200 {
+            let from: [Vector6<f64>; N] = std::array::from_fn(|_| column(rng));
+            let mut to: [Vector6<f64>; N] =
+                std::array::from_fn(|k| from[k] + column(rng) * (0.1 * f64::from(trial % 7)));
+            if N > 0 && trial % 5 == 1 {
+                to[0] = -to[0];
+            }
+            if N > 1 && trial % 11 == 3 {
+                to[1] = Vector6::zeros();
+            }
+            let det = DMatrix::from_fn(N, N, |i, j| from[i].dot(&to[j])).determinant();
+            if det.abs() > 1e-9 {
+                assert_eq!(same_orientation(&from, &to), det > 0.0, "{det:e}");
+            }
+            if N > 1 && trial % 11 == 3 {
+                assert!(
+                    !same_orientation(&from, &to),
+                    "a zero column has no orientation"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_orientation_is_the_sign_of_the_cross_gram_determinant() {
+        let mut rng = Lcg(5);
+        check::<1>(&mut rng);
+        check::<2>(&mut rng);
+        check::<3>(&mut rng);
+        check::<4>(&mut rng);
+        check::<5>(&mut rng);
+        check::<6>(&mut rng);
+        assert!(same_orientation::<0>(&[], &[]));
+        let j = [Vector6::repeat(f64::NAN)];
+        assert!(!same_orientation(&j, &j));
+    }
 }

@@ -7,7 +7,7 @@ use super::closure::{Axis, CompiledLeg, Frame};
 use super::gram::Factor;
 use super::sincos::sin_cos;
 use super::start::Start;
-use super::{LegSolution, MAX_DOF, Point, Solver, Turns, solve_leg};
+use super::{LegSolution, MAX_DOF, Point, Solver, Turns, rank_measure, solve_leg};
 use crate::error::{Error, Result};
 use crate::mechanism::kinematics::ik::IkSettings;
 use crate::mechanism::kinematics::leg_model::{ChainItem, LegModel};
@@ -21,6 +21,8 @@ pub(super) struct Kernel<const N: usize> {
     seed_factor: Option<Factor<N>>,
     /// The closed-form start of a leg of a recognised shape.
     start: Option<Start>,
+    /// The rank measure of the seed's twists (NaN for a padded leg: no branch test).
+    seed_measure: f64,
 }
 
 impl<const N: usize> Kernel<N> {
@@ -31,8 +33,14 @@ impl<const N: usize> Kernel<N> {
         let mut q = [0.0; N];
         q[..leg.seed.len()].copy_from_slice(&leg.seed);
         let at = compiled.evaluate(&q);
+        let seed_measure = if N <= 6 && leg.seed.len() == N {
+            rank_measure(&at.jac)
+        } else {
+            f64::NAN
+        };
         Kernel {
             seed_factor: Factor::new(&at.jac, 0.0),
+            seed_measure,
             start: Start::recognise(leg).filter(|_| closed_form),
             compiled,
             seed: Point { q, at },
@@ -52,6 +60,7 @@ impl<const N: usize> Kernel<N> {
             seed: &self.seed,
             seed_factor: self.seed_factor.as_ref(),
             start: self.start.as_ref(),
+            seed_measure: self.seed_measure,
             dof: leg.seed.len(),
         };
         solver.solve(target, settings, turns)

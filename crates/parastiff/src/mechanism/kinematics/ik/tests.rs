@@ -10,7 +10,7 @@ use super::solve_leg;
 use crate::mechanism::kinematics::chain::{forward, platform_of};
 use crate::mechanism::model::LegModel;
 use crate::numeric::test_rng::Lcg;
-use crate::{Model, Tripteron};
+use crate::{Error, Model, Tripteron};
 
 /// `‖Δp‖/size + ‖Δθ‖` between the platform pose `leg` closes at `q` and `target`.
 fn closure_error(leg: &LegModel, q: &[f64], target: &Isometry3<f64>, size: f64) -> f64 {
@@ -347,8 +347,10 @@ fn the_strut_start_closes_an_odd_strut_leg_like_the_continuation() {
 
 /// Solves `leg` at `target` with the closed-form start and by the continuation from the seed
 /// only: both succeed with the same joint values, or both fail with the same error kind, or
-/// the continuation crossed a fold (its elbow is not the seed's) and the start kept the
-/// seed's elbow. The start's solution, and whether the continuation crossed a fold.
+/// the continuation's straight path meets a fold (its plane's origin), where it cannot keep
+/// the seed's elbow: it refuses (`Unreachable`), never returning the other elbow, and the
+/// start keeps the seed's elbow. The start's solution, and whether the continuation stopped at
+/// a fold.
 fn start_agrees_with_continuation(
     leg: &LegModel,
     target: &Isometry3<f64>,
@@ -365,24 +367,30 @@ fn start_agrees_with_continuation(
         .solve(leg, target, &settings);
     let planar = PlanarStart::recognise(leg).unwrap();
     let seed_elbow = planar.sin_beta(&leg.seed).signum();
+    let check_start = |a: &super::LegSolution| {
+        let error = closure_error(leg, a.joints(), target, size);
+        assert!(
+            error <= settings.tolerance,
+            "{}: closure off by {error:e}",
+            leg.name
+        );
+        assert_eq!(
+            planar.sin_beta(a.joints()).signum(),
+            seed_elbow,
+            "{}",
+            leg.name
+        );
+        assert_guess_is_close(leg, target, a.joints());
+    };
     match (&started, &continued) {
         (Ok(a), Ok(b)) => {
-            let error = closure_error(leg, a.joints(), target, size);
-            assert!(
-                error <= settings.tolerance,
-                "{}: closure off by {error:e}",
-                leg.name
-            );
+            check_start(a);
             assert_eq!(
-                planar.sin_beta(a.joints()).signum(),
+                planar.sin_beta(b.joints()).signum(),
                 seed_elbow,
-                "{}",
+                "{}: the continuation left the seed's elbow at {target:?}",
                 leg.name
             );
-            assert_guess_is_close(leg, target, a.joints());
-            if planar.sin_beta(b.joints()).signum() != seed_elbow {
-                return (Some(a.joints().to_vec()), true);
-            }
             for (x, y) in a.joints().iter().zip(b.joints()) {
                 assert!(
                     (x - y).abs() <= 1e-9,
@@ -393,6 +401,10 @@ fn start_agrees_with_continuation(
                 );
             }
             (Some(a.joints().to_vec()), false)
+        }
+        (Ok(a), Err(Error::Unreachable { .. })) => {
+            check_start(a);
+            (Some(a.joints().to_vec()), true)
         }
         (Err(a), Err(b)) => {
             assert_eq!(
@@ -408,9 +420,10 @@ fn start_agrees_with_continuation(
 
 #[test]
 fn the_closed_form_start_finds_the_continuations_solution() {
-    // Beyond the unit cube some straight paths from the seed's pose pass through a leg's
-    // folded configuration (its plane's origin) and the continuation changes elbow there;
-    // the start keeps the seed's, as the closed-form Tripteron (its elbow parameter) does.
+    // Beyond the unit cube some straight paths from the seed's pose pass through (or too
+    // close to) a leg's folded configuration (its plane's origin): the continuation, which
+    // keeps the seed's elbow, stops there; the start keeps the seed's elbow, as the
+    // closed-form Tripteron (its elbow parameter) does.
     let robot = Tripteron::default();
     let tripteron = robot.to_model();
     let (mut solved, mut crossed) = (0, 0);
@@ -420,7 +433,7 @@ fn the_closed_form_start_finds_the_continuations_solution() {
         for (i, leg) in tripteron.legs().iter().enumerate() {
             let (q, fold) = start_agrees_with_continuation(leg, &target, tripteron.size());
             let inside = p.coords.iter().all(|v| (0.0..=1.0).contains(v));
-            assert!(!(fold && inside), "{p:?}: a fold crossed inside the cube");
+            assert!(!(fold && inside), "{p:?}: a fold met inside the cube");
             crossed += usize::from(fold);
             let Some(q) = q else { continue };
             solved += 1;
@@ -435,7 +448,7 @@ fn the_closed_form_start_finds_the_continuations_solution() {
             }
         }
     }
-    eprintln!("tripteron: {solved} solved, {crossed} continuations across a fold");
+    eprintln!("tripteron: {solved} solved, {crossed} continuations stopped at a fold");
     assert!(solved >= 13 * 13 * 13 * 3 * 3 / 4, "{solved}");
     let leg = odd_planar_leg();
     let mut rng = Lcg(3);
@@ -451,6 +464,95 @@ fn the_closed_form_start_finds_the_continuations_solution() {
         solved += usize::from(q.is_some());
         crossed += usize::from(fold);
     }
-    eprintln!("odd leg: {solved} solved, {crossed} continuations across a fold");
+    eprintln!("odd leg: {solved} solved, {crossed} continuations stopped at a fold");
     assert!(solved >= 190 && crossed <= 2, "{solved} {crossed}");
+}
+
+/// Whether the solution `q` of `leg` has the orientation of its seed's twists
+/// ([`gram::same_orientation`](super::gram::same_orientation)), for `N` joints.
+fn keeps_seed_orientation<const N: usize>(leg: &LegModel, q: &[f64], size: f64) -> bool {
+    let compiled = super::closure::CompiledLeg::<N>::new(leg, size);
+    let seed: [f64; N] = leg.seed[..].try_into().unwrap();
+    let q: [f64; N] = q.try_into().unwrap();
+    let (from, to) = (compiled.evaluate(&seed).jac, compiled.evaluate(&q).jac);
+    super::gram::same_orientation(&from, &to)
+}
+
+#[test]
+fn the_closed_form_starts_keep_the_seeds_orientation() {
+    // The branch test is not run on an unpolished closed-form start: its signs (elbow; strut,
+    // universal and spherical) must imply the seed's orientation `det(J₀ᵀJ) > 0`.
+    use super::kernels::LegKernel;
+    let tripteron = Tripteron::default().to_model();
+    let settings = tripteron.ik_settings();
+    let mut checked = 0;
+    for p in crate::evaluation::workspace::grid([-0.1; 3], [1.1; 3], 9) {
+        let target = Isometry3::translation(p.x, p.y, p.z);
+        for leg in tripteron.legs() {
+            let kernel = LegKernel::new(leg, tripteron.size()).unwrap();
+            if let Ok(s) = kernel.solve(leg, &target, settings) {
+                assert!(keeps_seed_orientation::<4>(
+                    leg,
+                    s.joints(),
+                    tripteron.size()
+                ));
+                checked += 1;
+            }
+        }
+    }
+    let mut rng = Lcg(29);
+    let planar = odd_planar_leg();
+    for _ in 0..200 {
+        let q: Vec<f64> = (planar.seed.iter())
+            .map(|s| s + 0.6 * rng.next_signed())
+            .collect();
+        let target = platform_of(&planar, &forward(&planar, &q));
+        let kernel = LegKernel::new(&planar, 1.0).unwrap();
+        if let Ok(s) = kernel.solve(&planar, &target, &Default::default()) {
+            assert!(keeps_seed_orientation::<4>(&planar, s.joints(), 1.0));
+            checked += 1;
+        }
+    }
+    let hexapod = Model::preset("gough-stewart").unwrap();
+    for _ in 0..300 {
+        let t = Vector3::new(
+            0.2 * rng.next_signed(),
+            0.2 * rng.next_signed(),
+            0.8 + 0.2 * rng.next_signed(),
+        );
+        let axis =
+            Vector3::new(rng.next_signed(), rng.next_signed(), rng.next_signed()).normalize();
+        let r = UnitQuaternion::from_scaled_axis(axis * 0.5 * rng.next_signed());
+        let target = Isometry3::from_parts(Translation3::from(t), r);
+        for leg in hexapod.legs() {
+            let kernel = LegKernel::new(leg, hexapod.size()).unwrap();
+            let s = kernel.solve(leg, &target, hexapod.ik_settings()).unwrap();
+            assert!(keeps_seed_orientation::<6>(leg, s.joints(), hexapod.size()));
+            checked += 1;
+        }
+    }
+    use std::f64::consts::PI;
+    for seed in [
+        vec![0.1, -0.2, 0.05, 0.3, -0.1, 0.2],
+        vec![0.1, PI - 0.2, 1.5, 0.3, PI + 0.1, 0.2],
+    ] {
+        let leg = LegModel {
+            seed,
+            ..odd_strut_leg()
+        };
+        for _ in 0..200 {
+            let q: Vec<f64> = leg
+                .seed
+                .iter()
+                .map(|s| s + 0.6 * rng.next_signed())
+                .collect();
+            let target = platform_of(&leg, &forward(&leg, &q));
+            let kernel = LegKernel::new(&leg, 1.0).unwrap();
+            if let Ok(s) = kernel.solve(&leg, &target, &Default::default()) {
+                assert!(keeps_seed_orientation::<6>(&leg, s.joints(), 1.0), "{q:?}");
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 2000, "{checked}");
 }
