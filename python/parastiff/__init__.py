@@ -34,7 +34,8 @@ Errors derive from :class:`ParastiffError` (a :class:`ValueError`):
 :class:`UnreachablePoseError`, :class:`SingularPoseError`, :class:`InvalidParameterError`,
 :class:`SingularSystemError` and its :class:`UnheldPlatformError` (the legs do not hold the
 platform, or too weakly for a derived quantity to be resolved), :class:`IllConditionedError` (a
-result that failed its accuracy check) and :class:`InternalError` (a bug; please report it).
+result that failed its accuracy check), :class:`OutOfMemoryError` (also a :class:`MemoryError`:
+a solve's matrices did not fit in memory) and :class:`InternalError` (a bug; please report it).
 ``METHODS``, ``SOLVERS`` (accepted ``method=`` / ``solver=`` names) and ``STATUSES`` (per-row
 status names) come from the core's tables; ``MAX_ELEMENTS_PER_LINK`` (beam elements per link,
 ``elements_per_link`` and a model file's ``elements``) and ``MAX_DOF`` (joint DOF per leg) are
@@ -52,6 +53,7 @@ from ._errors import (
     InternalError,
     InvalidModelError,
     InvalidParameterError,
+    OutOfMemoryError,
     ParastiffError,
     SingularPoseError,
     SingularSystemError,
@@ -90,6 +92,7 @@ __all__ = [
     "InvalidParameterError",
     "Mechanism",
     "Model",
+    "OutOfMemoryError",
     "ParastiffError",
     "SingularPoseError",
     "SingularSystemError",

@@ -1,7 +1,8 @@
 """The exceptions raised by parastiff.
 
 Every exception parastiff raises on bad input or an impossible pose derives from
-:class:`ParastiffError`, itself a :class:`ValueError`, so ``except ValueError`` keeps working.
+:class:`ParastiffError`, itself a :class:`ValueError`, so ``except ValueError`` keeps working;
+:class:`OutOfMemoryError` is also a :class:`MemoryError`.
 The numbers that explain an error are attributes as well as part of the message; for a batch
 call, ``index`` is the row of the first failing pose (``None`` for a single pose) and
 ``status`` its per-row status (``"unreachable"``, ``"singular"``, ``"invalid"`` or
@@ -15,6 +16,7 @@ __all__ = [
     "InternalError",
     "InvalidModelError",
     "InvalidParameterError",
+    "OutOfMemoryError",
     "ParastiffError",
     "SingularPoseError",
     "SingularSystemError",
@@ -64,6 +66,50 @@ class InternalError(ParastiffError):
 
     It never stands for bad input: bad input raises one of the other classes.
     """
+
+
+class OutOfMemoryError(ParastiffError, MemoryError):
+    """A large buffer of a solve could not be allocated: the memory (or the address space,
+    under ``ulimit -v``) left is too small. Both a :class:`ParastiffError` and the builtin
+    :class:`MemoryError`, so ``except MemoryError`` catches it too.
+
+    The dense and sparse LU solvers of MSA (``msa-dense``, ``msa-sparse``) allocate their
+    matrices, factors and scratch fallibly and raise this instead of letting the process
+    abort. It is not a property of a pose: a batch call stops at the first row that meets it
+    and raises it, whatever ``on_error`` (``index`` and ``status`` are ``None``). The chain
+    solver (``solver="chain"``, the default of ``method="msa"``) needs no matrix.
+
+    Attributes
+    ----------
+    method : str or None
+        The method whose solve asked for the memory (``"msa-dense"``, ``"msa-sparse"``), or
+        ``None`` for a batch's own buffers.
+    bytes : int or None
+        The bytes asked for by the allocation that failed; ``None`` for one of faer's own
+        inside a sparse factorisation, which does not report its size.
+    detail : str
+        What the memory was for (``"the dense aggregated system of a leg"`` …).
+    """
+
+    method: str | None
+    bytes: int | None
+    detail: str | None
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        method: str | None = None,
+        bytes: int | None = None,
+        detail: str | None = None,
+        index: int | None = None,
+        failed: int | None = None,
+        status: str | None = None,
+    ) -> None:
+        super().__init__(message, index=index, failed=failed, status=status)
+        self.method = method
+        self.bytes = bytes
+        self.detail = detail
 
 
 class UnreachablePoseError(ParastiffError):

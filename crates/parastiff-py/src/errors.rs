@@ -243,6 +243,17 @@ fn convert(py: Python<'_>, error: &Error, row: Option<Row>, message: String) -> 
             kw.set_item("reason", error.to_string())?;
             position(kw)
         }),
+        // A `MemoryError` as well as a `ParastiffError`.
+        Error::OutOfMemory {
+            method,
+            bytes,
+            what,
+        } => make_error(py, "OutOfMemoryError", message, |kw| {
+            kw.set_item("method", method.map(|m| m.name()))?;
+            kw.set_item("bytes", bytes)?;
+            kw.set_item("detail", what)?;
+            position(kw)
+        }),
         // `Error` is non-exhaustive: a future variant still becomes a catchable error.
         _ => make_error(py, "ParastiffError", message, position),
     }

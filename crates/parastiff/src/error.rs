@@ -169,6 +169,65 @@ pub enum Error {
         /// The most the inverse kinematics handles.
         limit: usize,
     },
+    /// A large buffer could not be allocated: the memory (or the address space, under
+    /// `ulimit -v`) left is too small for `bytes` more. The solvers of the aggregated MSA
+    /// system (dense and sparse LU) allocate their matrices, factors and scratch fallibly, and
+    /// a batch its chunks, and return this instead of letting the process abort. It is not a property of a pose: a
+    /// batch stops at the first row that meets it and returns it as the batch's error,
+    /// whatever the row policy (so no row gets a status for it; [`RowStatus::of`] calls it
+    /// [`RowStatus::Failed`]). Python raises `OutOfMemoryError`, a `MemoryError`; the CLI
+    /// prints it and exits with 1.
+    ///
+    /// [`RowStatus::of`]: crate::batch::RowStatus::of
+    /// [`RowStatus::Failed`]: crate::batch::RowStatus::Failed
+    #[error(
+        "out of memory: {}could not allocate {} for {what}{}; {}",
+        method.map_or(String::new(), |m| format!("{} ", m.name())),
+        bytes.map_or_else(|| "the memory".to_owned(), crate::error::bytes),
+        bytes.map_or_else(String::new, |n| format!(" ({n} bytes)")),
+        out_of_memory_hint(*method)
+    )]
+    OutOfMemory {
+        /// The method whose solve asked for the memory, or `None` for a batch's own buffers.
+        method: Option<Method>,
+        /// The bytes asked for by the allocation that failed; `None` for one of faer's own
+        /// inside a sparse factorisation, which does not report its size.
+        bytes: Option<usize>,
+        /// What the memory was for.
+        what: &'static str,
+    },
+}
+
+/// A size in bytes for messages, in decimal units: `"415.3 MB"`, `"512 bytes"`.
+pub(crate) fn bytes(n: usize) -> String {
+    const UNITS: [&str; 6] = ["kB", "MB", "GB", "TB", "PB", "EB"];
+    if n < 1000 {
+        return format!("{n} bytes");
+    }
+    let mut v = n as f64 / 1000.0;
+    let mut unit = UNITS[0];
+    for u in &UNITS[1..] {
+        if v < 1000.0 {
+            break;
+        }
+        v /= 1000.0;
+        unit = u;
+    }
+    format!("{v:.1} {unit}")
+}
+
+/// What to do about an [`Error::OutOfMemory`] of `method`: the LU paths of MSA have the chain
+/// solver, which condenses a leg node by node on the stack.
+fn out_of_memory_hint(method: Option<Method>) -> &'static str {
+    match method {
+        Some(Method::Msa(MsaSolver::Dense)) => {
+            "free memory, or use the sparse or chain solver (solver=\"chain\" needs no matrix)"
+        }
+        Some(Method::Msa(MsaSolver::Sparse)) => {
+            "free memory, or use the chain solver (solver=\"chain\" needs no matrix)"
+        }
+        _ => "free memory, or ask for fewer points",
+    }
 }
 
 /// A number in `%g` style for messages: plain when it reads well (`0.15`, `8000`), otherwise

@@ -23,6 +23,7 @@ mod issue_lane_mismatch;
 mod issue_ldlt_scaling;
 mod issue_leg_dof_limit;
 mod issue_lossless_models;
+mod issue_out_of_memory;
 mod issue_posed_leg_checks;
 mod issue_solver_accuracy;
 mod issue_soundness_accumulation;

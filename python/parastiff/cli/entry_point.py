@@ -2,7 +2,8 @@
 
 Exit codes: 0 success, 2 bad input (one-line message on stderr, no traceback, followed for a
 TOML syntax error by the offending line of the file and a caret; also when no point of a map
-could be computed), 1 I/O error or out of memory.
+could be computed), 1 I/O error or out of memory (one line ``parastiff: error: out of memory: ...``
+for a solver's :class:`~parastiff.OutOfMemoryError`).
 """
 
 from __future__ import annotations
@@ -83,6 +84,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args))
+    except MemoryError as e:
+        # Before ParastiffError: a solver's OutOfMemoryError is both, and exits 1 with its own
+        # message ("out of memory: msa-dense could not allocate ..."); numpy's or Python's
+        # own MemoryError has no useful message.
+        if isinstance(e, ParastiffError):
+            print(f"parastiff: error: {' '.join(str(e).split())}", file=sys.stderr)
+        else:
+            print("parastiff: error: out of memory (ask for fewer points)", file=sys.stderr)
+        return 1
     except (ParastiffError, ValueError, OverflowError) as e:
         # OverflowError: an integer too large for the core (--elements-per-link 1e20); its
         # note names the parameter ("while processing 'elements_per_link'").
@@ -96,9 +106,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         if snippet:
             print(snippet, file=sys.stderr)
         return 2
-    except MemoryError:
-        print("parastiff: error: out of memory (ask for fewer points)", file=sys.stderr)
-        return 1
     except BrokenPipeError:  # e.g. `parastiff stiffness ... | head`
         sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - silence the flush at exit
         return 1

@@ -2,6 +2,7 @@
 //! sized to take about [`GROUP_TARGET`], with `cancel` asked between groups.
 
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
@@ -60,20 +61,33 @@ struct Chunk<'a> {
     parts: Vec<(&'a mut [f64], usize)>,
     failed: usize,
     first_error: Option<(usize, Error)>,
+    /// The [`Error::OutOfMemory`] that stopped this chunk (and the batch).
+    out_of_memory: Option<Error>,
 }
 
 impl Chunk<'_> {
-    fn evaluate<S, F>(&mut self, scratch: &mut S, row: &F)
+    /// Evaluates the chunk's rows in order; stops before the next row once `stop` is set, and
+    /// sets it (keeping the error) when a row runs out of memory.
+    fn evaluate<S, F>(&mut self, scratch: &mut S, row: &F, stop: &AtomicBool)
     where
         F: Fn(usize, &mut S, &mut RowOut<'_, '_>) -> Result<()>,
     {
         for r in 0..self.status.len() {
+            if stop.load(Ordering::Relaxed) {
+                return;
+            }
             let mut out = RowOut {
                 parts: &mut self.parts,
                 row: r,
             };
             match row(self.start + r, scratch, &mut out) {
                 Ok(()) => self.status[r] = RowStatus::Ok as u8,
+                Err(e @ Error::OutOfMemory { .. }) => {
+                    out.fill_nan();
+                    self.out_of_memory = Some(e);
+                    stop.store(true, Ordering::Relaxed);
+                    return;
+                }
                 Err(e) => {
                     out.fill_nan();
                     self.status[r] = RowStatus::of(&e) as u8;
@@ -94,6 +108,17 @@ pub(super) fn wrong_buffer(name: &'static str, len: usize) -> Error {
     }
 }
 
+/// Room for `additional` more elements in `v` (of the chunks of a batch), or
+/// [`Error::OutOfMemory`].
+fn reserve<T>(v: &mut Vec<T>, additional: usize) -> Result<()> {
+    v.try_reserve_exact(additional)
+        .map_err(|_| Error::OutOfMemory {
+            method: None,
+            bytes: Some(additional.saturating_mul(size_of::<T>())),
+            what: "the chunks of a batch",
+        })
+}
+
 /// Splits the buffers into chunks of [`CHUNK_ROWS`] rows.
 fn chunks<'a>(
     rows: usize,
@@ -110,18 +135,25 @@ fn chunks<'a>(
         }
         splits.push((c.data.chunks_mut(CHUNK_ROWS * c.width), c.width));
     }
-    let mut out = Vec::with_capacity(rows.div_ceil(CHUNK_ROWS));
+    // About 100 bytes per chunk, 2 per row: next to the outputs' 8 per value, but fallible
+    // like them (a batch of 10⁹ rows asks for 1.7 GB here).
+    let mut out = Vec::new();
+    reserve(&mut out, rows.div_ceil(CHUNK_ROWS))?;
     for (i, st) in status.chunks_mut(CHUNK_ROWS).enumerate() {
-        let parts = splits
-            .iter_mut()
-            .filter_map(|(it, w)| it.next().map(|d| (d, *w)))
-            .collect();
+        let mut parts = Vec::new();
+        reserve(&mut parts, splits.len())?;
+        parts.extend(
+            splits
+                .iter_mut()
+                .filter_map(|(it, w)| it.next().map(|d| (d, *w))),
+        );
         out.push(Chunk {
             start: i * CHUNK_ROWS,
             status: st,
             parts,
             failed: 0,
             first_error: None,
+            out_of_memory: None,
         });
     }
     Ok(out)
@@ -132,7 +164,10 @@ fn chunks<'a>(
 ///
 /// The machinery under every quantity of [`crate::evaluation::batch`]; use it for per-row work of a
 /// specific mechanism (e.g. its inverse kinematics). `scratch` is a per-thread leg buffer. Errors
-/// only if a buffer's length is not `rows × width` (`status`: `rows`).
+/// if a buffer's length is not `rows × width` (`status`: `rows`), and with the
+/// [`Error::OutOfMemory`] of a row: memory is not a property of the row, so the batch stops
+/// there (the other chunks before their next row) and its buffers must be discarded, as after
+/// a cancel.
 pub fn run<F>(
     rows: usize,
     columns: &mut [Column<'_>],
@@ -174,6 +209,7 @@ where
     // use), so the unused ones cost nothing.
     let threads = group;
     let slots: Vec<Slot<S>> = (0..=threads).map(|_| Slot(Mutex::new(scratch()))).collect();
+    let stop = AtomicBool::new(false);
     let mut at = 0;
     while at < chunks.len() {
         if cancel() {
@@ -187,10 +223,17 @@ where
             let t = rayon::current_thread_index().filter(|&t| t < threads);
             let slot = slots[t.unwrap_or(threads)].0.try_lock().ok();
             match slot {
-                Some(mut s) => c.evaluate(&mut *s, &row),
-                None => c.evaluate(&mut scratch(), &row),
+                Some(mut s) => c.evaluate(&mut *s, &row, &stop),
+                None => c.evaluate(&mut scratch(), &row, &stop),
             }
         });
+        if stop.load(Ordering::Relaxed)
+            && let Some(e) = chunks[at..end]
+                .iter_mut()
+                .find_map(|c| c.out_of_memory.take())
+        {
+            return Err(e);
+        }
         group = next_group(group, started.elapsed());
         at = end;
     }

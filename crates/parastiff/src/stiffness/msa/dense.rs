@@ -1,7 +1,7 @@
 //! MSA with a dense faer LU (partial pivoting) of the aggregated system.
 
 use crate::method::{Method, MsaSolver};
-use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::dyn_stack::MemStack;
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, Par};
 use nalgebra::Matrix6;
@@ -9,6 +9,7 @@ use nalgebra::Matrix6;
 use super::assembly::{Sink, assemble, balancing_wrench_unit, node_count};
 use crate::error::{Error, Result};
 use crate::numeric::interop::to_matrix6;
+use crate::numeric::memory;
 use crate::structure::leg::PosedLeg;
 
 /// [`DENSE_LIMIT`] as a literal, so that [`TOO_LARGE`] can `concat!` it.
@@ -19,7 +20,8 @@ macro_rules! dense_limit {
 }
 
 /// Largest system the dense path accepts (8000² doubles ≈ 0.5 GB), so that a huge
-/// `elements_per_link` gives an error instead of an aborted allocation.
+/// `elements_per_link` gives an error at once instead of asking for the memory (below it, an
+/// allocation that fails is an [`Error::OutOfMemory`]).
 const DENSE_LIMIT: usize = dense_limit!();
 
 /// The reason of a system beyond [`DENSE_LIMIT`].
@@ -53,19 +55,26 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, equilibrated: bool) -> Result<Matrix
             reason: TOO_LARGE,
         });
     }
-    let mut full = Mat::<f64>::zeros(n, n);
+    // Every buffer that grows with the system is allocated fallibly (`memory`): a failure is
+    // an `Error::OutOfMemory`, not an abort (or a panic of `Mat::zeros`).
+    let mut full = memory::zeros(n, n, purpose("the dense aggregated system of a leg"))?;
     assemble(leg, &mut DenseSink(&mut full), balancing_wrench_unit(leg));
     if equilibrated {
         equilibrate(&mut full, m);
     }
     let a0 = full.as_ref().submatrix(0, 0, m, m);
     let b = full.as_ref().submatrix(0, m, m, 6);
-    let mut a = a0.to_owned();
-    let mut x = b.to_owned();
-    let (mut fwd, mut bwd) = (vec![0usize; m], vec![0usize; m]);
+    let mut a = memory::copy(a0, purpose("the copy of block A that the LU factors"))?;
+    let mut x = memory::copy(b, purpose("the right-hand sides B"))?;
+    let permutation = purpose("the row permutations of the LU");
+    let (mut fwd, mut bwd) = (
+        memory::filled(m, 0usize, permutation)?,
+        memory::filled(m, 0usize, permutation)?,
+    );
     let req = factor::lu_in_place_scratch::<usize, f64>(m, m, Par::Seq, Default::default())
         .or(solve::solve_in_place_scratch::<usize, f64>(m, 6, Par::Seq));
-    let mut buf = MemBuffer::new(req);
+    let mut buf = memory::buffer(req, purpose("the scratch of the LU"))?;
+    memory::reserve_matmul_workspace(purpose("the workspace of the matrix-product kernels"))?;
     let stack = MemStack::new(&mut buf);
     let (_, perm) = factor::lu_in_place(
         a.as_mut(),
@@ -84,23 +93,41 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, equilibrated: bool) -> Result<Matrix
     solve::solve_in_place(a.as_ref(), a.as_ref(), perm, x.as_mut(), Par::Seq, stack);
     // The non-zeros of A, gathered once: the residual walks them once per column of B, and
     // A is sparse (same entries in the same order as the filtered walk of A: same bits).
-    let entries: Vec<(usize, usize, f64)> = (0..m)
-        .flat_map(|col| {
-            let column = &full.col_as_slice(col)[..m];
-            column
-                .iter()
-                .enumerate()
-                .map(move |(row, v)| (row, col, *v))
-        })
-        .filter(|e| e.2 != 0.0)
-        .collect();
-    let mut r = super::refine::residual(entries.iter().copied(), x.as_ref(), b);
+    // Counted first, so that the list is allocated once, fallibly.
+    let column = |col: usize| &full.col_as_slice(col)[..m];
+    let nonzeros = (0..m)
+        .map(|col| column(col).iter().filter(|v| **v != 0.0).count())
+        .sum();
+    let mut entries: Vec<(usize, usize, f64)> =
+        memory::with_capacity(nonzeros, purpose("the non-zeros of A for the refinement"))?;
+    entries.extend(
+        (0..m)
+            .flat_map(|col| {
+                column(col)
+                    .iter()
+                    .enumerate()
+                    .map(move |(row, v)| (row, col, *v))
+            })
+            .filter(|e| e.2 != 0.0),
+    );
+    let mut r = super::refine::residual(entries.iter().copied(), x.as_ref(), b, METHOD)?;
     solve::solve_in_place(a.as_ref(), a.as_ref(), perm, r.as_mut(), Par::Seq, stack);
     x += &r;
     let c = full.as_ref().submatrix(m, 0, 6, m);
     let d = full.as_ref().submatrix(m, m, 6, 6);
     let k = d - c * &x;
-    super::finite_or_singular(to_matrix6(k.as_ref()), Method::Msa(MsaSolver::Dense))
+    super::finite_or_singular(to_matrix6(k.as_ref()), METHOD)
+}
+
+/// The method this solver runs as.
+const METHOD: Method = Method::Msa(MsaSolver::Dense);
+
+/// An allocation of this solver for `what`.
+fn purpose(what: &'static str) -> memory::Purpose {
+    memory::Purpose {
+        method: METHOD,
+        what,
+    }
 }
 
 /// Ruiz equilibration of the block `A` (leading `m×m`) of the full system, in place: rows

@@ -8,18 +8,27 @@
 
 use faer::{Mat, MatRef};
 
+use crate::error::Result;
+use crate::method::Method;
 use crate::numeric::compensated::two_sum;
+use crate::numeric::memory::{self, Purpose};
 
-/// `R = B − A X` (m×k) in double-double, with `A` given by its entries `(row, col, value)`.
+/// `R = B − A X` (m×k) in double-double, with `A` given by its entries `(row, col, value)`;
+/// its buffers are allocated fallibly, as `method`'s.
 pub(crate) fn residual(
     entries: impl Iterator<Item = (usize, usize, f64)> + Clone,
     x: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
-) -> Mat<f64> {
+    method: Method,
+) -> Result<Mat<f64>> {
     let (m, k) = (b.nrows(), b.ncols());
-    let mut out = b.to_owned();
-    let mut lo = vec![0.0; m];
-    let mut xj = vec![0.0; x.nrows()];
+    let purpose = Purpose {
+        method,
+        what: "the residual of the refinement",
+    };
+    let mut out = memory::copy(b, purpose)?;
+    let mut lo = memory::filled(m, 0.0, purpose)?;
+    let mut xj = memory::filled(x.nrows(), 0.0, purpose)?;
     for j in 0..k {
         // Column slices: the walk over the entries is the hot loop of the LU paths.
         for (v, i) in xj.iter_mut().zip(0..) {
@@ -37,7 +46,7 @@ pub(crate) fn residual(
             *h += l;
         }
     }
-    out
+    Ok(out)
 }
 
 /// Dekker's error-free product: `a · b = p + e` exactly (barring overflow), with Veltkamp's
@@ -72,7 +81,8 @@ mod tests {
         let entries = [(0usize, 0usize, 1.0), (0, 1, 1e-17)];
         let x = Mat::from_fn(2, 1, |_, _| 1.0);
         let b = Mat::from_fn(1, 1, |_, _| 1.0);
-        let r = residual(entries.iter().copied(), x.as_ref(), b.as_ref());
+        let method = Method::Msa(crate::method::MsaSolver::Dense);
+        let r = residual(entries.iter().copied(), x.as_ref(), b.as_ref(), method).unwrap();
         assert!((r[(0, 0)] + 1e-17).abs() < 1e-30);
     }
 }
