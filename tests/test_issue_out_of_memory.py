@@ -40,9 +40,10 @@ MB = 1 << 20
 #: big models' solves need (the dense system alone is 425 MB, the sparse solve about 400 MB).
 HEADROOM = 100 * MB
 
-#: Headroom for the preset at 30 elements per link, whose own matrices (5 MB) fit: below the
-#: 42 MB that the solvers reserve for faer's product workspace on a thread's first solve.
-TIGHT = 16 * MB
+#: Headroom for the paper's robot at 30 elements per link: below its dense system (5.2 MB) and,
+#: for the sparse solver, whose own buffers fit, below the room the solvers ask for faer's
+#: product workspace before a thread's first product (at least 5 MB; 42 MB on a 16 MB L3).
+TIGHT = 2 * MB
 
 #: Runs one solve under RLIMIT_AS = VmSize + headroom, set after the interpreter, numpy and the
 #: worker threads (started by a VJM batch, which allocates nothing of faer's) are up; prints
@@ -118,7 +119,7 @@ def python_run(model: str, solver: str, headroom: int, rows: int = 4) -> dict:
     room_for(headroom)
     args = [model, solver, str(headroom), str(rows)]
     done = subprocess.run(
-        [sys.executable, "-c", PYTHON_RUN, *args], capture_output=True, text=True, timeout=120
+        [sys.executable, "-c", PYTHON_RUN, *args], capture_output=True, text=True, timeout=60
     )
     # A negative code is the signal that killed it (-6: SIGABRT, the abort of the issue).
     assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
@@ -151,10 +152,10 @@ def test_a_solve_larger_than_the_memory_left_raises_memory_error(
 
 @pytest.mark.parametrize("solver", ["dense", "sparse"])
 def test_the_reported_case_30_elements_per_link_raises_memory_error(solver: str) -> None:
-    """The issue's own case: the paper's robot at 30 elements per link, whose matrices (5 MB)
-    fit in the headroom but not the product kernels' workspace that faer allocates on a
-    thread's first product (the abort of the sparse solver, and of the dense one at larger
-    limits)."""
+    """The issue's own case: the paper's robot at 30 elements per link. The dense system
+    (5.2 MB) does not fit (faer's ``Mat::zeros`` panicked: ``InternalError``); the sparse
+    solver's buffers fit, but not the product kernels' workspace that faer allocates on a
+    thread's first product (the abort, of either solver at larger limits)."""
     out = python_run("tripteron", solver, TIGHT, rows=64)
     assert_out_of_memory(out, f"msa-{solver}")
 
@@ -170,7 +171,7 @@ def cli_limit() -> int:
     """The CLI's address-space limit: its peak on the paper's robot plus ``HEADROOM``."""
     room_for(HEADROOM)
     done = subprocess.run(
-        [sys.executable, "-c", CLI_BASELINE], capture_output=True, text=True, timeout=120
+        [sys.executable, "-c", CLI_BASELINE], capture_output=True, text=True, timeout=60
     )
     assert done.returncode == 0, done.stderr
     return int(done.stdout.split()[-1]) * 1024 + HEADROOM

@@ -299,4 +299,45 @@ mod tests {
             assert_eq!(value.str().unwrap().to_string(), error.to_string());
         });
     }
+
+    /// `Error::OutOfMemory` is an `OutOfMemoryError`: a `MemoryError` and a `ParastiffError`,
+    /// with the method, the bytes and their use as attributes (`None` where not known).
+    #[test]
+    fn out_of_memory_is_a_memory_error() {
+        Python::initialize();
+        Python::attach(|py| {
+            errors_package(py).unwrap();
+            let error = Error::OutOfMemory {
+                method: Some(parastiff::Method::Msa(parastiff::MsaSolver::Dense)),
+                bytes: Some(424_686_336),
+                what: "the dense aggregated system of a leg",
+            };
+            let e = core_error(py, &error, None);
+            assert!(e.is_instance_of::<pyo3::exceptions::PyMemoryError>(py));
+            assert!(e.is_instance_of::<pyo3::exceptions::PyValueError>(py));
+            let class = e.get_type(py);
+            assert_eq!(class.name().unwrap().to_string(), "OutOfMemoryError");
+            let value = e.value(py);
+            let method: String = value.getattr("method").unwrap().extract().unwrap();
+            assert_eq!(method, "msa-dense");
+            let bytes: usize = value.getattr("bytes").unwrap().extract().unwrap();
+            assert_eq!(bytes, 424_686_336);
+            let detail: String = value.getattr("detail").unwrap().extract().unwrap();
+            assert_eq!(detail, "the dense aggregated system of a leg");
+            assert!(value.getattr("index").unwrap().is_none());
+            assert_eq!(value.str().unwrap().to_string(), error.to_string());
+            let e = core_error(
+                py,
+                &Error::OutOfMemory {
+                    method: None,
+                    bytes: None,
+                    what: "the chunks of a batch",
+                },
+                None,
+            );
+            let value = e.value(py);
+            assert!(value.getattr("method").unwrap().is_none());
+            assert!(value.getattr("bytes").unwrap().is_none());
+        });
+    }
 }

@@ -172,11 +172,11 @@ pub enum Error {
     /// A large buffer could not be allocated: the memory (or the address space, under
     /// `ulimit -v`) left is too small for `bytes` more. The solvers of the aggregated MSA
     /// system (dense and sparse LU) allocate their matrices, factors and scratch fallibly, and
-    /// a batch its chunks, and return this instead of letting the process abort. It is not a property of a pose: a
-    /// batch stops at the first row that meets it and returns it as the batch's error,
-    /// whatever the row policy (so no row gets a status for it; [`RowStatus::of`] calls it
-    /// [`RowStatus::Failed`]). Python raises `OutOfMemoryError`, a `MemoryError`; the CLI
-    /// prints it and exits with 1.
+    /// a batch its chunks, and return this instead of letting the process abort. It is not a
+    /// property of a pose: a batch stops at the first row that meets it and returns it as the
+    /// batch's error, whatever the row policy (so no row gets a status for it;
+    /// [`RowStatus::of`] calls it [`RowStatus::Failed`]). Python raises `OutOfMemoryError`, a
+    /// `MemoryError`; the CLI prints it and exits with 1.
     ///
     /// [`RowStatus::of`]: crate::batch::RowStatus::of
     /// [`RowStatus::Failed`]: crate::batch::RowStatus::Failed

@@ -14,8 +14,9 @@
 //! life. [`reserve_matmul_workspace`] makes that first product on purpose, once per thread and
 //! one thread at a time, right after a fallible allocation of at least that size succeeded and
 //! was freed. That leaves a window (another thread's allocation between the two), narrow next
-//! to a solve. The infallible allocations left in a solve are small: `O(m)` vectors of the
-//! equilibration, 6×6 products, the leg's signature.
+//! to a solve. The infallible allocations left in a solve are small: 6×6 products, the leg's
+//! signature (a number per element), and those of faer's sparse factorisations that it makes
+//! with `Vec::push` (their large buffers it reserves fallibly).
 
 use std::cell::Cell;
 use std::sync::{Mutex, OnceLock, PoisonError};

@@ -1,8 +1,8 @@
 //! The parallel evaluation of a batch: rows in chunks of [`CHUNK_ROWS`], chunks in groups
 //! sized to take about [`GROUP_TARGET`], with `cancel` asked between groups.
 
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
@@ -61,19 +61,25 @@ struct Chunk<'a> {
     parts: Vec<(&'a mut [f64], usize)>,
     failed: usize,
     first_error: Option<(usize, Error)>,
-    /// The [`Error::OutOfMemory`] that stopped this chunk (and the batch).
-    out_of_memory: Option<Error>,
+}
+
+/// What stops a batch: the first [`Error::OutOfMemory`] of a row, and its flag, which every
+/// chunk asks before its next row.
+#[derive(Default)]
+struct Stop {
+    flag: AtomicBool,
+    error: Mutex<Option<Error>>,
 }
 
 impl Chunk<'_> {
     /// Evaluates the chunk's rows in order; stops before the next row once `stop` is set, and
-    /// sets it (keeping the error) when a row runs out of memory.
-    fn evaluate<S, F>(&mut self, scratch: &mut S, row: &F, stop: &AtomicBool)
+    /// sets it (keeping the first error) when a row runs out of memory.
+    fn evaluate<S, F>(&mut self, scratch: &mut S, row: &F, stop: &Stop)
     where
         F: Fn(usize, &mut S, &mut RowOut<'_, '_>) -> Result<()>,
     {
         for r in 0..self.status.len() {
-            if stop.load(Ordering::Relaxed) {
+            if stop.flag.load(Ordering::Relaxed) {
                 return;
             }
             let mut out = RowOut {
@@ -84,8 +90,9 @@ impl Chunk<'_> {
                 Ok(()) => self.status[r] = RowStatus::Ok as u8,
                 Err(e @ Error::OutOfMemory { .. }) => {
                     out.fill_nan();
-                    self.out_of_memory = Some(e);
-                    stop.store(true, Ordering::Relaxed);
+                    let mut first = stop.error.lock().unwrap_or_else(PoisonError::into_inner);
+                    first.get_or_insert(e);
+                    stop.flag.store(true, Ordering::Relaxed);
                     return;
                 }
                 Err(e) => {
@@ -135,8 +142,8 @@ fn chunks<'a>(
         }
         splits.push((c.data.chunks_mut(CHUNK_ROWS * c.width), c.width));
     }
-    // About 100 bytes per chunk, 2 per row: next to the outputs' 8 per value, but fallible
-    // like them (a batch of 10⁹ rows asks for 1.7 GB here).
+    // A chunk's record and its parts of the columns: a few bytes per row, small next to the
+    // outputs (8 per value), but allocated fallibly like them.
     let mut out = Vec::new();
     reserve(&mut out, rows.div_ceil(CHUNK_ROWS))?;
     for (i, st) in status.chunks_mut(CHUNK_ROWS).enumerate() {
@@ -153,7 +160,6 @@ fn chunks<'a>(
             parts,
             failed: 0,
             first_error: None,
-            out_of_memory: None,
         });
     }
     Ok(out)
@@ -209,7 +215,7 @@ where
     // use), so the unused ones cost nothing.
     let threads = group;
     let slots: Vec<Slot<S>> = (0..=threads).map(|_| Slot(Mutex::new(scratch()))).collect();
-    let stop = AtomicBool::new(false);
+    let stop = Stop::default();
     let mut at = 0;
     while at < chunks.len() {
         if cancel() {
@@ -227,10 +233,12 @@ where
                 None => c.evaluate(&mut scratch(), &row, &stop),
             }
         });
-        if stop.load(Ordering::Relaxed)
-            && let Some(e) = chunks[at..end]
-                .iter_mut()
-                .find_map(|c| c.out_of_memory.take())
+        if stop.flag.load(Ordering::Relaxed)
+            && let Some(e) = stop
+                .error
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .take()
         {
             return Err(e);
         }

@@ -60,7 +60,7 @@ pub(crate) fn leg_stiffness(leg: &PosedLeg, equilibrated: bool) -> Result<Matrix
     let mut full = memory::zeros(n, n, purpose("the dense aggregated system of a leg"))?;
     assemble(leg, &mut DenseSink(&mut full), balancing_wrench_unit(leg));
     if equilibrated {
-        equilibrate(&mut full, m);
+        equilibrate(&mut full, m)?;
     }
     let a0 = full.as_ref().submatrix(0, 0, m, m);
     let b = full.as_ref().submatrix(0, m, m, 6);
@@ -136,9 +136,13 @@ fn purpose(what: &'static str) -> memory::Purpose {
 /// binary arithmetic, and `K = D − (C S)(R A S)⁻¹(R B)` is unchanged; the LU then pivots on a
 /// balanced matrix (without it, `E = 7e20`, `k_a = 1e16` gave a zero pivot; with it the
 /// result is within 6e-14 of the chain path).
-fn equilibrate(full: &mut Mat<f64>, m: usize) {
+fn equilibrate(full: &mut Mat<f64>, m: usize) -> Result<()> {
     let n = full.nrows();
-    let (mut row, mut col) = (vec![0.0f64; m], vec![0.0f64; m]);
+    let scales = purpose("the scales of the equilibration");
+    let (mut row, mut col) = (
+        memory::filled(m, 0.0f64, scales)?,
+        memory::filled(m, 0.0f64, scales)?,
+    );
     for _ in 0..EQUILIBRATION_PASSES {
         row.fill(0.0);
         for (j, c) in col.iter_mut().enumerate() {
@@ -166,6 +170,7 @@ fn equilibrate(full: &mut Mat<f64>, m: usize) {
             }
         }
     }
+    Ok(())
 }
 
 /// Ruiz passes: each halves the logarithmic spread of the row and column norms; a few
