@@ -18,15 +18,19 @@ use crate::structure::leg::PosedLeg;
 /// same leg, plain or balanced, is within [`ACCURACY_BOUND`] of it, every entry relative to
 /// its own scale `√(k_rr k_cc)` as the a-priori estimate is; otherwise
 /// [`Error::IllConditioned`] with the measured distance (or `estimate` if the LU itself
-/// fails).
+/// fails; [`Error::OutOfMemory`] if it has no room).
 pub(crate) fn confirmed(leg: &PosedLeg, k: Matrix6<f64>, estimate: f64) -> Result<Matrix6<f64>> {
     let mut distance = f64::INFINITY;
     for balanced in [false, true] {
-        if let Ok(reference) = super::dense::leg_stiffness(leg, balanced) {
-            distance = distance.min(scaled_distance(&k, &reference));
-            if distance <= ACCURACY_BOUND {
-                return Ok(k);
+        match super::dense::leg_stiffness(leg, balanced) {
+            Ok(reference) => {
+                distance = distance.min(scaled_distance(&k, &reference));
+                if distance <= ACCURACY_BOUND {
+                    return Ok(k);
+                }
             }
+            Err(e @ Error::OutOfMemory { .. }) => return Err(e),
+            Err(_) => {}
         }
     }
     Err(Error::IllConditioned {
