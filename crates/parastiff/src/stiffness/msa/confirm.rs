@@ -19,6 +19,8 @@ use crate::structure::leg::PosedLeg;
 /// its own scale `√(k_rr k_cc)` as the a-priori estimate is; otherwise
 /// [`Error::IllConditioned`] with the measured distance (or `estimate` if the LU itself
 /// fails; [`Error::OutOfMemory`] if it has no room).
+#[cold]
+#[inline(never)] // the rare path, kept out of the condensation kernels
 pub(crate) fn confirmed(leg: &PosedLeg, k: Matrix6<f64>, estimate: f64) -> Result<Matrix6<f64>> {
     let mut distance = f64::INFINITY;
     for balanced in [false, true] {
