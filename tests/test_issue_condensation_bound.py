@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -77,6 +78,7 @@ def test_the_polymer_upu_is_returned_and_right(method: str, solver: str | None) 
     robot = upu(0.02)
     k, status = _stiffness(robot, method, solver)
     assert list(status) == ["ok"] * len(POINTS)
+    assert 5e5 < np.linalg.cond(k[0]) < 1.2e6  # as ill-conditioned as the issue's (9e5)
     for i in (0, 5, 9):
         exact = exact_stiffness(robot.posed_legs(POINTS[i]))
         error = np.abs(k[i] - exact).max() / np.abs(exact).max()
@@ -100,6 +102,7 @@ def test_every_returned_stiffness_is_within_the_bound(
     robot = upu(strut, young, actuator)
     for method, solver in METHODS[:2]:
         k, status = _stiffness(robot, method, solver)
+        assert (status == "ok").any(), status  # else this test checks nothing
         for i in np.flatnonzero(status == "ok")[::4]:
             exact = exact_stiffness(robot.posed_legs(POINTS[i]))
             error = np.abs(k[i] - exact).max() / np.abs(exact).max()
@@ -121,3 +124,10 @@ def test_a_leg_the_formulations_disagree_on_is_refused_with_the_distance() -> No
         assert "use the chain solver" not in message, message
         if solver in ("dense", "sparse"):
             assert message.startswith("msa-chain: ") and "checked against" in message
+
+
+def test_the_rust_unit_tests_model_is_this_one() -> None:
+    """``stiffness/msa/confirm.rs``'s unit test reads the 20 mm model from a file (it checks
+    that the bound alone flags some of its legs and that the dense LU confirms them)."""
+    path = Path(__file__).parent.parent / "crates/parastiff/tests/data/polymer_3upu.toml"
+    assert ps.Model.from_file(path) == upu(0.02)

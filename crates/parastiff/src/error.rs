@@ -84,7 +84,10 @@ pub enum Error {
     IllConditioned {
         /// The method that produced the result.
         method: Method,
-        /// The a-posteriori estimate of `max |δK| / max |K|` (or the relative asymmetry).
+        /// The a-posteriori estimate of the result's relative error: `max |δK| / max |K|`
+        /// (or the relative asymmetry), or for a leg's condensation the largest entry's
+        /// error relative to its own scale `√(K_rr K_cc)`, bounded a priori or measured
+        /// against the leg's dense LU (`stiffness/msa/confirm.rs`).
         estimate: f64,
         /// The bound it exceeds.
         bound: f64,

@@ -22,6 +22,18 @@ use parastiff::{Error, Model};
 
 use crate::common::Lcg;
 
+/// The material, section and defaults of both test models: steel rods of 20 mm.
+const STEEL_RODS: &str = r#"[materials.steel]
+young_modulus = 2.1e11
+shear_modulus = 8.1e10
+[sections.rod]
+shape = "circle"
+diameter = 0.02
+[defaults]
+material = "steel"
+section = "rod"
+"#;
+
 /// Link angles of the spherical legs (rad): base axis to middle axis, middle to platform.
 const ALPHA: [f64; 2] = [1.0, 1.2];
 /// Radius of the joints' circle about the centre (m) and tilt of the base axes (rad).
@@ -114,20 +126,7 @@ chain = [
             a3.z,
         );
     }
-    let text = format!(
-        r#"
-name = "spherical 3-RRR"
-[materials.steel]
-young_modulus = 2.1e11
-shear_modulus = 8.1e10
-[sections.rod]
-shape = "circle"
-diameter = 0.02
-[defaults]
-material = "steel"
-section = "rod"
-{legs}"#
-    );
+    let text = format!("name = \"spherical 3-RRR\"\n{STEEL_RODS}{legs}");
     Model::from_toml_str(&text).unwrap()
 }
 
@@ -312,18 +311,7 @@ fn a_spherical_leg_keeps_the_seeds_branch_up_to_its_fold() {
 /// A RUS leg (6 joints: the elastic crank's revolute about `z`, a 0.2 m crank, a universal
 /// joint, a 0.5 m rod, a spherical joint at the platform point).
 fn rus_model() -> Model {
-    Model::from_toml_str(
-        r#"
-name = "RUS leg"
-[materials.steel]
-young_modulus = 2.1e11
-shear_modulus = 8.1e10
-[sections.rod]
-shape = "circle"
-diameter = 0.02
-[defaults]
-material = "steel"
-section = "rod"
+    let legs = r#"
 [[legs]]
 name = "RUS"
 base = { xyz = [0, 0, 0] }
@@ -336,9 +324,8 @@ chain = [
   { link = [0, 0, 0.5] },
   { joint = "spherical" },
 ]
-"#,
-    )
-    .unwrap()
+"#;
+    Model::from_toml_str(&format!("name = \"RUS leg\"\n{STEEL_RODS}{legs}")).unwrap()
 }
 
 #[test]

@@ -4,6 +4,8 @@
 
 mod beams;
 mod condense;
+// The a-priori bound of a condensation's rounding, which `passive` tests.
+mod estimate;
 // The passive-joint elimination, also VJM's matrix form of it (`vjm::eliminate_passive`).
 pub(in crate::stiffness) mod passive;
 mod sets;
