@@ -103,8 +103,8 @@ pub(super) fn row_sensitivities<L: Lane, const M: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stiffness::condensation::passive::{Fault, stiffness_from_restricted_compliance};
     use crate::numeric::test_rng::Lcg;
+    use crate::stiffness::condensation::passive::{Fault, stiffness_from_restricted_compliance};
 
     /// A random `G = B Bᵀ` (3×3) with diagonal scales spread over `spread` decades and
     /// `N`'s first three columns the identity's: the kernel's inputs at width 1.
