@@ -86,23 +86,25 @@ def test_the_polymer_upu_is_returned_and_right(method: str, solver: str | None) 
 
 
 @pytest.mark.parametrize(
-    ("strut", "young", "actuator"),
+    ("strut", "young", "actuator", "returned"),
     [
-        (0.05, 2.1e9, 1e6),
-        (0.01, 2.1e9, 1e6),
-        (0.002, 2.1e9, 1e6),
-        (0.01, 7e10, 1e-9),
-        (0.01, 2.1e9, 1e18),
+        (0.05, 2.1e9, 1e6, True),
+        (0.01, 2.1e9, 1e6, True),
+        (0.002, 2.1e9, 1e6, False),  # every leg past the bound, and the LU disagrees
+        (0.01, 7e10, 1e-9, False),
+        (0.01, 2.1e9, 1e18, True),
     ],
 )
 def test_every_returned_stiffness_is_within_the_bound(
-    strut: float, young: float, actuator: float
+    strut: float, young: float, actuator: float, returned: bool
 ) -> None:
-    """Benign to hostile legs: a row is returned only within the bound of exact arithmetic."""
+    """Benign to hostile legs: a row is returned only within the bound of exact arithmetic;
+    the others are refused as ill-conditioned (``failed``), none for another reason."""
     robot = upu(strut, young, actuator)
     for method, solver in METHODS[:2]:
         k, status = _stiffness(robot, method, solver)
-        assert (status == "ok").any(), status  # else this test checks nothing
+        assert (status == "ok").any() == returned, status
+        assert set(status) <= {"ok", "failed"}, status
         for i in np.flatnonzero(status == "ok")[::4]:
             exact = exact_stiffness(robot.posed_legs(POINTS[i]))
             error = np.abs(k[i] - exact).max() / np.abs(exact).max()
