@@ -24,6 +24,7 @@ import pytest
 
 import parastiff as ps
 from parastiff import _parastiff
+from strut_lines import strut_lines
 
 POINT = np.array([0.0, 0.0, 0.8])
 FORCE = 1000.0
@@ -48,21 +49,7 @@ def rotation(yaw: float) -> np.ndarray:
 
 def struts(yaw: float) -> tuple[np.ndarray, np.ndarray]:
     """``J`` (rows ``[u, (a - p) × u]``) and the struts' axial stiffnesses at ``yaw``."""
-    rows, k = [], []
-    for leg in robot().posed_legs(POINT, rotation(yaw)):
-        base = np.asarray(leg["elements"][0]["start"], dtype=float)
-        a = np.asarray(leg["attachment"], dtype=float)
-        u = (a - base) / np.linalg.norm(a - base)
-        rows.append(np.concatenate([u, np.cross(a - POINT, u)]))
-        flexibility = 0.0
-        for e in leg["elements"]:
-            if e["kind"] == "beam":
-                length = np.linalg.norm(np.asarray(e["end"]) - np.asarray(e["start"]))
-                flexibility += length / e["ea"]
-            elif e["kind"] == "joint" and e["elastic"]:
-                flexibility += 1.0 / e["stiffness"]
-        k.append(1.0 / flexibility)
-    return np.array(rows), np.array(k)
+    return strut_lines(robot().posed_legs(POINT, rotation(yaw)), POINT)
 
 
 def test_the_preset_is_a_6_ups_with_axial_struts() -> None:

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import parastiff as ps
+from strut_lines import strut_lines
 
 POINTS = np.array([[0.0, 0.0, 0.8], [0.05, -0.03, 0.75], [-0.08, 0.06, 0.88]])
 METHODS = [("vjm", {}), ("msa", {"solver": "chain"}), ("msa", {"solver": "dense"}),
@@ -46,20 +47,7 @@ def hexapod(legs: int) -> ps.Model:
 
 def gosselin(robot: ps.Model, point: np.ndarray) -> np.ndarray:
     """``Jᵀ diag(k) J`` of the posed strut lines."""
-    rows, k = [], []
-    for leg in robot.posed_legs(point):
-        base = np.asarray(leg["elements"][0]["start"], dtype=float)
-        a = np.asarray(leg["attachment"], dtype=float)
-        u = (a - base) / np.linalg.norm(a - base)
-        rows.append(np.concatenate([u, np.cross(a - point, u)]))
-        flexibility = 0.0
-        for e in leg["elements"]:
-            if e["kind"] == "beam":
-                flexibility += np.linalg.norm(np.subtract(e["end"], e["start"])) / e["ea"]
-            elif e["kind"] == "joint" and e["elastic"]:
-                flexibility += 1.0 / e["stiffness"]
-        k.append(1.0 / flexibility)
-    j = np.array(rows)
+    j, k = strut_lines(robot.posed_legs(point), point)
     return j.T @ np.diag(k) @ j
 
 
